@@ -1,0 +1,209 @@
+//! modelDescription.xml, generated from the variable table. Deterministic: the same
+//! table gives the same bytes, and the GUID is a hash of the rest of the document.
+//! Numbers use Rust's formatting, which never depends on a locale.
+
+use crate::variables::{Causality, Dependencies, Kind, Variable};
+use crate::Model;
+use std::fmt::Write;
+
+const GUID_PLACEHOLDER: &str = "@GUID@";
+
+/// The GUID: a 128-bit FNV-1a hash of the document with the GUID left out, in the
+/// usual 8-4-4-4-12 form.
+pub fn guid<M: Model>() -> String {
+    format_guid(fnv1a128(document::<M>().as_bytes()))
+}
+
+/// The complete modelDescription.xml.
+pub fn model_description<M: Model>() -> String {
+    document::<M>().replacen(GUID_PLACEHOLDER, &guid::<M>(), 1)
+}
+
+fn fnv1a128(bytes: &[u8]) -> u128 {
+    const OFFSET: u128 = 0x6c62_272e_07bb_0142_62b8_2175_6295_c58d;
+    const PRIME: u128 = 0x0000_0000_0100_0000_0000_0000_0000_013b;
+    bytes.iter().fold(OFFSET, |h, &b| (h ^ b as u128).wrapping_mul(PRIME))
+}
+
+fn format_guid(h: u128) -> String {
+    let hex = format!("{h:032x}");
+    format!("{{{}-{}-{}-{}-{}}}", &hex[0..8], &hex[8..12], &hex[12..16], &hex[16..20], &hex[20..32])
+}
+
+/// Escapes text for an XML attribute value.
+pub fn escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\n' => out.push_str("&#10;"),
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
+/// Shortest text that reads back to the same f64 (`{:?}` writes exponents, never
+/// locale-dependent separators).
+pub fn real(x: f64) -> String {
+    format!("{x:?}")
+}
+
+fn document<M: Model>() -> String {
+    let info = &M::INFO;
+    let vars = M::variables();
+    let mut x = String::new();
+    x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    let _ = writeln!(
+        x,
+        "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{}\" guid=\"{GUID_PLACEHOLDER}\" description=\"{}\" \
+         author=\"{}\" version=\"{}\" generationTool=\"fmi2-export {}\" variableNamingConvention=\"flat\" \
+         numberOfEventIndicators=\"0\">",
+        escape(info.model_name),
+        escape(info.description),
+        escape(info.author),
+        escape(info.version),
+        env!("CARGO_PKG_VERSION"),
+    );
+    let _ = writeln!(
+        x,
+        "  <CoSimulation modelIdentifier=\"{}\" needsExecutionTool=\"false\" \
+         canHandleVariableCommunicationStepSize=\"{}\" canInterpolateInputs=\"false\" \
+         maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\" \
+         canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\" \
+         canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"false\"/>",
+        escape(info.model_identifier),
+        info.can_handle_variable_step,
+    );
+    if !info.units.is_empty() {
+        x.push_str("  <UnitDefinitions>\n");
+        for u in info.units {
+            let mut base = String::new();
+            for (name, exp) in [("kg", u.kg), ("m", u.m), ("s", u.s), ("rad", u.rad)] {
+                if exp != 0 {
+                    let _ = write!(base, " {name}=\"{exp}\"");
+                }
+            }
+            let _ = writeln!(x, "    <Unit name=\"{}\">\n      <BaseUnit{base}/>\n    </Unit>", escape(u.name));
+        }
+        x.push_str("  </UnitDefinitions>\n");
+    }
+    x.push_str("  <LogCategories>\n");
+    for c in info.log_categories {
+        let _ = writeln!(x, "    <Category name=\"{}\" description=\"{}\"/>", escape(c.name), escape(c.description));
+    }
+    x.push_str("  </LogCategories>\n");
+    let e = &info.default_experiment;
+    let _ = writeln!(
+        x,
+        "  <DefaultExperiment startTime=\"{}\" stopTime=\"{}\" stepSize=\"{}\"/>",
+        real(e.start_time),
+        real(e.stop_time),
+        real(e.step_size)
+    );
+    x.push_str("  <ModelVariables>\n");
+    for (vr, v) in vars.iter().enumerate() {
+        let _ = writeln!(x, "    <!-- index {} -->", vr + 1);
+        x.push_str(&scalar_variable(vr, v));
+    }
+    x.push_str("  </ModelVariables>\n  <ModelStructure>\n");
+    let outputs: Vec<(usize, &Variable<M>)> =
+        vars.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).collect();
+    if !outputs.is_empty() {
+        x.push_str("    <Outputs>\n");
+        for (i, v) in &outputs {
+            let deps = match v.dependencies {
+                Dependencies::None => String::new(),
+                Dependencies::On(names) => names
+                    .iter()
+                    .map(|n| (index_of::<M>(n) + 1).to_string())
+                    .collect::<Vec<_>>()
+                    .join(" "),
+            };
+            let _ = writeln!(x, "      <Unknown index=\"{}\" dependencies=\"{deps}\"/>", i + 1);
+        }
+        x.push_str("    </Outputs>\n");
+    }
+    // Outputs are computed (initial="calculated"), so each is an initial unknown; the
+    // attribute-free form declares a dependency on every known, which is always true.
+    let initial_unknowns: Vec<usize> = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| matches!(v.causality, Causality::Output | Causality::CalculatedParameter))
+        .map(|(i, _)| i)
+        .collect();
+    if !initial_unknowns.is_empty() {
+        x.push_str("    <InitialUnknowns>\n");
+        for i in initial_unknowns {
+            let _ = writeln!(x, "      <Unknown index=\"{}\"/>", i + 1);
+        }
+        x.push_str("    </InitialUnknowns>\n");
+    }
+    x.push_str("  </ModelStructure>\n</fmiModelDescription>\n");
+    x
+}
+
+/// Position of a variable in the table, by name. Panics on a name the table lacks:
+/// that is a bug in the table, caught by the XML tests.
+pub fn index_of<M: Model>(name: &str) -> usize {
+    M::variables()
+        .iter()
+        .position(|v| v.name == name)
+        .unwrap_or_else(|| panic!("{}: no variable named {name}", M::INFO.model_identifier))
+}
+
+fn scalar_variable<M>(vr: usize, v: &Variable<M>) -> String {
+    let computed = matches!(v.causality, Causality::Output | Causality::CalculatedParameter | Causality::Local);
+    let initial = if computed && !v.has_start() { " initial=\"calculated\"" } else { "" };
+    let mut x = format!(
+        "    <ScalarVariable name=\"{}\" valueReference=\"{vr}\" description=\"{}\" causality=\"{}\" variability=\"{}\"{initial}>\n",
+        escape(v.name),
+        escape(v.description),
+        v.causality.xml(),
+        v.variability.xml(),
+    );
+    let body = match &v.kind {
+        Kind::Real { start, min, max, unit, .. } => {
+            let mut a = String::new();
+            if let Some(u) = unit {
+                let _ = write!(a, " unit=\"{}\"", escape(u));
+            }
+            if let Some(m) = min {
+                let _ = write!(a, " min=\"{}\"", real(*m));
+            }
+            if let Some(m) = max {
+                let _ = write!(a, " max=\"{}\"", real(*m));
+            }
+            if let Some(s) = start {
+                let _ = write!(a, " start=\"{}\"", real(*s));
+            }
+            format!("<Real{a}/>")
+        }
+        Kind::Integer { start, min, max, .. } => {
+            let mut a = String::new();
+            if let Some(m) = min {
+                let _ = write!(a, " min=\"{m}\"");
+            }
+            if let Some(m) = max {
+                let _ = write!(a, " max=\"{m}\"");
+            }
+            if let Some(s) = start {
+                let _ = write!(a, " start=\"{s}\"");
+            }
+            format!("<Integer{a}/>")
+        }
+        Kind::Boolean { start, .. } => match start {
+            Some(s) => format!("<Boolean start=\"{s}\"/>"),
+            None => "<Boolean/>".to_string(),
+        },
+        Kind::String { start, .. } => match start {
+            Some(s) => format!("<String start=\"{}\"/>", escape(s)),
+            None => "<String/>".to_string(),
+        },
+    };
+    let _ = writeln!(x, "      {body}\n    </ScalarVariable>");
+    x
+}

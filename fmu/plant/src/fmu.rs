@@ -1,0 +1,309 @@
+//! The plant's variable table (names and defaults of `shared/docs/interface.md`) and
+//! its binding to the FMI export layer.
+
+use crate::physics::arm::{Params, MAX_MODES};
+use crate::physics::plant::{saturate, Simulation};
+use fmi2_export::variables::{Causality::*, Dependencies, Kind, Variability::*, STANDARD_LOG_CATEGORIES};
+use fmi2_export::{DefaultExperiment, Experiment, Logger, Model, ModelError, ModelInfo, Unit, Variable};
+use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
+
+/// Default relative tolerance of the integrator (the parameter `tolerance`).
+pub const DEFAULT_TOLERANCE: f64 = 1e-8;
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Plant {
+    params: Params,
+    saturation: bool,
+    tau0_bar: f64,
+    theta0: [f64; 3],
+    tolerance: f64,
+    /// Commanded torques τ0i and disturbances d_i, N m.
+    tau: [f64; 3],
+    d: [f64; 3],
+    /// Exists from fmi2ExitInitializationMode on, sized by n_modes.
+    sim: Option<Simulation>,
+}
+
+const UNITS: &[Unit] = &[
+    Unit::new("rad", 0, 0, 0, 1),
+    Unit::new("rad/s", 0, 0, -1, 1),
+    Unit::new("m", 0, 1, 0, 0),
+    Unit::new("kg", 1, 0, 0, 0),
+    Unit::new("kg.m2", 1, 2, 0, 0),
+    Unit::new("kg/m", 1, -1, 0, 0),
+    Unit::new("N.m", 1, 2, -2, 0),
+    Unit::new("N.m2", 1, 3, -2, 0),
+    Unit::new("m/s2", 0, 1, -2, 0),
+    Unit::new("J", 1, 2, -2, 0),
+];
+
+/// Smallest value accepted where physics demands a strictly positive one.
+const POSITIVE: Option<f64> = Some(1e-12);
+
+macro_rules! parameter {
+    ($name:literal, $desc:literal, $unit:expr, $start:expr, $min:expr, $max:expr, $var:expr, $($field:tt)+) => {
+        Variable {
+            name: $name,
+            description: $desc,
+            causality: Parameter,
+            variability: $var,
+            kind: Kind::Real {
+                get: |p: &Plant| p.$($field)+,
+                set: Some(|p: &mut Plant, v| p.$($field)+ = v),
+                start: Some($start),
+                min: $min,
+                max: $max,
+                unit: $unit,
+            },
+            dependencies: Dependencies::None,
+        }
+    };
+}
+
+macro_rules! output {
+    ($name:literal, $desc:literal, $unit:expr, $get:expr) => {
+        Variable {
+            name: $name,
+            description: $desc,
+            causality: Output,
+            variability: Continuous,
+            kind: Kind::Real { get: $get, set: None, start: None, min: None, max: None, unit: $unit },
+            dependencies: Dependencies::None,
+        }
+    };
+}
+
+macro_rules! input {
+    ($name:literal, $desc:literal, $array:ident, $i:literal) => {
+        Variable {
+            name: $name,
+            description: $desc,
+            causality: Input,
+            variability: Continuous,
+            kind: Kind::Real {
+                get: |p: &Plant| p.$array[$i],
+                set: Some(|p: &mut Plant, v| p.$array[$i] = v),
+                start: Some(0.0),
+                min: None,
+                max: None,
+                unit: Some("N.m"),
+            },
+            dependencies: Dependencies::None,
+        }
+    };
+}
+
+static VARIABLES: &[Variable<Plant>] = &[
+    parameter!("J1", "Shoulder joint inertia", Some("kg.m2"), 0.15, POSITIVE, None, Fixed, params.j1),
+    parameter!("J2", "Elbow joint inertia", Some("kg.m2"), 0.02, POSITIVE, None, Fixed, params.j2),
+    parameter!("J3", "Base inertia about Z", Some("kg.m2"), 0.20, POSITIVE, None, Fixed, params.j3),
+    parameter!("l1", "Rigid link length", Some("m"), 0.1, POSITIVE, None, Fixed, params.l1),
+    parameter!("l2", "Flexible link length", Some("m"), 0.6, POSITIVE, None, Fixed, params.l2),
+    parameter!("m", "Elbow joint mass", Some("kg"), 2.0, Some(0.0), None, Fixed, params.m),
+    parameter!("rho", "Flexible link mass per length", Some("kg/m"), 0.2, POSITIVE, None, Fixed, params.rho),
+    parameter!("EI", "Flexural rigidity of the flexible link", Some("N.m2"), 9.0, POSITIVE, None, Fixed, params.ei),
+    Variable {
+        name: "g",
+        description: "Gravity along -Z",
+        causality: Parameter,
+        variability: Tunable,
+        kind: Kind::Real {
+            get: |p: &Plant| p.params.g,
+            set: Some(|p: &mut Plant, v| {
+                p.params.g = v;
+                if let Some(sim) = &mut p.sim {
+                    sim.arm.params.g = v;
+                }
+            }),
+            start: Some(0.0),
+            min: None,
+            max: None,
+            unit: Some("m/s2"),
+        },
+        dependencies: Dependencies::None,
+    },
+    Variable {
+        name: "zeta",
+        description: "Modal damping ratio of the flexible link (each mode at its clamped-free frequency)",
+        causality: Parameter,
+        variability: Tunable,
+        kind: Kind::Real {
+            get: |p: &Plant| p.params.zeta,
+            set: Some(|p: &mut Plant, v| {
+                p.params.zeta = v;
+                if let Some(sim) = &mut p.sim {
+                    sim.arm.params.zeta = v;
+                }
+            }),
+            start: Some(0.0),
+            min: Some(0.0),
+            max: Some(10.0),
+            unit: None,
+        },
+        dependencies: Dependencies::None,
+    },
+    Variable {
+        name: "n_modes",
+        description: "Beam resolution: number of clamped-free assumed modes",
+        causality: Parameter,
+        variability: Fixed,
+        kind: Kind::Integer {
+            get: |p: &Plant| p.params.n_modes as i32,
+            set: Some(|p: &mut Plant, v| p.params.n_modes = v as usize),
+            start: Some(4),
+            min: Some(1),
+            max: Some(MAX_MODES as i32),
+        },
+        dependencies: Dependencies::None,
+    },
+    Variable {
+        name: "saturation",
+        description: "Apply the input saturation of eq. (2) to tau1..3",
+        causality: Parameter,
+        variability: Tunable,
+        kind: Kind::Boolean {
+            get: |p: &Plant| p.saturation,
+            set: Some(|p: &mut Plant, v| p.saturation = v),
+            start: Some(true),
+        },
+        dependencies: Dependencies::None,
+    },
+    parameter!("tau0_bar", "Saturation bound of the commanded torques", Some("N.m"), 6.0, POSITIVE, None, Tunable, tau0_bar),
+    parameter!("theta1_0", "Initial shoulder angle", Some("rad"), 0.0, None, None, Fixed, theta0[0]),
+    parameter!("theta2_0", "Initial elbow angle", Some("rad"), 0.0, None, None, Fixed, theta0[1]),
+    parameter!("theta3_0", "Initial base angle", Some("rad"), 0.0, None, None, Fixed, theta0[2]),
+    parameter!(
+        "tolerance",
+        "Relative tolerance of the adaptive Dormand-Prince 5(4) integrator (absolute tolerance 1e-3 times this)",
+        None,
+        DEFAULT_TOLERANCE,
+        Some(1e-14),
+        Some(1e-3),
+        Fixed,
+        tolerance
+    ),
+    input!("tau1", "Commanded shoulder torque tau01", tau, 0),
+    input!("tau2", "Commanded elbow torque tau02", tau, 1),
+    input!("tau3", "Commanded base torque tau03", tau, 2),
+    input!("d1", "Disturbance torque at the shoulder", d, 0),
+    input!("d2", "Disturbance torque at the elbow", d, 1),
+    input!("d3", "Disturbance torque at the base", d, 2),
+    output!("theta1", "Shoulder angle (elevation of the rigid link)", Some("rad"), |p| p.q(0)),
+    output!("theta2", "Elbow angle (flexible link relative to the rigid link)", Some("rad"), |p| p.q(1)),
+    output!("theta3", "Base angle about Z", Some("rad"), |p| p.q(2)),
+    output!("dtheta1", "Shoulder rate", Some("rad/s"), |p| p.qd(0)),
+    output!("dtheta2", "Elbow rate", Some("rad/s"), |p| p.qd(1)),
+    output!("dtheta3", "Base rate", Some("rad/s"), |p| p.qd(2)),
+    Variable { dependencies: Dependencies::On(&["tau1"]), ..output!("tau_sat1", "Shoulder torque after saturation, d excluded", Some("N.m"), |p| p.tau_sat(0)) },
+    Variable { dependencies: Dependencies::On(&["tau2"]), ..output!("tau_sat2", "Elbow torque after saturation, d excluded", Some("N.m"), |p| p.tau_sat(1)) },
+    Variable { dependencies: Dependencies::On(&["tau3"]), ..output!("tau_sat3", "Base torque after saturation, d excluded", Some("N.m"), |p| p.tau_sat(2)) },
+    output!("w_tip", "Tip deflection w(l2, t)", Some("m"), |p| p.deflection_at(1.0)),
+    output!("w_01", "Deflection at 0.1 l2", Some("m"), |p| p.deflection_at(0.1)),
+    output!("w_02", "Deflection at 0.2 l2", Some("m"), |p| p.deflection_at(0.2)),
+    output!("w_03", "Deflection at 0.3 l2", Some("m"), |p| p.deflection_at(0.3)),
+    output!("w_04", "Deflection at 0.4 l2", Some("m"), |p| p.deflection_at(0.4)),
+    output!("w_05", "Deflection at 0.5 l2", Some("m"), |p| p.deflection_at(0.5)),
+    output!("w_06", "Deflection at 0.6 l2", Some("m"), |p| p.deflection_at(0.6)),
+    output!("w_07", "Deflection at 0.7 l2", Some("m"), |p| p.deflection_at(0.7)),
+    output!("w_08", "Deflection at 0.8 l2", Some("m"), |p| p.deflection_at(0.8)),
+    output!("w_09", "Deflection at 0.9 l2", Some("m"), |p| p.deflection_at(0.9)),
+    output!("w_10", "Deflection at l2 (same as w_tip)", Some("m"), |p| p.deflection_at(1.0)),
+    output!("tip_x", "Tip position X, deflection included", Some("m"), |p| p.tip(0)),
+    output!("tip_y", "Tip position Y, deflection included", Some("m"), |p| p.tip(1)),
+    output!("tip_z", "Tip position Z, deflection included", Some("m"), |p| p.tip(2)),
+    output!("energy", "Total energy T + U", Some("J"), |p| p.simulation().energy()),
+];
+
+impl Plant {
+    /// The running simulation, or before initialization the state it will start from.
+    fn simulation(&self) -> Cow<'_, Simulation> {
+        match &self.sim {
+            Some(sim) => Cow::Borrowed(sim),
+            None => Cow::Owned(self.initial_simulation()),
+        }
+    }
+
+    fn initial_simulation(&self) -> Simulation {
+        Simulation::new(self.params.clone(), self.theta0, self.tolerance)
+    }
+
+    fn q(&self, i: usize) -> f64 {
+        self.sim.as_ref().map_or(self.theta0[i], |s| s.q()[i])
+    }
+
+    fn qd(&self, i: usize) -> f64 {
+        self.sim.as_ref().map_or(0.0, |s| s.qd()[i])
+    }
+
+    /// ω at `fraction`·l2, m (zero before initialization: the beam starts undeflected).
+    fn deflection_at(&self, fraction: f64) -> f64 {
+        self.sim.as_ref().map_or(0.0, |s| s.arm.deflection(s.q(), fraction * s.arm.params.l2))
+    }
+
+    fn tip(&self, axis: usize) -> f64 {
+        let sim = self.simulation();
+        sim.arm.tip_position(sim.q(), self.deflection_at(1.0))[axis]
+    }
+
+    fn tau_sat(&self, i: usize) -> f64 {
+        if self.saturation {
+            saturate(self.tau[i], self.tau0_bar)
+        } else {
+            self.tau[i]
+        }
+    }
+}
+
+impl Model for Plant {
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "RigidFlexManipulator3D",
+        model_identifier: "RigidFlexManipulator3D",
+        description: "3D two-link rigid-flexible manipulator (Zhang et al., Actuators 2022): rigid shoulder link, \
+                      Euler-Bernoulli flexible forearm with assumed modes, rotating base; energy-consistent \
+                      equations of motion",
+        author: "rigid-flex-ailc contributors",
+        version: env!("CARGO_PKG_VERSION"),
+        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 0.00025 },
+        units: UNITS,
+        log_categories: STANDARD_LOG_CATEGORIES,
+        can_handle_variable_step: true,
+    };
+
+    fn variables() -> &'static [Variable<Self>] {
+        VARIABLES
+    }
+
+    fn new() -> Self {
+        Plant {
+            params: Params::default(),
+            saturation: true,
+            tau0_bar: 6.0,
+            theta0: [0.0; 3],
+            tolerance: DEFAULT_TOLERANCE,
+            tau: [0.0; 3],
+            d: [0.0; 3],
+            sim: None,
+        }
+    }
+
+    fn exit_initialization(&mut self, _experiment: &Experiment, _log: &Logger) -> Result<(), ModelError> {
+        self.sim = Some(self.initial_simulation());
+        Ok(())
+    }
+
+    fn do_step(&mut self, _t: f64, h: f64, _log: &Logger) -> Result<(), ModelError> {
+        let force = [0, 1, 2].map(|i| self.tau_sat(i) + self.d[i]);
+        let sim = self.sim.as_mut().ok_or_else(|| ModelError::error("not initialized"))?;
+        sim.advance(force, h).map_err(|e| ModelError::error(e.to_string()))
+    }
+
+    fn check_restored(&self) -> Result<(), String> {
+        match &self.sim {
+            Some(sim) if !sim.is_consistent() || sim.arm.params != self.params => {
+                Err("restored plant state is inconsistent with its parameters".into())
+            }
+            _ => Ok(()),
+        }
+    }
+}

@@ -1,0 +1,10 @@
+//! RigidFlexManipulator3D: the plant of Zhang et al. (2022) as an FMI 2.0
+//! Co-Simulation FMU. `physics` holds the model and knows nothing of FMI; `fmu`
+//! holds the variable table and binds the model to the export layer.
+
+pub mod fmu;
+pub mod physics;
+
+pub use fmu::Plant;
+
+fmi2_export::export_fmi2!(fmu::Plant);

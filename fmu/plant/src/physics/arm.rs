@@ -1,0 +1,331 @@
+//! The energy-consistent model of `shared/docs/model.md`: Lagrange's equations from
+//! T and U, with the beam discretized by `n_modes` clamped-free assumed modes,
+//! ω(x,t) = Σ_j φ_j(x) η_j(t).
+//!
+//! Coordinates q = (θ1, θ2, θ3, η_1..η_n); φ = θ1 + θ2 is the flexible link's
+//! absolute elevation. A point of the beam sits at horizontal radius
+//! r = l1 cos θ1 + x cos φ − ω sin φ and height z = l1 sin θ1 + x sin φ + ω cos φ.
+//! T splits into the vertical-plane part ½ q̇_pᵀ M_p q̇_p over (θ1, θ2, η) and the
+//! base rotation ½ I_z θ̇3², and M_ηη = ρ l2 I, which the solver exploits.
+
+use super::modes::Mode;
+use serde::{Deserialize, Serialize};
+
+/// Largest supported beam resolution.
+pub const MAX_MODES: usize = 12;
+
+/// Table 1 of the paper plus the model's options. SI units throughout.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Params {
+    /// Joint inertias, kg m².
+    pub j1: f64,
+    pub j2: f64,
+    pub j3: f64,
+    /// Link lengths, m.
+    pub l1: f64,
+    pub l2: f64,
+    /// Elbow joint mass, kg.
+    pub m: f64,
+    /// Beam mass per length, kg/m.
+    pub rho: f64,
+    /// Flexural rigidity, N m².
+    pub ei: f64,
+    /// Gravity, m/s².
+    pub g: f64,
+    /// Modal damping ratio.
+    pub zeta: f64,
+    pub n_modes: usize,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params { j1: 0.15, j2: 0.02, j3: 0.20, l1: 0.1, l2: 0.6, m: 2.0, rho: 0.2, ei: 9.0, g: 0.0, zeta: 0.0, n_modes: 4 }
+    }
+}
+
+/// The model with its modal integrals precomputed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Arm {
+    pub params: Params,
+    modes: Vec<Mode>,
+    /// a_j = ∫φ_j dx, m.
+    a: Vec<f64>,
+    /// b_j = ∫x φ_j dx, m².
+    b: Vec<f64>,
+    /// K_j = EI ∫φ_j''² dx = EI β_j⁴ l2, N/m.
+    k: Vec<f64>,
+    /// Clamped-free natural frequencies ω_j = β_j² √(EI/ρ), rad/s.
+    omega: Vec<f64>,
+}
+
+/// Generalized velocities and positions: the ODE state is (q, q̇).
+pub struct Coordinates<'a> {
+    pub q: &'a [f64],
+    pub qd: &'a [f64],
+}
+
+/// Sums over the modes that every quantity below needs, with the trigonometry.
+struct Kinematics {
+    c1: f64,
+    s1: f64,
+    c2: f64,
+    s2: f64,
+    cphi: f64,
+    sphi: f64,
+    /// ∫ω dx, ∫xω dx, ∫ω² dx.
+    s0: f64,
+    s1x: f64,
+    sw2: f64,
+    /// d/dt of ∫ω dx, and Σ η_j η̇_j.
+    s0_dot: f64,
+    eta_eta_dot: f64,
+}
+
+impl Arm {
+    pub fn new(params: Params) -> Arm {
+        let modes: Vec<Mode> = (1..=params.n_modes).map(|j| Mode::new(j, params.l2)).collect();
+        let a = modes.iter().map(Mode::integral).collect();
+        let b = modes.iter().map(Mode::first_moment).collect();
+        let k = modes.iter().map(|m| params.ei * m.beta.powi(4) * params.l2).collect();
+        let omega = modes.iter().map(|m| m.beta * m.beta * (params.ei / params.rho).sqrt()).collect();
+        Arm { params, modes, a, b, k, omega }
+    }
+
+    pub fn n(&self) -> usize {
+        self.params.n_modes
+    }
+
+    /// Number of generalized coordinates, 3 + n_modes.
+    pub fn dof(&self) -> usize {
+        3 + self.n()
+    }
+
+    pub fn modes(&self) -> &[Mode] {
+        &self.modes
+    }
+
+    pub fn natural_frequencies(&self) -> &[f64] {
+        &self.omega
+    }
+
+    pub fn stiffness(&self) -> &[f64] {
+        &self.k
+    }
+
+    /// Consistency of a deserialized model: derived data must match its parameters.
+    pub fn is_consistent(&self) -> bool {
+        self.params.n_modes <= MAX_MODES && *self == Arm::new(self.params.clone())
+    }
+
+    fn kinematics(&self, q: &[f64], qd: &[f64]) -> Kinematics {
+        let (s1, c1) = q[0].sin_cos();
+        let (s2, c2) = q[1].sin_cos();
+        let (mut s0, mut s1x, mut sum_eta2, mut s0_dot, mut eta_eta_dot) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        for j in 0..self.n() {
+            let (eta, eta_dot) = (q[3 + j], qd[3 + j]);
+            s0 += self.a[j] * eta;
+            s1x += self.b[j] * eta;
+            sum_eta2 += eta * eta;
+            s0_dot += self.a[j] * eta_dot;
+            eta_eta_dot += eta * eta_dot;
+        }
+        Kinematics {
+            c1,
+            s1,
+            c2,
+            s2,
+            cphi: c1 * c2 - s1 * s2,
+            sphi: s1 * c2 + c1 * s2,
+            s0,
+            s1x,
+            sw2: self.params.l2 * sum_eta2,
+            s0_dot,
+            eta_eta_dot,
+        }
+    }
+
+    /// ∫x² dx and ∫x dx over the beam.
+    fn beam_moments(&self) -> (f64, f64) {
+        let l2 = self.params.l2;
+        (l2 * l2 * l2 / 3.0, 0.5 * l2 * l2)
+    }
+
+    /// I_z = J3 + m l1² cos²θ1 + ρ∫r² dx: inertia of everything about the base axis.
+    fn base_inertia(&self, k: &Kinematics) -> f64 {
+        let p = &self.params;
+        let (a, bx) = self.beam_moments();
+        let r2 = p.l1 * p.l1 * k.c1 * k.c1 * p.l2 + k.cphi * k.cphi * a + k.sphi * k.sphi * k.sw2
+            + 2.0 * p.l1 * k.c1 * k.cphi * bx
+            - 2.0 * p.l1 * k.c1 * k.sphi * k.s0
+            - 2.0 * k.cphi * k.sphi * k.s1x;
+        p.j3 + p.m * p.l1 * p.l1 * k.c1 * k.c1 + p.rho * r2
+    }
+
+    /// The vertical-plane mass matrix entries: (M11, M12, M22) and, per mode,
+    /// M_1j = ρ(l1 cos θ2 a_j + b_j), M_2j = ρ b_j; M_jj = ρ l2.
+    fn planar_mass(&self, k: &Kinematics) -> (f64, f64, f64) {
+        let p = &self.params;
+        let (a, bx) = self.beam_moments();
+        let big_p = a + k.sw2;
+        let big_q = p.l1 * (k.c2 * bx - k.s2 * k.s0);
+        let m11 = p.j1 + p.j2 + p.m * p.l1 * p.l1 + p.rho * (p.l1 * p.l1 * p.l2 + big_p + 2.0 * big_q);
+        let m12 = p.j2 + p.rho * (big_p + big_q);
+        let m22 = p.j2 + p.rho * big_p;
+        (m11, m12, m22)
+    }
+
+    /// The full (3+n)×(3+n) mass matrix M(q), row-major; for tests and analysis.
+    pub fn mass_matrix(&self, q: &[f64]) -> Vec<f64> {
+        let zeros = vec![0.0; self.dof()];
+        let k = self.kinematics(q, &zeros);
+        let d = self.dof();
+        let mut m = vec![0.0; d * d];
+        let (m11, m12, m22) = self.planar_mass(&k);
+        m[0] = m11;
+        m[1] = m12;
+        m[d] = m12;
+        m[d + 1] = m22;
+        m[2 * d + 2] = self.base_inertia(&k);
+        let rho = self.params.rho;
+        for j in 0..self.n() {
+            let m1j = rho * (self.params.l1 * k.c2 * self.a[j] + self.b[j]);
+            let m2j = rho * self.b[j];
+            let col = 3 + j;
+            m[col] = m1j;
+            m[col * d] = m1j;
+            m[d + col] = m2j;
+            m[col * d + 1] = m2j;
+            m[col * d + col] = rho * self.params.l2;
+        }
+        m
+    }
+
+    /// T + U, J.
+    pub fn energy(&self, c: &Coordinates) -> f64 {
+        self.kinetic_energy(c) + self.potential_energy(c.q)
+    }
+
+    pub fn kinetic_energy(&self, c: &Coordinates) -> f64 {
+        let m = self.mass_matrix(c.q);
+        let d = self.dof();
+        let mut t = 0.0;
+        for i in 0..d {
+            for j in 0..d {
+                t += c.qd[i] * m[i * d + j] * c.qd[j];
+            }
+        }
+        0.5 * t
+    }
+
+    /// U = ½EI∫ω_xx² dx + g(m l1 sin θ1 + ρ∫z dx), J.
+    pub fn potential_energy(&self, q: &[f64]) -> f64 {
+        let p = &self.params;
+        let zeros = vec![0.0; self.dof()];
+        let k = self.kinematics(q, &zeros);
+        let (_, bx) = self.beam_moments();
+        let elastic: f64 = (0..self.n()).map(|j| 0.5 * self.k[j] * q[3 + j] * q[3 + j]).sum();
+        let z_integral = p.l1 * k.s1 * p.l2 + k.sphi * bx + k.cphi * k.s0;
+        elastic + p.g * (p.m * p.l1 * k.s1 + p.rho * z_integral)
+    }
+
+    /// Power dissipated by the modal damping, η̇ᵀ D η̇, W.
+    pub fn damping_power(&self, qd: &[f64]) -> f64 {
+        (0..self.n()).map(|j| self.damping(j) * qd[3 + j] * qd[3 + j]).sum()
+    }
+
+    /// D_j = 2ζ ω_j ρ∫φ_j² dx.
+    fn damping(&self, j: usize) -> f64 {
+        2.0 * self.params.zeta * self.omega[j] * self.params.rho * self.params.l2
+    }
+
+    /// q̈ from Lagrange's equations M q̈ = Q − Ṁq̇ + ∂T/∂q − ∂U/∂q − Dη̇, where Q are
+    /// the joint torques (generalized forces on θ1, θ2, θ3).
+    pub fn accelerations(&self, c: &Coordinates, torque: [f64; 3], qdd: &mut [f64]) {
+        let p = &self.params;
+        let n = self.n();
+        let (q, qd) = (c.q, c.qd);
+        let k = self.kinematics(q, qd);
+        let (a_x2, bx) = self.beam_moments();
+        let (th1d, th2d, th3d) = (qd[0], qd[1], qd[2]);
+        let phid = th1d + th2d;
+        let rho = p.rho;
+        let me = rho * p.l2;
+
+        // Vertical plane: Ṁq̇ − ∂T/∂q, with P = ∫x² + ∫ω², Q = l1(cos θ2 ∫x − sin θ2 ∫ω).
+        let p_dot = 2.0 * p.l2 * k.eta_eta_dot;
+        let q_theta2 = -p.l1 * (k.s2 * bx + k.c2 * k.s0);
+        let q_dot = q_theta2 * th2d - p.l1 * k.s2 * k.s0_dot;
+        let bias1 = rho * ((p_dot + 2.0 * q_dot) * th1d + (p_dot + q_dot) * th2d - p.l1 * k.s2 * th2d * k.s0_dot);
+        let bias2 = rho * ((p_dot + q_dot) * th1d + p_dot * th2d)
+            - (rho * q_theta2 * th1d * phid - rho * p.l1 * k.s2 * th1d * k.s0_dot);
+
+        // Base rotation: ½θ̇3² ∂I_z/∂q enters the plane, İ_z θ̇3 the θ3 equation.
+        // ∂r/∂θ1 = −z, ∂r/∂θ2 = −(z − l1 sin θ1), ∂r/∂η_j = −φ_j sin φ.
+        let r_integral = p.l1 * k.c1 * p.l2 + k.cphi * bx - k.sphi * k.s0;
+        let rz_upper = p.l1 * k.c1 * (k.sphi * bx + k.cphi * k.s0)
+            + (a_x2 - k.sw2) * k.sphi * k.cphi
+            + k.s1x * (k.cphi * k.cphi - k.sphi * k.sphi);
+        let rz = rz_upper + p.l1 * k.s1 * r_integral;
+        let iz_theta1 = -2.0 * p.m * p.l1 * p.l1 * k.c1 * k.s1 - 2.0 * rho * rz;
+        let iz_theta2 = -2.0 * rho * rz_upper;
+        let th3d2_half = 0.5 * th3d * th3d;
+
+        // Gravity.
+        let gz_upper = k.cphi * bx - k.sphi * k.s0;
+        let u_theta1 = p.g * (p.m * p.l1 * k.c1 + rho * (p.l1 * k.c1 * p.l2 + gz_upper));
+        let u_theta2 = p.g * rho * gz_upper;
+
+        let f1 = torque[0] - bias1 + th3d2_half * iz_theta1 - u_theta1;
+        let f2 = torque[1] - bias2 + th3d2_half * iz_theta2 - u_theta2;
+        let mut iz_dot = iz_theta1 * th1d + iz_theta2 * th2d;
+
+        // Modal rows, eliminated through the diagonal M_ηη = ρ l2 (a Schur complement
+        // leaves a 2×2 system for θ̈1, θ̈2).
+        let (mut m11, mut m12, mut m22) = self.planar_mass(&k);
+        let (mut g1, mut g2) = (f1, f2);
+        let mut f_eta = [0.0; MAX_MODES];
+        let mut m1 = [0.0; MAX_MODES];
+        let mut m2 = [0.0; MAX_MODES];
+        for j in 0..n {
+            let (eta, eta_dot) = (q[3 + j], qd[3 + j]);
+            let r_phi = p.l1 * k.c1 * self.a[j] + k.cphi * self.b[j] - k.sphi * p.l2 * eta;
+            let iz_eta = -2.0 * rho * k.sphi * r_phi;
+            iz_dot += iz_eta * eta_dot;
+            let bias = -rho * p.l1 * k.s2 * self.a[j] * th2d * th1d
+                - (rho * p.l2 * eta * phid * phid - rho * p.l1 * k.s2 * self.a[j] * th1d * phid);
+            let u_eta = self.k[j] * eta + p.g * rho * k.cphi * self.a[j];
+            let f = -bias + th3d2_half * iz_eta - u_eta - self.damping(j) * eta_dot;
+            m1[j] = rho * (p.l1 * k.c2 * self.a[j] + self.b[j]);
+            m2[j] = rho * self.b[j];
+            f_eta[j] = f;
+            m11 -= m1[j] * m1[j] / me;
+            m12 -= m1[j] * m2[j] / me;
+            m22 -= m2[j] * m2[j] / me;
+            g1 -= m1[j] * f / me;
+            g2 -= m2[j] * f / me;
+        }
+        let det = m11 * m22 - m12 * m12;
+        let th1dd = (g1 * m22 - g2 * m12) / det;
+        let th2dd = (m11 * g2 - m12 * g1) / det;
+        qdd[0] = th1dd;
+        qdd[1] = th2dd;
+        qdd[2] = (torque[2] - iz_dot * th3d) / self.base_inertia(&k);
+        for j in 0..n {
+            qdd[3 + j] = (f_eta[j] - m1[j] * th1dd - m2[j] * th2dd) / me;
+        }
+    }
+
+    /// ω(x) for the given modal coordinates, m.
+    pub fn deflection(&self, q: &[f64], x: f64) -> f64 {
+        self.modes.iter().enumerate().map(|(j, mode)| mode.shape(x) * q[3 + j]).sum()
+    }
+
+    /// Tip position in the fixed frame (origin at the shoulder, Z the base axis), m.
+    pub fn tip_position(&self, q: &[f64], w_tip: f64) -> [f64; 3] {
+        let p = &self.params;
+        let phi = q[0] + q[1];
+        let r = p.l1 * q[0].cos() + p.l2 * phi.cos() - w_tip * phi.sin();
+        let z = p.l1 * q[0].sin() + p.l2 * phi.sin() + w_tip * phi.cos();
+        [r * q[2].cos(), r * q[2].sin(), z]
+    }
+}

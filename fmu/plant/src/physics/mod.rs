@@ -1,0 +1,7 @@
+//! The plant's physics, free of FMI: the model of `shared/docs/model.md` and its
+//! time integration.
+
+pub mod arm;
+pub mod modes;
+pub mod ode;
+pub mod plant;
