@@ -7,4 +7,7 @@ pub mod physics;
 
 pub use fmu::Plant;
 
+/// Model-specific part of the FMU's documentation/index.html.
+pub const DOCUMENTATION: &str = include_str!("../doc/intro.html");
+
 fmi2_export::export_fmi2!(fmu::Plant);

@@ -1,0 +1,286 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="RigidFlexManipulator3D" guid="{375f7626-f334-fe8d-cbbb-2d68f815c08d}" description="3D two-link rigid-flexible manipulator (Zhang et al., Actuators 2022): rigid shoulder link, Euler-Bernoulli flexible forearm with assumed modes, rotating base; energy-consistent equations of motion" author="rigid-flex-ailc contributors" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="RigidFlexManipulator3D" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="kg/m">
+      <BaseUnit kg="1" m="-1"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N.m2">
+      <BaseUnit kg="1" m="3" s="-2"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="J">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusError" description="Rejected calls, invalid arguments and failed computations"/>
+    <Category name="logStatusWarning" description="Warnings"/>
+    <Category name="logFmiCalls" description="Every FMI function call with its arguments"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="10.0" stepSize="0.00025"/>
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="J1" valueReference="0" description="Shoulder joint inertia" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="1e-12" start="0.15"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="J2" valueReference="1" description="Elbow joint inertia" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="1e-12" start="0.02"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="J3" valueReference="2" description="Base inertia about Z" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="1e-12" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="l1" valueReference="3" description="Rigid link length" causality="parameter" variability="fixed">
+      <Real unit="m" min="1e-12" start="0.1"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="l2" valueReference="4" description="Flexible link length" causality="parameter" variability="fixed">
+      <Real unit="m" min="1e-12" start="0.6"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="m" valueReference="5" description="Elbow joint mass" causality="parameter" variability="fixed">
+      <Real unit="kg" min="0.0" start="2.0"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable name="rho" valueReference="6" description="Flexible link mass per length" causality="parameter" variability="fixed">
+      <Real unit="kg/m" min="1e-12" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable name="EI" valueReference="7" description="Flexural rigidity of the flexible link" causality="parameter" variability="fixed">
+      <Real unit="N.m2" min="1e-12" start="9.0"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable name="g" valueReference="8" description="Gravity along -Z" causality="parameter" variability="tunable">
+      <Real unit="m/s2" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable name="zeta" valueReference="9" description="Modal damping ratio of the flexible link (each mode at its clamped-free frequency)" causality="parameter" variability="tunable">
+      <Real min="0.0" max="10.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="n_modes" valueReference="10" description="Beam resolution: number of clamped-free assumed modes" causality="parameter" variability="fixed">
+      <Integer min="1" max="12" start="4"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="saturation" valueReference="11" description="Apply the input saturation of eq. (2) to tau1..3" causality="parameter" variability="tunable">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="tau0_bar" valueReference="12" description="Saturation bound of the commanded torques" causality="parameter" variability="tunable">
+      <Real unit="N.m" min="1e-12" start="6.0"/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="theta1_0" valueReference="13" description="Initial shoulder angle" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="theta2_0" valueReference="14" description="Initial elbow angle" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="theta3_0" valueReference="15" description="Initial base angle" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="tolerance" valueReference="16" description="Relative tolerance of the adaptive Dormand-Prince 5(4) integrator (absolute tolerance 1e-3 times this)" causality="parameter" variability="fixed">
+      <Real min="1e-14" max="0.001" start="1e-8"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="tau1" valueReference="17" description="Commanded shoulder torque tau01" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="tau2" valueReference="18" description="Commanded elbow torque tau02" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="tau3" valueReference="19" description="Commanded base torque tau03" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="d1" valueReference="20" description="Disturbance torque at the shoulder" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="d2" valueReference="21" description="Disturbance torque at the elbow" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="d3" valueReference="22" description="Disturbance torque at the base" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="theta1" valueReference="23" description="Shoulder angle (elevation of the rigid link)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="theta2" valueReference="24" description="Elbow angle (flexible link relative to the rigid link)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="theta3" valueReference="25" description="Base angle about Z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="dtheta1" valueReference="26" description="Shoulder rate" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="dtheta2" valueReference="27" description="Elbow rate" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="dtheta3" valueReference="28" description="Base rate" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="tau_sat1" valueReference="29" description="Shoulder torque after saturation, d excluded" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="tau_sat2" valueReference="30" description="Elbow torque after saturation, d excluded" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="tau_sat3" valueReference="31" description="Base torque after saturation, d excluded" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="w_tip" valueReference="32" description="Tip deflection w(l2, t)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="w_01" valueReference="33" description="Deflection at 0.1 l2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable name="w_02" valueReference="34" description="Deflection at 0.2 l2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 36 -->
+    <ScalarVariable name="w_03" valueReference="35" description="Deflection at 0.3 l2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable name="w_04" valueReference="36" description="Deflection at 0.4 l2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 38 -->
+    <ScalarVariable name="w_05" valueReference="37" description="Deflection at 0.5 l2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 39 -->
+    <ScalarVariable name="w_06" valueReference="38" description="Deflection at 0.6 l2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 40 -->
+    <ScalarVariable name="w_07" valueReference="39" description="Deflection at 0.7 l2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 41 -->
+    <ScalarVariable name="w_08" valueReference="40" description="Deflection at 0.8 l2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 42 -->
+    <ScalarVariable name="w_09" valueReference="41" description="Deflection at 0.9 l2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 43 -->
+    <ScalarVariable name="w_10" valueReference="42" description="Deflection at l2 (same as w_tip)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 44 -->
+    <ScalarVariable name="tip_x" valueReference="43" description="Tip position X, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 45 -->
+    <ScalarVariable name="tip_y" valueReference="44" description="Tip position Y, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 46 -->
+    <ScalarVariable name="tip_z" valueReference="45" description="Tip position Z, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 47 -->
+    <ScalarVariable name="energy" valueReference="46" description="Total energy T + U" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="24" dependencies=""/>
+      <Unknown index="25" dependencies=""/>
+      <Unknown index="26" dependencies=""/>
+      <Unknown index="27" dependencies=""/>
+      <Unknown index="28" dependencies=""/>
+      <Unknown index="29" dependencies=""/>
+      <Unknown index="30" dependencies="18"/>
+      <Unknown index="31" dependencies="19"/>
+      <Unknown index="32" dependencies="20"/>
+      <Unknown index="33" dependencies=""/>
+      <Unknown index="34" dependencies=""/>
+      <Unknown index="35" dependencies=""/>
+      <Unknown index="36" dependencies=""/>
+      <Unknown index="37" dependencies=""/>
+      <Unknown index="38" dependencies=""/>
+      <Unknown index="39" dependencies=""/>
+      <Unknown index="40" dependencies=""/>
+      <Unknown index="41" dependencies=""/>
+      <Unknown index="42" dependencies=""/>
+      <Unknown index="43" dependencies=""/>
+      <Unknown index="44" dependencies=""/>
+      <Unknown index="45" dependencies=""/>
+      <Unknown index="46" dependencies=""/>
+      <Unknown index="47" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+      <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
