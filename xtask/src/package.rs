@@ -5,6 +5,7 @@
 use fmi2_export::variables::Kind;
 use fmi2_export::xml::{escape, model_description, real};
 use fmi2_export::Model;
+use ailc_controller::Controller;
 use rigid_flex_manipulator::Plant;
 use std::io::Write;
 use std::path::PathBuf;
@@ -19,12 +20,20 @@ struct FmuCrate {
 }
 
 fn fmus() -> Vec<FmuCrate> {
-    vec![FmuCrate {
-        package: "rigid-flex-manipulator",
-        xml: model_description::<Plant>,
-        documentation: || documentation::<Plant>(rigid_flex_manipulator::DOCUMENTATION),
-        identifier: Plant::INFO.model_identifier,
-    }]
+    vec![
+        FmuCrate {
+            package: "rigid-flex-manipulator",
+            xml: model_description::<Plant>,
+            documentation: || documentation::<Plant>(rigid_flex_manipulator::DOCUMENTATION),
+            identifier: Plant::INFO.model_identifier,
+        },
+        FmuCrate {
+            package: "ailc-controller",
+            xml: model_description::<Controller>,
+            documentation: || documentation::<Controller>(ailc_controller::DOCUMENTATION),
+            identifier: Controller::INFO.model_identifier,
+        },
+    ]
 }
 
 /// Builds every FMU crate in release mode and packs target/fmu/<id>.fmu.

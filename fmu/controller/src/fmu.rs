@@ -1,0 +1,364 @@
+//! The controller's variable table (names and defaults of `shared/docs/interface.md`)
+//! and its binding to the FMI export layer.
+//!
+//! Direct feedthrough: the outputs at communication point t are computed from the
+//! inputs set at t and the previous trial's memory at t; doStep(t, h) records this
+//! trial's τ_i,k(t) and δ̂_ik(t) and advances.
+
+use crate::law::{self, JointCommand, JointGains, Robustness};
+use crate::memory::{self, Memory, Profile};
+use fmi2_export::variables::{Causality::*, Dependencies, Kind, Variability::*, STANDARD_LOG_CATEGORIES};
+use fmi2_export::{DefaultExperiment, Experiment, Logger, Model, ModelError, ModelInfo, Unit, Variable};
+use serde::{Deserialize, Serialize};
+use std::cell::Cell;
+use std::path::Path;
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Controller {
+    gains: [JointGains; 3],
+    robustness: Robustness,
+    learning: bool,
+    memory_file: String,
+    allow_other_gains: bool,
+    /// Measured θ_i, θ̇_i and desired θ_id, θ̇_id.
+    theta: [f64; 3],
+    dtheta: [f64; 3],
+    theta_d: [f64; 3],
+    dtheta_d: [f64; 3],
+    /// The previous trial (empty: zero memory) and how many trials it closes.
+    previous: Profile,
+    trials_in_memory: u32,
+    /// This trial's record, written at fmi2Terminate.
+    record: Profile,
+    start_time: f64,
+    /// Trial time t − startTime of the current communication point.
+    trial_time: f64,
+    /// The commands at the current inputs and time, computed when first read.
+    #[serde(skip)]
+    commands: Cell<Option<[JointCommand; 3]>>,
+}
+
+const UNITS: &[Unit] = &[
+    Unit::new("rad", 0, 0, 0, 1),
+    Unit::new("rad/s", 0, 0, -1, 1),
+    Unit::new("N.m", 1, 2, -2, 0),
+    Unit::new("N.m/rad", 1, 2, -2, -1),
+    Unit::new("N.m.s/rad", 1, 2, -1, -1),
+    Unit::new("Hz", 0, 0, -1, 0),
+];
+
+const POSITIVE: Option<f64> = Some(1e-12);
+
+macro_rules! gain {
+    ($name:literal, $desc:literal, $unit:expr, $start:expr, $i:literal, $field:ident) => {
+        Variable {
+            name: $name,
+            description: $desc,
+            causality: Parameter,
+            variability: Fixed,
+            kind: Kind::Real {
+                get: |c: &Controller| c.gains[$i].$field,
+                set: Some(|c: &mut Controller, v| c.gains[$i].$field = v),
+                start: Some($start),
+                min: POSITIVE,
+                max: None,
+                unit: $unit,
+            },
+            dependencies: Dependencies::None,
+        }
+    };
+}
+
+macro_rules! input {
+    ($name:literal, $desc:literal, $unit:expr, $start:expr, $array:ident, $i:literal) => {
+        Variable {
+            name: $name,
+            description: $desc,
+            causality: Input,
+            variability: Continuous,
+            kind: Kind::Real {
+                get: |c: &Controller| c.$array[$i],
+                set: Some(|c: &mut Controller, v| {
+                    c.$array[$i] = v;
+                    c.commands.set(None);
+                }),
+                start: Some($start),
+                min: None,
+                max: None,
+                unit: $unit,
+            },
+            dependencies: Dependencies::None,
+        }
+    };
+}
+
+macro_rules! output {
+    ($name:literal, $desc:literal, $unit:expr, $i:literal, $field:ident, [$($dep:literal),*]) => {
+        Variable {
+            name: $name,
+            description: $desc,
+            causality: Output,
+            variability: Continuous,
+            kind: Kind::Real {
+                get: |c: &Controller| c.command($i).$field,
+                set: None,
+                start: None,
+                min: None,
+                max: None,
+                unit: $unit,
+            },
+            dependencies: Dependencies::On(&[$($dep),*]),
+        }
+    };
+}
+
+macro_rules! option {
+    ($name:literal, $desc:literal, $unit:expr, $max:expr, $get:expr, $set:expr) => {
+        Variable {
+            name: $name,
+            description: $desc,
+            causality: Parameter,
+            variability: Fixed,
+            kind: Kind::Real { get: $get, set: Some($set), start: Some(0.0), min: Some(0.0), max: $max, unit: $unit },
+            dependencies: Dependencies::None,
+        }
+    };
+}
+
+static VARIABLES: &[Variable<Controller>] = &[
+    gain!("kp1", "Proportional gain k1p", Some("N.m/rad"), 110.0, 0, kp),
+    gain!("kp2", "Proportional gain k2p", Some("N.m/rad"), 80.0, 1, kp),
+    gain!("kp3", "Proportional gain k3p", Some("N.m/rad"), 80.0, 2, kp),
+    gain!("kd1", "Derivative and learning gain k1d", Some("N.m.s/rad"), 60.0, 0, kd),
+    gain!("kd2", "Derivative and learning gain k2d", Some("N.m.s/rad"), 40.0, 1, kd),
+    gain!("kd3", "Derivative and learning gain k3d", Some("N.m.s/rad"), 40.0, 2, kd),
+    gain!("gamma1", "Observer gain gamma1", None, 10.0, 0, gamma),
+    gain!("gamma2", "Observer gain gamma2", None, 6.0, 1, gamma),
+    gain!("gamma3", "Observer gain gamma3", None, 13.0, 2, gamma),
+    gain!("tau_bar1", "Learning bound tau_bar1", Some("N.m"), 18.0, 0, tau_bar),
+    gain!("tau_bar2", "Learning bound tau_bar2", Some("N.m"), 18.0, 1, tau_bar),
+    gain!("tau_bar3", "Learning bound tau_bar3", Some("N.m"), 18.0, 2, tau_bar),
+    Variable {
+        name: "learning",
+        description: "true: the AILC law with trial memory; false: the PD baseline, no memory read or written",
+        causality: Parameter,
+        variability: Fixed,
+        kind: Kind::Boolean {
+            get: |c: &Controller| c.learning,
+            set: Some(|c: &mut Controller, v| c.learning = v),
+            start: Some(true),
+        },
+        dependencies: Dependencies::None,
+    },
+    Variable {
+        name: "memory_file",
+        description: "Trial memory: read at fmi2ExitInitializationMode, replaced atomically at fmi2Terminate; empty: no memory",
+        causality: Parameter,
+        variability: Fixed,
+        kind: Kind::String {
+            get: |c: &Controller| &c.memory_file,
+            set: Some(|c: &mut Controller, v| c.memory_file = v.to_string()),
+            start: Some(""),
+        },
+        dependencies: Dependencies::None,
+    },
+    Variable {
+        name: "allow_other_gains",
+        description: "Accept a memory file recorded with other gains (otherwise an error)",
+        causality: Parameter,
+        variability: Fixed,
+        kind: Kind::Boolean {
+            get: |c: &Controller| c.allow_other_gains,
+            set: Some(|c: &mut Controller, v| c.allow_other_gains = v),
+            start: Some(false),
+        },
+        dependencies: Dependencies::None,
+    },
+    option!(
+        "forgetting",
+        "Forgetting factor lambda on the learned terms (0: the paper's law)",
+        None,
+        Some(1.0),
+        |c: &Controller| c.robustness.forgetting,
+        |c: &mut Controller, v| c.robustness.forgetting = v
+    ),
+    option!(
+        "delta_hat_max",
+        "Projection bound on delta_hat (0: no projection, the paper's law)",
+        Some("N.m"),
+        None,
+        |c: &Controller| c.robustness.delta_hat_bound.unwrap_or(0.0),
+        |c: &mut Controller, v| c.robustness.delta_hat_bound = (v > 0.0).then_some(v)
+    ),
+    option!(
+        "q_filter_cutoff",
+        "Cutoff of the zero-phase Q-filter on the stored profiles (0: no filter, the paper's law)",
+        Some("Hz"),
+        None,
+        |c: &Controller| c.robustness.q_filter_cutoff.unwrap_or(0.0),
+        |c: &mut Controller, v| c.robustness.q_filter_cutoff = (v > 0.0).then_some(v)
+    ),
+    input!("theta1", "Measured shoulder angle", Some("rad"), 0.0, theta, 0),
+    input!("theta2", "Measured elbow angle", Some("rad"), 0.0, theta, 1),
+    input!("theta3", "Measured base angle", Some("rad"), 0.0, theta, 2),
+    input!("dtheta1", "Measured shoulder rate", Some("rad/s"), 0.0, dtheta, 0),
+    input!("dtheta2", "Measured elbow rate", Some("rad/s"), 0.0, dtheta, 1),
+    input!("dtheta3", "Measured base rate", Some("rad/s"), 0.0, dtheta, 2),
+    input!("theta_d1", "Desired shoulder angle", Some("rad"), 0.1, theta_d, 0),
+    input!("theta_d2", "Desired elbow angle", Some("rad"), 0.4, theta_d, 1),
+    input!("theta_d3", "Desired base angle", Some("rad"), 0.0, theta_d, 2),
+    input!("dtheta_d1", "Desired shoulder rate", Some("rad/s"), 0.0, dtheta_d, 0),
+    input!("dtheta_d2", "Desired elbow rate", Some("rad/s"), 0.0, dtheta_d, 1),
+    input!("dtheta_d3", "Desired base rate", Some("rad/s"), 0.0, dtheta_d, 2),
+    output!("tau1", "Command tau01,k (eq. 10)", Some("N.m"), 0, tau0, ["theta1", "dtheta1", "theta_d1", "dtheta_d1"]),
+    output!("tau2", "Command tau02,k (eq. 11)", Some("N.m"), 1, tau0, ["theta2", "dtheta2", "theta_d2", "dtheta_d2"]),
+    output!("tau3", "Command tau03,k (eq. 12)", Some("N.m"), 2, tau0, ["theta3", "dtheta3", "theta_d3", "dtheta_d3"]),
+    output!("tau_ilc1", "Learned feedforward tau1,k (eq. 16)", Some("N.m"), 0, tau_ilc, ["dtheta1", "dtheta_d1"]),
+    output!("tau_ilc2", "Learned feedforward tau2,k (eq. 17)", Some("N.m"), 1, tau_ilc, ["dtheta2", "dtheta_d2"]),
+    output!("tau_ilc3", "Learned feedforward tau3,k (eq. 18)", Some("N.m"), 2, tau_ilc, ["dtheta3", "dtheta_d3"]),
+    output!("delta_hat1", "Observer delta_hat1k (eq. 13)", Some("N.m"), 0, delta_hat, ["dtheta1", "dtheta_d1"]),
+    output!("delta_hat2", "Observer delta_hat2k (eq. 14)", Some("N.m"), 1, delta_hat, ["dtheta2", "dtheta_d2"]),
+    output!("delta_hat3", "Observer delta_hat3k (eq. 15)", Some("N.m"), 2, delta_hat, ["dtheta3", "dtheta_d3"]),
+    output!("e1", "Tracking error theta1 - theta_d1", Some("rad"), 0, e, ["theta1", "theta_d1"]),
+    output!("e2", "Tracking error theta2 - theta_d2", Some("rad"), 1, e, ["theta2", "theta_d2"]),
+    output!("e3", "Tracking error theta3 - theta_d3", Some("rad"), 2, e, ["theta3", "theta_d3"]),
+    Variable {
+        name: "trial",
+        description: "This trial's number k: 1 + trials already in memory",
+        causality: Output,
+        variability: Discrete,
+        kind: Kind::Integer {
+            get: |c: &Controller| c.trials_in_memory as i32 + 1,
+            set: None,
+            start: None,
+            min: None,
+            max: None,
+        },
+        dependencies: Dependencies::None,
+    },
+];
+
+impl Controller {
+    fn command(&self, i: usize) -> JointCommand {
+        if let Some(c) = self.commands.get() {
+            return c[i];
+        }
+        let commands = self.compute();
+        self.commands.set(Some(commands));
+        commands[i]
+    }
+
+    /// Eqs. (10)–(18) for the three joints at the current inputs and trial time.
+    fn compute(&self) -> [JointCommand; 3] {
+        let (tau_prev, delta_prev) = self.previous.sample(self.trial_time);
+        [0, 1, 2].map(|i| {
+            let e = self.theta[i] - self.theta_d[i];
+            let e_dot = self.dtheta[i] - self.dtheta_d[i];
+            if self.learning {
+                law::ailc(&self.gains[i], &self.robustness, e, e_dot, tau_prev[i], delta_prev[i])
+            } else {
+                law::pd(&self.gains[i], e, e_dot)
+            }
+        })
+    }
+
+    fn uses_memory(&self) -> bool {
+        self.learning && !self.memory_file.is_empty()
+    }
+
+    /// The memory recorded in this trial, Q-filtered if asked, as it will be stored.
+    fn memory_to_store(&self) -> Memory {
+        let mut profile = self.record.clone();
+        if let Some(fc) = self.robustness.q_filter_cutoff {
+            for series in profile.tau_ilc.iter_mut().chain(profile.delta_hat.iter_mut()) {
+                law::zero_phase_lowpass(&profile.times, series, fc);
+            }
+        }
+        Memory { trials: self.trials_in_memory + 1, gains: self.gains, profile }
+    }
+}
+
+impl Model for Controller {
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "AILCController",
+        model_identifier: "AILCController",
+        description: "Adaptive iterative learning controller of Zhang et al. (Actuators 2022), eqs. 10-18, with \
+                      trial memory carried between runs in a file",
+        author: "rigid-flex-ailc contributors",
+        version: env!("CARGO_PKG_VERSION"),
+        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 0.00025 },
+        units: UNITS,
+        log_categories: STANDARD_LOG_CATEGORIES,
+        can_handle_variable_step: true,
+    };
+
+    fn variables() -> &'static [Variable<Self>] {
+        VARIABLES
+    }
+
+    fn new() -> Self {
+        let gains = JointGains { kp: 0.0, kd: 0.0, gamma: 0.0, tau_bar: 1.0 };
+        Controller {
+            gains: [gains; 3],
+            robustness: Robustness::default(),
+            learning: true,
+            memory_file: String::new(),
+            allow_other_gains: false,
+            theta: [0.0; 3],
+            dtheta: [0.0; 3],
+            theta_d: [0.0; 3],
+            dtheta_d: [0.0; 3],
+            previous: Profile::default(),
+            trials_in_memory: 0,
+            record: Profile::default(),
+            start_time: 0.0,
+            trial_time: 0.0,
+            commands: Cell::new(None),
+        }
+    }
+
+    fn exit_initialization(&mut self, experiment: &Experiment, log: &Logger) -> Result<(), ModelError> {
+        self.start_time = experiment.start_time;
+        self.trial_time = 0.0;
+        self.commands.set(None);
+        if !self.uses_memory() {
+            return Ok(());
+        }
+        let path = Path::new(&self.memory_file);
+        let Some(memory) = memory::read(path).map_err(ModelError::error)? else {
+            return Ok(()); // no file yet: trial 1, zero memory
+        };
+        if memory.gains != self.gains {
+            let message = format!(
+                "memory file {} was recorded with other gains ({:?}) than these ({:?})",
+                path.display(),
+                memory.gains,
+                self.gains
+            );
+            if !self.allow_other_gains {
+                return Err(ModelError::error(format!("{message}; set allow_other_gains to use it anyway")));
+            }
+            log.warning(&message);
+        }
+        self.trials_in_memory = memory.trials;
+        self.previous = memory.profile;
+        Ok(())
+    }
+
+    fn do_step(&mut self, t: f64, h: f64, _log: &Logger) -> Result<(), ModelError> {
+        if self.learning {
+            let c = [0, 1, 2].map(|i| self.command(i));
+            self.record.push(t - self.start_time, c.map(|c| c.tau_ilc), c.map(|c| c.delta_hat));
+        }
+        self.trial_time = t + h - self.start_time;
+        self.commands.set(None);
+        Ok(())
+    }
+
+    fn terminate(&mut self, _log: &Logger) -> Result<(), ModelError> {
+        if self.uses_memory() {
+            memory::write(Path::new(&self.memory_file), &self.memory_to_store()).map_err(ModelError::error)?;
+        }
+        Ok(())
+    }
+}
