@@ -6,6 +6,8 @@
 //! always log with format "%s" and one argument, and on x86-64 System V and AArch64
 //! Linux a variadic call with that argument list reads the same registers.
 
+pub mod conformance;
+
 use fmi2_export::types::*;
 use std::ffi::{c_void, CStr, CString};
 use std::os::raw::c_char;
