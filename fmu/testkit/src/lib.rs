@@ -394,3 +394,49 @@ pub fn resident_bytes() -> usize {
     let pages: usize = statm.split_whitespace().nth(1).and_then(|s| s.parse().ok()).unwrap_or(0);
     pages * unsafe { libc::sysconf(libc::_SC_PAGESIZE) } as usize
 }
+
+/// Checks of a model's shipped modelDescription.xml against its variable table.
+pub mod description {
+    use fmi2_export::variables::{Causality, Kind};
+    use fmi2_export::xml::{guid, model_description};
+    use fmi2_export::Model;
+
+    /// The shipped copy is exactly what the code generates, with a content GUID.
+    pub fn assert_shipped_matches<M: Model>(shipped: &str) {
+        assert!(
+            model_description::<M>() == shipped,
+            "modelDescription/{}.xml is stale: run `cargo xtask xml` and commit it",
+            M::INFO.model_identifier
+        );
+        assert!(shipped.contains(&format!("guid=\"{}\"", guid::<M>())));
+    }
+
+    /// Every public name is present with its causality.
+    pub fn assert_interface<M: Model>(shipped: &str, names: &[&str], causality: Causality) {
+        for name in names {
+            let v = M::variables().iter().find(|v| v.name == *name).unwrap_or_else(|| panic!("{name} missing"));
+            assert_eq!(v.causality, causality, "{name}");
+            assert!(shipped.contains(&format!("name=\"{name}\"")), "{name} not in the shipped XML");
+        }
+    }
+
+    /// Names are unique and every unit used is declared.
+    pub fn assert_well_formed<M: Model>() {
+        let vars = M::variables();
+        for (i, v) in vars.iter().enumerate() {
+            assert!(vars[..i].iter().all(|w| w.name != v.name), "duplicate {}", v.name);
+            if let Kind::Real { unit: Some(u), .. } = v.kind {
+                assert!(M::INFO.units.iter().any(|d| d.name == u), "{}: unit {u} undeclared", v.name);
+            }
+        }
+    }
+
+    /// The ModelStructure output lines that declare a direct dependency on inputs.
+    pub fn feedthrough_lines(shipped: &str) -> Vec<&str> {
+        shipped
+            .lines()
+            .filter(|l| l.contains("<Unknown") && l.contains("dependencies=\"") && !l.contains("dependencies=\"\""))
+            .map(str::trim)
+            .collect()
+    }
+}
