@@ -1,7 +1,8 @@
 //! Plant benchmark through its C ABI: 10 s simulated at h = 0.25 ms and 1 ms for
 //! n_modes 1..10, printing wall time, real-time factor, cost per communication step
 //! and the tip-deflection error against a converged run (12 modes, tolerance 1e-12).
-//! `--quick` runs 1 s for two resolutions so CI keeps the code working.
+//! `--quick` runs 1 s for two resolutions so CI keeps the code working;
+//! `--tolerance X` sets the integrator's tolerance instead of the default.
 
 use fmi2_export::types::Fmi2Status;
 use fmi2_export::xml::{guid, index_of};
@@ -52,6 +53,14 @@ fn simulate(fmu: &Fmu, n_modes: i32, tolerance: Option<f64>, h: f64, duration: f
 
 pub fn run(args: &[String]) -> Result<(), String> {
     let quick = args.iter().any(|a| a == "--quick");
+    let tolerance = match args.iter().position(|a| a == "--tolerance") {
+        Some(i) => Some(
+            args.get(i + 1)
+                .and_then(|v| v.parse::<f64>().ok())
+                .ok_or("--tolerance needs a number, for example --tolerance 1e-6")?,
+        ),
+        None => None,
+    };
     let library = crate::root().join("target/release/librigid_flex_manipulator.so");
     if !library.exists() {
         crate::run(&crate::cargo(), &["build", "--release", "-p", "rigid-flex-manipulator"])?;
@@ -59,13 +68,17 @@ pub fn run(args: &[String]) -> Result<(), String> {
     let fmu = Fmu::load(&library)?;
     let duration = if quick { 1.0 } else { 10.0 };
     let resolutions: Vec<i32> = if quick { vec![1, 4] } else { (1..=10).collect() };
-    println!("RigidFlexManipulator3D through its C ABI, {duration} s simulated, default tolerance");
+    let shown = tolerance.map_or("default".to_string(), |t| format!("{t:e}"));
+    println!("RigidFlexManipulator3D through its C ABI, {duration} s simulated, tolerance {shown}");
     println!("tip error: max |w_tip - w_tip(converged)| over the run; converged = 12 modes, tolerance 1e-12");
-    println!("{:>8} {:>7} {:>10} {:>10} {:>13} {:>12}", "h (ms)", "n_modes", "wall (ms)", "x realtime", "ns per step", "tip err (m)");
+    println!(
+        "{:>8} {:>7} {:>10} {:>10} {:>13} {:>12}",
+        "h (ms)", "n_modes", "wall (ms)", "x realtime", "ns per step", "tip err (m)"
+    );
     for h in [1e-3, 2.5e-4] {
         let reference = simulate(&fmu, 12, Some(1e-12), h, duration)?;
         for &n in &resolutions {
-            let r = simulate(&fmu, n, None, h, duration)?;
+            let r = simulate(&fmu, n, tolerance, h, duration)?;
             let error = r.tip.iter().zip(&reference.tip).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
             let steps = r.tip.len() as f64;
             println!(

@@ -14,7 +14,7 @@ fn main() -> ExitCode {
         Some("xml") => package::write_shipped_xml(),
         Some("test") => test(),
         Some("bench") => bench::run(&args[1..]),
-        _ => Err("usage: cargo xtask <fmu | xml | test | bench [--quick]>".to_string()),
+        _ => Err("usage: cargo xtask <fmu | xml | test | bench [--quick] [--tolerance X]>".to_string()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

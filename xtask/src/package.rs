@@ -2,10 +2,10 @@
 //! the release cdylib as binaries/linux64/<modelIdentifier>.so, and
 //! documentation/index.html.
 
+use ailc_controller::Controller;
 use fmi2_export::variables::Kind;
 use fmi2_export::xml::{escape, model_description, real};
 use fmi2_export::Model;
-use ailc_controller::Controller;
 use rigid_flex_manipulator::Plant;
 use std::io::Write;
 use std::path::PathBuf;
@@ -51,11 +51,14 @@ pub fn build_fmus() -> Result<Vec<PathBuf>, String> {
         let library = crate::root().join(format!("target/release/lib{}.so", f.package.replace('-', "_")));
         let binary = std::fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
         let path = out_dir.join(format!("{}.fmu", f.identifier));
-        write_archive(&path, &[
-            ("modelDescription.xml", (f.xml)().into_bytes()),
-            (&format!("binaries/linux64/{}.so", f.identifier), binary),
-            ("documentation/index.html", (f.documentation)().into_bytes()),
-        ])?;
+        write_archive(
+            &path,
+            &[
+                ("modelDescription.xml", (f.xml)().into_bytes()),
+                (&format!("binaries/linux64/{}.so", f.identifier), binary),
+                ("documentation/index.html", (f.documentation)().into_bytes()),
+            ],
+        )?;
         eprintln!("xtask: wrote {}", path.display());
         written.push(path);
     }
@@ -105,8 +108,12 @@ fn documentation<M: Model>(prose: &str) -> String {
                 String::new(),
                 range(min.map(|m| m.to_string()), max.map(|m| m.to_string())),
             ),
-            Kind::Boolean { start, .. } => (start.map(|s| s.to_string()).unwrap_or_default(), String::new(), String::new()),
-            Kind::String { start, .. } => (start.map(|s| format!("\"{s}\"")).unwrap_or_default(), String::new(), String::new()),
+            Kind::Boolean { start, .. } => {
+                (start.map(|s| s.to_string()).unwrap_or_default(), String::new(), String::new())
+            }
+            Kind::String { start, .. } => {
+                (start.map(|s| format!("\"{s}\"")).unwrap_or_default(), String::new(), String::new())
+            }
         };
         rows.push_str(&format!(
             "<tr><td><code>{}</code></td><td>{vr}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",

@@ -152,7 +152,8 @@ static VARIABLES: &[Variable<Controller>] = &[
     },
     Variable {
         name: "memory_file",
-        description: "Trial memory: read at fmi2ExitInitializationMode, replaced atomically at fmi2Terminate; empty: no memory",
+        description:
+            "Trial memory: read at fmi2ExitInitializationMode, replaced atomically at fmi2Terminate; empty: no memory",
         causality: Parameter,
         variability: Fixed,
         kind: Kind::String {

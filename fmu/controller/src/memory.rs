@@ -125,7 +125,10 @@ pub fn parse(text: &str) -> Result<Memory, String> {
     let trials: u32 = trials.trim().parse().map_err(|_| format!("line {n}: bad trial count '{trials}'"))?;
     let mut triple = |key: &str| -> Result<[f64; 3], String> {
         let (n, v) = field(key)?;
-        let values: Vec<f64> = v.split_whitespace().map(str::parse).collect::<Result<_, _>>()
+        let values: Vec<f64> = v
+            .split_whitespace()
+            .map(str::parse)
+            .collect::<Result<_, _>>()
             .map_err(|_| format!("line {n}: bad numbers in '{key}'"))?;
         values.try_into().map_err(|_| format!("line {n}: '{key}' needs three values"))
     };
@@ -139,7 +142,10 @@ pub fn parse(text: &str) -> Result<Memory, String> {
     let mut profile = Profile::default();
     for _ in 0..samples {
         let (n, row) = next("all samples")?;
-        let v: Vec<f64> = row.split(',').map(str::parse).collect::<Result<_, _>>()
+        let v: Vec<f64> = row
+            .split(',')
+            .map(str::parse)
+            .collect::<Result<_, _>>()
             .map_err(|_| format!("line {n}: not a row of numbers: '{row}'"))?;
         if v.len() != 7 || v.iter().any(|x| !x.is_finite()) {
             return Err(format!("line {n}: expected 7 finite numbers"));

@@ -68,12 +68,25 @@ impl Loop<'_> {
         ctrl.initialize(0.0, Some(T));
         let number = ctrl.get_integer(&[c("trial")]).unwrap()[0];
         let measured = [p("theta1"), p("theta2"), p("theta3"), p("dtheta1"), p("dtheta2"), p("dtheta3")];
-        let ctrl_in: Vec<u32> =
-            ["theta1", "theta2", "theta3", "dtheta1", "dtheta2", "dtheta3", "theta_d1", "theta_d2", "theta_d3", "dtheta_d1", "dtheta_d2", "dtheta_d3"]
-                .iter()
-                .map(|n| c(n))
-                .collect();
-        let (command, plant_in) = ([c("tau1"), c("tau2"), c("tau3")], [p("tau1"), p("tau2"), p("tau3"), p("d1"), p("d2"), p("d3")]);
+        let ctrl_in: Vec<u32> = [
+            "theta1",
+            "theta2",
+            "theta3",
+            "dtheta1",
+            "dtheta2",
+            "dtheta3",
+            "theta_d1",
+            "theta_d2",
+            "theta_d3",
+            "dtheta_d1",
+            "dtheta_d2",
+            "dtheta_d3",
+        ]
+        .iter()
+        .map(|n| c(n))
+        .collect();
+        let (command, plant_in) =
+            ([c("tau1"), c("tau2"), c("tau3")], [p("tau1"), p("tau2"), p("tau3"), p("d1"), p("d2"), p("d3")]);
         let steps = (T / H).round() as usize;
         let mut sum_sq = [0.0; 3];
         for i in 0..steps {

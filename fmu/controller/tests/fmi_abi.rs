@@ -231,7 +231,11 @@ fn memory_files_round_trip_exactly() {
     let mut profile = memory::Profile::default();
     for k in 0..1000 {
         let t = k as f64 * 1e-4 + 1e-17 * k as f64;
-        profile.push(t, [(t * 7.0).sin() * 1e-300, 1.0 / 3.0 + t, -t.exp()], [t * t, 0.1 + t, std::f64::consts::PI * t]);
+        profile.push(
+            t,
+            [(t * 7.0).sin() * 1e-300, 1.0 / 3.0 + t, -t.exp()],
+            [t * t, 0.1 + t, std::f64::consts::PI * t],
+        );
     }
     let gains = ailc_controller::law::JointGains { kp: 110.0, kd: 60.0, gamma: 10.0, tau_bar: 18.0 };
     let m = memory::Memory { trials: 7, gains: [gains; 3], profile };

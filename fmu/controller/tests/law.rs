@@ -65,7 +65,8 @@ fn q_filter_is_zero_phase_and_removes_the_nyquist_component() {
     let h = 2.5e-4;
     let times: Vec<f64> = (0..4000).map(|i| i as f64 * h).collect();
     let slow = |t: f64| (2.0 * std::f64::consts::PI * 1.0 * t).sin();
-    let mut values: Vec<f64> = times.iter().enumerate().map(|(i, &t)| slow(t) + if i % 2 == 0 { 1.0 } else { -1.0 }).collect();
+    let mut values: Vec<f64> =
+        times.iter().enumerate().map(|(i, &t)| slow(t) + if i % 2 == 0 { 1.0 } else { -1.0 }).collect();
     zero_phase_lowpass(&times, &mut values, 20.0);
     // Middle of the record, away from the ends: the 1 Hz wave passes without lag,
     // the alternating component is gone.

@@ -16,18 +16,51 @@ fn shipped_xml_matches_the_variable_table() {
 #[test]
 fn every_interface_name_is_present_with_its_causality() {
     let parameters = [
-        "kp1", "kp2", "kp3", "kd1", "kd2", "kd3", "gamma1", "gamma2", "gamma3", "tau_bar1", "tau_bar2", "tau_bar3",
-        "learning", "memory_file",
+        "kp1",
+        "kp2",
+        "kp3",
+        "kd1",
+        "kd2",
+        "kd3",
+        "gamma1",
+        "gamma2",
+        "gamma3",
+        "tau_bar1",
+        "tau_bar2",
+        "tau_bar3",
+        "learning",
+        "memory_file",
     ];
     assert_interface::<Controller>(SHIPPED, &parameters, Causality::Parameter);
     let inputs = [
-        "theta1", "theta2", "theta3", "dtheta1", "dtheta2", "dtheta3", "theta_d1", "theta_d2", "theta_d3", "dtheta_d1",
-        "dtheta_d2", "dtheta_d3",
+        "theta1",
+        "theta2",
+        "theta3",
+        "dtheta1",
+        "dtheta2",
+        "dtheta3",
+        "theta_d1",
+        "theta_d2",
+        "theta_d3",
+        "dtheta_d1",
+        "dtheta_d2",
+        "dtheta_d3",
     ];
     assert_interface::<Controller>(SHIPPED, &inputs, Causality::Input);
     let outputs = [
-        "tau1", "tau2", "tau3", "tau_ilc1", "tau_ilc2", "tau_ilc3", "delta_hat1", "delta_hat2", "delta_hat3", "e1", "e2",
-        "e3", "trial",
+        "tau1",
+        "tau2",
+        "tau3",
+        "tau_ilc1",
+        "tau_ilc2",
+        "tau_ilc3",
+        "delta_hat1",
+        "delta_hat2",
+        "delta_hat3",
+        "e1",
+        "e2",
+        "e3",
+        "trial",
     ];
     assert_interface::<Controller>(SHIPPED, &outputs, Causality::Output);
 }

@@ -17,8 +17,6 @@ use std::os::raw::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
 
-type Body<'a, M> = dyn FnOnce(&mut Instance<M>) -> Result<Fmi2Status, ModelError> + 'a;
-
 /// Two times are "the same communication point" within this: masters such as fmpy
 /// accumulate t += h, which drifts by a few ulps per step.
 pub fn time_tolerance(t: f64) -> f64 {
@@ -48,7 +46,12 @@ fn category_of(status: Fmi2Status) -> &'static str {
     }
 }
 
-unsafe fn with_instance<M: Model>(c: Fmi2Component, function: &str, mask: u32, body: Box<Body<'_, M>>) -> Fmi2Status {
+unsafe fn with_instance<M: Model>(
+    c: Fmi2Component,
+    function: &str,
+    mask: u32,
+    body: impl FnOnce(&mut Instance<M>) -> Result<Fmi2Status, ModelError>,
+) -> Fmi2Status {
     let Some(inst) = instance::<M>(c) else {
         return Fmi2Status::Error;
     };
@@ -56,7 +59,7 @@ unsafe fn with_instance<M: Model>(c: Fmi2Component, function: &str, mask: u32, b
         inst.logger.error(&format!("{function}: illegal call sequence: not allowed in state {:?}", inst.state));
         return Fmi2Status::Error;
     }
-    if inst.logger.is_enabled(LOG_CALLS) {
+    if inst.logger.traces_calls() {
         inst.logger.log(Fmi2Status::Ok, LOG_CALLS, &format!("{function} (state {:?}, time {})", inst.state, inst.time));
     }
     match catch_unwind(AssertUnwindSafe(|| body(&mut *inst))) {
@@ -198,105 +201,80 @@ pub unsafe fn setup_experiment<M: Model>(
     stop_time_defined: Fmi2Boolean,
     stop_time: Fmi2Real,
 ) -> Fmi2Status {
-    with_instance::<M>(
-        c,
-        "fmi2SetupExperiment",
-        allowed::SETUP_EXPERIMENT,
-        Box::new(move |inst| {
-            if !start_time.is_finite() {
-                return err(format!("startTime = {start_time} is not finite"));
+    with_instance::<M>(c, "fmi2SetupExperiment", allowed::SETUP_EXPERIMENT, move |inst| {
+        if !start_time.is_finite() {
+            return err(format!("startTime = {start_time} is not finite"));
+        }
+        let tolerance = if tolerance_defined != FMI2_FALSE {
+            if !(tolerance.is_finite() && tolerance > 0.0) {
+                return err(format!("tolerance = {tolerance} must be positive and finite"));
             }
-            let tolerance = if tolerance_defined != FMI2_FALSE {
-                if !(tolerance.is_finite() && tolerance > 0.0) {
-                    return err(format!("tolerance = {tolerance} must be positive and finite"));
-                }
-                Some(tolerance)
-            } else {
-                None
-            };
-            let stop_time = if stop_time_defined != FMI2_FALSE {
-                if !(stop_time.is_finite() && stop_time >= start_time) {
-                    return err(format!("stopTime = {stop_time} must be finite and not before startTime = {start_time}"));
-                }
-                Some(stop_time)
-            } else {
-                None
-            };
-            inst.experiment = Experiment { start_time, stop_time, tolerance };
-            Ok(Fmi2Status::Ok)
-        }),
-    )
+            Some(tolerance)
+        } else {
+            None
+        };
+        let stop_time = if stop_time_defined != FMI2_FALSE {
+            if !(stop_time.is_finite() && stop_time >= start_time) {
+                return err(format!("stopTime = {stop_time} must be finite and not before startTime = {start_time}"));
+            }
+            Some(stop_time)
+        } else {
+            None
+        };
+        inst.experiment = Experiment { start_time, stop_time, tolerance };
+        Ok(Fmi2Status::Ok)
+    })
 }
 
 /// # Safety
 /// As for [`instance`].
 pub unsafe fn enter_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    with_instance::<M>(
-        c,
-        "fmi2EnterInitializationMode",
-        allowed::ENTER_INITIALIZATION_MODE,
-        Box::new(|inst| {
-            inst.time = inst.experiment.start_time;
-            inst.state = State::InitializationMode;
-            Ok(Fmi2Status::Ok)
-        }),
-    )
+    with_instance::<M>(c, "fmi2EnterInitializationMode", allowed::ENTER_INITIALIZATION_MODE, |inst| {
+        inst.time = inst.experiment.start_time;
+        inst.state = State::InitializationMode;
+        Ok(Fmi2Status::Ok)
+    })
 }
 
 /// # Safety
 /// As for [`instance`].
 pub unsafe fn exit_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    with_instance::<M>(
-        c,
-        "fmi2ExitInitializationMode",
-        allowed::EXIT_INITIALIZATION_MODE,
-        Box::new(|inst| {
-            // The model validates before it changes anything, so a rejected parameter
-            // set leaves the instance in Initialization Mode to be corrected.
-            inst.model.exit_initialization(&inst.experiment, &inst.logger)?;
-            inst.state = State::StepComplete;
-            Ok(Fmi2Status::Ok)
-        }),
-    )
+    with_instance::<M>(c, "fmi2ExitInitializationMode", allowed::EXIT_INITIALIZATION_MODE, |inst| {
+        // The model validates before it changes anything, so a rejected parameter
+        // set leaves the instance in Initialization Mode to be corrected.
+        inst.model.exit_initialization(&inst.experiment, &inst.logger)?;
+        inst.state = State::StepComplete;
+        Ok(Fmi2Status::Ok)
+    })
 }
 
 /// # Safety
 /// As for [`instance`].
 pub unsafe fn terminate<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    with_instance::<M>(
-        c,
-        "fmi2Terminate",
-        allowed::TERMINATE,
-        Box::new(|inst| match inst.model.terminate(&inst.logger) {
-            Ok(()) => {
-                inst.state = State::Terminated;
-                Ok(Fmi2Status::Ok)
-            }
-            Err(e) => {
-                inst.state = State::Error;
-                Err(e)
-            }
-        }),
-    )
+    with_instance::<M>(c, "fmi2Terminate", allowed::TERMINATE, |inst| match inst.model.terminate(&inst.logger) {
+        Ok(()) => {
+            inst.state = State::Terminated;
+            Ok(Fmi2Status::Ok)
+        }
+        Err(e) => {
+            inst.state = State::Error;
+            Err(e)
+        }
+    })
 }
 
 /// # Safety
 /// As for [`instance`].
 pub unsafe fn reset<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    with_instance::<M>(
-        c,
-        "fmi2Reset",
-        allowed::RESET,
-        Box::new(|inst| {
-            inst.model = fresh_model::<M>();
-            inst.state = State::Instantiated;
-            inst.experiment = Experiment { start_time: 0.0, stop_time: None, tolerance: None };
-            inst.time = 0.0;
-            inst.returned_strings.clear();
-            inst.logger.reset_categories(inst.logging_on_at_instantiation);
-            Ok(Fmi2Status::Ok)
-        }),
-    )
+    with_instance::<M>(c, "fmi2Reset", allowed::RESET, |inst| {
+        inst.model = fresh_model::<M>();
+        inst.state = State::Instantiated;
+        inst.experiment = Experiment { start_time: 0.0, stop_time: None, tolerance: None };
+        inst.time = 0.0;
+        inst.returned_strings.clear();
+        inst.logger.reset_categories(inst.logging_on_at_instantiation);
+        Ok(Fmi2Status::Ok)
+    })
 }
 
 /// # Safety
@@ -307,31 +285,26 @@ pub unsafe fn set_debug_logging<M: Model>(
     n: usize,
     categories: *const Fmi2String,
 ) -> Fmi2Status {
-    with_instance::<M>(
-        c,
-        "fmi2SetDebugLogging",
-        allowed::SET_DEBUG_LOGGING,
-        Box::new(move |inst| {
-            let on = logging_on != FMI2_FALSE;
-            let names = c_slice(categories, n, "categories[]")?;
-            let mut indices = Vec::with_capacity(n);
-            for &name in names {
-                let name = c_str(name, "categories[i]")?;
-                let index = inst.logger.category_index(name).ok_or_else(|| {
-                    let known: Vec<_> = M::INFO.log_categories.iter().map(|c| c.name).collect();
-                    ModelError::error(format!("unknown log category '{name}'; this FMU declares {}", known.join(", ")))
-                })?;
-                indices.push(index);
-            }
-            if indices.is_empty() {
-                inst.logger.set_all(on);
-            }
-            for index in indices {
-                inst.logger.set_enabled(index, on);
-            }
-            Ok(Fmi2Status::Ok)
-        }),
-    )
+    with_instance::<M>(c, "fmi2SetDebugLogging", allowed::SET_DEBUG_LOGGING, move |inst| {
+        let on = logging_on != FMI2_FALSE;
+        let names = c_slice(categories, n, "categories[]")?;
+        let mut indices = Vec::with_capacity(n);
+        for &name in names {
+            let name = c_str(name, "categories[i]")?;
+            let index = inst.logger.category_index(name).ok_or_else(|| {
+                let known: Vec<_> = M::INFO.log_categories.iter().map(|c| c.name).collect();
+                ModelError::error(format!("unknown log category '{name}'; this FMU declares {}", known.join(", ")))
+            })?;
+            indices.push(index);
+        }
+        if indices.is_empty() {
+            inst.logger.set_all(on);
+        }
+        for index in indices {
+            inst.logger.set_enabled(index, on);
+        }
+        Ok(Fmi2Status::Ok)
+    })
 }
 
 // ---------------------------------------------------------------------------------
@@ -448,9 +421,8 @@ impl ScalarType for String {
 }
 
 fn lookup<M: Model, T: ScalarType>(vr: Fmi2ValueReference) -> Result<&'static Variable<M>, ModelError> {
-    let v = M::variables()
-        .get(vr as usize)
-        .ok_or_else(|| ModelError::error(format!("unknown value reference {vr}")))?;
+    let v =
+        M::variables().get(vr as usize).ok_or_else(|| ModelError::error(format!("unknown value reference {vr}")))?;
     if v.type_name() != T::NAME {
         return err(format!("value reference {vr} is '{}' of type {}, not {}", v.name, v.type_name(), T::NAME));
     }
@@ -493,24 +465,16 @@ pub unsafe fn get_values<M: Model, T: ScalarType>(
     value: *mut T::C,
     convert: fn(T, &mut Instance<M>) -> T::C,
 ) -> Fmi2Status {
-    with_instance::<M>(
-        c,
-        function,
-        allowed::GET_VALUE,
-        Box::new(move |inst| {
-            let vrs = c_slice(vr, nvr, "vr[]")?;
-            let out = c_slice_mut(value, nvr, "value[]")?;
-            let mut read = Vec::with_capacity(nvr);
-            for &r in vrs {
-                let v = lookup::<M, T>(r)?;
-                read.push(T::read(&v.kind, &inst.model).expect("type checked"));
-            }
-            for (slot, x) in out.iter_mut().zip(read) {
-                *slot = convert(x, inst);
-            }
-            Ok(Fmi2Status::Ok)
-        }),
-    )
+    with_instance::<M>(c, function, allowed::GET_VALUE, move |inst| {
+        let vrs = c_slice(vr, nvr, "vr[]")?;
+        let out = c_slice_mut(value, nvr, "value[]")?;
+        for (slot, &r) in out.iter_mut().zip(vrs) {
+            let v = lookup::<M, T>(r)?;
+            let x = T::read(&v.kind, &inst.model).expect("type checked");
+            *slot = convert(x, inst);
+        }
+        Ok(Fmi2Status::Ok)
+    })
 }
 
 /// # Safety
@@ -522,27 +486,25 @@ pub unsafe fn set_values<M: Model, T: ScalarType>(
     nvr: usize,
     value: *const T::C,
 ) -> Fmi2Status {
-    with_instance::<M>(
-        c,
-        function,
-        allowed::SET_VALUE,
-        Box::new(move |inst| {
-            let vrs = c_slice(vr, nvr, "vr[]")?;
-            let values = c_slice(value, nvr, "value[]")?;
-            // Check everything first: a rejected call sets nothing.
-            let mut accepted = Vec::with_capacity(nvr);
-            for (&r, &x) in vrs.iter().zip(values) {
-                let v = lookup::<M, T>(r)?;
-                check_settable(v, inst.state).map_err(ModelError::error)?;
-                let x = T::accept(&v.kind, x).map_err(|why| ModelError::error(format!("'{}' = {why}", v.name)))?;
-                accepted.push((v, x));
-            }
-            for (v, x) in accepted {
-                T::write(&v.kind, &mut inst.model, x);
-            }
-            Ok(Fmi2Status::Ok)
-        }),
-    )
+    with_instance::<M>(c, function, allowed::SET_VALUE, move |inst| {
+        let vrs = c_slice(vr, nvr, "vr[]")?;
+        let values = c_slice(value, nvr, "value[]")?;
+        let accept = |r: Fmi2ValueReference, x: T::C| -> Result<(&'static Variable<M>, T), ModelError> {
+            let v = lookup::<M, T>(r)?;
+            check_settable(v, inst.state).map_err(ModelError::error)?;
+            let x = T::accept(&v.kind, x).map_err(|why| ModelError::error(format!("'{}' = {why}", v.name)))?;
+            Ok((v, x))
+        };
+        // Check everything first, so a rejected call sets nothing.
+        for (&r, &x) in vrs.iter().zip(values) {
+            accept(r, x)?;
+        }
+        for (&r, &x) in vrs.iter().zip(values) {
+            let (v, x) = accept(r, x)?;
+            T::write(&v.kind, &mut inst.model, x);
+        }
+        Ok(Fmi2Status::Ok)
+    })
 }
 
 pub fn real_out<M: Model>(x: f64, _: &mut Instance<M>) -> f64 {
@@ -593,50 +555,45 @@ pub unsafe fn do_step<M: Model>(
     _no_set_fmu_state_prior: Fmi2Boolean,
 ) -> Fmi2Status {
     let (t, h) = (current_communication_point, communication_step_size);
-    with_instance::<M>(
-        c,
-        "fmi2DoStep",
-        allowed::DO_STEP,
-        Box::new(move |inst| {
-            if !(h.is_finite() && h > 0.0) {
-                return err(format!("communicationStepSize = {h} must be positive and finite"));
+    with_instance::<M>(c, "fmi2DoStep", allowed::DO_STEP, move |inst| {
+        if !(h.is_finite() && h > 0.0) {
+            return err(format!("communicationStepSize = {h} must be positive and finite"));
+        }
+        if !t.is_finite() || (t - inst.time).abs() > time_tolerance(inst.time) {
+            return err(format!(
+                "currentCommunicationPoint = {t} does not continue the previous step, which ended at {}",
+                inst.time
+            ));
+        }
+        // The end comes from the master, so no internal t += h drift builds up.
+        let end = t + h;
+        if let Some(stop) = inst.experiment.stop_time {
+            if end > stop + time_tolerance(stop) {
+                return err(format!("a step to t = {end} passes the stopTime {stop}"));
             }
-            if !t.is_finite() || (t - inst.time).abs() > time_tolerance(inst.time) {
-                return err(format!(
-                    "currentCommunicationPoint = {t} does not continue the previous step, which ended at {}",
-                    inst.time
-                ));
+        }
+        let span = end - inst.time;
+        if span <= 0.0 {
+            return err(format!("step from {} to {end} is empty", inst.time));
+        }
+        match inst.model.do_step(inst.time, span, &inst.logger) {
+            Ok(()) => {
+                inst.time = end;
+                Ok(Fmi2Status::Ok)
             }
-            // The end comes from the master, so no internal t += h drift builds up.
-            let end = t + h;
-            if let Some(stop) = inst.experiment.stop_time {
-                if end > stop + time_tolerance(stop) {
-                    return err(format!("a step to t = {end} passes the stopTime {stop}"));
-                }
+            Err(e) => {
+                inst.state = if e.status == Fmi2Status::Discard { State::StepFailed } else { State::Error };
+                Err(e)
             }
-            let span = end - inst.time;
-            if span <= 0.0 {
-                return err(format!("step from {} to {end} is empty", inst.time));
-            }
-            match inst.model.do_step(inst.time, span, &inst.logger) {
-                Ok(()) => {
-                    inst.time = end;
-                    Ok(Fmi2Status::Ok)
-                }
-                Err(e) => {
-                    inst.state = if e.status == Fmi2Status::Discard { State::StepFailed } else { State::Error };
-                    Err(e)
-                }
-            }
-        }),
-    )
+        }
+    })
 }
 
 /// # Safety
 /// As for [`instance`].
 pub unsafe fn cancel_step<M: Model>(c: Fmi2Component) -> Fmi2Status {
     // doStep is synchronous, so no step is ever in progress: the state check rejects it.
-    with_instance::<M>(c, "fmi2CancelStep", allowed::CANCEL_STEP, Box::new(|_| Ok(Fmi2Status::Ok)))
+    with_instance::<M>(c, "fmi2CancelStep", allowed::CANCEL_STEP, |_| Ok(Fmi2Status::Ok))
 }
 
 /// # Safety
@@ -648,21 +605,16 @@ pub unsafe fn get_status<M: Model, T: Copy + 'static>(
     value: *mut T,
     answer: fn(Fmi2StatusKind, &Instance<M>) -> Option<T>,
 ) -> Fmi2Status {
-    with_instance::<M>(
-        c,
-        function,
-        allowed::GET_STATUS,
-        Box::new(move |inst| {
-            non_null(value, function, "value")?;
-            match answer(kind, inst) {
-                Some(v) => {
-                    *value = v;
-                    Ok(Fmi2Status::Ok)
-                }
-                None => Err(ModelError::discard(format!("status kind {kind} is not available from this function"))),
+    with_instance::<M>(c, function, allowed::GET_STATUS, move |inst| {
+        non_null(value, function, "value")?;
+        match answer(kind, inst) {
+            Some(v) => {
+                *value = v;
+                Ok(Fmi2Status::Ok)
             }
-        }),
-    )
+            None => Err(ModelError::discard(format!("status kind {kind} is not available from this function"))),
+        }
+    })
 }
 
 pub fn status_answer<M: Model>(_kind: Fmi2StatusKind, _: &Instance<M>) -> Option<Fmi2Status> {
@@ -683,8 +635,13 @@ pub fn string_status_answer<M: Model>(_kind: Fmi2StatusKind, _: &Instance<M>) ->
 
 /// # Safety
 /// As for [`instance`].
-pub unsafe fn unsupported<M: Model>(c: Fmi2Component, function: &'static str, mask: u32, why: &'static str) -> Fmi2Status {
-    with_instance::<M>(c, function, mask, Box::new(move |_| err(format!("not supported: {why}"))))
+pub unsafe fn unsupported<M: Model>(
+    c: Fmi2Component,
+    function: &'static str,
+    mask: u32,
+    why: &'static str,
+) -> Fmi2Status {
+    with_instance::<M>(c, function, mask, move |_| err(format!("not supported: {why}")))
 }
 
 // ---------------------------------------------------------------------------------
@@ -707,7 +664,11 @@ fn owned_state<'a, M: Model>(inst: &Instance<M>, s: Fmi2FmuState) -> Result<&'a 
 }
 
 /// Stores `snapshot` in `*slot`: reuses the state there if it is ours, else boxes a new one.
-fn store_state<M: Model>(inst: &mut Instance<M>, slot: *mut Fmi2FmuState, snapshot: Snapshot<M>) -> Result<(), ModelError> {
+fn store_state<M: Model>(
+    inst: &mut Instance<M>,
+    slot: *mut Fmi2FmuState,
+    snapshot: Snapshot<M>,
+) -> Result<(), ModelError> {
     non_null(slot, "FMU state function", "FMUstate")?;
     // SAFETY: checked non-NULL; the host passes a pointer to a writable fmi2FMUstate.
     let current = unsafe { *slot };
@@ -724,72 +685,56 @@ fn store_state<M: Model>(inst: &mut Instance<M>, slot: *mut Fmi2FmuState, snapsh
 /// # Safety
 /// As for [`instance`]; `state` points to an fmi2FMUstate.
 pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-    with_instance::<M>(
-        c,
-        "fmi2GetFMUstate",
-        allowed::FMU_STATE,
-        Box::new(move |inst| {
-            let snapshot = snapshot_of(inst);
-            store_state(inst, state, snapshot)?;
-            Ok(Fmi2Status::Ok)
-        }),
-    )
+    with_instance::<M>(c, "fmi2GetFMUstate", allowed::FMU_STATE, move |inst| {
+        let snapshot = snapshot_of(inst);
+        store_state(inst, state, snapshot)?;
+        Ok(Fmi2Status::Ok)
+    })
 }
 
 /// # Safety
 /// As for [`instance`].
 pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
-    with_instance::<M>(
-        c,
-        "fmi2SetFMUstate",
-        allowed::FMU_STATE,
-        Box::new(move |inst| {
-            let snapshot = owned_state(inst, state)?.clone();
-            inst.state = snapshot.state;
-            inst.time = snapshot.time;
-            inst.experiment = snapshot.experiment;
-            inst.model = snapshot.model;
-            Ok(Fmi2Status::Ok)
-        }),
-    )
+    with_instance::<M>(c, "fmi2SetFMUstate", allowed::FMU_STATE, move |inst| {
+        let snapshot = owned_state(inst, state)?.clone();
+        inst.state = snapshot.state;
+        inst.time = snapshot.time;
+        inst.experiment = snapshot.experiment;
+        inst.model = snapshot.model;
+        Ok(Fmi2Status::Ok)
+    })
 }
 
 /// # Safety
 /// As for [`instance`]; `state` points to an fmi2FMUstate.
 pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-    with_instance::<M>(
-        c,
-        "fmi2FreeFMUstate",
-        allowed::FMU_STATE,
-        Box::new(move |inst| {
-            non_null(state, "fmi2FreeFMUstate", "FMUstate")?;
-            let s = *state;
-            if s.is_null() {
-                return Ok(Fmi2Status::Ok);
-            }
-            owned_state(inst, s)?;
-            inst.live_states.remove(&(s as usize));
-            drop(Box::from_raw(s as *mut Snapshot<M>));
-            *state = ptr::null_mut();
-            Ok(Fmi2Status::Ok)
-        }),
-    )
+    with_instance::<M>(c, "fmi2FreeFMUstate", allowed::FMU_STATE, move |inst| {
+        non_null(state, "fmi2FreeFMUstate", "FMUstate")?;
+        let s = *state;
+        if s.is_null() {
+            return Ok(Fmi2Status::Ok);
+        }
+        owned_state(inst, s)?;
+        inst.live_states.remove(&(s as usize));
+        drop(Box::from_raw(s as *mut Snapshot<M>));
+        *state = ptr::null_mut();
+        Ok(Fmi2Status::Ok)
+    })
 }
 
 /// # Safety
 /// As for [`instance`]; `size` points to a writable size_t.
-pub unsafe fn serialized_fmu_state_size<M: Model>(c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Fmi2Status {
-    with_instance::<M>(
-        c,
-        "fmi2SerializedFMUstateSize",
-        allowed::FMU_STATE,
-        Box::new(move |inst| {
-            non_null(size, "fmi2SerializedFMUstateSize", "size")?;
-            let bytes = snapshot::serialize(owned_state(inst, state)?, &inst.guid);
-            *size = bytes.len();
-            Ok(Fmi2Status::Ok)
-        }),
-    )
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: Fmi2Component,
+    state: Fmi2FmuState,
+    size: *mut usize,
+) -> Fmi2Status {
+    with_instance::<M>(c, "fmi2SerializedFMUstateSize", allowed::FMU_STATE, move |inst| {
+        non_null(size, "fmi2SerializedFMUstateSize", "size")?;
+        let bytes = snapshot::serialize(owned_state(inst, state)?, &inst.guid);
+        *size = bytes.len();
+        Ok(Fmi2Status::Ok)
+    })
 }
 
 /// # Safety
@@ -800,23 +745,18 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     bytes: *mut Fmi2Byte,
     size: usize,
 ) -> Fmi2Status {
-    with_instance::<M>(
-        c,
-        "fmi2SerializeFMUstate",
-        allowed::FMU_STATE,
-        Box::new(move |inst| {
-            let serialized = snapshot::serialize(owned_state(inst, state)?, &inst.guid);
-            if size != serialized.len() {
-                return err(format!(
-                    "size = {size}, but this state serializes to {} bytes (ask fmi2SerializedFMUstateSize)",
-                    serialized.len()
-                ));
-            }
-            let out = c_slice_mut(bytes as *mut u8, size, "serializedState[]")?;
-            out.copy_from_slice(&serialized);
-            Ok(Fmi2Status::Ok)
-        }),
-    )
+    with_instance::<M>(c, "fmi2SerializeFMUstate", allowed::FMU_STATE, move |inst| {
+        let serialized = snapshot::serialize(owned_state(inst, state)?, &inst.guid);
+        if size != serialized.len() {
+            return err(format!(
+                "size = {size}, but this state serializes to {} bytes (ask fmi2SerializedFMUstateSize)",
+                serialized.len()
+            ));
+        }
+        let out = c_slice_mut(bytes as *mut u8, size, "serializedState[]")?;
+        out.copy_from_slice(&serialized);
+        Ok(Fmi2Status::Ok)
+    })
 }
 
 /// # Safety
@@ -827,17 +767,12 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     size: usize,
     state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
-    with_instance::<M>(
-        c,
-        "fmi2DeSerializeFMUstate",
-        allowed::FMU_STATE,
-        Box::new(move |inst| {
-            let input = c_slice(bytes as *const u8, size, "serializedState[]")?;
-            let snapshot = snapshot::deserialize::<M>(input, &inst.guid).map_err(ModelError::error)?;
-            store_state(inst, state, snapshot)?;
-            Ok(Fmi2Status::Ok)
-        }),
-    )
+    with_instance::<M>(c, "fmi2DeSerializeFMUstate", allowed::FMU_STATE, move |inst| {
+        let input = c_slice(bytes as *const u8, size, "serializedState[]")?;
+        let snapshot = snapshot::deserialize::<M>(input, &inst.guid).map_err(ModelError::error)?;
+        store_state(inst, state, snapshot)?;
+        Ok(Fmi2Status::Ok)
+    })
 }
 
 pub fn types_platform() -> *const c_char {

@@ -262,7 +262,13 @@ macro_rules! export_fmi2 {
                 kind: Fmi2StatusKind,
                 value: *mut Fmi2Integer,
             ) -> Fmi2Status {
-                api::get_status::<M, Fmi2Integer>(c, "fmi2GetIntegerStatus", kind, value, api::integer_status_answer::<M>)
+                api::get_status::<M, Fmi2Integer>(
+                    c,
+                    "fmi2GetIntegerStatus",
+                    kind,
+                    value,
+                    api::integer_status_answer::<M>,
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetBooleanStatus(
@@ -270,7 +276,13 @@ macro_rules! export_fmi2 {
                 kind: Fmi2StatusKind,
                 value: *mut Fmi2Boolean,
             ) -> Fmi2Status {
-                api::get_status::<M, Fmi2Boolean>(c, "fmi2GetBooleanStatus", kind, value, api::boolean_status_answer::<M>)
+                api::get_status::<M, Fmi2Boolean>(
+                    c,
+                    "fmi2GetBooleanStatus",
+                    kind,
+                    value,
+                    api::boolean_status_answer::<M>,
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetStringStatus(

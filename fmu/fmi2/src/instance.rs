@@ -42,7 +42,14 @@ pub mod allowed {
         mask
     }
     pub const SET_DEBUG_LOGGING: u32 = m(&[
-        Instantiated, InitializationMode, StepComplete, StepInProgress, StepFailed, StepCanceled, Terminated, Error,
+        Instantiated,
+        InitializationMode,
+        StepComplete,
+        StepInProgress,
+        StepFailed,
+        StepCanceled,
+        Terminated,
+        Error,
     ]);
     pub const FREE_INSTANCE: u32 =
         m(&[Instantiated, InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error]);
@@ -70,6 +77,8 @@ pub struct Logger {
     instance_name: CString,
     categories: &'static [LogCategory],
     enabled: Vec<bool>,
+    /// Index of the per-call trace category, checked on every call.
+    calls: Option<usize>,
 }
 
 /// Makes a C string of any message: an interior NUL would truncate it, so it is shown.
@@ -85,7 +94,8 @@ impl Logger {
         categories: &'static [LogCategory],
         logging_on: bool,
     ) -> Logger {
-        let mut logger = Logger { callback, environment, instance_name, categories, enabled: Vec::new() };
+        let calls = categories.iter().position(|c| c.name == crate::variables::LOG_CALLS);
+        let mut logger = Logger { callback, environment, instance_name, categories, enabled: Vec::new(), calls };
         logger.reset_categories(logging_on);
         logger
     }
@@ -93,8 +103,7 @@ impl Logger {
     /// Errors are reported even with logging off (a rejected call without a reason
     /// helps nobody); fmi2SetDebugLogging can still switch them off explicitly.
     pub(crate) fn reset_categories(&mut self, logging_on: bool) {
-        self.enabled =
-            self.categories.iter().map(|c| logging_on || c.name == crate::variables::LOG_ERROR).collect();
+        self.enabled = self.categories.iter().map(|c| logging_on || c.name == crate::variables::LOG_ERROR).collect();
     }
 
     pub(crate) fn category_index(&self, name: &str) -> Option<usize> {
@@ -111,6 +120,11 @@ impl Logger {
 
     pub fn is_enabled(&self, category: &str) -> bool {
         self.category_index(category).is_some_and(|i| self.enabled[i])
+    }
+
+    /// Whether every FMI call is traced (cheap: checked on every call).
+    pub fn traces_calls(&self) -> bool {
+        self.calls.is_some_and(|i| self.enabled[i])
     }
 
     pub fn instance_name(&self) -> &str {

@@ -117,11 +117,9 @@ fn document<M: Model>() -> String {
         for (i, v) in &outputs {
             let deps = match v.dependencies {
                 Dependencies::None => String::new(),
-                Dependencies::On(names) => names
-                    .iter()
-                    .map(|n| (index_of::<M>(n) + 1).to_string())
-                    .collect::<Vec<_>>()
-                    .join(" "),
+                Dependencies::On(names) => {
+                    names.iter().map(|n| (index_of::<M>(n) + 1).to_string()).collect::<Vec<_>>().join(" ")
+                }
             };
             let _ = writeln!(x, "      <Unknown index=\"{}\" dependencies=\"{deps}\"/>", i + 1);
         }

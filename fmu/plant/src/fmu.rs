@@ -169,7 +169,16 @@ static VARIABLES: &[Variable<Plant>] = &[
         },
         dependencies: Dependencies::None,
     },
-    parameter!("tau0_bar", "Saturation bound of the commanded torques", Some("N.m"), 6.0, POSITIVE, None, Tunable, tau0_bar),
+    parameter!(
+        "tau0_bar",
+        "Saturation bound of the commanded torques",
+        Some("N.m"),
+        6.0,
+        POSITIVE,
+        None,
+        Tunable,
+        tau0_bar
+    ),
     parameter!("theta1_0", "Initial shoulder angle", Some("rad"), 0.0, None, None, Fixed, theta0[0]),
     parameter!("theta2_0", "Initial elbow angle", Some("rad"), 0.0, None, None, Fixed, theta0[1]),
     parameter!("theta3_0", "Initial base angle", Some("rad"), 0.0, None, None, Fixed, theta0[2]),
@@ -195,9 +204,18 @@ static VARIABLES: &[Variable<Plant>] = &[
     output!("dtheta1", "Shoulder rate", Some("rad/s"), |p| p.qd(0)),
     output!("dtheta2", "Elbow rate", Some("rad/s"), |p| p.qd(1)),
     output!("dtheta3", "Base rate", Some("rad/s"), |p| p.qd(2)),
-    Variable { dependencies: Dependencies::On(&["tau1"]), ..output!("tau_sat1", "Shoulder torque after saturation, d excluded", Some("N.m"), |p| p.tau_sat(0)) },
-    Variable { dependencies: Dependencies::On(&["tau2"]), ..output!("tau_sat2", "Elbow torque after saturation, d excluded", Some("N.m"), |p| p.tau_sat(1)) },
-    Variable { dependencies: Dependencies::On(&["tau3"]), ..output!("tau_sat3", "Base torque after saturation, d excluded", Some("N.m"), |p| p.tau_sat(2)) },
+    Variable {
+        dependencies: Dependencies::On(&["tau1"]),
+        ..output!("tau_sat1", "Shoulder torque after saturation, d excluded", Some("N.m"), |p| p.tau_sat(0))
+    },
+    Variable {
+        dependencies: Dependencies::On(&["tau2"]),
+        ..output!("tau_sat2", "Elbow torque after saturation, d excluded", Some("N.m"), |p| p.tau_sat(1))
+    },
+    Variable {
+        dependencies: Dependencies::On(&["tau3"]),
+        ..output!("tau_sat3", "Base torque after saturation, d excluded", Some("N.m"), |p| p.tau_sat(2))
+    },
     output!("w_tip", "Tip deflection w(l2, t)", Some("m"), |p| p.deflection_at(1.0)),
     output!("w_01", "Deflection at 0.1 l2", Some("m"), |p| p.deflection_at(0.1)),
     output!("w_02", "Deflection at 0.2 l2", Some("m"), |p| p.deflection_at(0.2)),

@@ -148,4 +148,3 @@ fn debug_logging_follows_the_declared_categories() {
     unsafe { (fmu.fmi2SetDebugLogging)(inst.c, 1, 1, ptrs.as_ptr()) };
     assert!(inst.callbacks.logged(&["'100%s%n'"]));
 }
-

@@ -8,7 +8,13 @@ use rigid_flex_manipulator::physics::plant::Simulation;
 
 /// Runs `sim` for `duration` in steps of `h` with the joint forces of `force(t)`,
 /// calling `observe` after each step.
-fn run(sim: &mut Simulation, duration: f64, h: f64, force: impl Fn(f64) -> [f64; 3], mut observe: impl FnMut(f64, &Simulation)) {
+fn run(
+    sim: &mut Simulation,
+    duration: f64,
+    h: f64,
+    force: impl Fn(f64) -> [f64; 3],
+    mut observe: impl FnMut(f64, &Simulation),
+) {
     let steps = (duration / h).round() as usize;
     for i in 0..steps {
         let t = i as f64 * h;
@@ -91,7 +97,9 @@ fn kinetic_energy_by_quadrature(arm: &Arm, q: &[f64], qd: &[f64]) -> f64 {
         })
         .sum();
     let (t1, t2, t3) = (qd[0], qd[1], qd[2]);
-    0.5 * p.j1 * t1 * t1 + 0.5 * p.j2 * (t1 + t2).powi(2) + 0.5 * p.j3 * t3 * t3
+    0.5 * p.j1 * t1 * t1
+        + 0.5 * p.j2 * (t1 + t2).powi(2)
+        + 0.5 * p.j3 * t3 * t3
         + 0.5 * p.m * (p.l1 * p.l1 * t1 * t1 + p.l1 * p.l1 * q[0].cos().powi(2) * t3 * t3)
         + 0.5 * p.rho * beam
 }
@@ -133,7 +141,11 @@ fn small_vibration_frequencies(arm: &Arm, held: &[usize]) -> Vec<f64> {
     let full = arm.mass_matrix(&vec![0.0; d]);
     let m = DMatrix::from_fn(free.len(), free.len(), |i, j| full[free[i] * d + free[j]]);
     let k = DMatrix::from_fn(free.len(), free.len(), |i, j| {
-        if i == j && free[i] >= 3 { arm.stiffness()[free[i] - 3] } else { 0.0 }
+        if i == j && free[i] >= 3 {
+            arm.stiffness()[free[i] - 3]
+        } else {
+            0.0
+        }
     });
     let l = m.cholesky().expect("mass matrix is positive definite").l();
     let l_inv = l.try_inverse().unwrap();
@@ -260,7 +272,9 @@ fn power_balance_with_torques_disturbances_and_damping() {
     let de = sim.energy() - e0;
     let balance = work - dissipated;
     let relative = (de - balance).abs() / balance.abs().max(de.abs());
-    println!("dE = {de:.9}, work - damping loss = {balance:.9} (damping {dissipated:.6}), relative mismatch {relative:.2e}");
+    println!(
+        "dE = {de:.9}, work - damping loss = {balance:.9} (damping {dissipated:.6}), relative mismatch {relative:.2e}"
+    );
     assert!(dissipated > 1e-4, "damping must act in this test");
     assert!(relative <= 1e-6, "power balance off by {relative:e}");
 }
@@ -338,7 +352,9 @@ impl RigidArm {
                 w * (0..3).map(|i| ((a[i] - b[i]) / (2.0 * eps)).powi(2)).sum::<f64>()
             })
             .sum();
-        0.5 * p.j1 * qd[0].powi(2) + 0.5 * p.j2 * (qd[0] + qd[1]).powi(2) + 0.5 * p.j3 * qd[2].powi(2)
+        0.5 * p.j1 * qd[0].powi(2)
+            + 0.5 * p.j2 * (qd[0] + qd[1]).powi(2)
+            + 0.5 * p.j3 * qd[2].powi(2)
             + 0.5 * p.m * p.l1 * p.l1 * (qd[0].powi(2) + q[0].cos().powi(2) * qd[2].powi(2))
             + 0.5 * p.rho * beam
     }

@@ -59,15 +59,8 @@ pub struct Fmu {
     pub fmi2SerializeFMUstate: unsafe extern "C" fn(Fmi2Component, Fmi2FmuState, *mut Fmi2Byte, usize) -> Fmi2Status,
     pub fmi2DeSerializeFMUstate:
         unsafe extern "C" fn(Fmi2Component, *const Fmi2Byte, usize, *mut Fmi2FmuState) -> Fmi2Status,
-    pub fmi2GetDirectionalDerivative: unsafe extern "C" fn(
-        Fmi2Component,
-        *const u32,
-        usize,
-        *const u32,
-        usize,
-        *const f64,
-        *mut f64,
-    ) -> Fmi2Status,
+    pub fmi2GetDirectionalDerivative:
+        unsafe extern "C" fn(Fmi2Component, *const u32, usize, *const u32, usize, *const f64, *mut f64) -> Fmi2Status,
     pub fmi2SetRealInputDerivatives:
         unsafe extern "C" fn(Fmi2Component, *const u32, usize, *const i32, *const f64) -> Fmi2Status,
     pub fmi2GetRealOutputDerivatives:
@@ -184,7 +177,8 @@ unsafe extern "C" fn collect_log(
     format: Fmi2String,
     argument: Fmi2String,
 ) {
-    let text = |p: *const c_char| if p.is_null() { String::new() } else { CStr::from_ptr(p).to_string_lossy().into_owned() };
+    let text =
+        |p: *const c_char| if p.is_null() { String::new() } else { CStr::from_ptr(p).to_string_lossy().into_owned() };
     let format = text(format);
     let message = if format == "%s" { text(argument) } else { format };
     let log = &*(env as *const Mutex<Vec<LogRecord>>);
@@ -370,7 +364,14 @@ impl<'a> Instance<'a> {
 
     /// Steps from `t0` with step `h`, calling `drive(i, self)` before each step and
     /// recording `outputs` after it.
-    pub fn trajectory(&self, t0: f64, h: f64, steps: usize, outputs: &[u32], drive: &dyn Fn(usize, &Instance)) -> Vec<Vec<f64>> {
+    pub fn trajectory(
+        &self,
+        t0: f64,
+        h: f64,
+        steps: usize,
+        outputs: &[u32],
+        drive: &dyn Fn(usize, &Instance),
+    ) -> Vec<Vec<f64>> {
         let mut rows = Vec::with_capacity(steps);
         for i in 0..steps {
             drive(i, self);

@@ -39,7 +39,19 @@ pub struct Params {
 
 impl Default for Params {
     fn default() -> Self {
-        Params { j1: 0.15, j2: 0.02, j3: 0.20, l1: 0.1, l2: 0.6, m: 2.0, rho: 0.2, ei: 9.0, g: 0.0, zeta: 0.0, n_modes: 4 }
+        Params {
+            j1: 0.15,
+            j2: 0.02,
+            j3: 0.20,
+            l1: 0.1,
+            l2: 0.6,
+            m: 2.0,
+            rho: 0.2,
+            ei: 9.0,
+            g: 0.0,
+            zeta: 0.0,
+            n_modes: 4,
+        }
     }
 }
 
@@ -154,7 +166,9 @@ impl Arm {
     fn base_inertia(&self, k: &Kinematics) -> f64 {
         let p = &self.params;
         let (a, bx) = self.beam_moments();
-        let r2 = p.l1 * p.l1 * k.c1 * k.c1 * p.l2 + k.cphi * k.cphi * a + k.sphi * k.sphi * k.sw2
+        let r2 = p.l1 * p.l1 * k.c1 * k.c1 * p.l2
+            + k.cphi * k.cphi * a
+            + k.sphi * k.sphi * k.sw2
             + 2.0 * p.l1 * k.c1 * k.cphi * bx
             - 2.0 * p.l1 * k.c1 * k.sphi * k.s0
             - 2.0 * k.cphi * k.sphi * k.s1x;
@@ -249,7 +263,8 @@ impl Arm {
         let (th1d, th2d, th3d) = (qd[0], qd[1], qd[2]);
         let phid = th1d + th2d;
         let rho = p.rho;
-        let me = rho * p.l2;
+        // M_ηη = ρ l2 I; multiplying by its inverse avoids a division per term.
+        let inv_me = 1.0 / (rho * p.l2);
 
         // Vertical plane: Ṁq̇ − ∂T/∂q, with P = ∫x² + ∫ω², Q = l1(cos θ2 ∫x − sin θ2 ∫ω).
         let p_dot = 2.0 * p.l2 * k.eta_eta_dot;
@@ -298,20 +313,21 @@ impl Arm {
             m1[j] = rho * (p.l1 * k.c2 * self.a[j] + self.b[j]);
             m2[j] = rho * self.b[j];
             f_eta[j] = f;
-            m11 -= m1[j] * m1[j] / me;
-            m12 -= m1[j] * m2[j] / me;
-            m22 -= m2[j] * m2[j] / me;
-            g1 -= m1[j] * f / me;
-            g2 -= m2[j] * f / me;
+            let (m1_scaled, m2_scaled) = (m1[j] * inv_me, m2[j] * inv_me);
+            m11 -= m1[j] * m1_scaled;
+            m12 -= m1[j] * m2_scaled;
+            m22 -= m2[j] * m2_scaled;
+            g1 -= m1_scaled * f;
+            g2 -= m2_scaled * f;
         }
-        let det = m11 * m22 - m12 * m12;
-        let th1dd = (g1 * m22 - g2 * m12) / det;
-        let th2dd = (m11 * g2 - m12 * g1) / det;
+        let inv_det = 1.0 / (m11 * m22 - m12 * m12);
+        let th1dd = (g1 * m22 - g2 * m12) * inv_det;
+        let th2dd = (m11 * g2 - m12 * g1) * inv_det;
         qdd[0] = th1dd;
         qdd[1] = th2dd;
         qdd[2] = (torque[2] - iz_dot * th3d) / self.base_inertia(&k);
         for j in 0..n {
-            qdd[3 + j] = (f_eta[j] - m1[j] * th1dd - m2[j] * th2dd) / me;
+            qdd[3 + j] = (f_eta[j] - m1[j] * th1dd - m2[j] * th2dd) * inv_me;
         }
     }
 

@@ -17,15 +17,8 @@ const A: [[f64; 6]; 7] = [
     [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0],
 ];
 /// 5th-order weights minus the embedded 4th-order weights.
-const E: [f64; 7] = [
-    71.0 / 57600.0,
-    0.0,
-    -71.0 / 16695.0,
-    71.0 / 1920.0,
-    -17253.0 / 339200.0,
-    22.0 / 525.0,
-    -1.0 / 40.0,
-];
+const E: [f64; 7] =
+    [71.0 / 57600.0, 0.0, -71.0 / 16695.0, 71.0 / 1920.0, -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0];
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum OdeError {
@@ -56,7 +49,7 @@ pub struct Stats {
     pub evaluations: u64,
 }
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Dopri5 {
     pub rtol: f64,
     pub atol: f64,
@@ -67,7 +60,7 @@ pub struct Dopri5 {
     scratch: Scratch,
 }
 
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default)]
 struct Scratch {
     k: [Vec<f64>; 7],
     stage: Vec<f64>,
@@ -114,21 +107,16 @@ impl Dopri5 {
             }
             f(y, &mut s.k[0]);
             for stage in 1..7 {
+                let (done, rest) = s.k.split_at_mut(stage);
+                let a = &A[stage][..stage];
                 for i in 0..n {
-                    let mut sum = 0.0;
-                    for (j, a) in A[stage][..stage].iter().enumerate() {
-                        sum += a * s.k[j][i];
-                    }
+                    let sum: f64 = a.iter().zip(done.iter()).map(|(a, k)| a * k[i]).sum();
                     s.stage[i] = y[i] + h_step * sum;
                 }
-                let (_, rest) = s.k.split_at_mut(stage);
-                if stage < 6 {
-                    f(&s.stage, &mut rest[0]);
-                } else {
-                    s.y_new.copy_from_slice(&s.stage);
-                    f(&s.y_new, &mut rest[0]);
-                }
+                f(&s.stage, &mut rest[0]);
             }
+            // The last stage point is the 5th-order solution (FSAL).
+            s.y_new.copy_from_slice(&s.stage);
             self.stats.evaluations += 7;
             let mut err2 = 0.0;
             for i in 0..n {

@@ -14,12 +14,15 @@ pub fn saturate(tau: f64, bound: f64) -> f64 {
 /// floor of rtol·1e-3 keeps deflections resolved to a part in 1e3 of the tolerance.
 const ATOL_PER_RTOL: f64 = 1e-3;
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Simulation {
     pub arm: Arm,
     /// (q, q̇) with q = (θ1, θ2, θ3, η_1..η_n).
     y: Vec<f64>,
     solver: Dopri5,
+    /// Where a step is computed before it is committed (reused, not serialized).
+    #[serde(skip)]
+    work: Vec<f64>,
 }
 
 impl Simulation {
@@ -29,7 +32,7 @@ impl Simulation {
         let arm = Arm::new(params);
         let mut y = vec![0.0; 2 * arm.dof()];
         y[..3].copy_from_slice(&theta0);
-        Simulation { arm, y, solver: Dopri5::new(tolerance, tolerance * ATOL_PER_RTOL) }
+        Simulation { arm, y, solver: Dopri5::new(tolerance, tolerance * ATOL_PER_RTOL), work: Vec::new() }
     }
 
     pub fn q(&self) -> &[f64] {
@@ -57,17 +60,19 @@ impl Simulation {
     pub fn advance(&mut self, generalized_force: [f64; 3], h: f64) -> Result<(), OdeError> {
         let dof = self.arm.dof();
         let arm = &self.arm;
-        let mut y = self.y.clone();
+        let y = &mut self.work;
+        y.clear();
+        y.extend_from_slice(&self.y);
         let rhs = |y: &[f64], dy: &mut [f64]| {
             let (q, qd) = y.split_at(dof);
             dy[..dof].copy_from_slice(qd);
             arm.accelerations(&Coordinates { q, qd }, generalized_force, &mut dy[dof..]);
         };
-        self.solver.integrate(rhs, &mut y, 0.0, h)?;
+        self.solver.integrate(rhs, y, 0.0, h)?;
         if y.iter().any(|v| !v.is_finite()) {
             return Err(OdeError::NotFinite { t: h });
         }
-        self.y = y;
+        std::mem::swap(&mut self.y, &mut self.work);
         Ok(())
     }
 
