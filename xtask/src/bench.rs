@@ -65,7 +65,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
     if !library.exists() {
         crate::run(&crate::cargo(), &["build", "--release", "-p", "rigid-flex-manipulator"])?;
     }
-    let fmu = Fmu::load(&library)?;
+    let fmu = Fmu::load(&library).map_err(|e| e.to_string())?;
     let duration = if quick { 1.0 } else { 10.0 };
     let resolutions: Vec<i32> = if quick { vec![1, 4] } else { (1..=10).collect() };
     let shown = tolerance.map_or("default".to_string(), |t| format!("{t:e}"));

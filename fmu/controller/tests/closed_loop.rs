@@ -5,6 +5,7 @@
 use ailc_controller::{memory, Controller};
 use fmi2_export::types::Fmi2Status;
 use fmi2_export::xml::{guid, index_of};
+use fmu_testkit::status;
 use fmu_testkit::{built_library, Fmu, Instance};
 use rigid_flex_manipulator::Plant;
 use std::ffi::CString;
@@ -62,7 +63,11 @@ impl Loop<'_> {
         ok(ctrl.reset(), ctrl, "controller reset");
         ok(plant.set_boolean(&[p("saturation")], &[false]), plant, "saturation");
         let file = CString::new(memory_file.to_str().unwrap()).unwrap();
-        ok(unsafe { (ctrl.fmu.fmi2SetString)(ctrl.c, &c("memory_file"), 1, &file.as_ptr()) }, ctrl, "memory_file");
+        ok(
+            unsafe { status((ctrl.fmu.functions.fmi2SetString)(ctrl.c, &c("memory_file"), 1, &file.as_ptr())) },
+            ctrl,
+            "memory_file",
+        );
         configure(ctrl);
         plant.initialize(0.0, Some(T));
         ctrl.initialize(0.0, Some(T));

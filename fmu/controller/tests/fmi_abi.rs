@@ -6,6 +6,7 @@ use ailc_controller::Controller;
 use fmi2_export::types::*;
 use fmi2_export::xml::{guid, index_of};
 use fmu_testkit::conformance::Subject;
+use fmu_testkit::status;
 use fmu_testkit::Instance;
 use std::ffi::CString;
 use std::path::{Path, PathBuf};
@@ -44,7 +45,7 @@ fmu_testkit::conformance_tests!(subject);
 fn set_string(inst: &Instance, name: &str, value: &str) -> Fmi2Status {
     let value = CString::new(value).unwrap();
     let ptr = value.as_ptr();
-    unsafe { (inst.fmu.fmi2SetString)(inst.c, &vr(name), 1, &ptr) }
+    unsafe { status((inst.fmu.functions.fmi2SetString)(inst.c, &vr(name), 1, &ptr)) }
 }
 
 fn trial_number(inst: &Instance) -> i32 {
