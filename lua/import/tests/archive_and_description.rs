@@ -1,0 +1,163 @@
+//! Hostile and broken archives and model descriptions give clear errors and leave
+//! nothing behind; valid ones parse into the typed model.
+
+use fmi2_import::archive;
+use fmi2_import::description::{Causality, Initial, ModelDescription, Type, Value, Variability};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use zip::write::SimpleFileOptions;
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("import-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Writes a zip with the given (name, bytes) entries; `link` entries become symlinks.
+fn write_zip(path: &Path, entries: &[(&str, &[u8])], links: &[(&str, &str)]) {
+    let mut zip = zip::ZipWriter::new(std::fs::File::create(path).unwrap());
+    let options = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+    for (name, bytes) in entries {
+        zip.start_file(*name, options).unwrap();
+        zip.write_all(bytes).unwrap();
+    }
+    for (name, target) in links {
+        zip.add_symlink(*name, *target, options).unwrap();
+    }
+    zip.finish().unwrap();
+}
+
+const MINIMAL: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="M" guid="{1}">
+  <CoSimulation modelIdentifier="M" canHandleVariableCommunicationStepSize="true"/>
+  <UnitDefinitions><Unit name="m"><BaseUnit m="1"/></Unit></UnitDefinitions>
+  <ModelVariables>
+    <ScalarVariable name="k" valueReference="0" causality="parameter" variability="fixed">
+      <Real start="1.5" unit="m" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="u" valueReference="1" causality="input">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y" valueReference="0" causality="output" variability="discrete">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="on" valueReference="0" causality="parameter" variability="tunable">
+      <Boolean start="true"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs><Unknown index="3" dependencies="2"/></Outputs>
+  </ModelStructure>
+</fmiModelDescription>
+"#;
+
+fn error_of(path: &Path) -> String {
+    archive::extract(path).map(|_| ()).unwrap_err().message
+}
+
+#[test]
+fn entries_outside_the_folder_are_refused() {
+    let dir = scratch("traversal");
+    let fmu = dir.join("evil.fmu");
+    write_zip(&fmu, &[("modelDescription.xml", MINIMAL.as_bytes()), ("../../evil.txt", b"owned")], &[]);
+    let e = error_of(&fmu);
+    assert!(e.contains("'../../evil.txt'") && e.contains("outside"), "{e}");
+    write_zip(&fmu, &[("/tmp/absolute-evil.txt", b"owned")], &[]);
+    assert!(error_of(&fmu).contains("outside"));
+    write_zip(&fmu, &[("modelDescription.xml", MINIMAL.as_bytes())], &[("binaries", "/etc")]);
+    assert!(error_of(&fmu).contains("symbolic link"));
+    assert!(!std::env::temp_dir().join("evil.txt").exists() && !Path::new("/tmp/absolute-evil.txt").exists());
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn zip_bombs_and_non_archives_are_refused() {
+    let dir = scratch("bomb");
+    let fmu = dir.join("bomb.fmu");
+    let zeros = vec![0u8; 64 << 20];
+    write_zip(&fmu, &[("modelDescription.xml", MINIMAL.as_bytes()), ("resources/zeros.bin", &zeros)], &[]);
+    let e = error_of(&fmu);
+    assert!(e.contains("'resources/zeros.bin'") && e.contains("zip bomb"), "{e}");
+    std::fs::write(&fmu, b"this is not a zip file").unwrap();
+    assert!(error_of(&fmu).contains("not a valid zip archive"));
+    assert!(error_of(&dir.join("missing.fmu")).contains("cannot open"));
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn the_extracted_folder_goes_away_and_a_missing_binary_is_named() {
+    let dir = scratch("missing-binary");
+    let fmu = dir.join("m.fmu");
+    write_zip(&fmu, &[("modelDescription.xml", MINIMAL.as_bytes()), ("documentation/index.html", b"<p>")], &[]);
+    let extracted = archive::extract(&fmu).unwrap();
+    let root = extracted.root().to_path_buf();
+    assert!(root.join("documentation/index.html").is_file());
+    drop(extracted);
+    assert!(!root.exists(), "the temporary folder is removed");
+    let e = fmi2_import::Fmu::open(&fmu).map(|_| ()).unwrap_err().message;
+    assert!(e.contains("binaries/linux64/M.so is missing"), "{e}");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn a_valid_description_becomes_a_typed_model() {
+    let md = ModelDescription::parse(MINIMAL).unwrap();
+    assert_eq!(md.guid, "{1}");
+    assert_eq!(md.co_simulation.as_ref().unwrap().model_identifier, "M");
+    assert!(md.co_simulation.as_ref().unwrap().can_handle_variable_communication_step_size);
+    let k = md.variable("k").unwrap();
+    assert_eq!((k.causality, k.variability, k.ty), (Causality::Parameter, Variability::Fixed, Type::Real));
+    assert_eq!((k.start.clone(), k.min, k.unit.as_deref(), k.line), (Some(Value::Real(1.5)), Some(0.0), Some("m"), 6));
+    let u = md.variable("u").unwrap();
+    assert_eq!((u.causality, u.variability, u.initial), (Causality::Input, Variability::Continuous, None));
+    let y = md.variable("y").unwrap();
+    assert_eq!((y.ty, y.variability), (Type::Integer, Variability::Discrete));
+    assert_eq!(md.outputs[0].dependencies, Some(vec![2]));
+    assert_eq!(md.variable("on").unwrap().start, Some(Value::Boolean(true)));
+    assert_eq!(md.variable("on").unwrap().initial, None, "no initial declared; the default applies");
+    let with_initial = MINIMAL
+        .replacen("causality=\"output\" variability", "causality=\"output\" initial=\"exact\" variability", 1)
+        .replacen("<Integer/>", "<Integer start=\"2\"/>", 1);
+    assert_eq!(ModelDescription::parse(&with_initial).unwrap().variable("y").unwrap().initial, Some(Initial::Exact));
+}
+
+#[test]
+fn broken_descriptions_name_the_line_and_the_rule() {
+    let cases: &[(&str, &str, &str)] = &[
+        ("<Real start=\"1.5\" unit=\"m\" min=\"0\"/>", "<Real start=\"1,5\" unit=\"m\"/>", ":7: start=\"1,5\""),
+        ("causality=\"input\">", "causality=\"input\" variability=\"fixed\">", "not allowed"),
+        (
+            "<Outputs><Unknown index=\"3\" dependencies=\"2\"/></Outputs>",
+            "<Outputs/>",
+            "missing from ModelStructure/Outputs",
+        ),
+        ("dependencies=\"2\"", "dependencies=\"9\"", "dependency 9 is not in 1..4"),
+        ("name=\"u\"", "name=\"k\"", "not unique"),
+        ("<Real start=\"0\"/>", "<Real/>", "a start value is required"),
+        ("variability=\"discrete\"", "", "only Real variables can be continuous"),
+        ("unit=\"m\" min", "unit=\"ft\" min", "unit 'ft' is not declared"),
+        ("fmiVersion=\"2.0\"", "fmiVersion=\"3.0\"", "reads FMI 2.0"),
+        ("</ModelStructure>", "", "malformed XML"),
+    ];
+    for (from, to, expected) in cases {
+        assert!(MINIMAL.contains(from), "{from}");
+        let broken = MINIMAL.replacen(from, to, 1);
+        let e = ModelDescription::parse(&broken).unwrap_err().message;
+        assert!(e.contains(expected), "replacing {from:?} by {to:?}: '{e}' lacks '{expected}'");
+        assert!(e.starts_with(':'), "errors carry a line: {e}");
+    }
+    // Output with a start value although initial is calculated.
+    let broken = MINIMAL.replacen("<Integer/>", "<Integer start=\"3\"/>", 1);
+    assert!(ModelDescription::parse(&broken).unwrap_err().message.contains("not allowed with initial=\"calculated\""));
+}
+
+#[test]
+fn the_shipped_model_descriptions_parse_and_pass_the_checks() {
+    for name in ["RigidFlexManipulator3D", "AILCController"] {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../modelDescription/{name}.xml"));
+        let md = ModelDescription::read(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(md.co_simulation.unwrap().model_identifier, name);
+        assert!(md.variables.len() > 20 && !md.outputs.is_empty());
+    }
+}
