@@ -1,0 +1,564 @@
+//! The stepping engine: named FMU instances, connections, external inputs, an
+//! evaluation order from the connections and the FMUs' declared dependencies,
+//! trials, and recording. It knows FMI, not Lua and not any particular model.
+
+use fmi2_import::description::{Causality, ModelDescription, Type, Value, Variability};
+use fmi2_import::instance::Instance;
+use fmi2_import::{Error, Fmu, Result};
+use std::path::Path;
+
+/// A variable of one unit, resolved.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VarRef {
+    pub unit: usize,
+    /// 0-based position in the unit's variable list.
+    pub index: usize,
+    pub vr: u32,
+    pub ty: Type,
+    pub name: String,
+}
+
+/// A time signal for an input: constant, table (linear interpolation, held
+/// beyond the ends) or a function of time.
+pub enum Signal {
+    Constant(f64),
+    Table { t: Vec<f64>, v: Vec<f64> },
+    Function(Box<dyn FnMut(f64) -> Result<f64>>),
+}
+
+impl Signal {
+    pub fn table(t: Vec<f64>, v: Vec<f64>) -> Result<Signal> {
+        if t.is_empty() || t.len() != v.len() {
+            return Err(Error::new(format!(
+                "a table needs as many times as values, and at least one ({} and {})",
+                t.len(),
+                v.len()
+            )));
+        }
+        if t.windows(2).any(|w| w[1] < w[0]) {
+            return Err(Error::new("table times must not decrease"));
+        }
+        Ok(Signal::Table { t, v })
+    }
+
+    fn at(&mut self, time: f64) -> Result<f64> {
+        match self {
+            Signal::Constant(c) => Ok(*c),
+            Signal::Table { t, v } => Ok(interpolate(t, v, time)),
+            Signal::Function(f) => f(time),
+        }
+    }
+}
+
+/// Linear interpolation in a table, held constant beyond its ends.
+pub fn interpolate(t: &[f64], v: &[f64], time: f64) -> f64 {
+    let n = t.len();
+    if time <= t[0] {
+        return v[0];
+    }
+    if time >= t[n - 1] {
+        return v[n - 1];
+    }
+    let k = t.partition_point(|&s| s <= time);
+    let (a, b) = (k - 1, k);
+    if t[b] == t[a] {
+        return v[b];
+    }
+    v[a] + (v[b] - v[a]) * (time - t[a]) / (t[b] - t[a])
+}
+
+pub struct Unit {
+    pub name: String,
+    pub fmu: Fmu,
+    pub instance: Option<Instance>,
+    /// Parameters and start values the script set, re-applied after every reset.
+    pub settings: Vec<(VarRef, Value)>,
+    pub echo_log: bool,
+}
+
+pub struct Connection {
+    pub from: VarRef,
+    pub to: VarRef,
+}
+
+pub struct ExternalInput {
+    pub to: VarRef,
+    pub signal: Signal,
+}
+
+/// The results of one trial: `time` first, then one column per recorded variable.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Trial {
+    pub names: Vec<String>,
+    pub time: Vec<f64>,
+    pub columns: Vec<Vec<f64>>,
+}
+
+impl Trial {
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        if name == "time" {
+            return Some(&self.time);
+        }
+        self.names.iter().position(|n| n == name).map(|i| self.columns[i].as_slice())
+    }
+
+    /// CSV as fmpy writes it: a header of names, `time` first, one row per sample.
+    pub fn to_csv(&self) -> String {
+        let mut out = String::with_capacity(self.time.len() * (self.columns.len() + 1) * 20);
+        out.push_str("time");
+        for n in &self.names {
+            out.push(',');
+            out.push_str(n);
+        }
+        out.push('\n');
+        for (i, t) in self.time.iter().enumerate() {
+            out.push_str(&format!("{t:?}"));
+            for c in &self.columns {
+                out.push_str(&format!(",{:?}", c[i]));
+            }
+            out.push('\n');
+        }
+        out
+    }
+}
+
+/// Max |x|, RMS and final value of a column.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Summary {
+    pub max_abs: f64,
+    pub rms: f64,
+    pub final_value: f64,
+}
+
+pub fn summarize(values: &[f64]) -> Summary {
+    let n = values.len().max(1) as f64;
+    Summary {
+        max_abs: values.iter().fold(0.0, |m, v| m.max(v.abs())),
+        rms: (values.iter().map(|v| v * v).sum::<f64>() / n).sqrt(),
+        final_value: values.last().copied().unwrap_or(f64::NAN),
+    }
+}
+
+pub struct System {
+    pub start: f64,
+    pub stop: f64,
+    pub step: f64,
+    /// Parallel (Jacobi) stepping: every input at t is taken from the outputs before
+    /// any input at t was set, so feedthrough paths see one step of delay.
+    pub jacobi: bool,
+    /// Record every n-th communication point.
+    pub decimation: usize,
+    pub units: Vec<Unit>,
+    pub connections: Vec<Connection>,
+    pub inputs: Vec<ExternalInput>,
+    pub recorded: Vec<VarRef>,
+    pub trials: Vec<Trial>,
+    /// Called after each communication point with (step, total steps).
+    pub progress: Option<Box<dyn FnMut(usize, usize)>>,
+}
+
+fn causality_name(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+        Causality::Independent => "independent",
+    }
+}
+
+impl System {
+    pub fn new(start: f64, stop: f64, step: f64) -> Result<System> {
+        if !(step.is_finite() && step > 0.0 && start.is_finite() && stop.is_finite() && stop > start) {
+            return Err(Error::new(format!(
+                "need start < stop and step > 0, got start {start}, stop {stop}, step {step}"
+            )));
+        }
+        Ok(System {
+            start,
+            stop,
+            step,
+            jacobi: false,
+            decimation: 1,
+            units: Vec::new(),
+            connections: Vec::new(),
+            inputs: Vec::new(),
+            recorded: Vec::new(),
+            trials: Vec::new(),
+            progress: None,
+        })
+    }
+
+    pub fn add_unit(&mut self, name: &str, path: &Path) -> Result<usize> {
+        if name.is_empty() || name.contains('.') {
+            return Err(Error::new(format!("instance name '{name}' must be non-empty and contain no '.'")));
+        }
+        if self.units.iter().any(|u| u.name == name) {
+            return Err(Error::new(format!("an instance named '{name}' exists already")));
+        }
+        let fmu = Fmu::open(path)?;
+        self.units.push(Unit { name: name.to_string(), fmu, instance: None, settings: Vec::new(), echo_log: true });
+        Ok(self.units.len() - 1)
+    }
+
+    /// Resolves "instance.variable".
+    pub fn resolve(&self, qualified: &str) -> Result<VarRef> {
+        let (unit_name, var) = qualified
+            .split_once('.')
+            .ok_or_else(|| Error::new(format!("'{qualified}' is not of the form instance.variable")))?;
+        let unit = self
+            .units
+            .iter()
+            .position(|u| u.name == unit_name)
+            .ok_or_else(|| Error::new(format!("'{qualified}': no instance named '{unit_name}'")))?;
+        let md = &self.units[unit].fmu.description;
+        let index = md
+            .variables
+            .iter()
+            .position(|v| v.name == var)
+            .ok_or_else(|| Error::new(format!("'{qualified}': {} has no variable '{var}'", md.model_name)))?;
+        let v = &md.variables[index];
+        Ok(VarRef { unit, index, vr: v.value_reference, ty: v.ty, name: qualified.to_string() })
+    }
+
+    fn description(&self, v: &VarRef) -> &ModelDescription {
+        &self.units[v.unit].fmu.description
+    }
+
+    fn variable(&self, v: &VarRef) -> &fmi2_import::description::ScalarVariable {
+        &self.description(v).variables[v.index]
+    }
+
+    /// A parameter or start value, kept and re-applied at every initialization.
+    pub fn set(&mut self, qualified: &str, value: Value) -> Result<()> {
+        let v = self.resolve(qualified)?;
+        let sv = self.variable(&v);
+        let value = coerce(&value, sv.ty)
+            .ok_or_else(|| Error::new(format!("'{qualified}' is {}, not {}", sv.ty.name(), value_type(&value))))?;
+        let settable = matches!(sv.causality, Causality::Parameter | Causality::Input)
+            || (sv.variability != Variability::Constant && sv.start.is_some());
+        if !settable {
+            return Err(Error::new(format!(
+                "'{qualified}' has causality {} and no start value to set",
+                causality_name(sv.causality)
+            )));
+        }
+        let unit = &mut self.units[v.unit];
+        unit.settings.retain(|(w, _)| w.index != v.index);
+        unit.settings.push((v, value));
+        Ok(())
+    }
+
+    pub fn connect(&mut self, from: &str, to: &str) -> Result<()> {
+        let (f, t) = (self.resolve(from)?, self.resolve(to)?);
+        let (fv, tv) = (self.variable(&f), self.variable(&t));
+        if fv.causality != Causality::Output {
+            return Err(Error::new(format!(
+                "cannot connect from '{from}': it is a {}, not an output",
+                causality_name(fv.causality)
+            )));
+        }
+        if tv.causality != Causality::Input {
+            return Err(Error::new(format!(
+                "cannot connect to '{to}': it is a {}, not an input",
+                causality_name(tv.causality)
+            )));
+        }
+        if fv.ty != tv.ty {
+            return Err(Error::new(format!("cannot connect '{from}' ({}) to '{to}' ({})", fv.ty.name(), tv.ty.name())));
+        }
+        if fv.ty != Type::Real {
+            return Err(Error::new(format!(
+                "connections of {} variables are not supported yet ('{from}')",
+                fv.ty.name()
+            )));
+        }
+        if let (Some(a), Some(b)) = (&fv.unit, &tv.unit) {
+            if a != b {
+                return Err(Error::new(format!("cannot connect '{from}' [{a}] to '{to}' [{b}]: the units differ")));
+            }
+        }
+        if self.connections.iter().any(|c| c.to == t) || self.inputs.iter().any(|i| i.to == t) {
+            return Err(Error::new(format!("'{to}' already has a source")));
+        }
+        self.connections.push(Connection { from: f, to: t });
+        Ok(())
+    }
+
+    pub fn input(&mut self, to: &str, signal: Signal) -> Result<()> {
+        let t = self.resolve(to)?;
+        let tv = self.variable(&t);
+        if tv.causality != Causality::Input || tv.ty != Type::Real {
+            return Err(Error::new(format!("'{to}' is not a Real input")));
+        }
+        if self.connections.iter().any(|c| c.to == t) || self.inputs.iter().any(|i| i.to == t) {
+            return Err(Error::new(format!("'{to}' already has a source")));
+        }
+        self.inputs.push(ExternalInput { to: t, signal });
+        Ok(())
+    }
+
+    pub fn record(&mut self, qualified: &str) -> Result<()> {
+        let v = self.resolve(qualified)?;
+        if !self.recorded.contains(&v) {
+            self.recorded.push(v);
+        }
+        Ok(())
+    }
+
+    /// Whether output `v` of its unit depends directly on one of the unit's inputs
+    /// (ModelStructure/Outputs; a missing `dependencies` attribute means it may).
+    fn feeds_through(&self, v: &VarRef) -> bool {
+        let md = self.description(v);
+        let Some(u) = md.outputs.iter().find(|u| u.index == v.index + 1) else { return true };
+        match &u.dependencies {
+            None => md.variables.iter().any(|w| w.causality == Causality::Input),
+            Some(deps) => deps.iter().any(|&d| md.variables[d - 1].causality == Causality::Input),
+        }
+    }
+
+    /// Units in an order where every unit comes after the units whose feedthrough
+    /// outputs it reads; an algebraic loop is an error naming its connections.
+    pub fn evaluation_order(&self) -> Result<Vec<usize>> {
+        let n = self.units.len();
+        let mut edges: Vec<(usize, usize, &Connection)> = Vec::new();
+        if !self.jacobi {
+            for c in &self.connections {
+                if self.feeds_through(&c.from) {
+                    edges.push((c.from.unit, c.to.unit, c));
+                }
+            }
+        }
+        let mut indegree = vec![0usize; n];
+        for &(_, b, _) in &edges {
+            indegree[b] += 1;
+        }
+        let mut ready: Vec<usize> = (0..n).filter(|&u| indegree[u] == 0).rev().collect();
+        let mut order = Vec::with_capacity(n);
+        while let Some(u) = ready.pop() {
+            order.push(u);
+            for &(a, b, _) in &edges {
+                if a == u {
+                    indegree[b] -= 1;
+                    if indegree[b] == 0 {
+                        ready.push(b);
+                    }
+                }
+            }
+        }
+        if order.len() < n {
+            let looped: Vec<String> = edges
+                .iter()
+                .filter(|(a, b, _)| indegree[*a] > 0 && indegree[*b] > 0)
+                .map(|(_, _, c)| format!("{} -> {}", c.from.name, c.to.name))
+                .collect();
+            return Err(Error::new(format!(
+                "algebraic loop through direct feedthrough: {}; break it, or use Jacobi stepping",
+                looped.join(", ")
+            )));
+        }
+        Ok(order)
+    }
+
+    fn instance(&mut self, unit: usize) -> &mut Instance {
+        self.units[unit].instance.as_mut().expect("instantiated before use")
+    }
+
+    fn read_real(&mut self, v: &VarRef) -> Result<f64> {
+        let mut x = [0.0];
+        self.instance(v.unit).get_real(&[v.vr], &mut x)?;
+        Ok(x[0])
+    }
+
+    /// A recorded or inspected value of any type, as f64.
+    pub fn read(&mut self, v: &VarRef) -> Result<f64> {
+        match v.ty {
+            Type::Real => self.read_real(v),
+            Type::Integer | Type::Enumeration => {
+                let mut x = [0];
+                self.instance(v.unit).get_integer(&[v.vr], &mut x)?;
+                Ok(x[0] as f64)
+            }
+            Type::Boolean => {
+                let mut x = [false];
+                self.instance(v.unit).get_boolean(&[v.vr], &mut x)?;
+                Ok(x[0] as i32 as f64)
+            }
+            Type::String => Err(Error::new(format!("'{}' is a String and cannot be recorded as a number", v.name))),
+        }
+    }
+
+    /// Instantiates (first trial) or resets each unit, applies the script's settings
+    /// and enters initialization.
+    fn prepare(&mut self) -> Result<()> {
+        for u in &mut self.units {
+            match &mut u.instance {
+                Some(inst) => inst.reset()?,
+                None => {
+                    let cs = u.fmu.description.co_simulation.as_ref().expect("checked at open");
+                    let _ = cs;
+                    let resources = format!("file://{}/resources", u.fmu.archive.root().display());
+                    u.instance = Some(Instance::instantiate(
+                        u.fmu.binary.clone(),
+                        &u.name,
+                        &u.fmu.description.guid,
+                        Some(&resources),
+                        false,
+                        u.echo_log,
+                    )?)
+                }
+            }
+            let inst = u.instance.as_mut().unwrap();
+            for (v, value) in &u.settings {
+                match value {
+                    Value::Real(x) => inst.set_real(&[v.vr], &[*x])?,
+                    Value::Integer(x) => inst.set_integer(&[v.vr], &[*x])?,
+                    Value::Boolean(x) => inst.set_boolean(&[v.vr], &[*x])?,
+                    Value::String(x) => inst.set_string(&[v.vr], &[x.as_str()])?,
+                }
+            }
+        }
+        for u in &mut self.units {
+            let inst = u.instance.as_mut().unwrap();
+            inst.setup_experiment(None, self.start, Some(self.stop))?;
+            inst.enter_initialization_mode()?;
+        }
+        Ok(())
+    }
+
+    /// Sets every unit's inputs for time t, unit by unit in `order`, so a unit's
+    /// feedthrough outputs are read only after its own inputs are set.
+    fn propagate(&mut self, order: &[usize], t: f64) -> Result<()> {
+        // Jacobi: take every source value before any input is set.
+        let snapshot: Option<Vec<f64>> = if self.jacobi {
+            let sources: Vec<VarRef> = self.connections.iter().map(|c| c.from.clone()).collect();
+            Some(sources.iter().map(|v| self.read_real(v)).collect::<Result<_>>()?)
+        } else {
+            None
+        };
+        for &unit in order {
+            for k in 0..self.connections.len() {
+                if self.connections[k].to.unit != unit {
+                    continue;
+                }
+                let value = match &snapshot {
+                    Some(values) => values[k],
+                    None => {
+                        let from = self.connections[k].from.clone();
+                        self.read_real(&from)?
+                    }
+                };
+                let to = self.connections[k].to.vr;
+                self.instance(unit).set_real(&[to], &[value])?;
+            }
+            for k in 0..self.inputs.len() {
+                if self.inputs[k].to.unit != unit {
+                    continue;
+                }
+                let name = self.inputs[k].to.name.clone();
+                let value =
+                    self.inputs[k].signal.at(t).map_err(|e| Error::new(format!("input {name} at t = {t}: {e}")))?;
+                if !value.is_finite() {
+                    return Err(Error::new(format!("input {name} at t = {t} is {value}")));
+                }
+                let to = self.inputs[k].to.vr;
+                self.instance(unit).set_real(&[to], &[value])?;
+            }
+        }
+        Ok(())
+    }
+
+    fn record_row(&mut self, trial: &mut Trial, t: f64) -> Result<()> {
+        trial.time.push(t);
+        for k in 0..self.recorded.len() {
+            let v = self.recorded[k].clone();
+            let x = self.read(&v)?;
+            trial.columns[k].push(x);
+        }
+        Ok(())
+    }
+
+    /// Runs one trial from start to stop and keeps its results. Every instance is
+    /// terminated at the end, also after an error (so an FMU that persists at
+    /// terminate, like a learning controller, sees a clean end only on success: a
+    /// failed trial's error is returned after the instances were terminated or reset).
+    pub fn run_trial(&mut self) -> Result<&Trial> {
+        let order = self.evaluation_order()?;
+        let outcome = self.simulate(&order);
+        match outcome {
+            Ok(trial) => {
+                for u in &mut self.units {
+                    u.instance.as_mut().unwrap().terminate()?;
+                }
+                self.trials.push(trial);
+                Ok(self.trials.last().unwrap())
+            }
+            Err(e) => {
+                // Leave the instances reusable; a failed trial writes nothing.
+                for u in &mut self.units {
+                    if let Some(inst) = u.instance.as_mut() {
+                        let _ = inst.reset();
+                    }
+                }
+                Err(e)
+            }
+        }
+    }
+
+    fn simulate(&mut self, order: &[usize]) -> Result<Trial> {
+        self.prepare()?;
+        self.propagate(order, self.start)?;
+        for &u in order {
+            self.instance(u).exit_initialization_mode()?;
+        }
+        let mut trial = Trial {
+            names: self.recorded.iter().map(|v| v.name.clone()).collect(),
+            time: Vec::new(),
+            columns: vec![Vec::new(); self.recorded.len()],
+        };
+        self.propagate(order, self.start)?;
+        self.record_row(&mut trial, self.start)?;
+        let steps = ((self.stop - self.start) / self.step).round() as usize;
+        for i in 0..steps {
+            let t = self.start + i as f64 * self.step;
+            let h = if i + 1 == steps { self.stop - t } else { self.step };
+            for &u in order {
+                self.instance(u).do_step(t, h)?;
+            }
+            let next = if i + 1 == steps { self.stop } else { self.start + (i + 1) as f64 * self.step };
+            self.propagate(order, next)?;
+            if (i + 1) % self.decimation == 0 || i + 1 == steps {
+                self.record_row(&mut trial, next)?;
+            }
+            if let Some(p) = self.progress.as_mut() {
+                p(i + 1, steps);
+            }
+        }
+        Ok(trial)
+    }
+}
+
+fn value_type(v: &Value) -> &'static str {
+    match v {
+        Value::Real(_) => "a number",
+        Value::Integer(_) => "an integer",
+        Value::Boolean(_) => "a boolean",
+        Value::String(_) => "a string",
+    }
+}
+
+/// Converts a script value to the variable's type where that loses nothing.
+fn coerce(v: &Value, ty: Type) -> Option<Value> {
+    match (v, ty) {
+        (Value::Real(x), Type::Real) => Some(Value::Real(*x)),
+        (Value::Integer(x), Type::Real) => Some(Value::Real(*x as f64)),
+        (Value::Integer(x), Type::Integer | Type::Enumeration) => Some(Value::Integer(*x)),
+        (Value::Real(x), Type::Integer | Type::Enumeration) if x.fract() == 0.0 && x.abs() < 2.0e9 => {
+            Some(Value::Integer(*x as i32))
+        }
+        (Value::Boolean(b), Type::Boolean) => Some(Value::Boolean(*b)),
+        (Value::String(s), Type::String) => Some(Value::String(s.clone())),
+        _ => None,
+    }
+}

@@ -1,0 +1,217 @@
+//! The Lua API: `cosim.system{...}` returns a system with methods to add FMUs, set
+//! values, connect, feed inputs, record and run trials. See lua/README.md.
+
+use crate::engine::{summarize, Signal, System, Trial};
+use fmi2_import::description::Value;
+use mlua::{Lua, MultiValue, Table, UserData, UserDataMethods, Value as LuaValue};
+use std::path::{Component, Path, PathBuf};
+use std::sync::Arc;
+
+fn lua_error(e: fmi2_import::Error) -> mlua::Error {
+    mlua::Error::RuntimeError(e.message)
+}
+
+/// Where a script may write: everything goes under the output folder.
+#[derive(Clone)]
+pub struct Output {
+    pub dir: PathBuf,
+}
+
+impl Output {
+    /// A path below the output folder; absolute paths and `..` are refused.
+    pub fn path(&self, relative: &str) -> mlua::Result<PathBuf> {
+        let p = Path::new(relative);
+        if p.is_absolute() || p.components().any(|c| matches!(c, Component::ParentDir)) {
+            return Err(mlua::Error::RuntimeError(format!(
+                "'{relative}': results are written below the output folder; give a relative path without '..'"
+            )));
+        }
+        let full = self.dir.join(p);
+        if let Some(parent) = full.parent() {
+            std::fs::create_dir_all(parent)
+                .map_err(|e| mlua::Error::RuntimeError(format!("{}: {e}", parent.display())))?;
+        }
+        Ok(full)
+    }
+}
+
+struct LuaSystem {
+    system: System,
+    output: Output,
+}
+
+/// A finished trial's results, shared with Lua.
+#[derive(Clone)]
+struct LuaTrial {
+    trial: Arc<Trial>,
+    number: usize,
+    output: Output,
+}
+
+fn to_value(v: &LuaValue) -> mlua::Result<Value> {
+    Ok(match v {
+        LuaValue::Boolean(b) => Value::Boolean(*b),
+        LuaValue::Integer(i) => Value::Integer(
+            i32::try_from(*i).map_err(|_| mlua::Error::RuntimeError(format!("{i} does not fit an FMI Integer")))?,
+        ),
+        LuaValue::Number(x) => Value::Real(*x),
+        LuaValue::String(s) => Value::String(s.to_str()?.to_string()),
+        other => return Err(mlua::Error::RuntimeError(format!("cannot set a {} as an FMI value", other.type_name()))),
+    })
+}
+
+fn signal(v: LuaValue) -> mlua::Result<Signal> {
+    match v {
+        LuaValue::Integer(i) => Ok(Signal::Constant(i as f64)),
+        LuaValue::Number(x) => Ok(Signal::Constant(x)),
+        LuaValue::Function(f) => Ok(Signal::Function(Box::new(move |t| {
+            f.call::<f64>(t).map_err(|e| fmi2_import::Error::new(e.to_string()))
+        }))),
+        LuaValue::Table(t) => {
+            let times: Vec<f64> = t.get::<Vec<f64>>("t")?;
+            let values: Vec<f64> = t.get::<Vec<f64>>("v")?;
+            Signal::table(times, values).map_err(lua_error)
+        }
+        other => Err(mlua::Error::RuntimeError(format!(
+            "an input is a number, a function of time or a table {{t = {{...}}, v = {{...}}}}, not a {}",
+            other.type_name()
+        ))),
+    }
+}
+
+/// Names from either varargs ("a", "b") or one table ({"a", "b"}).
+fn names(args: MultiValue) -> mlua::Result<Vec<String>> {
+    let mut out = Vec::new();
+    for a in args {
+        match a {
+            LuaValue::String(s) => out.push(s.to_str()?.to_string()),
+            LuaValue::Table(t) => {
+                for s in t.sequence_values::<String>() {
+                    out.push(s?);
+                }
+            }
+            other => {
+                return Err(mlua::Error::RuntimeError(format!("expected variable names, got a {}", other.type_name())))
+            }
+        }
+    }
+    Ok(out)
+}
+
+impl UserData for LuaSystem {
+    fn add_methods<M: UserDataMethods<Self>>(methods: &mut M) {
+        methods.add_method_mut("add", |_, this, (name, path): (String, String)| {
+            this.system.add_unit(&name, Path::new(&path)).map_err(lua_error)?;
+            Ok(())
+        });
+        methods.add_method_mut("set", |_, this, (target, value): (LuaValue, Option<LuaValue>)| match (target, value) {
+            (LuaValue::String(name), Some(v)) => this.system.set(&name.to_str()?, to_value(&v)?).map_err(lua_error),
+            (LuaValue::Table(t), None) => {
+                for pair in t.pairs::<String, LuaValue>() {
+                    let (name, v) = pair?;
+                    this.system.set(&name, to_value(&v)?).map_err(lua_error)?;
+                }
+                Ok(())
+            }
+            _ => Err(mlua::Error::RuntimeError(
+                "set(\"instance.variable\", value) or set{[\"instance.variable\"] = value, ...}".into(),
+            )),
+        });
+        methods.add_method_mut("connect", |_, this, (from, to): (String, String)| {
+            this.system.connect(&from, &to).map_err(lua_error)
+        });
+        methods.add_method_mut("input", |_, this, (to, source): (String, LuaValue)| {
+            this.system.input(&to, signal(source)?).map_err(lua_error)
+        });
+        methods.add_method_mut("record", |_, this, args: MultiValue| {
+            for n in names(args)? {
+                this.system.record(&n).map_err(lua_error)?;
+            }
+            Ok(())
+        });
+        methods.add_method_mut("run", |_, this, ()| {
+            let trial = this.system.run_trial().map_err(lua_error)?.clone();
+            Ok(LuaTrial { trial: Arc::new(trial), number: this.system.trials.len(), output: this.output.clone() })
+        });
+        methods.add_method("trial", |_, this, k: usize| {
+            let trial = this.system.trials.get(k.wrapping_sub(1)).ok_or_else(|| {
+                mlua::Error::RuntimeError(format!("trial {k} does not exist ({} run so far)", this.system.trials.len()))
+            })?;
+            Ok(LuaTrial { trial: Arc::new(trial.clone()), number: k, output: this.output.clone() })
+        });
+        methods.add_method("trials", |_, this, ()| Ok(this.system.trials.len()));
+        methods.add_method_mut("get", |_, this, name: String| {
+            let v = this.system.resolve(&name).map_err(lua_error)?;
+            if this.system.units[v.unit].instance.is_none() {
+                return Err(mlua::Error::RuntimeError(format!("'{name}': the system has not run yet")));
+            }
+            this.system.read(&v).map_err(lua_error)
+        });
+    }
+}
+
+impl UserData for LuaTrial {
+    fn add_methods<M: UserDataMethods<Self>>(methods: &mut M) {
+        methods.add_method("number", |_, this, ()| Ok(this.number));
+        methods.add_method("column", |lua, this, name: String| {
+            let c = this
+                .trial
+                .column(&name)
+                .ok_or_else(|| mlua::Error::RuntimeError(format!("'{name}' was not recorded")))?;
+            lua.create_sequence_from(c.iter().copied())
+        });
+        methods.add_method("summary", |lua, this, name: String| {
+            let c = this
+                .trial
+                .column(&name)
+                .ok_or_else(|| mlua::Error::RuntimeError(format!("'{name}' was not recorded")))?;
+            let s = summarize(c);
+            let t = lua.create_table()?;
+            t.set("max_abs", s.max_abs)?;
+            t.set("rms", s.rms)?;
+            t.set("final", s.final_value)?;
+            Ok(t)
+        });
+        methods.add_method("csv", |_, this, path: String| {
+            let full = this.output.path(&path)?;
+            std::fs::write(&full, this.trial.to_csv())
+                .map_err(|e| mlua::Error::RuntimeError(format!("{}: {e}", full.display())))?;
+            Ok(full.display().to_string())
+        });
+    }
+}
+
+/// Registers the `cosim` table in `lua`.
+pub fn register(lua: &Lua, output: Output, args: &[String]) -> mlua::Result<()> {
+    let cosim = lua.create_table()?;
+    let out = output.clone();
+    cosim.set(
+        "system",
+        lua.create_function(move |_, options: Option<Table>| {
+            let get = |key: &str, default: f64| -> mlua::Result<f64> {
+                Ok(options.as_ref().map(|o| o.get::<Option<f64>>(key)).transpose()?.flatten().unwrap_or(default))
+            };
+            let mut system =
+                System::new(get("start", 0.0)?, get("stop", 1.0)?, get("step", 1e-3)?).map_err(lua_error)?;
+            if let Some(o) = &options {
+                system.jacobi = o.get::<Option<bool>>("jacobi")?.unwrap_or(false);
+                system.decimation = o.get::<Option<usize>>("decimation")?.unwrap_or(1).max(1);
+            }
+            Ok(LuaSystem { system, output: out.clone() })
+        })?,
+    )?;
+    cosim.set("output", output.dir.display().to_string())?;
+    cosim.set("args", lua.create_sequence_from(args.iter().cloned())?)?;
+    lua.globals().set("cosim", cosim)?;
+    lua.globals().set("arg", lua.create_sequence_from(args.iter().cloned())?)?;
+    Ok(())
+}
+
+/// Runs a script file; errors carry the file and line.
+pub fn run_file(script: &Path, output: Output, args: &[String]) -> Result<(), String> {
+    let code = std::fs::read_to_string(script).map_err(|e| format!("{}: {e}", script.display()))?;
+    std::fs::create_dir_all(&output.dir).map_err(|e| format!("{}: {e}", output.dir.display()))?;
+    let lua = Lua::new();
+    register(&lua, output, args).map_err(|e| e.to_string())?;
+    lua.load(&code).set_name(format!("@{}", script.display())).exec().map_err(|e| e.to_string())
+}
