@@ -1,15 +1,13 @@
-//! Packs each FMU: modelDescription.xml generated from the model's variable table,
-//! the release cdylib as binaries/linux64/<modelIdentifier>.so, and
-//! documentation/index.html.
+//! Builds each FMU in release mode and packs it (with the testkit's packer):
+//! modelDescription.xml generated from the model's variable table, the cdylib as
+//! binaries/linux64/<modelIdentifier>.so, and documentation/index.html.
 
 use ailc_controller::Controller;
 use fmi2_export::variables::Kind;
 use fmi2_export::xml::{escape, model_description, real};
 use fmi2_export::Model;
 use rigid_flex_manipulator::Plant;
-use std::io::Write;
 use std::path::PathBuf;
-use zip::write::SimpleFileOptions;
 
 /// One FMU of the project: its model type, the crate that builds it, and its prose.
 struct FmuCrate {
@@ -51,35 +49,11 @@ pub fn build_fmus() -> Result<Vec<PathBuf>, String> {
         let library = crate::root().join(format!("target/release/lib{}.so", f.package.replace('-', "_")));
         let binary = std::fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
         let path = out_dir.join(format!("{}.fmu", f.identifier));
-        write_archive(
-            &path,
-            &[
-                ("modelDescription.xml", (f.xml)().into_bytes()),
-                (&format!("binaries/linux64/{}.so", f.identifier), binary),
-                ("documentation/index.html", (f.documentation)().into_bytes()),
-            ],
-        )?;
+        fmu_testkit::write_fmu(&path, f.identifier, &(f.xml)(), &binary, &(f.documentation)())?;
         eprintln!("xtask: wrote {}", path.display());
         written.push(path);
     }
     Ok(written)
-}
-
-/// Writes the archive aside and renames it, so a failed pack never leaves half a file.
-fn write_archive(path: &std::path::Path, entries: &[(&str, Vec<u8>)]) -> Result<(), String> {
-    let partial = path.with_extension("fmu.partial");
-    let file = std::fs::File::create(&partial).map_err(|e| format!("{}: {e}", partial.display()))?;
-    let mut zip = zip::ZipWriter::new(file);
-    let options = SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated)
-        .unix_permissions(0o644)
-        .last_modified_time(zip::DateTime::default());
-    for (name, bytes) in entries {
-        zip.start_file(*name, options).map_err(|e| format!("{name}: {e}"))?;
-        zip.write_all(bytes).map_err(|e| format!("{name}: {e}"))?;
-    }
-    zip.finish().map_err(|e| format!("{}: {e}", partial.display()))?;
-    std::fs::rename(&partial, path).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// Refreshes modelDescription/<id>.xml, the shipped copies a test compares against.

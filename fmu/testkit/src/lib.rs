@@ -290,3 +290,44 @@ pub mod description {
             .collect()
     }
 }
+
+/// Packs an FMU archive: modelDescription.xml, binaries/linux64/<id>.so and
+/// documentation/index.html. Written aside and renamed, so a failed pack never
+/// leaves half a file.
+pub fn write_fmu(
+    path: &std::path::Path,
+    identifier: &str,
+    xml: &str,
+    binary: &[u8],
+    documentation: &str,
+) -> Result<(), String> {
+    use std::io::Write;
+    let partial = path.with_extension("fmu.partial");
+    let file = std::fs::File::create(&partial).map_err(|e| format!("{}: {e}", partial.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .unix_permissions(0o644)
+        .last_modified_time(zip::DateTime::default());
+    let entries: [(String, &[u8]); 3] = [
+        ("modelDescription.xml".into(), xml.as_bytes()),
+        (format!("binaries/linux64/{identifier}.so"), binary),
+        ("documentation/index.html".into(), documentation.as_bytes()),
+    ];
+    for (name, bytes) in entries {
+        zip.start_file(name.as_str(), options).map_err(|e| format!("{name}: {e}"))?;
+        zip.write_all(bytes).map_err(|e| format!("{name}: {e}"))?;
+    }
+    zip.finish().map_err(|e| format!("{}: {e}", partial.display()))?;
+    std::fs::rename(&partial, path).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Packs one of our FMUs from the cdylib cargo built for this test run into `dir`.
+pub fn pack_built<M: fmi2_export::Model>(crate_name: &str, dir: &std::path::Path) -> PathBuf {
+    let identifier = M::INFO.model_identifier;
+    let binary = std::fs::read(built_library(crate_name)).expect("built library");
+    let path = dir.join(format!("{identifier}.fmu"));
+    write_fmu(&path, identifier, &fmi2_export::xml::model_description::<M>(), &binary, "<p>test build</p>")
+        .expect("packs");
+    path
+}

@@ -1,0 +1,287 @@
+//! The master end to end: our two FMUs in closed loop against a plain loop of the
+//! same FMI calls, evaluation order, algebraic loops, broken scripts, FMU errors
+//! mid-run and hostile archives.
+
+use ailc_controller::Controller;
+use cosim::script::{run_file, Output};
+use fmi2_import::instance::Instance;
+use fmu_testkit::pack_built;
+use rigid_flex_manipulator::Plant;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+struct Scratch {
+    dir: PathBuf,
+    plant: PathBuf,
+    ctrl: PathBuf,
+}
+
+impl Scratch {
+    fn new(test: &str) -> Scratch {
+        let dir = std::env::temp_dir().join(format!("cosim-{test}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let plant = pack_built::<Plant>("rigid-flex-manipulator", &dir);
+        let ctrl = pack_built::<Controller>("ailc-controller", &dir);
+        Scratch { dir, plant, ctrl }
+    }
+
+    /// Runs a script (text) with `PLANT` and `CTRL` replaced by the FMU paths.
+    fn run(&self, name: &str, script: &str) -> Result<PathBuf, String> {
+        let path = self.dir.join(name);
+        let text = script
+            .replace("PLANT", &self.plant.display().to_string())
+            .replace("CTRL", &self.ctrl.display().to_string());
+        std::fs::write(&path, text).unwrap();
+        let out = self.dir.join("out");
+        run_file(&path, Output { dir: out.clone() }, &[]).map(|_| out)
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+const H: f64 = 2.5e-4;
+const STOP: f64 = 0.25;
+
+fn disturbance(i: usize, t: f64) -> f64 {
+    use std::f64::consts::PI;
+    [
+        0.24 * (0.3 * (PI * t).sin()) + (5.0 * PI * t).cos(),
+        0.32 * (0.5 * (PI * t).sin()) + (2.0 * PI * t).cos(),
+        0.28 * (0.3 * (PI * t).sin()) + (4.0 * PI * t).cos(),
+    ][i]
+}
+
+const CLOSED_LOOP: &str = r#"
+local sys = cosim.system{ start = 0, stop = 0.25, step = 2.5e-4 }
+sys:add("plant", "PLANT")
+sys:add("ctrl", "CTRL")
+sys:set{ ["plant.saturation"] = false, ["ctrl.memory_file"] = cosim.output .. "/memory.csv" }
+for i = 1, 3 do
+  sys:connect("plant.theta" .. i, "ctrl.theta" .. i)
+  sys:connect("plant.dtheta" .. i, "ctrl.dtheta" .. i)
+  sys:connect("ctrl.tau" .. i, "plant.tau" .. i)
+end
+local pi = math.pi
+sys:input("plant.d1", function(t) return 0.24 * (0.3 * math.sin(pi * t)) + math.cos(5 * pi * t) end)
+sys:input("plant.d2", function(t) return 0.32 * (0.5 * math.sin(pi * t)) + math.cos(2 * pi * t) end)
+sys:input("plant.d3", function(t) return 0.28 * (0.3 * math.sin(pi * t)) + math.cos(4 * pi * t) end)
+sys:record{"plant.theta1", "plant.theta2", "plant.theta3", "plant.w_tip", "ctrl.tau1", "ctrl.tau2", "ctrl.tau3", "plant.tau_sat1"}
+for k = 1, 2 do sys:run():csv("trial" .. k .. ".csv") end
+"#;
+
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(str::to_string).collect();
+    let rows = lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    (header, rows)
+}
+
+/// The same trials as CLOSED_LOOP, as a plain loop of FMI calls.
+fn plain_loop(s: &Scratch, memory: &Path) -> Vec<Vec<Vec<f64>>> {
+    let plant_fmu = fmi2_import::Fmu::open(&s.plant).unwrap();
+    let ctrl_fmu = fmi2_import::Fmu::open(&s.ctrl).unwrap();
+    let vr = |md: &fmi2_import::description::ModelDescription, n: &str| md.variable(n).unwrap().value_reference;
+    let (pm, cm) = (&plant_fmu.description, &ctrl_fmu.description);
+    let mut plant =
+        Instance::instantiate(Arc::clone(&plant_fmu.binary), "plant", &pm.guid, None, false, false).unwrap();
+    let mut ctrl = Instance::instantiate(Arc::clone(&ctrl_fmu.binary), "ctrl", &cm.guid, None, false, false).unwrap();
+    let measured: Vec<u32> =
+        ["theta1", "theta2", "theta3", "dtheta1", "dtheta2", "dtheta3"].iter().map(|n| vr(pm, n)).collect();
+    let ctrl_in: Vec<u32> =
+        ["theta1", "theta2", "theta3", "dtheta1", "dtheta2", "dtheta3"].iter().map(|n| vr(cm, n)).collect();
+    let tau_out: Vec<u32> = ["tau1", "tau2", "tau3"].iter().map(|n| vr(cm, n)).collect();
+    let tau_in: Vec<u32> = ["tau1", "tau2", "tau3"].iter().map(|n| vr(pm, n)).collect();
+    let d_in: Vec<u32> = ["d1", "d2", "d3"].iter().map(|n| vr(pm, n)).collect();
+    let rec_plant: Vec<u32> = ["theta1", "theta2", "theta3", "w_tip"].iter().map(|n| vr(pm, n)).collect();
+    let tau_sat = [vr(pm, "tau_sat1")];
+    let mut trials = Vec::new();
+    for k in 0..2 {
+        if k > 0 {
+            plant.reset().unwrap();
+            ctrl.reset().unwrap();
+        }
+        plant.set_boolean(&[vr(pm, "saturation")], &[false]).unwrap();
+        ctrl.set_string(&[vr(cm, "memory_file")], &[memory.to_str().unwrap()]).unwrap();
+        for inst in [&mut plant, &mut ctrl] {
+            inst.setup_experiment(None, 0.0, Some(STOP)).unwrap();
+            inst.enter_initialization_mode().unwrap();
+        }
+        let mut y = vec![0.0; 6];
+        let mut tau = vec![0.0; 3];
+        let exchange = |t: f64, plant: &mut Instance, ctrl: &mut Instance, y: &mut Vec<f64>, tau: &mut Vec<f64>| {
+            plant.get_real(&measured, y).unwrap();
+            ctrl.set_real(&ctrl_in, y).unwrap();
+            ctrl.get_real(&tau_out, tau).unwrap();
+            plant.set_real(&tau_in, tau).unwrap();
+            plant.set_real(&d_in, &[disturbance(0, t), disturbance(1, t), disturbance(2, t)]).unwrap();
+        };
+        exchange(0.0, &mut plant, &mut ctrl, &mut y, &mut tau);
+        ctrl.exit_initialization_mode().unwrap();
+        plant.exit_initialization_mode().unwrap();
+        let mut rows = Vec::new();
+        let steps = (STOP / H).round() as usize;
+        for i in 0..=steps {
+            let t = if i == steps { STOP } else { i as f64 * H };
+            if i > 0 {
+                let t0 = (i - 1) as f64 * H;
+                let h = if i == steps { STOP - t0 } else { H };
+                ctrl.do_step(t0, h).unwrap();
+                plant.do_step(t0, h).unwrap();
+            }
+            exchange(t, &mut plant, &mut ctrl, &mut y, &mut tau);
+            let mut row = vec![t];
+            let mut p = vec![0.0; 4];
+            plant.get_real(&rec_plant, &mut p).unwrap();
+            row.extend(p);
+            row.extend(tau.iter());
+            let mut sat = [0.0];
+            plant.get_real(&tau_sat, &mut sat).unwrap();
+            row.push(sat[0]);
+            rows.push(row);
+        }
+        ctrl.terminate().unwrap();
+        plant.terminate().unwrap();
+        trials.push(rows);
+    }
+    trials
+}
+
+#[test]
+fn closed_loop_equals_a_plain_loop_of_the_same_calls_trial_by_trial() {
+    let s = Scratch::new("equal");
+    let out = s.run("loop.lua", CLOSED_LOOP).unwrap();
+    let reference = plain_loop(&s, &s.dir.join("plain-memory.csv"));
+    for k in 0..2 {
+        let (header, rows) = read_csv(&out.join(format!("trial{}.csv", k + 1)));
+        assert_eq!(header[0], "time");
+        assert_eq!(rows.len(), reference[k].len());
+        let worst = rows
+            .iter()
+            .zip(&reference[k])
+            .flat_map(|(a, b)| a.iter().zip(b).map(|(x, y)| (x - y).abs()))
+            .fold(0.0, f64::max);
+        println!("trial {}: largest difference {worst:e}", k + 1);
+        assert!(worst <= 1e-12, "trial {} differs by {worst}", k + 1);
+        // Same-instant rows: the plant's saturated torque input is the controller's command at t.
+        assert!(rows.iter().all(|r| r[8] == r[5]));
+    }
+    assert_ne!(reference[0], reference[1], "the second trial learned");
+}
+
+#[test]
+fn jacobi_stepping_delays_feedthrough_by_one_step() {
+    let s = Scratch::new("jacobi");
+    let out = s.run("jacobi.lua", &CLOSED_LOOP.replace("step = 2.5e-4 }", "step = 2.5e-4, jacobi = true }")).unwrap();
+    let (_, rows) = read_csv(&out.join("trial1.csv"));
+    // Plant input tau1 at row i is the controller's command from before its inputs at t_i.
+    let delayed = rows.windows(2).skip(1).all(|w| w[1][8] != w[1][5]);
+    assert!(delayed, "with Jacobi the command reaches the plant one step late");
+}
+
+#[test]
+fn an_algebraic_loop_is_reported_with_its_variables() {
+    let s = Scratch::new("loop");
+    let e = s
+        .run(
+            "alg.lua",
+            r#"
+local sys = cosim.system{ stop = 0.01, step = 1e-3 }
+sys:add("a", "PLANT")
+sys:add("b", "PLANT")
+sys:connect("a.tau_sat1", "b.tau1")
+sys:connect("b.tau_sat1", "a.tau1")
+sys:run()
+"#,
+        )
+        .unwrap_err();
+    assert!(
+        e.contains("algebraic loop") && e.contains("a.tau_sat1 -> b.tau1") && e.contains("b.tau_sat1 -> a.tau1"),
+        "{e}"
+    );
+}
+
+#[test]
+fn broken_scripts_say_file_and_line() {
+    let s = Scratch::new("broken");
+    let e = s.run("syntax.lua", "local x = 1\nlocal y = = 2\n").unwrap_err();
+    assert!(e.contains("syntax.lua:2:"), "{e}");
+    let e = s.run("unknown.lua", "local sys = cosim.system{ stop = 1, step = 0.1 }\nsys:add('p', 'PLANT')\nsys:connect('p.theta1', 'p.nothing')\n").unwrap_err();
+    assert!(e.contains("has no variable 'nothing'") && e.contains("unknown.lua:3"), "{e}");
+    let e = s.run("causality.lua", "local sys = cosim.system{ stop = 1, step = 0.1 }\nsys:add('p', 'PLANT')\nsys:connect('p.theta1', 'p.theta2')\n").unwrap_err();
+    assert!(e.contains("not an input"), "{e}");
+    let e = s
+        .run(
+            "type.lua",
+            "local sys = cosim.system{ stop = 1, step = 0.1 }\nsys:add('p', 'PLANT')\nsys:set('p.n_modes', 'four')\n",
+        )
+        .unwrap_err();
+    assert!(e.contains("'p.n_modes' is Integer, not a string"), "{e}");
+    let e = s
+        .run("input.lua", "local sys = cosim.system{ stop = 0.01, step = 1e-3 }\nsys:add('p', 'PLANT')\nsys:input('p.d1', function(t) error('bad signal') end)\nsys:run()\n")
+        .unwrap_err();
+    assert!(e.contains("bad signal") && e.contains("input.lua:3"), "{e}");
+}
+
+#[test]
+fn fmu_errors_mid_run_name_the_instance_and_function_and_results_so_far_stay() {
+    let s = Scratch::new("midrun");
+    let script = r#"
+local sys = cosim.system{ stop = 0.01, step = 1e-3 }
+sys:add("ctrl", "CTRL")
+sys:record("ctrl.tau1")
+sys:run():csv("first.csv")
+sys:set("ctrl.memory_file", "/nonexistent-folder/memory.csv")
+sys:run()
+"#;
+    let e = s.run("midrun.lua", script).unwrap_err();
+    assert!(
+        e.contains("ctrl: fmi2Terminate returned fmi2Error") && e.contains("/nonexistent-folder/memory.csv"),
+        "{e}"
+    );
+    assert!(s.dir.join("out/first.csv").is_file(), "results written before the error stay");
+    let e = s.run("nan.lua", "local sys = cosim.system{ stop = 0.01, step = 1e-3 }\nsys:add('p', 'PLANT')\nsys:input('p.d1', function(t) return 0/0 end)\nsys:run()\n").unwrap_err();
+    assert!(e.contains("input p.d1 at t = 0 is NaN"), "{e}");
+}
+
+#[test]
+fn hostile_archives_fail_cleanly_and_writes_stay_in_the_output_folder() {
+    let s = Scratch::new("hostile");
+    let evil = s.dir.join("evil.fmu");
+    {
+        use std::io::Write;
+        let mut zip = zip::ZipWriter::new(std::fs::File::create(&evil).unwrap());
+        zip.start_file("../escaped.txt", zip::write::SimpleFileOptions::default()).unwrap();
+        zip.write_all(b"x").unwrap();
+        zip.finish().unwrap();
+    }
+    let e =
+        s.run("evil.lua", &format!("local sys = cosim.system{{}}\nsys:add('e', '{}')\n", evil.display())).unwrap_err();
+    assert!(e.contains("'../escaped.txt'") && e.contains("outside"), "{e}");
+    assert!(!std::env::temp_dir().join("escaped.txt").exists());
+    let e = s.run("escape.lua", "local sys = cosim.system{ stop = 0.01, step = 1e-3 }\nsys:add('c', 'CTRL')\nsys:run():csv('../outside.csv')\n").unwrap_err();
+    assert!(e.contains("below the output folder"), "{e}");
+    assert!(!s.dir.join("outside.csv").exists());
+}
+
+#[test]
+fn the_cli_exits_non_zero_on_errors() {
+    let s = Scratch::new("cli");
+    let script = s.dir.join("fail.lua");
+    std::fs::write(&script, "print('hello')\nerror('stop here')\n").unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .arg("--output")
+        .arg(s.dir.join("o"))
+        .arg(&script)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("fail.lua:2: stop here"), "{stderr}");
+    assert_eq!(String::from_utf8_lossy(&out.stdout), "hello\n");
+}
