@@ -2,8 +2,10 @@
 //! values, connect, feed inputs, record and run trials. See lua/README.md.
 
 use crate::engine::{summarize, Signal, System, Trial};
+use crate::plot::{heat_map, line_plot, HeatMap, LinePlot, Series};
 use fmi2_import::description::Value;
 use mlua::{Lua, MultiValue, Table, UserData, UserDataMethods, Value as LuaValue};
+use std::io::IsTerminal;
 use std::path::{Component, Path, PathBuf};
 use std::sync::Arc;
 
@@ -197,7 +199,56 @@ pub fn register(lua: &Lua, output: Output, args: &[String]) -> mlua::Result<()> 
                 system.jacobi = o.get::<Option<bool>>("jacobi")?.unwrap_or(false);
                 system.decimation = o.get::<Option<usize>>("decimation")?.unwrap_or(1).max(1);
             }
+            if std::io::stderr().is_terminal() {
+                system.progress = Some(progress_bar());
+            }
             Ok(LuaSystem { system, output: out.clone() })
+        })?,
+    )?;
+    let out = output.clone();
+    cosim.set(
+        "plot",
+        lua.create_function(move |_, spec: Table| {
+            let mut series = Vec::new();
+            for s in spec.get::<Table>("series")?.sequence_values::<Table>() {
+                let s = s?;
+                series.push(Series {
+                    name: s.get::<Option<String>>("name")?.unwrap_or_default(),
+                    x: s.get("x")?,
+                    y: s.get("y")?,
+                    dashed: s.get::<Option<bool>>("dashed")?.unwrap_or(false),
+                });
+            }
+            let plot = LinePlot {
+                title: spec.get::<Option<String>>("title")?.unwrap_or_default(),
+                xlabel: spec.get::<Option<String>>("xlabel")?.unwrap_or_default(),
+                ylabel: spec.get::<Option<String>>("ylabel")?.unwrap_or_default(),
+                log_y: spec.get::<Option<bool>>("log")?.unwrap_or(false),
+                series,
+            };
+            write_figure(&out, &spec.get::<String>("file")?, &line_plot(&plot))
+        })?,
+    )?;
+    let out = output.clone();
+    cosim.set(
+        "heatmap",
+        lua.create_function(move |_, spec: Table| {
+            let x: Vec<f64> = spec.get("x")?;
+            let y: Vec<f64> = spec.get("y")?;
+            let z: Vec<Vec<f64>> = spec.get("z")?;
+            if x.is_empty() || y.is_empty() || z.len() != y.len() || z.iter().any(|row| row.len() != x.len()) {
+                return Err(mlua::Error::RuntimeError("heatmap: z needs one row of #x values per y".into()));
+            }
+            let map = HeatMap {
+                title: spec.get::<Option<String>>("title")?.unwrap_or_default(),
+                xlabel: spec.get::<Option<String>>("xlabel")?.unwrap_or_default(),
+                ylabel: spec.get::<Option<String>>("ylabel")?.unwrap_or_default(),
+                colorbar_label: spec.get::<Option<String>>("label")?.unwrap_or_default(),
+                x,
+                y,
+                z,
+            };
+            write_figure(&out, &spec.get::<String>("file")?, &heat_map(&map))
         })?,
     )?;
     cosim.set("output", output.dir.display().to_string())?;
@@ -214,4 +265,26 @@ pub fn run_file(script: &Path, output: Output, args: &[String]) -> Result<(), St
     let lua = Lua::new();
     register(&lua, output, args).map_err(|e| e.to_string())?;
     lua.load(&code).set_name(format!("@{}", script.display())).exec().map_err(|e| e.to_string())
+}
+
+fn write_figure(output: &Output, file: &str, svg: &str) -> mlua::Result<String> {
+    let path = output.path(file)?;
+    std::fs::write(&path, svg).map_err(|e| mlua::Error::RuntimeError(format!("{}: {e}", path.display())))?;
+    Ok(path.display().to_string())
+}
+
+/// A one-line progress bar on the terminal, redrawn at each percent.
+fn progress_bar() -> Box<dyn FnMut(usize, usize)> {
+    let mut shown = usize::MAX;
+    Box::new(move |step, total| {
+        let percent = step * 100 / total.max(1);
+        if percent != shown {
+            shown = percent;
+            let filled = percent / 4;
+            eprint!("\r[{}{}] {percent:3}%", "#".repeat(filled), " ".repeat(25 - filled));
+            if step == total {
+                eprint!("\r{}\r", " ".repeat(34));
+            }
+        }
+    })
 }

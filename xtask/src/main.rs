@@ -1,5 +1,6 @@
 //! `cargo xtask <command>`: fmu (build and pack the FMUs), xml (refresh the shipped
-//! modelDescription/ files), test (everything CI runs), bench (benchmarks).
+//! modelDescription/ files), paper (the paper's campaign), test (everything CI runs),
+//! bench (benchmarks).
 
 mod bench;
 mod package;
@@ -9,13 +10,16 @@ use std::process::{Command, ExitCode};
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let result = match args.first().map(String::as_str) {
-        Some("fmu") => package::build_fmus().map(|_| ()),
-        Some("xml") => package::write_shipped_xml(),
-        Some("test") => test(),
-        Some("bench") => bench::run(&args[1..]),
-        _ => Err("usage: cargo xtask <fmu | xml | test | bench [--quick] [--tolerance X]>".to_string()),
-    };
+    let result =
+        match args.first().map(String::as_str) {
+            Some("fmu") => package::build_fmus().map(|_| ()),
+            Some("xml") => package::write_shipped_xml(),
+            Some("test") => test(),
+            Some("bench") => bench::run(&args[1..]),
+            Some("paper") => paper(&args[1..]),
+            _ => Err("usage: cargo xtask <fmu | xml | test | paper [TRIALS] [T] | bench [--quick] [--tolerance X]>"
+                .to_string()),
+        };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => {
@@ -49,10 +53,46 @@ fn cargo() -> String {
 }
 
 /// Everything CI runs: the FMUs are built and packed first, then every Rust test
-/// (release, so the physics tests run at full speed), then a short benchmark pass so
-/// the benchmark code cannot rot.
+/// (release, so the physics tests run at full speed), every example script in a short
+/// mode, and a short benchmark pass so the benchmark code cannot rot.
 fn test() -> Result<(), String> {
     package::build_fmus()?;
     run(&cargo(), &["test", "--workspace", "--release"])?;
+    for &(script, short) in EXAMPLES {
+        let mut args = vec![script];
+        args.extend_from_slice(short);
+        run_example(&args, &format!("out/test/{}", script.trim_start_matches("examples/").trim_end_matches(".lua")))?;
+    }
     bench::run(&["--quick".to_string()])
+}
+
+/// Every example script with the arguments of its short mode.
+const EXAMPLES: &[(&str, &[&str])] = &[("examples/paper.lua", &["2", "0.5"])];
+
+/// Builds the FMUs and the master, then runs `cosim` on a script with the packed FMUs.
+fn run_example(args: &[&str], output: &str) -> Result<(), String> {
+    run(&cargo(), &["build", "--release", "-p", "cosim"])?;
+    let cosim = root().join("target/release/cosim");
+    let mut full = vec!["--output", output];
+    full.extend_from_slice(args);
+    eprintln!("xtask: cosim {}", full.join(" "));
+    let status = Command::new(&cosim)
+        .args(&full)
+        .current_dir(root())
+        .env("COSIM_FMU_DIR", root().join("target/fmu"))
+        .status()
+        .map_err(|e| format!("cannot start {}: {e}", cosim.display()))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("`cosim {}` failed ({status})", full.join(" ")))
+    }
+}
+
+/// The paper's 15-trial campaign end to end: FMUs, master, CSVs and figures in out/paper.
+fn paper(extra: &[String]) -> Result<(), String> {
+    package::build_fmus()?;
+    let mut args = vec!["examples/paper.lua"];
+    args.extend(extra.iter().map(String::as_str));
+    run_example(&args, "out/paper")
 }
