@@ -53,17 +53,57 @@ fn cargo() -> String {
 }
 
 /// Everything CI runs: the FMUs are built and packed first, then every Rust test
-/// (release, so the physics tests run at full speed), every example script in a short
-/// mode, and a short benchmark pass so the benchmark code cannot rot.
+/// (release, so the physics tests run at full speed), the fmpy suite in a venv,
+/// every example script in a short mode, and a short benchmark pass so the benchmark
+/// code cannot rot.
 fn test() -> Result<(), String> {
     package::build_fmus()?;
     run(&cargo(), &["test", "--workspace", "--release"])?;
+    run(&cargo(), &["build", "--release", "-p", "cosim"])?;
+    fmpy_suite()?;
     for &(script, short) in EXAMPLES {
         let mut args = vec![script];
         args.extend_from_slice(short);
         run_example(&args, &format!("out/test/{}", script.trim_start_matches("examples/").trim_end_matches(".lua")))?;
     }
     bench::run(&["--quick".to_string()])
+}
+
+/// The Python packages of the fmpy suite; the venv is created when missing.
+const PYTHON_PACKAGES: &[&str] = &["fmpy>=0.3.20,<0.4", "pytest>=7"];
+
+fn venv_python() -> Result<PathBuf, String> {
+    let venv = root().join(".venv");
+    let python = venv.join("bin/python");
+    if !python.exists() {
+        run("python3", &["-m", "venv", venv.to_str().unwrap()])?;
+    }
+    let python_str = python.to_str().unwrap();
+    let check = Command::new(&python).args(["-c", "import fmpy, pytest"]).output();
+    if !check.is_ok_and(|o| o.status.success()) {
+        let mut args = vec!["-m", "pip", "install", "--quiet", "--disable-pip-version-check"];
+        args.extend_from_slice(PYTHON_PACKAGES);
+        run(python_str, &args)?;
+    }
+    Ok(python)
+}
+
+/// tests/python: the FMUs in fmpy, and the closed loop against cosim.
+fn fmpy_suite() -> Result<(), String> {
+    let python = venv_python()?;
+    eprintln!("xtask: pytest tests/python");
+    let status = Command::new(&python)
+        .args(["-m", "pytest", "-q", "tests/python"])
+        .current_dir(root())
+        .env("COSIM_FMU_DIR", root().join("target/fmu"))
+        .env("COSIM_BIN", root().join("target/release/cosim"))
+        .status()
+        .map_err(|e| format!("cannot start pytest: {e}"))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("the fmpy suite failed ({status})"))
+    }
 }
 
 /// Every example script with the arguments of its short mode.
