@@ -139,6 +139,35 @@ pub fn summarize(values: &[f64]) -> Summary {
     }
 }
 
+/// Values gathered from one source unit with one call: its value references, and
+/// where each value goes (a slot of the consumer's input batch, or a column).
+#[derive(Default)]
+struct Gather {
+    unit: usize,
+    vrs: Vec<u32>,
+    slots: Vec<usize>,
+    /// For Jacobi stepping: the connection each value belongs to.
+    connections: Vec<usize>,
+}
+
+/// One unit's inputs at a communication point: gathered from its sources and the
+/// external signals, then set with one call.
+#[derive(Default)]
+struct UnitPlan {
+    unit: usize,
+    sources: Vec<Gather>,
+    external: Vec<(usize, usize)>,
+    set_vrs: Vec<u32>,
+    values: Vec<f64>,
+}
+
+struct Plan {
+    units: Vec<UnitPlan>,
+    recorded: Vec<Gather>,
+    buffer: Vec<f64>,
+    snapshot: Vec<f64>,
+}
+
 pub struct System {
     pub start: f64,
     pub stop: f64,
@@ -427,54 +456,109 @@ impl System {
         Ok(())
     }
 
-    /// Sets every unit's inputs for time t, unit by unit in `order`, so a unit's
-    /// feedthrough outputs are read only after its own inputs are set.
-    fn propagate(&mut self, order: &[usize], t: f64) -> Result<()> {
-        // Jacobi: take every source value before any input is set.
-        let snapshot: Option<Vec<f64>> = if self.jacobi {
-            let sources: Vec<VarRef> = self.connections.iter().map(|c| c.from.clone()).collect();
-            Some(sources.iter().map(|v| self.read_real(v)).collect::<Result<_>>()?)
-        } else {
-            None
-        };
+    /// The batched calls of one communication point, worked out once per trial.
+    fn plan(&self, order: &[usize]) -> Plan {
+        let mut units = Vec::new();
         for &unit in order {
-            for k in 0..self.connections.len() {
-                if self.connections[k].to.unit != unit {
-                    continue;
-                }
-                let value = match &snapshot {
-                    Some(values) => values[k],
+            let mut p = UnitPlan { unit, ..UnitPlan::default() };
+            for (k, c) in self.connections.iter().enumerate().filter(|(_, c)| c.to.unit == unit) {
+                let group = match p.sources.iter().position(|g| g.unit == c.from.unit) {
+                    Some(g) => g,
                     None => {
-                        let from = self.connections[k].from.clone();
-                        self.read_real(&from)?
+                        p.sources.push(Gather { unit: c.from.unit, ..Gather::default() });
+                        p.sources.len() - 1
                     }
                 };
-                let to = self.connections[k].to.vr;
-                self.instance(unit).set_real(&[to], &[value])?;
+                let g = &mut p.sources[group];
+                g.vrs.push(c.from.vr);
+                g.slots.push(p.set_vrs.len());
+                g.connections.push(k);
+                p.set_vrs.push(c.to.vr);
             }
-            for k in 0..self.inputs.len() {
-                if self.inputs[k].to.unit != unit {
-                    continue;
+            for (k, input) in self.inputs.iter().enumerate().filter(|(_, i)| i.to.unit == unit) {
+                p.external.push((k, p.set_vrs.len()));
+                p.set_vrs.push(input.to.vr);
+            }
+            p.values = vec![0.0; p.set_vrs.len()];
+            units.push(p);
+        }
+        let mut recorded: Vec<Gather> = Vec::new();
+        for (k, v) in self.recorded.iter().enumerate().filter(|(_, v)| v.ty == Type::Real) {
+            let group = match recorded.iter().position(|g| g.unit == v.unit) {
+                Some(g) => g,
+                None => {
+                    recorded.push(Gather { unit: v.unit, ..Gather::default() });
+                    recorded.len() - 1
                 }
-                let name = self.inputs[k].to.name.clone();
+            };
+            recorded[group].vrs.push(v.vr);
+            recorded[group].slots.push(k);
+        }
+        Plan { units, recorded, buffer: Vec::new(), snapshot: vec![0.0; self.connections.len()] }
+    }
+
+    /// Sets every unit's inputs for time t, unit by unit in the plan's order, so a
+    /// unit's feedthrough outputs are read only after its own inputs are set. One
+    /// fmi2GetReal per source unit and one fmi2SetReal per unit.
+    fn propagate(&mut self, plan: &mut Plan, t: f64) -> Result<()> {
+        if self.jacobi {
+            // Every source value before any input is set.
+            for p in &plan.units {
+                for g in &p.sources {
+                    plan.buffer.resize(g.vrs.len(), 0.0);
+                    self.instance(g.unit).get_real(&g.vrs, &mut plan.buffer)?;
+                    for (&k, &x) in g.connections.iter().zip(&plan.buffer) {
+                        plan.snapshot[k] = x;
+                    }
+                }
+            }
+        }
+        for p in &mut plan.units {
+            for g in &p.sources {
+                if self.jacobi {
+                    for (&slot, &k) in g.slots.iter().zip(&g.connections) {
+                        p.values[slot] = plan.snapshot[k];
+                    }
+                } else {
+                    plan.buffer.resize(g.vrs.len(), 0.0);
+                    self.instance(g.unit).get_real(&g.vrs, &mut plan.buffer)?;
+                    for (&slot, &x) in g.slots.iter().zip(&plan.buffer) {
+                        p.values[slot] = x;
+                    }
+                }
+            }
+            for &(k, slot) in &p.external {
+                let input = &mut self.inputs[k];
                 let value =
-                    self.inputs[k].signal.at(t).map_err(|e| Error::new(format!("input {name} at t = {t}: {e}")))?;
+                    input.signal.at(t).map_err(|e| Error::new(format!("input {} at t = {t}: {e}", input.to.name)))?;
                 if !value.is_finite() {
-                    return Err(Error::new(format!("input {name} at t = {t} is {value}")));
+                    return Err(Error::new(format!("input {} at t = {t} is {value}", input.to.name)));
                 }
-                let to = self.inputs[k].to.vr;
-                self.instance(unit).set_real(&[to], &[value])?;
+                p.values[slot] = value;
+            }
+            if !p.set_vrs.is_empty() {
+                let unit = p.unit;
+                self.instance(unit).set_real(&p.set_vrs, &p.values)?;
             }
         }
         Ok(())
     }
 
-    fn record_row(&mut self, trial: &mut Trial, t: f64) -> Result<()> {
+    fn record_row(&mut self, plan: &mut Plan, trial: &mut Trial, t: f64) -> Result<()> {
         trial.time.push(t);
+        for g in &plan.recorded {
+            plan.buffer.resize(g.vrs.len(), 0.0);
+            self.instance(g.unit).get_real(&g.vrs, &mut plan.buffer)?;
+            for (&k, &x) in g.slots.iter().zip(&plan.buffer) {
+                trial.columns[k].push(x);
+            }
+        }
         for k in 0..self.recorded.len() {
-            let v = self.recorded[k].clone();
-            let x = self.read(&v)?;
-            trial.columns[k].push(x);
+            if self.recorded[k].ty != Type::Real {
+                let v = self.recorded[k].clone();
+                let x = self.read(&v)?;
+                trial.columns[k].push(x);
+            }
         }
         Ok(())
     }
@@ -507,8 +591,9 @@ impl System {
     }
 
     fn simulate(&mut self, order: &[usize]) -> Result<Trial> {
+        let mut plan = self.plan(order);
         self.prepare()?;
-        self.propagate(order, self.start)?;
+        self.propagate(&mut plan, self.start)?;
         for &u in order {
             self.instance(u).exit_initialization_mode()?;
         }
@@ -517,8 +602,8 @@ impl System {
             time: Vec::new(),
             columns: vec![Vec::new(); self.recorded.len()],
         };
-        self.propagate(order, self.start)?;
-        self.record_row(&mut trial, self.start)?;
+        self.propagate(&mut plan, self.start)?;
+        self.record_row(&mut plan, &mut trial, self.start)?;
         let steps = ((self.stop - self.start) / self.step).round() as usize;
         for i in 0..steps {
             let t = self.start + i as f64 * self.step;
@@ -527,9 +612,9 @@ impl System {
                 self.instance(u).do_step(t, h)?;
             }
             let next = if i + 1 == steps { self.stop } else { self.start + (i + 1) as f64 * self.step };
-            self.propagate(order, next)?;
+            self.propagate(&mut plan, next)?;
             if (i + 1) % self.decimation == 0 || i + 1 == steps {
-                self.record_row(&mut trial, next)?;
+                self.record_row(&mut plan, &mut trial, next)?;
             }
             if let Some(p) = self.progress.as_mut() {
                 p(i + 1, steps);
