@@ -4,11 +4,9 @@
 
 use ailc_controller::Controller;
 use cosim::script::{run_file, Output};
-use fmi2_import::instance::Instance;
 use fmu_testkit::pack_built;
 use rigid_flex_manipulator::Plant;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 struct Scratch {
     dir: PathBuf,
@@ -47,15 +45,6 @@ impl Drop for Scratch {
 const H: f64 = 2.5e-4;
 const STOP: f64 = 0.25;
 
-fn disturbance(i: usize, t: f64) -> f64 {
-    use std::f64::consts::PI;
-    [
-        0.24 * (0.3 * (PI * t).sin()) + (5.0 * PI * t).cos(),
-        0.32 * (0.5 * (PI * t).sin()) + (2.0 * PI * t).cos(),
-        0.28 * (0.3 * (PI * t).sin()) + (4.0 * PI * t).cos(),
-    ][i]
-}
-
 const CLOSED_LOOP: &str = r#"
 local sys = cosim.system{ start = 0, stop = 0.25, step = 2.5e-4 }
 sys:add("plant", "PLANT")
@@ -82,81 +71,11 @@ fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     (header, rows)
 }
 
-/// The same trials as CLOSED_LOOP, as a plain loop of FMI calls.
-fn plain_loop(s: &Scratch, memory: &Path) -> Vec<Vec<Vec<f64>>> {
-    let plant_fmu = fmi2_import::Fmu::open(&s.plant).unwrap();
-    let ctrl_fmu = fmi2_import::Fmu::open(&s.ctrl).unwrap();
-    let vr = |md: &fmi2_import::description::ModelDescription, n: &str| md.variable(n).unwrap().value_reference;
-    let (pm, cm) = (&plant_fmu.description, &ctrl_fmu.description);
-    let mut plant =
-        Instance::instantiate(Arc::clone(&plant_fmu.binary), "plant", &pm.guid, None, false, false).unwrap();
-    let mut ctrl = Instance::instantiate(Arc::clone(&ctrl_fmu.binary), "ctrl", &cm.guid, None, false, false).unwrap();
-    let measured: Vec<u32> =
-        ["theta1", "theta2", "theta3", "dtheta1", "dtheta2", "dtheta3"].iter().map(|n| vr(pm, n)).collect();
-    let ctrl_in: Vec<u32> =
-        ["theta1", "theta2", "theta3", "dtheta1", "dtheta2", "dtheta3"].iter().map(|n| vr(cm, n)).collect();
-    let tau_out: Vec<u32> = ["tau1", "tau2", "tau3"].iter().map(|n| vr(cm, n)).collect();
-    let tau_in: Vec<u32> = ["tau1", "tau2", "tau3"].iter().map(|n| vr(pm, n)).collect();
-    let d_in: Vec<u32> = ["d1", "d2", "d3"].iter().map(|n| vr(pm, n)).collect();
-    let rec_plant: Vec<u32> = ["theta1", "theta2", "theta3", "w_tip"].iter().map(|n| vr(pm, n)).collect();
-    let tau_sat = [vr(pm, "tau_sat1")];
-    let mut trials = Vec::new();
-    for k in 0..2 {
-        if k > 0 {
-            plant.reset().unwrap();
-            ctrl.reset().unwrap();
-        }
-        plant.set_boolean(&[vr(pm, "saturation")], &[false]).unwrap();
-        ctrl.set_string(&[vr(cm, "memory_file")], &[memory.to_str().unwrap()]).unwrap();
-        for inst in [&mut plant, &mut ctrl] {
-            inst.setup_experiment(None, 0.0, Some(STOP)).unwrap();
-            inst.enter_initialization_mode().unwrap();
-        }
-        let mut y = vec![0.0; 6];
-        let mut tau = vec![0.0; 3];
-        let exchange = |t: f64, plant: &mut Instance, ctrl: &mut Instance, y: &mut Vec<f64>, tau: &mut Vec<f64>| {
-            plant.get_real(&measured, y).unwrap();
-            ctrl.set_real(&ctrl_in, y).unwrap();
-            ctrl.get_real(&tau_out, tau).unwrap();
-            plant.set_real(&tau_in, tau).unwrap();
-            plant.set_real(&d_in, &[disturbance(0, t), disturbance(1, t), disturbance(2, t)]).unwrap();
-        };
-        exchange(0.0, &mut plant, &mut ctrl, &mut y, &mut tau);
-        ctrl.exit_initialization_mode().unwrap();
-        plant.exit_initialization_mode().unwrap();
-        let mut rows = Vec::new();
-        let steps = (STOP / H).round() as usize;
-        for i in 0..=steps {
-            let t = if i == steps { STOP } else { i as f64 * H };
-            if i > 0 {
-                let t0 = (i - 1) as f64 * H;
-                let h = if i == steps { STOP - t0 } else { H };
-                ctrl.do_step(t0, h).unwrap();
-                plant.do_step(t0, h).unwrap();
-            }
-            exchange(t, &mut plant, &mut ctrl, &mut y, &mut tau);
-            let mut row = vec![t];
-            let mut p = vec![0.0; 4];
-            plant.get_real(&rec_plant, &mut p).unwrap();
-            row.extend(p);
-            row.extend(tau.iter());
-            let mut sat = [0.0];
-            plant.get_real(&tau_sat, &mut sat).unwrap();
-            row.push(sat[0]);
-            rows.push(row);
-        }
-        ctrl.terminate().unwrap();
-        plant.terminate().unwrap();
-        trials.push(rows);
-    }
-    trials
-}
-
 #[test]
 fn closed_loop_equals_a_plain_loop_of_the_same_calls_trial_by_trial() {
     let s = Scratch::new("equal");
     let out = s.run("loop.lua", CLOSED_LOOP).unwrap();
-    let reference = plain_loop(&s, &s.dir.join("plain-memory.csv"));
+    let reference = fmu_testkit::paper_loop(&s.plant, &s.ctrl, 2, STOP, H, &s.dir.join("plain-memory.csv"));
     for k in 0..2 {
         let (header, rows) = read_csv(&out.join(format!("trial{}.csv", k + 1)));
         assert_eq!(header[0], "time");

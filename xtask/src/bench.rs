@@ -1,6 +1,10 @@
-//! Plant benchmark through its C ABI: 10 s simulated at h = 0.25 ms and 1 ms for
-//! n_modes 1..10, printing wall time, real-time factor, cost per communication step
-//! and the tip-deflection error against a converged run (12 modes, tolerance 1e-12).
+//! Benchmarks, printing figures (not timed tests):
+//! - the plant through its C ABI: 10 s simulated at h = 0.25 ms and 1 ms for n_modes
+//!   1..10: wall time, real-time factor, cost per communication step and the
+//!   tip-deflection error against a converged run (12 modes, tolerance 1e-12);
+//! - the paper campaign through `cosim` against the same FMI calls in a plain Rust loop
+//!   and in a Python fmpy loop, in one run: per-trial times, their ratios, and the
+//!   master's own time per communication step and connection.
 //! `--quick` runs 1 s for two resolutions so CI keeps the code working;
 //! `--tolerance X` sets the integrator's tolerance instead of the default.
 
@@ -65,7 +69,12 @@ pub fn run(args: &[String]) -> Result<(), String> {
     if !library.exists() {
         crate::run(&crate::cargo(), &["build", "--release", "-p", "rigid-flex-manipulator"])?;
     }
-    let fmu = Fmu::load(&library).map_err(|e| e.to_string())?;
+    plant_table(&library, quick, tolerance)?;
+    campaign(quick)
+}
+
+fn plant_table(library: &std::path::Path, quick: bool, tolerance: Option<f64>) -> Result<(), String> {
+    let fmu = Fmu::load(library).map_err(|e| e.to_string())?;
     let duration = if quick { 1.0 } else { 10.0 };
     let resolutions: Vec<i32> = if quick { vec![1, 4] } else { (1..=10).collect() };
     let shown = tolerance.map_or("default".to_string(), |t| format!("{t:e}"));
@@ -92,5 +101,77 @@ pub fn run(args: &[String]) -> Result<(), String> {
             );
         }
     }
+    Ok(())
+}
+
+/// Seconds taken by `f`.
+fn timed<T>(f: impl FnOnce() -> Result<T, String>) -> Result<(T, f64), String> {
+    let start = Instant::now();
+    let value = f()?;
+    Ok((value, start.elapsed().as_secs_f64()))
+}
+
+/// The paper campaign three ways, in one run.
+fn campaign(quick: bool) -> Result<(), String> {
+    let (trials, stop, h) = if quick { (1usize, 1.0, 2.5e-4) } else { (15, 10.0, 2.5e-4) };
+    let root = crate::root();
+    let fmus = root.join("target/fmu");
+    let (plant, ctrl) = (fmus.join("RigidFlexManipulator3D.fmu"), fmus.join("AILCController.fmu"));
+    if !plant.exists() || !ctrl.exists() {
+        crate::package::build_fmus()?;
+    }
+    crate::run(&crate::cargo(), &["build", "--release", "-p", "cosim"])?;
+    let scratch = root.join("target/bench");
+    std::fs::create_dir_all(&scratch).map_err(|e| e.to_string())?;
+    let (trials_s, stop_s) = (trials.to_string(), stop.to_string());
+    // cosim runs the PD baseline and then the AILC trials: trials + 1 in all.
+    let (_, cosim_s) = timed(|| {
+        let status = std::process::Command::new(root.join("target/release/cosim"))
+            .args(["--output", scratch.join("cosim").to_str().unwrap(), "examples/paper.lua", &trials_s, &stop_s])
+            .current_dir(&root)
+            .env("COSIM_FMU_DIR", &fmus)
+            .stdout(std::process::Stdio::null())
+            .status()
+            .map_err(|e| e.to_string())?;
+        status.success().then_some(()).ok_or("cosim failed".to_string())
+    })?;
+    let memory = scratch.join("plain-memory.csv");
+    let _ = std::fs::remove_file(&memory);
+    let (_, plain_s) = timed(|| Ok(fmu_testkit::paper_loop(&plant, &ctrl, trials, stop, h, &memory)))?;
+    let python = crate::venv_python()?;
+    let fmpy_memory = scratch.join("fmpy-memory.csv");
+    let _ = std::fs::remove_file(&fmpy_memory);
+    let code = format!(
+        "import sys, time; sys.path.insert(0, 'tests/python'); import test_fmus as t; s = time.perf_counter(); \
+         t.fmpy_campaign({trials}, {stop}, {h}, {:?}); print(time.perf_counter() - s)",
+        fmpy_memory.display().to_string()
+    );
+    let out = std::process::Command::new(&python)
+        .args(["-c", &code])
+        .current_dir(&root)
+        .env("COSIM_FMU_DIR", &fmus)
+        .output()
+        .map_err(|e| e.to_string())?;
+    if !out.status.success() {
+        return Err(format!("fmpy loop failed: {}", String::from_utf8_lossy(&out.stderr)));
+    }
+    let fmpy_s: f64 = String::from_utf8_lossy(&out.stdout).trim().parse().map_err(|e| format!("fmpy timing: {e}"))?;
+    let steps = (stop / h).round();
+    let (cosim_trial, plain_trial, fmpy_trial) =
+        (cosim_s / (trials + 1) as f64, plain_s / trials as f64, fmpy_s / trials as f64);
+    // 9 connections and 3 external inputs per communication point.
+    let connections = 12.0;
+    println!();
+    println!(
+        "Paper campaign, {trials} AILC trials x {stop} s, h = {h} s, both FMUs (cosim adds the PD baseline trial)"
+    );
+    println!("{:<34} {:>12} {:>14}", "driver", "s per trial", "vs cosim");
+    println!("{:<34} {:>12.3} {:>14}", "cosim examples/paper.lua", cosim_trial, "1");
+    println!("{:<34} {:>12.3} {:>13.2}x", "plain Rust loop, same FMI calls", plain_trial, plain_trial / cosim_trial);
+    println!("{:<34} {:>12.3} {:>13.1}x", "Python fmpy loop, same FMI calls", fmpy_trial, fmpy_trial / cosim_trial);
+    println!(
+        "master overhead: (cosim - plain loop) / steps / connections = {:.0} ns per connection per step",
+        ((cosim_trial - plain_trial) / steps / connections * 1e9).max(0.0)
+    );
     Ok(())
 }

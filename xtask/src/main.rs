@@ -72,7 +72,7 @@ fn test() -> Result<(), String> {
 /// The Python packages of the fmpy suite; the venv is created when missing.
 const PYTHON_PACKAGES: &[&str] = &["fmpy>=0.3.20,<0.4", "pytest>=7"];
 
-fn venv_python() -> Result<PathBuf, String> {
+pub fn venv_python() -> Result<PathBuf, String> {
     let venv = root().join(".venv");
     let python = venv.join("bin/python");
     if !python.exists() {

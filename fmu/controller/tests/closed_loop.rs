@@ -30,16 +30,6 @@ fn reference(t: f64) -> ([f64; 3], [f64; 3]) {
     (TARGET.map(|x| x * shape), TARGET.map(|x| x * rate))
 }
 
-/// The paper's disturbances (Section 4).
-fn disturbances(t: f64) -> [f64; 3] {
-    use std::f64::consts::PI;
-    [
-        0.24 * (0.3 * (PI * t).sin()) + (5.0 * PI * t).cos(),
-        0.32 * (0.5 * (PI * t).sin()) + (2.0 * PI * t).cos(),
-        0.28 * (0.3 * (PI * t).sin()) + (4.0 * PI * t).cos(),
-    ]
-}
-
 struct Loop<'a> {
     plant: Instance<'a>,
     ctrl: Instance<'a>,
@@ -106,7 +96,7 @@ impl Loop<'_> {
             u.extend(qd_dot);
             ok(ctrl.set_real(&ctrl_in, &u), ctrl, "controller inputs");
             let tau = ctrl.get_real(&command).unwrap();
-            let d = disturbances(t);
+            let d = [0, 1, 2].map(|i| fmu_testkit::disturbance(i, t));
             ok(plant.set_real(&plant_in, &[tau[0], tau[1], tau[2], d[0], d[1], d[2]]), plant, "plant inputs");
             ok(ctrl.do_step(t, H), ctrl, "controller step");
             ok(plant.do_step(t, H), plant, "plant step");

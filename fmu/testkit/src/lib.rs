@@ -7,10 +7,12 @@ pub mod conformance;
 use fmi2_export::types::*;
 pub use fmi2_import::binary::Binary as Fmu;
 use fmi2_import::binary::CallbackFunctions;
+use fmi2_import::instance::Instance as ImportedInstance;
 pub use fmi2_import::instance::LogRecord;
 use std::ffi::CString;
 use std::os::raw::{c_char, c_int};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// A status code from an FMU as the export layer's enum (the codes are the
 /// standard's, so an unknown one is a test failure).
@@ -330,4 +332,98 @@ pub fn pack_built<M: fmi2_export::Model>(crate_name: &str, dir: &std::path::Path
     write_fmu(&path, identifier, &fmi2_export::xml::model_description::<M>(), &binary, "<p>test build</p>")
         .expect("packs");
     path
+}
+
+/// The paper's disturbances d1..d3 (Section 4).
+pub fn disturbance(i: usize, t: f64) -> f64 {
+    use std::f64::consts::PI;
+    [
+        0.24 * (0.3 * (PI * t).sin()) + (5.0 * PI * t).cos(),
+        0.32 * (0.5 * (PI * t).sin()) + (2.0 * PI * t).cos(),
+        0.28 * (0.3 * (PI * t).sin()) + (4.0 * PI * t).cos(),
+    ][i]
+}
+
+/// The paper's closed loop (as cosim runs it, without decimation) as a plain loop of
+/// FMI calls through the importer: per trial and step a row of time, plant θ1..3 and
+/// w_tip, controller τ1..3 and the plant's tau_sat1.
+pub fn paper_loop(
+    plant_fmu: &Path,
+    ctrl_fmu: &Path,
+    trials: usize,
+    stop: f64,
+    step: f64,
+    memory: &Path,
+) -> Vec<Vec<Vec<f64>>> {
+    let plant_fmu = fmi2_import::Fmu::open(plant_fmu).unwrap();
+    let ctrl_fmu = fmi2_import::Fmu::open(ctrl_fmu).unwrap();
+    let vr = |md: &fmi2_import::description::ModelDescription, n: &str| md.variable(n).unwrap().value_reference;
+    let (pm, cm) = (&plant_fmu.description, &ctrl_fmu.description);
+    let mut plant =
+        ImportedInstance::instantiate(Arc::clone(&plant_fmu.binary), "plant", &pm.guid, None, false, false).unwrap();
+    let mut ctrl =
+        ImportedInstance::instantiate(Arc::clone(&ctrl_fmu.binary), "ctrl", &cm.guid, None, false, false).unwrap();
+    let measured: Vec<u32> =
+        ["theta1", "theta2", "theta3", "dtheta1", "dtheta2", "dtheta3"].iter().map(|n| vr(pm, n)).collect();
+    let ctrl_in: Vec<u32> =
+        ["theta1", "theta2", "theta3", "dtheta1", "dtheta2", "dtheta3"].iter().map(|n| vr(cm, n)).collect();
+    let tau_out: Vec<u32> = ["tau1", "tau2", "tau3"].iter().map(|n| vr(cm, n)).collect();
+    let tau_in: Vec<u32> = ["tau1", "tau2", "tau3"].iter().map(|n| vr(pm, n)).collect();
+    let d_in: Vec<u32> = ["d1", "d2", "d3"].iter().map(|n| vr(pm, n)).collect();
+    let rec_plant: Vec<u32> = ["theta1", "theta2", "theta3", "w_tip"].iter().map(|n| vr(pm, n)).collect();
+    let tau_sat = [vr(pm, "tau_sat1")];
+    let mut results = Vec::new();
+    for k in 0..trials {
+        if k > 0 {
+            plant.reset().unwrap();
+            ctrl.reset().unwrap();
+        }
+        plant.set_boolean(&[vr(pm, "saturation")], &[false]).unwrap();
+        ctrl.set_string(&[vr(cm, "memory_file")], &[memory.to_str().unwrap()]).unwrap();
+        for inst in [&mut plant, &mut ctrl] {
+            inst.setup_experiment(None, 0.0, Some(stop)).unwrap();
+            inst.enter_initialization_mode().unwrap();
+        }
+        let mut y = vec![0.0; 6];
+        let mut tau = vec![0.0; 3];
+        let exchange = |t: f64,
+                        plant: &mut ImportedInstance,
+                        ctrl: &mut ImportedInstance,
+                        y: &mut Vec<f64>,
+                        tau: &mut Vec<f64>| {
+            plant.get_real(&measured, y).unwrap();
+            ctrl.set_real(&ctrl_in, y).unwrap();
+            ctrl.get_real(&tau_out, tau).unwrap();
+            plant.set_real(&tau_in, tau).unwrap();
+            plant.set_real(&d_in, &[disturbance(0, t), disturbance(1, t), disturbance(2, t)]).unwrap();
+        };
+        exchange(0.0, &mut plant, &mut ctrl, &mut y, &mut tau);
+        ctrl.exit_initialization_mode().unwrap();
+        plant.exit_initialization_mode().unwrap();
+        let mut rows = Vec::new();
+        let steps = (stop / step).round() as usize;
+        for i in 0..=steps {
+            let t = if i == steps { stop } else { i as f64 * step };
+            if i > 0 {
+                let t0 = (i - 1) as f64 * step;
+                let h = if i == steps { stop - t0 } else { step };
+                ctrl.do_step(t0, h).unwrap();
+                plant.do_step(t0, h).unwrap();
+            }
+            exchange(t, &mut plant, &mut ctrl, &mut y, &mut tau);
+            let mut row = vec![t];
+            let mut p = vec![0.0; 4];
+            plant.get_real(&rec_plant, &mut p).unwrap();
+            row.extend(p);
+            row.extend(tau.iter());
+            let mut sat = [0.0];
+            plant.get_real(&tau_sat, &mut sat).unwrap();
+            row.push(sat[0]);
+            rows.push(row);
+        }
+        ctrl.terminate().unwrap();
+        plant.terminate().unwrap();
+        results.push(rows);
+    }
+    results
 }
