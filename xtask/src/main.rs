@@ -70,7 +70,7 @@ fn test() -> Result<(), String> {
 }
 
 /// The Python packages of the fmpy suite; the venv is created when missing.
-const PYTHON_PACKAGES: &[&str] = &["fmpy>=0.3.20,<0.4", "pytest>=7"];
+const PYTHON_PACKAGES: &[&str] = &["fmpy>=0.3.20,<0.4", "pytest>=7", "pythonfmu>=0.6,<0.8"];
 
 pub fn venv_python() -> Result<PathBuf, String> {
     let venv = root().join(".venv");
@@ -79,7 +79,7 @@ pub fn venv_python() -> Result<PathBuf, String> {
         run("python3", &["-m", "venv", venv.to_str().unwrap()])?;
     }
     let python_str = python.to_str().unwrap();
-    let check = Command::new(&python).args(["-c", "import fmpy, pytest"]).output();
+    let check = Command::new(&python).args(["-c", "import fmpy, pytest, pythonfmu"]).output();
     if !check.is_ok_and(|o| o.status.success()) {
         let mut args = vec!["-m", "pip", "install", "--quiet", "--disable-pip-version-check"];
         args.extend_from_slice(PYTHON_PACKAGES);

@@ -1,0 +1,54 @@
+"""A foreign FMU, built here with pythonfmu (not by this project), runs in cosim and
+gives the same outputs as fmpy's simulate_fmu on the same FMU and step, to 1e-12."""
+
+import csv
+import os
+import shutil
+import subprocess
+import sys
+import sysconfig
+import tempfile
+
+import numpy as np
+from fmpy import simulate_fmu
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+COSIM = os.environ.get("COSIM_BIN", os.path.join(ROOT, "target", "release", "cosim"))
+
+SCRIPT = """
+local sys = cosim.system{ start = 0, stop = 2, step = 0.01 }
+sys:add("lag", arg[1])
+sys:set("lag.k", 3.0)
+sys:input("lag.u", { t = { 0, 1, 2 }, v = { 0, 1, 1 } })
+sys:record("lag.y")
+sys:run():csv("lag.csv")
+"""
+
+
+def build_lag(folder):
+    shutil.copy(os.path.join(HERE, "foreign", "Lag.py"), folder)
+    subprocess.run([sys.executable, "-m", "pythonfmu", "build", "-f", "Lag.py"], cwd=folder, check=True,
+                   stdout=subprocess.DEVNULL)
+    return os.path.join(folder, "Lag.fmu")
+
+
+def test_a_pythonfmu_fmu_gives_the_same_outputs_in_cosim_and_fmpy():
+    with tempfile.TemporaryDirectory() as folder:
+        fmu = build_lag(folder)
+        script = os.path.join(folder, "lag.lua")
+        with open(script, "w") as f:
+            f.write(SCRIPT)
+        # pythonfmu's binary expects the Python runtime in the host process, as in fmpy.
+        libpython = os.path.join(sysconfig.get_config_var("LIBDIR"), sysconfig.get_config_var("LDLIBRARY"))
+        env = dict(os.environ, LD_PRELOAD=libpython, PYTHONHOME=sysconfig.get_config_var("prefix"))
+        subprocess.run([COSIM, "--output", os.path.join(folder, "out"), script, fmu], check=True, env=env)
+        with open(os.path.join(folder, "out", "lag.csv")) as f:
+            ours = [(float(r["time"]), float(r["lag.y"])) for r in csv.DictReader(f)]
+        signals = np.array([(0.0, 0.0), (1.0, 1.0), (2.0, 1.0)], dtype=[("time", float), ("u", float)])
+        theirs = simulate_fmu(fmu, stop_time=2.0, step_size=0.01, output_interval=0.01, input=signals,
+                              start_values={"k": 3.0}, output=["y"])
+    assert len(ours) == len(theirs) == 201
+    for (t, y), row in zip(ours, theirs):
+        assert abs(t - row["time"]) < 1e-12 and abs(y - row["y"]) < 1e-12, (t, y, row)
+    assert ours[-1][1] > 2.5
