@@ -9,94 +9,34 @@
 --
 -- cosim examples/paper.lua [TRIALS] [T]        (defaults 15 and 10 s)
 
+local M = require("manipulator")
 local trials = tonumber(arg[1]) or 15
 local T = tonumber(arg[2]) or 10
 local h = 2.5e-4
-local fmus = (os.getenv("COSIM_FMU_DIR") or "target/fmu") .. "/"
-local target = { 0.1, 0.4, 0.0 }
-local pi = math.pi
-local disturbance = {
-  function(t) return 0.24 * (0.3 * math.sin(pi * t)) + math.cos(5 * pi * t) end,
-  function(t) return 0.32 * (0.5 * math.sin(pi * t)) + math.cos(2 * pi * t) end,
-  function(t) return 0.28 * (0.3 * math.sin(pi * t)) + math.cos(4 * pi * t) end,
-}
-local memory = cosim.output .. "/memory.csv"
-os.remove(memory)
-
--- Plant and controller in closed loop; the controller learns when `learning` is true.
-local function closed_loop(learning)
-  -- Recorded every 4th step (1 ms), which the figures and the table use.
-  local sys = cosim.system{ start = 0, stop = T, step = h, decimation = 4 }
-  sys:add("plant", fmus .. "RigidFlexManipulator3D.fmu")
-  sys:add("ctrl", fmus .. "AILCController.fmu")
-  sys:set{ ["plant.saturation"] = false, ["ctrl.learning"] = learning }
-  if learning then sys:set("ctrl.memory_file", memory) end
-  for i = 1, 3 do
-    sys:connect("plant.theta" .. i, "ctrl.theta" .. i)
-    sys:connect("plant.dtheta" .. i, "ctrl.dtheta" .. i)
-    sys:connect("ctrl.tau" .. i, "plant.tau" .. i)
-    sys:set("ctrl.theta_d" .. i, target[i])
-    sys:input("plant.d" .. i, disturbance[i])
-    sys:record("plant.theta" .. i, "ctrl.e" .. i, "ctrl.tau" .. i)
-  end
-  sys:record("plant.w_tip")
-  for k = 1, 10 do sys:record(string.format("plant.w_%02d", k)) end
-  return sys
-end
-
-local function stats(trial)
-  local row = { trial = trial }
-  for i = 1, 3 do
-    local e = trial:summary("ctrl.e" .. i)
-    row["max_e" .. i], row["rms_e" .. i], row["final_e" .. i] = e.max_abs, e.rms, math.abs(e.final)
-    row["max_tau" .. i] = trial:summary("ctrl.tau" .. i).max_abs
-  end
-  row.max_w_tip = trial:summary("plant.w_tip").max_abs
-  return row
-end
-
-local header = string.format("%-9s %10s %10s %10s  %10s %10s %10s  %10s %10s %10s  %10s  %8s %8s %8s",
-  "trial", "max|e1|", "max|e2|", "max|e3|", "rms e1", "rms e2", "rms e3", "|e1(T)|", "|e2(T)|", "|e3(T)|",
-  "max|w_tip|", "max|t01|", "max|t02|", "max|t03|")
-local function show(label, r)
-  print(string.format("%-9s %10.3e %10.3e %10.3e  %10.3e %10.3e %10.3e  %10.3e %10.3e %10.3e  %10.3e  %8.3f %8.3f %8.3f",
-    label, r.max_e1, r.max_e2, r.max_e3, r.rms_e1, r.rms_e2, r.rms_e3, r.final_e1, r.final_e2, r.final_e3,
-    r.max_w_tip, r.max_tau1, r.max_tau2, r.max_tau3))
-end
+local target = M.target
 
 print(string.format("Paper scenario: %d trials, T = %g s, h = %g s (output in %s)", trials, T, h, cosim.output))
-print(header)
-local baseline = closed_loop(false):run()
+M.print_header()
+local baseline = M.closed_loop{ T = T, h = h, learning = false }:run()
 baseline:csv("baseline.csv")
-local base = stats(baseline)
-show("PD", base)
+local base = M.stats(baseline)
+M.print_row("PD", base)
 
-local ailc = closed_loop(true)
-local rows, kept = {}, {}
+local ailc = M.closed_loop{ T = T, h = h, learning = true, memory = cosim.output .. "/memory.csv" }
+local rows, kept, labelled = {}, {}, { { label = 0, row = base } }
 local middle = math.max(1, (trials + 1) // 2)
 for k = 1, trials do
   local trial = ailc:run()
-  rows[k] = stats(trial)
-  show(tostring(k), rows[k])
+  rows[k] = M.stats(trial)
+  labelled[#labelled + 1] = { label = k, row = rows[k] }
+  M.print_row(tostring(k), rows[k])
   if k == 1 or k == middle or k == trials then
     kept[k] = trial
     trial:csv(string.format("trial%02d.csv", k))
   end
 end
-
 -- summary.csv: one row per trial, the baseline as trial 0.
-local f = assert(io.open(cosim.output .. "/summary.csv", "w"))
-local columns = { "max_e1", "max_e2", "max_e3", "rms_e1", "rms_e2", "rms_e3", "final_e1", "final_e2", "final_e3",
-  "max_w_tip", "max_tau1", "max_tau2", "max_tau3" }
-f:write("trial," .. table.concat(columns, ",") .. "\n")
-local function line(k, r)
-  local v = {}
-  for _, c in ipairs(columns) do v[#v + 1] = string.format("%.17g", r[c]) end
-  f:write(k .. "," .. table.concat(v, ",") .. "\n")
-end
-line(0, base)
-for k = 1, trials do line(k, rows[k]) end
-f:close()
+M.write_summary("summary.csv", labelled)
 
 -- Figures 2-4: θi against θid without learning; 5-7: with AILC, first, middle, last trial.
 local time = baseline:column("time")
@@ -133,16 +73,10 @@ cosim.heatmap{ file = "fig9_deflection_with_ailc.svg", title = string.format("Fi
   xlabel = "t (s)", ylabel = "x (m)", label = "w (m)", x = time, y = positions, z = deflection(kept[trials]) }
 
 -- Per-trial error norms on a log axis, the PD baseline dashed.
-local k_axis, norms = {}, { {}, {}, {}, {} }
-for k = 1, trials do
-  k_axis[k] = k
-  for i = 1, 3 do norms[i][k] = rows[k]["rms_e" .. i] end
-  norms[4][k] = rows[k].max_w_tip
-end
-local function flat(v) local c = {} for k = 1, trials do c[k] = v end return c end
-cosim.plot{ file = "errors_per_trial.svg", title = "Error norms per trial (AILC); PD baseline dashed",
-  xlabel = "trial", ylabel = "RMS e_i (rad), max |w_tip| (m)", log = true,
-  series = { { name = "RMS e1", x = k_axis, y = norms[1] }, { name = "RMS e2", x = k_axis, y = norms[2] },
-             { name = "RMS e3", x = k_axis, y = norms[3] }, { name = "max |w_tip|", x = k_axis, y = norms[4] },
-             { name = "PD RMS e2", x = k_axis, y = flat(base.rms_e2), dashed = true } } }
+local flat = {}
+for k = 1, trials do flat[k] = base.rms_e2 end
+local k_axis = {}
+for k = 1, trials do k_axis[k] = k end
+M.plot_norms("errors_per_trial.svg", "Error norms per trial (AILC); PD baseline dashed", rows,
+  { { name = "PD RMS e2", x = k_axis, y = flat, dashed = true } })
 print("wrote " .. cosim.output .. "/summary.csv, trial CSVs and figures")

@@ -264,6 +264,12 @@ pub fn run_file(script: &Path, output: Output, args: &[String]) -> Result<(), St
     std::fs::create_dir_all(&output.dir).map_err(|e| format!("{}: {e}", output.dir.display()))?;
     let lua = Lua::new();
     register(&lua, output, args).map_err(|e| e.to_string())?;
+    // `require` finds modules beside the script and in its lib/ folder.
+    let dir = script.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let package: Table = lua.globals().get("package").map_err(|e| e.to_string())?;
+    let path: String = package.get("path").map_err(|e| e.to_string())?;
+    let here = dir.display();
+    package.set("path", format!("{here}/?.lua;{here}/lib/?.lua;{path}")).map_err(|e| e.to_string())?;
     lua.load(&code).set_name(format!("@{}", script.display())).exec().map_err(|e| e.to_string())
 }
 

@@ -107,7 +107,14 @@ fn fmpy_suite() -> Result<(), String> {
 }
 
 /// Every example script with the arguments of its short mode.
-const EXAMPLES: &[(&str, &[&str])] = &[("examples/paper.lua", &["2", "0.5"])];
+const EXAMPLES: &[(&str, &[&str])] = &[
+    ("examples/paper.lua", &["2", "0.5"]),
+    ("examples/smooth.lua", &["2", "0.5"]),
+    ("examples/gravity.lua", &["2", "0.5"]),
+    ("examples/saturation.lua", &["2", "0.5"]),
+    ("examples/robust.lua", &["3", "0.3"]),
+    ("examples/sweep.lua", &["0.1"]),
+];
 
 /// Builds the FMUs and the master, then runs `cosim` on a script with the packed FMUs.
 fn run_example(args: &[&str], output: &str) -> Result<(), String> {

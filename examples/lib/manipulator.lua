@@ -1,0 +1,122 @@
+-- The closed loop of the paper (plant RigidFlexManipulator3D, controller AILCController)
+-- shared by the example scenarios: references, disturbances, the system, statistics.
+
+local M = {}
+
+M.fmus = (os.getenv("COSIM_FMU_DIR") or "target/fmu") .. "/"
+M.target = { 0.1, 0.4, 0.0 }
+
+local pi = math.pi
+-- The paper's disturbances d1..d3 (Section 4).
+M.disturbance = {
+  function(t) return 0.24 * (0.3 * math.sin(pi * t)) + math.cos(5 * pi * t) end,
+  function(t) return 0.32 * (0.5 * math.sin(pi * t)) + math.cos(2 * pi * t) end,
+  function(t) return 0.28 * (0.3 * math.sin(pi * t)) + math.cos(4 * pi * t) end,
+}
+
+-- A quintic rise from 0 to `goal` over `rise` seconds, then hold: it starts at θ(0) = 0
+-- with zero rate, so assumption A4 holds. Returns angle and rate functions of time.
+function M.quintic(goal, rise)
+  local function s(t) return math.min(t / rise, 1.0) end
+  local angle = function(t)
+    local x = s(t)
+    return goal * (10 * x ^ 3 - 15 * x ^ 4 + 6 * x ^ 5)
+  end
+  local rate = function(t)
+    if t >= rise then return 0.0 end
+    local x = s(t)
+    return goal * (30 * x ^ 2 - 60 * x ^ 3 + 30 * x ^ 4) / rise
+  end
+  return angle, rate
+end
+
+-- The closed loop. Options: T, h, learning, memory (file), smooth (quintic reference
+-- rising over `rise` s instead of the constant target), decimation, and tables `plant`
+-- and `ctrl` of extra parameter values.
+function M.closed_loop(o)
+  local sys = cosim.system{ start = 0, stop = o.T, step = o.h or 2.5e-4, decimation = o.decimation or 4 }
+  sys:add("plant", M.fmus .. "RigidFlexManipulator3D.fmu")
+  sys:add("ctrl", M.fmus .. "AILCController.fmu")
+  sys:set{ ["plant.saturation"] = false, ["ctrl.learning"] = o.learning }
+  if o.learning and o.memory then
+    os.remove(o.memory)
+    sys:set("ctrl.memory_file", o.memory)
+  end
+  for name, value in pairs(o.plant or {}) do sys:set("plant." .. name, value) end
+  for name, value in pairs(o.ctrl or {}) do sys:set("ctrl." .. name, value) end
+  for i = 1, 3 do
+    sys:connect("plant.theta" .. i, "ctrl.theta" .. i)
+    sys:connect("plant.dtheta" .. i, "ctrl.dtheta" .. i)
+    sys:connect("ctrl.tau" .. i, "plant.tau" .. i)
+    if o.smooth then
+      local angle, rate = M.quintic(M.target[i], o.rise or 2.0)
+      sys:input("ctrl.theta_d" .. i, angle)
+      sys:input("ctrl.dtheta_d" .. i, rate)
+    else
+      sys:set("ctrl.theta_d" .. i, M.target[i])
+    end
+    sys:input("plant.d" .. i, M.disturbance[i])
+    sys:record("plant.theta" .. i, "ctrl.e" .. i, "ctrl.tau" .. i, "plant.tau_sat" .. i)
+  end
+  sys:record("plant.w_tip")
+  for k = 1, 10 do sys:record(string.format("plant.w_%02d", k)) end
+  return sys
+end
+
+-- Per-trial figures: max |e_i|, RMS e_i, |e_i(T)|, max |w_tip|, max |τ0i| (before
+-- saturation), max |τ̄0i| (after).
+function M.stats(trial)
+  local row = {}
+  for i = 1, 3 do
+    local e = trial:summary("ctrl.e" .. i)
+    row["max_e" .. i], row["rms_e" .. i], row["final_e" .. i] = e.max_abs, e.rms, math.abs(e.final)
+    row["max_tau" .. i] = trial:summary("ctrl.tau" .. i).max_abs
+    row["max_tau_sat" .. i] = trial:summary("plant.tau_sat" .. i).max_abs
+  end
+  row.max_w_tip = trial:summary("plant.w_tip").max_abs
+  return row
+end
+
+M.columns = { "max_e1", "max_e2", "max_e3", "rms_e1", "rms_e2", "rms_e3", "final_e1", "final_e2", "final_e3",
+  "max_w_tip", "max_tau1", "max_tau2", "max_tau3" }
+
+function M.print_header()
+  print(string.format("%-9s %10s %10s %10s  %10s %10s %10s  %10s %10s %10s  %10s  %8s %8s %8s",
+    "trial", "max|e1|", "max|e2|", "max|e3|", "rms e1", "rms e2", "rms e3", "|e1(T)|", "|e2(T)|", "|e3(T)|",
+    "max|w_tip|", "max|t01|", "max|t02|", "max|t03|"))
+end
+
+function M.print_row(label, r)
+  print(string.format("%-9s %10.3e %10.3e %10.3e  %10.3e %10.3e %10.3e  %10.3e %10.3e %10.3e  %10.3e  %8.3f %8.3f %8.3f",
+    label, r.max_e1, r.max_e2, r.max_e3, r.rms_e1, r.rms_e2, r.rms_e3, r.final_e1, r.final_e2, r.final_e3,
+    r.max_w_tip, r.max_tau1, r.max_tau2, r.max_tau3))
+end
+
+-- summary.csv under the output folder: one row per labelled trial.
+function M.write_summary(file, labelled)
+  local f = assert(io.open(cosim.output .. "/" .. file, "w"))
+  f:write("trial," .. table.concat(M.columns, ",") .. "\n")
+  for _, entry in ipairs(labelled) do
+    local v = {}
+    for _, c in ipairs(M.columns) do v[#v + 1] = string.format("%.17g", entry.row[c]) end
+    f:write(entry.label .. "," .. table.concat(v, ",") .. "\n")
+  end
+  f:close()
+end
+
+-- Error norms per trial on a log axis.
+function M.plot_norms(file, title, rows, extra)
+  local k_axis, norms = {}, { {}, {}, {}, {} }
+  for k, r in ipairs(rows) do
+    k_axis[k] = k
+    for i = 1, 3 do norms[i][k] = r["rms_e" .. i] end
+    norms[4][k] = r.max_w_tip
+  end
+  local series = { { name = "RMS e1", x = k_axis, y = norms[1] }, { name = "RMS e2", x = k_axis, y = norms[2] },
+    { name = "RMS e3", x = k_axis, y = norms[3] }, { name = "max |w_tip|", x = k_axis, y = norms[4] } }
+  for _, s in ipairs(extra or {}) do series[#series + 1] = s end
+  cosim.plot{ file = file, title = title, xlabel = "trial", ylabel = "RMS e_i (rad), max |w_tip| (m)", log = true,
+    series = series }
+end
+
+return M
