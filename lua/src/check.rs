@@ -1,0 +1,922 @@
+//! `cosim check FMU`: a runtime compliance checker for any FMI 2.0 Co-Simulation FMU.
+//!
+//! Static checks (archive, modelDescription, exported functions) run in this process;
+//! every runtime scenario runs in a child process (`cosim __check-scenario NAME FMU`),
+//! so a crash, abort, hang or exit becomes a failure naming the signal and the last
+//! FMI call, and never takes the checker down. Each finding names the part of the
+//! standard it checks; findings that are policy beyond the standard are marked and
+//! can be switched off with `--no-policy`.
+
+use fmi2_import::binary::{Binary, CallbackFunctions, Status};
+use fmi2_import::description::{Causality, ModelDescription, Type, Value, Variability};
+use fmi2_import::instance::{Callbacks, Instance};
+use fmi2_import::{archive, Fmu};
+use std::ffi::CString;
+use std::io::{BufRead, BufReader, Write};
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Outcome {
+    Pass,
+    Fail,
+    Skip,
+}
+
+#[derive(Debug, Clone)]
+pub struct Finding {
+    pub id: String,
+    pub section: String,
+    pub outcome: Outcome,
+    pub policy: bool,
+    pub detail: String,
+}
+
+/// What a child reports: `CALL name` before each FMI call, `RESULT outcome|policy|id|section|detail`.
+fn report(id: &str, section: &str, outcome: Outcome, policy: bool, detail: &str) {
+    let o = match outcome {
+        Outcome::Pass => "PASS",
+        Outcome::Fail => "FAIL",
+        Outcome::Skip => "SKIP",
+    };
+    println!("RESULT\t{o}\t{}\t{id}\t{section}\t{}", policy as u8, detail.replace(['\t', '\n'], " "));
+    let _ = std::io::stdout().flush();
+}
+
+fn calling(name: &str) {
+    println!("CALL\t{name}");
+    let _ = std::io::stdout().flush();
+}
+
+const SCENARIOS: &[&str] = &[
+    "platform",
+    "normal_run",
+    "reset",
+    "interleaved",
+    "instantiate_free_cycles",
+    "fmu_state",
+    "calling_sequence",
+    "invalid_arguments",
+    "instantiation",
+    "logging",
+    "nan_inputs",
+    "out_of_range",
+];
+
+/// Seconds a scenario may take before it counts as hung.
+const SCENARIO_TIMEOUT: Duration = Duration::from_secs(60);
+
+pub struct Options {
+    pub policy: bool,
+}
+
+/// Runs every check on one FMU.
+pub fn check(path: &Path, options: &Options) -> Vec<Finding> {
+    let mut findings = Vec::new();
+    let mut add = |id: &str, section: &str, outcome: Outcome, detail: String| {
+        findings.push(Finding { id: id.into(), section: section.into(), outcome, policy: false, detail })
+    };
+    let extracted = match archive::extract(path) {
+        Ok(e) => {
+            add("archive", "FMI 2.0 §2.3 (FMU distribution, zip)", Outcome::Pass, "extracts safely".into());
+            e
+        }
+        Err(e) => {
+            add("archive", "FMI 2.0 §2.3 (FMU distribution, zip)", Outcome::Fail, e.message);
+            return findings;
+        }
+    };
+    let md = match ModelDescription::read(&extracted.root().join("modelDescription.xml")) {
+        Ok(md) => {
+            add(
+                "model_description",
+                "FMI 2.0 §2.2 (modelDescription.xml rules)",
+                Outcome::Pass,
+                format!("{} variables", md.variables.len()),
+            );
+            md
+        }
+        Err(e) => {
+            add("model_description", "FMI 2.0 §2.2 (modelDescription.xml rules)", Outcome::Fail, e.message);
+            return findings;
+        }
+    };
+    let Some(cs) = md.co_simulation.clone() else {
+        add("co_simulation", "FMI 2.0 §4.3 (CoSimulation element)", Outcome::Fail, "no CoSimulation element".into());
+        return findings;
+    };
+    let library = extracted.root().join(format!("binaries/linux64/{}.so", cs.model_identifier));
+    if !library.is_file() {
+        add(
+            "binary",
+            "FMI 2.0 §2.3 (binaries/linux64/<modelIdentifier>.so)",
+            Outcome::Fail,
+            format!("binaries/linux64/{}.so is missing", cs.model_identifier),
+        );
+        return findings;
+    }
+    add("binary", "FMI 2.0 §2.3 (binaries/linux64/<modelIdentifier>.so)", Outcome::Pass, "present".into());
+    match Binary::missing_functions(&library) {
+        Ok(missing) if missing.is_empty() => add(
+            "exports",
+            "FMI 2.0 §2.1, §4.2 (all common and CS functions exported)",
+            Outcome::Pass,
+            "all 34 functions".into(),
+        ),
+        Ok(missing) => add(
+            "exports",
+            "FMI 2.0 §2.1, §4.2 (all common and CS functions exported)",
+            Outcome::Fail,
+            format!("missing: {}", missing.join(", ")),
+        ),
+        Err(e) => {
+            // Nothing can run without the library: one failure, not one per scenario.
+            add("exports", "FMI 2.0 §2.1, §4.2 (all common and CS functions exported)", Outcome::Fail, e.message);
+            return findings;
+        }
+    }
+    drop(extracted);
+    for scenario in SCENARIOS {
+        findings.extend(run_scenario(path, scenario));
+    }
+    if !options.policy {
+        for f in findings.iter_mut().filter(|f| f.policy) {
+            f.outcome = Outcome::Skip;
+            f.detail = format!("policy check switched off ({})", f.detail);
+        }
+    }
+    findings
+}
+
+/// Runs one scenario in a child process and collects its findings.
+fn run_scenario(path: &Path, scenario: &str) -> Vec<Finding> {
+    let exe = std::env::current_exe().expect("own executable");
+    let mut child = match Command::new(exe)
+        .args(["__check-scenario", scenario])
+        .arg(path)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+    {
+        Ok(c) => c,
+        Err(e) => return vec![failure(scenario, &format!("cannot start the scenario process: {e}"))],
+    };
+    let stdout = child.stdout.take().unwrap();
+    let (sender, receiver) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        for line in BufReader::new(stdout).lines().map_while(Result::ok) {
+            if sender.send(line).is_err() {
+                break;
+            }
+        }
+    });
+    let started = Instant::now();
+    let (mut findings, mut last_call) = (Vec::new(), String::from("(none)"));
+    loop {
+        match receiver.recv_timeout(Duration::from_millis(50)) {
+            Ok(line) => {
+                let parts: Vec<&str> = line.splitn(6, '\t').collect();
+                match parts.as_slice() {
+                    ["CALL", name] => last_call = name.to_string(),
+                    ["RESULT", o, policy, id, section, detail] => findings.push(Finding {
+                        id: id.to_string(),
+                        section: section.to_string(),
+                        outcome: match *o {
+                            "PASS" => Outcome::Pass,
+                            "SKIP" => Outcome::Skip,
+                            _ => Outcome::Fail,
+                        },
+                        policy: *policy == "1",
+                        detail: detail.to_string(),
+                    }),
+                    _ => {}
+                }
+            }
+            Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+                if started.elapsed() > SCENARIO_TIMEOUT {
+                    let _ = child.kill();
+                    let _ = child.wait();
+                    findings.push(failure(
+                        scenario,
+                        &format!("hung for {} s; last FMI call: {last_call}", SCENARIO_TIMEOUT.as_secs()),
+                    ));
+                    return findings;
+                }
+            }
+            Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => break,
+        }
+    }
+    let status = child.wait();
+    use std::os::unix::process::ExitStatusExt;
+    match status {
+        Ok(s) if s.success() => {}
+        Ok(s) => {
+            let how = match s.signal() {
+                Some(sig) => format!("killed by signal {sig} ({})", signal_name(sig)),
+                None => format!("exited with code {}", s.code().unwrap_or(-1)),
+            };
+            findings.push(failure(scenario, &format!("the FMU {how}; last FMI call: {last_call}")));
+        }
+        Err(e) => findings.push(failure(scenario, &format!("cannot wait for the scenario: {e}"))),
+    }
+    findings
+}
+
+fn signal_name(sig: i32) -> &'static str {
+    match sig {
+        libc::SIGSEGV => "SIGSEGV",
+        libc::SIGABRT => "SIGABRT",
+        libc::SIGBUS => "SIGBUS",
+        libc::SIGFPE => "SIGFPE",
+        libc::SIGILL => "SIGILL",
+        libc::SIGKILL => "SIGKILL",
+        _ => "signal",
+    }
+}
+
+fn failure(scenario: &str, detail: &str) -> Finding {
+    Finding {
+        id: scenario.into(),
+        section: "process isolation".into(),
+        outcome: Outcome::Fail,
+        policy: false,
+        detail: detail.into(),
+    }
+}
+
+// ------------------------------------------------------------------------------
+// The child side: one scenario, reporting findings on stdout.
+// ------------------------------------------------------------------------------
+
+struct Subject {
+    fmu: Fmu,
+    step: f64,
+    stop: f64,
+}
+
+impl Subject {
+    fn md(&self) -> &ModelDescription {
+        &self.fmu.description
+    }
+
+    fn instantiate(&self, name: &str) -> fmi2_import::Result<Instance> {
+        calling("fmi2Instantiate");
+        Instance::instantiate(Arc::clone(&self.fmu.binary), name, &self.md().guid, None, false, false)
+    }
+
+    /// Instantiated, set up, initialized.
+    fn ready(&self, name: &str) -> fmi2_import::Result<Instance> {
+        let mut inst = self.instantiate(name)?;
+        calling("fmi2SetupExperiment");
+        inst.setup_experiment(None, 0.0, None)?;
+        calling("fmi2EnterInitializationMode");
+        inst.enter_initialization_mode()?;
+        calling("fmi2ExitInitializationMode");
+        inst.exit_initialization_mode()?;
+        Ok(inst)
+    }
+
+    fn real_outputs(&self) -> Vec<u32> {
+        self.md()
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Output && v.ty == Type::Real)
+            .map(|v| v.value_reference)
+            .collect()
+    }
+
+    fn real_inputs(&self) -> Vec<(u32, String)> {
+        self.md()
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Input && v.ty == Type::Real)
+            .map(|v| (v.value_reference, v.name.clone()))
+            .collect()
+    }
+
+    /// `steps` steps, with Real inputs driven by a fixed small signal, returning the
+    /// Real outputs after each.
+    fn trajectory(&self, inst: &mut Instance, first: usize, steps: usize) -> fmi2_import::Result<Vec<Vec<f64>>> {
+        let outputs = self.real_outputs();
+        let inputs: Vec<u32> = self.real_inputs().iter().map(|(vr, _)| *vr).collect();
+        let mut rows = Vec::new();
+        for i in first..first + steps {
+            let t = i as f64 * self.step;
+            if !inputs.is_empty() {
+                let values: Vec<f64> = (0..inputs.len()).map(|k| 0.01 * ((k + 1) as f64 * t * 10.0).sin()).collect();
+                calling("fmi2SetReal");
+                inst.set_real(&inputs, &values)?;
+            }
+            calling("fmi2DoStep");
+            inst.do_step(t, self.step)?;
+            let mut row = vec![0.0; outputs.len()];
+            if !outputs.is_empty() {
+                calling("fmi2GetReal");
+                inst.get_real(&outputs, &mut row)?;
+            }
+            rows.push(row);
+        }
+        Ok(rows)
+    }
+}
+
+/// The entry point of `cosim __check-scenario NAME FMU`.
+pub fn child(scenario: &str, path: &Path) -> i32 {
+    let fmu = match Fmu::open(path) {
+        Ok(f) => f,
+        Err(e) => {
+            report(scenario, "loading", Outcome::Fail, false, &e.message);
+            return 0;
+        }
+    };
+    let de = fmu.description.default_experiment.clone().unwrap_or_default();
+    let step = de.step_size.filter(|s| *s > 0.0).unwrap_or(1e-3).min(0.01);
+    let stop = de.stop_time.unwrap_or(1.0);
+    let s = Subject { fmu, step, stop };
+    let result = match scenario {
+        "platform" => platform(&s),
+        "normal_run" => normal_run(&s),
+        "reset" => reset(&s),
+        "interleaved" => interleaved(&s),
+        "instantiate_free_cycles" => cycles(&s),
+        "fmu_state" => fmu_state(&s),
+        "calling_sequence" => calling_sequence(&s),
+        "invalid_arguments" => invalid_arguments(&s),
+        "instantiation" => instantiation(&s),
+        "logging" => logging(&s),
+        "nan_inputs" => nan_inputs(&s),
+        "out_of_range" => out_of_range(&s),
+        other => Err(fmi2_import::Error::new(format!("unknown scenario {other}"))),
+    };
+    if let Err(e) = result {
+        report(scenario, "scenario", Outcome::Fail, false, &e.message);
+    }
+    0
+}
+
+type Checked = fmi2_import::Result<()>;
+
+fn c_str(p: *const std::os::raw::c_char) -> String {
+    if p.is_null() {
+        "(NULL)".into()
+    } else {
+        unsafe { std::ffi::CStr::from_ptr(p) }.to_string_lossy().into_owned()
+    }
+}
+
+fn platform(s: &Subject) -> Checked {
+    let f = &s.fmu.binary.functions;
+    calling("fmi2GetTypesPlatform");
+    let platform = c_str(unsafe { (f.fmi2GetTypesPlatform)() });
+    calling("fmi2GetVersion");
+    let version = c_str(unsafe { (f.fmi2GetVersion)() });
+    let outcome = |ok: bool| if ok { Outcome::Pass } else { Outcome::Fail };
+    report(
+        "types_platform",
+        "FMI 2.0 §2.1.4 (fmi2GetTypesPlatform = \"default\")",
+        outcome(platform == "default"),
+        false,
+        &platform,
+    );
+    report("version", "FMI 2.0 §2.1.4 (fmi2GetVersion = \"2.0\")", outcome(version == "2.0"), false, &version);
+    Ok(())
+}
+
+fn same(a: &Value, b: &Value) -> bool {
+    match (a, b) {
+        (Value::Real(x), Value::Real(y)) => x == y || (x - y).abs() <= 1e-12 * x.abs().max(y.abs()),
+        _ => a == b,
+    }
+}
+
+fn normal_run(s: &Subject) -> Checked {
+    let mut inst = s.instantiate("normal")?;
+    calling("fmi2SetupExperiment");
+    inst.setup_experiment(None, 0.0, Some(s.stop))?;
+    calling("fmi2EnterInitializationMode");
+    inst.enter_initialization_mode()?;
+    let mut mismatches = Vec::new();
+    for v in &s.md().variables {
+        let Some(start) = &v.start else { continue };
+        if v.variability == Variability::Constant || v.causality == Causality::Independent {
+            continue;
+        }
+        let read = match v.ty {
+            Type::Real => {
+                let mut x = [0.0];
+                inst.get_real(&[v.value_reference], &mut x).map(|_| Value::Real(x[0]))
+            }
+            Type::Integer | Type::Enumeration => {
+                let mut x = [0];
+                inst.get_integer(&[v.value_reference], &mut x).map(|_| Value::Integer(x[0]))
+            }
+            Type::Boolean => {
+                let mut x = [false];
+                inst.get_boolean(&[v.value_reference], &mut x).map(|_| Value::Boolean(x[0]))
+            }
+            Type::String => inst.get_string(&[v.value_reference]).map(|x| Value::String(x[0].clone())),
+        };
+        match read {
+            Ok(value) if same(&value, start) => {}
+            Ok(value) => mismatches.push(format!("{} reads {value:?}, declared start {start:?}", v.name)),
+            Err(e) => mismatches.push(format!("{}: {}", v.name, e.message)),
+        }
+    }
+    report(
+        "start_values",
+        "FMI 2.0 §2.2.7 (start values hold after instantiation)",
+        if mismatches.is_empty() { Outcome::Pass } else { Outcome::Fail },
+        false,
+        &if mismatches.is_empty() {
+            "every declared start value reads back".to_string()
+        } else {
+            mismatches.join("; ")
+        },
+    );
+    calling("fmi2ExitInitializationMode");
+    inst.exit_initialization_mode()?;
+    let rows = s.trajectory(&mut inst, 0, 20)?;
+    let finite = rows.iter().flatten().all(|x| x.is_finite());
+    report(
+        "finite_outputs",
+        "policy: outputs are finite numbers",
+        if finite { Outcome::Pass } else { Outcome::Fail },
+        true,
+        &format!("{} steps of {} s", rows.len(), s.step),
+    );
+    calling("fmi2Terminate");
+    inst.terminate()?;
+    report(
+        "normal_run",
+        "FMI 2.0 §4.2.4 (instantiate, initialize, step, terminate)",
+        Outcome::Pass,
+        false,
+        "completed",
+    );
+    Ok(())
+}
+
+fn reset(s: &Subject) -> Checked {
+    let mut fresh = s.ready("fresh")?;
+    let reference = s.trajectory(&mut fresh, 0, 20)?;
+    drop(fresh);
+    let mut inst = s.ready("reused")?;
+    s.trajectory(&mut inst, 0, 10)?;
+    calling("fmi2Reset");
+    inst.reset()?;
+    calling("fmi2SetupExperiment");
+    inst.setup_experiment(None, 0.0, None)?;
+    inst.enter_initialization_mode()?;
+    inst.exit_initialization_mode()?;
+    let again = s.trajectory(&mut inst, 0, 20)?;
+    let ok = again == reference;
+    report(
+        "reset",
+        "FMI 2.0 §2.1.6 (fmi2Reset returns to the instantiated state)",
+        if ok { Outcome::Pass } else { Outcome::Fail },
+        false,
+        if ok {
+            "a run after fmi2Reset equals a fresh instance's"
+        } else {
+            "a run after fmi2Reset differs from a fresh instance's"
+        },
+    );
+    Ok(())
+}
+
+fn interleaved(s: &Subject) -> Checked {
+    let mut alone = s.ready("alone")?;
+    let reference = s.trajectory(&mut alone, 0, 20)?;
+    drop(alone);
+    let (mut a, mut b) = (s.ready("a")?, s.ready("b")?);
+    let mut rows = Vec::new();
+    for i in 0..20 {
+        rows.extend(s.trajectory(&mut a, i, 1)?);
+        s.trajectory(&mut b, i + 7, 1).ok();
+    }
+    let ok = rows == reference;
+    report(
+        "independent_instances",
+        "FMI 2.0 §2.1.5 (instances are independent)",
+        if ok { Outcome::Pass } else { Outcome::Fail },
+        false,
+        if ok {
+            "two interleaved instances stay independent"
+        } else {
+            "an interleaved second instance changed the first one's results"
+        },
+    );
+    Ok(())
+}
+
+fn resident() -> usize {
+    std::fs::read_to_string("/proc/self/statm")
+        .ok()
+        .and_then(|s| s.split_whitespace().nth(1)?.parse::<usize>().ok())
+        .unwrap_or(0)
+        * 4096
+}
+
+fn cycles(s: &Subject) -> Checked {
+    let cycle = || -> Checked {
+        let mut inst = s.ready("cycle")?;
+        s.trajectory(&mut inst, 0, 1)?;
+        Ok(())
+    };
+    for _ in 0..100 {
+        cycle()?;
+    }
+    let before = resident();
+    for _ in 0..1000 {
+        cycle()?;
+    }
+    let growth = resident().saturating_sub(before);
+    report(
+        "no_leak",
+        "policy: no memory growth over 1000 instantiate/free cycles",
+        if growth < 4 << 20 { Outcome::Pass } else { Outcome::Fail },
+        true,
+        &format!("resident memory grew by {growth} bytes"),
+    );
+    Ok(())
+}
+
+fn fmu_state(s: &Subject) -> Checked {
+    let cs = s.md().co_simulation.clone().unwrap_or_default();
+    if !cs.can_get_and_set_fmu_state {
+        report("fmu_state", "FMI 2.0 §2.1.8 (FMU state)", Outcome::Skip, false, "canGetAndSetFMUstate is false");
+        return Ok(());
+    }
+    let mut inst = s.ready("state")?;
+    s.trajectory(&mut inst, 0, 10)?;
+    calling("fmi2GetFMUstate");
+    let state = inst.get_state()?;
+    let first = s.trajectory(&mut inst, 10, 10)?;
+    calling("fmi2SetFMUstate");
+    inst.set_state(state)?;
+    let again = s.trajectory(&mut inst, 10, 10)?;
+    report(
+        "fmu_state",
+        "FMI 2.0 §2.1.8 (get and set FMU state)",
+        if again == first { Outcome::Pass } else { Outcome::Fail },
+        false,
+        if again == first {
+            "a restored state repeats the trajectory"
+        } else {
+            "a restored state does not repeat the trajectory"
+        },
+    );
+    if !cs.can_serialize_fmu_state {
+        report(
+            "serialized_state",
+            "FMI 2.0 §2.1.8 (serialize FMU state)",
+            Outcome::Skip,
+            false,
+            "canSerializeFMUstate is false",
+        );
+        calling("fmi2FreeFMUstate");
+        return inst.free_state(state);
+    }
+    calling("fmi2SerializeFMUstate");
+    let bytes = inst.serialize_state(state)?;
+    let mut other = s.instantiate("restored")?;
+    calling("fmi2DeSerializeFMUstate");
+    let restored = other.deserialize_state(&bytes)?;
+    calling("fmi2SetFMUstate");
+    other.set_state(restored)?;
+    let elsewhere = s.trajectory(&mut other, 10, 10)?;
+    report(
+        "serialized_state",
+        "FMI 2.0 §2.1.8 (serialized state in a fresh instance)",
+        if elsewhere == first { Outcome::Pass } else { Outcome::Fail },
+        false,
+        &format!(
+            "{} bytes; {}",
+            bytes.len(),
+            if elsewhere == first { "the fresh instance repeats the trajectory" } else { "the fresh instance differs" }
+        ),
+    );
+    calling("fmi2FreeFMUstate");
+    inst.free_state(state)?;
+    other.free_state(restored)
+}
+
+/// A raw call that must be refused: fmi2Error (or worse), never OK.
+fn refused(code: i32) -> bool {
+    matches!(Status::from_code(code), Status::Error | Status::Fatal | Status::Discard)
+}
+
+fn calling_sequence(s: &Subject) -> Checked {
+    let f = &s.fmu.binary.functions;
+    let inst = s.instantiate("sequence")?;
+    let c = inst.component;
+    let vr = s.md().variables.first().map_or(0, |v| v.value_reference);
+    let mut x = [0.0];
+    let mut wrong = Vec::new();
+    let mut probe = |state: &str, name: &str, code: i32| {
+        if !refused(code) {
+            wrong.push(format!("{name} in {state} returned {}", Status::from_code(code).name()));
+        }
+    };
+    unsafe {
+        calling("fmi2DoStep");
+        probe("Instantiated", "fmi2DoStep", (f.fmi2DoStep)(c, 0.0, s.step, 1));
+        calling("fmi2ExitInitializationMode");
+        probe("Instantiated", "fmi2ExitInitializationMode", (f.fmi2ExitInitializationMode)(c));
+        calling("fmi2Terminate");
+        probe("Instantiated", "fmi2Terminate", (f.fmi2Terminate)(c));
+        if s.md().variables.first().is_some_and(|v| v.ty == Type::Real) {
+            calling("fmi2GetReal");
+            probe("Instantiated", "fmi2GetReal", (f.fmi2GetReal)(c, &vr, 1, x.as_mut_ptr()));
+        }
+        (f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0);
+        (f.fmi2EnterInitializationMode)(c);
+        calling("fmi2DoStep");
+        probe("Initialization Mode", "fmi2DoStep", (f.fmi2DoStep)(c, 0.0, s.step, 1));
+        calling("fmi2EnterInitializationMode");
+        probe("Initialization Mode", "fmi2EnterInitializationMode", (f.fmi2EnterInitializationMode)(c));
+        (f.fmi2ExitInitializationMode)(c);
+        calling("fmi2SetupExperiment");
+        probe("Step Complete", "fmi2SetupExperiment", (f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0));
+        calling("fmi2EnterInitializationMode");
+        probe("Step Complete", "fmi2EnterInitializationMode", (f.fmi2EnterInitializationMode)(c));
+        calling("fmi2Terminate");
+        (f.fmi2Terminate)(c);
+        calling("fmi2DoStep");
+        probe("Terminated", "fmi2DoStep", (f.fmi2DoStep)(c, 0.0, s.step, 1));
+    }
+    report(
+        "calling_sequence",
+        "FMI 2.0 §4.2.4 (state machine: forbidden calls return fmi2Error)",
+        if wrong.is_empty() { Outcome::Pass } else { Outcome::Fail },
+        false,
+        &if wrong.is_empty() { "every forbidden call probed was refused".to_string() } else { wrong.join("; ") },
+    );
+    Ok(())
+}
+
+fn invalid_arguments(s: &Subject) -> Checked {
+    let f = &s.fmu.binary.functions;
+    let inst = s.ready("arguments")?;
+    let c = inst.component;
+    let unknown = s.md().variables.iter().map(|v| v.value_reference).max().unwrap_or(0).saturating_add(1000);
+    let mut x = [0.0];
+    let mut wrong = Vec::new();
+    unsafe {
+        calling("fmi2GetReal");
+        if !refused((f.fmi2GetReal)(c, &unknown, 1, x.as_mut_ptr())) {
+            wrong.push(format!("fmi2GetReal accepted the unknown value reference {unknown}"));
+        }
+        calling("fmi2DoStep");
+        if !refused((f.fmi2DoStep)(c, 0.0, 0.0, 1)) {
+            wrong.push("fmi2DoStep accepted a step size of 0".into());
+        }
+        calling("fmi2DoStep");
+        if !refused((f.fmi2DoStep)(c, 0.0, -s.step, 1)) {
+            wrong.push("fmi2DoStep accepted a negative step size".into());
+        }
+        calling("fmi2DoStep");
+        if !refused((f.fmi2DoStep)(c, 1000.0, s.step, 1)) {
+            wrong.push("fmi2DoStep accepted a communication point that does not continue".into());
+        }
+    }
+    report(
+        "invalid_arguments",
+        "FMI 2.0 §2.1.7, §4.2.2 (invalid value references, step sizes, communication points)",
+        if wrong.is_empty() { Outcome::Pass } else { Outcome::Fail },
+        false,
+        &if wrong.is_empty() { "all refused".to_string() } else { wrong.join("; ") },
+    );
+    Ok(())
+}
+
+fn instantiation(s: &Subject) -> Checked {
+    let f = &s.fmu.binary.functions;
+    let callbacks = Callbacks::new(false);
+    let name = CString::new("probe").unwrap();
+    let instantiate = |kind: i32, guid: &str, functions: *const CallbackFunctions| {
+        let guid = CString::new(guid).unwrap();
+        calling("fmi2Instantiate");
+        let c = unsafe { (f.fmi2Instantiate)(name.as_ptr(), kind, guid.as_ptr(), std::ptr::null(), functions, 0, 0) };
+        if !c.is_null() {
+            calling("fmi2FreeInstance");
+            unsafe { (f.fmi2FreeInstance)(c) };
+        }
+        !c.is_null()
+    };
+    let wrong_guid = instantiate(1, "{00000000-0000-0000-0000-000000000000}", &*callbacks.functions);
+    report(
+        "wrong_guid",
+        "FMI 2.0 §2.1.5 (fmi2Instantiate checks the GUID)",
+        if wrong_guid { Outcome::Fail } else { Outcome::Pass },
+        false,
+        if wrong_guid { "an instance was created for a wrong GUID" } else { "NULL for a wrong GUID" },
+    );
+    if s.md().model_exchange_identifier.is_none() {
+        let wrong_type = instantiate(0, &s.md().guid, &*callbacks.functions);
+        report(
+            "wrong_fmu_type",
+            "FMI 2.0 §2.1.5 (fmi2Instantiate checks fmuType)",
+            if wrong_type { Outcome::Fail } else { Outcome::Pass },
+            false,
+            if wrong_type {
+                "a Model Exchange instance was created by a Co-Simulation-only FMU"
+            } else {
+                "NULL for fmi2ModelExchange"
+            },
+        );
+    }
+    Ok(())
+}
+
+fn logging(s: &Subject) -> Checked {
+    let f = &s.fmu.binary.functions;
+    let inst = s.instantiate("logging")?;
+    let set = |names: &[&str]| {
+        let owned: Vec<CString> = names.iter().map(|n| CString::new(*n).unwrap()).collect();
+        let ptrs: Vec<_> = owned.iter().map(|n| n.as_ptr()).collect();
+        calling("fmi2SetDebugLogging");
+        unsafe { (f.fmi2SetDebugLogging)(inst.component, 1, ptrs.len(), ptrs.as_ptr()) }
+    };
+    let declared: Vec<&str> = s.md().log_categories.iter().map(String::as_str).collect();
+    let accepted = declared.iter().all(|c| !refused(set(&[c])));
+    report(
+        "log_categories",
+        "FMI 2.0 §2.1.5 (fmi2SetDebugLogging with declared categories)",
+        if accepted { Outcome::Pass } else { Outcome::Fail },
+        false,
+        &format!("{} declared categories", declared.len()),
+    );
+    let unknown = refused(set(&["no-such-category-xyz"]));
+    report(
+        "unknown_log_category",
+        "policy: an undeclared log category is rejected",
+        if unknown { Outcome::Pass } else { Outcome::Fail },
+        true,
+        if unknown { "refused" } else { "accepted an undeclared category" },
+    );
+    Ok(())
+}
+
+fn nan_inputs(s: &Subject) -> Checked {
+    let inputs = s.real_inputs();
+    if inputs.is_empty() {
+        report("nan_inputs", "policy: NaN inputs are rejected", Outcome::Skip, true, "no Real inputs");
+        return Ok(());
+    }
+    let f = &s.fmu.binary.functions;
+    let inst = s.ready("nan")?;
+    let accepted: Vec<&str> = inputs
+        .iter()
+        .filter(|(vr, _)| {
+            calling("fmi2SetReal");
+            !refused(unsafe { (f.fmi2SetReal)(inst.component, vr, 1, &f64::NAN) })
+        })
+        .map(|(_, n)| n.as_str())
+        .collect();
+    report(
+        "nan_inputs",
+        "policy: NaN inputs are rejected",
+        if accepted.is_empty() { Outcome::Pass } else { Outcome::Fail },
+        true,
+        &if accepted.is_empty() {
+            format!("{} inputs refuse NaN", inputs.len())
+        } else {
+            format!("accepted NaN: {}", accepted.join(", "))
+        },
+    );
+    Ok(())
+}
+
+fn out_of_range(s: &Subject) -> Checked {
+    let bounded: Vec<_> = s
+        .md()
+        .variables
+        .iter()
+        .filter(|v| v.ty == Type::Real && v.causality == Causality::Parameter && v.min.is_some_and(f64::is_finite))
+        .collect();
+    if bounded.is_empty() {
+        report(
+            "out_of_range",
+            "policy: parameters below min are rejected",
+            Outcome::Skip,
+            true,
+            "no Real parameter declares a min",
+        );
+        return Ok(());
+    }
+    let f = &s.fmu.binary.functions;
+    let inst = s.instantiate("range")?;
+    let accepted: Vec<&str> = bounded
+        .iter()
+        .filter(|v| {
+            let below = v.min.unwrap() - 1.0 - v.min.unwrap().abs();
+            calling("fmi2SetReal");
+            !refused(unsafe { (f.fmi2SetReal)(inst.component, &v.value_reference, 1, &below) })
+        })
+        .map(|v| v.name.as_str())
+        .collect();
+    report(
+        "out_of_range",
+        "policy: parameters below min are rejected",
+        if accepted.is_empty() { Outcome::Pass } else { Outcome::Fail },
+        true,
+        &if accepted.is_empty() {
+            format!("{} bounded parameters refuse values below min", bounded.len())
+        } else {
+            format!("accepted: {}", accepted.join(", "))
+        },
+    );
+    Ok(())
+}
+
+// ------------------------------------------------------------------------------
+// Output
+// ------------------------------------------------------------------------------
+
+fn outcome_name(o: Outcome) -> &'static str {
+    match o {
+        Outcome::Pass => "PASS",
+        Outcome::Fail => "FAIL",
+        Outcome::Skip => "SKIP",
+    }
+}
+
+pub fn text(findings: &[Finding]) -> String {
+    let mut out = String::new();
+    for f in findings {
+        out.push_str(&format!(
+            "{} {}{}: {} [{}]\n",
+            outcome_name(f.outcome),
+            f.id,
+            if f.policy { " (policy)" } else { "" },
+            f.detail,
+            f.section
+        ));
+    }
+    let count = |o| findings.iter().filter(|f| f.outcome == o).count();
+    out.push_str(&format!(
+        "{} passed, {} failed, {} skipped\n",
+        count(Outcome::Pass),
+        count(Outcome::Fail),
+        count(Outcome::Skip)
+    ));
+    out
+}
+
+fn json_string(s: &str) -> String {
+    let mut out = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c if (c as u32) < 0x20 => out.push_str(&format!("\\u{:04x}", c as u32)),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+pub fn json(fmu: &Path, findings: &[Finding]) -> String {
+    let items: Vec<String> = findings
+        .iter()
+        .map(|f| {
+            format!(
+                "{{\"id\":{},\"outcome\":{},\"policy\":{},\"section\":{},\"detail\":{}}}",
+                json_string(&f.id),
+                json_string(outcome_name(f.outcome)),
+                f.policy,
+                json_string(&f.section),
+                json_string(&f.detail)
+            )
+        })
+        .collect();
+    format!("{{\"fmu\":{},\"findings\":[{}]}}\n", json_string(&fmu.display().to_string()), items.join(","))
+}
+
+pub fn junit(fmu: &Path, findings: &[Finding]) -> String {
+    let esc = |s: &str| s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;");
+    let failures = findings.iter().filter(|f| f.outcome == Outcome::Fail).count();
+    let skipped = findings.iter().filter(|f| f.outcome == Outcome::Skip).count();
+    let mut out = format!(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuite name=\"{}\" tests=\"{}\" failures=\"{failures}\" skipped=\"{skipped}\">\n",
+        esc(&fmu.display().to_string()),
+        findings.len()
+    );
+    for f in findings {
+        out.push_str(&format!("  <testcase classname=\"cosim.check\" name=\"{}\">", esc(&f.id)));
+        match f.outcome {
+            Outcome::Fail => {
+                out.push_str(&format!("<failure message=\"{}\">{}</failure>", esc(&f.detail), esc(&f.section)))
+            }
+            Outcome::Skip => out.push_str(&format!("<skipped message=\"{}\"/>", esc(&f.detail))),
+            Outcome::Pass => {}
+        }
+        out.push_str("</testcase>\n");
+    }
+    out.push_str("</testsuite>\n");
+    out
+}
