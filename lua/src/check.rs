@@ -65,8 +65,12 @@ const SCENARIOS: &[&str] = &[
     "out_of_range",
 ];
 
-/// Seconds a scenario may take before it counts as hung.
-const SCENARIO_TIMEOUT: Duration = Duration::from_secs(60);
+/// How long a scenario may take before it counts as hung: 60 s, or the seconds in
+/// the environment variable COSIM_CHECK_TIMEOUT.
+fn scenario_timeout() -> Duration {
+    let seconds = std::env::var("COSIM_CHECK_TIMEOUT").ok().and_then(|s| s.parse::<f64>().ok()).filter(|s| *s > 0.0);
+    Duration::from_secs_f64(seconds.unwrap_or(60.0))
+}
 
 pub struct Options {
     pub policy: bool,
@@ -173,6 +177,7 @@ fn run_scenario(path: &Path, scenario: &str) -> Vec<Finding> {
         }
     });
     let started = Instant::now();
+    let timeout = scenario_timeout();
     let (mut findings, mut last_call) = (Vec::new(), String::from("(none)"));
     loop {
         match receiver.recv_timeout(Duration::from_millis(50)) {
@@ -195,12 +200,12 @@ fn run_scenario(path: &Path, scenario: &str) -> Vec<Finding> {
                 }
             }
             Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
-                if started.elapsed() > SCENARIO_TIMEOUT {
+                if started.elapsed() > timeout {
                     let _ = child.kill();
                     let _ = child.wait();
                     findings.push(failure(
                         scenario,
-                        &format!("hung for {} s; last FMI call: {last_call}", SCENARIO_TIMEOUT.as_secs()),
+                        &format!("hung for {} s; last FMI call: {last_call}", timeout.as_secs_f64()),
                     ));
                     return findings;
                 }
@@ -296,29 +301,39 @@ impl Subject {
             .collect()
     }
 
-    /// `steps` steps, with Real inputs driven by a fixed small signal, returning the
-    /// Real outputs after each.
-    fn trajectory(&self, inst: &mut Instance, first: usize, steps: usize) -> fmi2_import::Result<Vec<Vec<f64>>> {
-        let outputs = self.real_outputs();
+    /// Sets the Real inputs for step `i` to a small signal, scaled by `scale`.
+    fn set_inputs(&self, inst: &mut Instance, i: usize, scale: f64) -> fmi2_import::Result<()> {
         let inputs: Vec<u32> = self.real_inputs().iter().map(|(vr, _)| *vr).collect();
-        let mut rows = Vec::new();
-        for i in first..first + steps {
-            let t = i as f64 * self.step;
-            if !inputs.is_empty() {
-                let values: Vec<f64> = (0..inputs.len()).map(|k| 0.01 * ((k + 1) as f64 * t * 10.0).sin()).collect();
-                calling("fmi2SetReal");
-                inst.set_real(&inputs, &values)?;
-            }
-            calling("fmi2DoStep");
-            inst.do_step(t, self.step)?;
-            let mut row = vec![0.0; outputs.len()];
-            if !outputs.is_empty() {
-                calling("fmi2GetReal");
-                inst.get_real(&outputs, &mut row)?;
-            }
-            rows.push(row);
+        if inputs.is_empty() {
+            return Ok(());
         }
-        Ok(rows)
+        let t = i as f64 * self.step;
+        let values: Vec<f64> = (0..inputs.len()).map(|k| scale * 0.01 * ((k + 1) as f64 * t * 10.0).sin()).collect();
+        calling("fmi2SetReal");
+        inst.set_real(&inputs, &values)
+    }
+
+    /// Step `i`, then the Real outputs.
+    fn step_and_read(&self, inst: &mut Instance, i: usize) -> fmi2_import::Result<Vec<f64>> {
+        calling("fmi2DoStep");
+        inst.do_step(i as f64 * self.step, self.step)?;
+        let outputs = self.real_outputs();
+        let mut row = vec![0.0; outputs.len()];
+        if !outputs.is_empty() {
+            calling("fmi2GetReal");
+            inst.get_real(&outputs, &mut row)?;
+        }
+        Ok(row)
+    }
+
+    /// `steps` steps from step `first` with the input signal, the outputs after each.
+    fn trajectory(&self, inst: &mut Instance, first: usize, steps: usize) -> fmi2_import::Result<Vec<Vec<f64>>> {
+        (first..first + steps)
+            .map(|i| {
+                self.set_inputs(inst, i, 1.0)?;
+                self.step_and_read(inst, i)
+            })
+            .collect()
     }
 }
 
@@ -490,24 +505,26 @@ fn interleaved(s: &Subject) -> Checked {
     let mut alone = s.ready("alone")?;
     let reference = s.trajectory(&mut alone, 0, 20)?;
     drop(alone);
+    // Both instances get their inputs before either steps; the second is driven
+    // differently, so shared state shows in the first one's outputs.
     let (mut a, mut b) = (s.ready("a")?, s.ready("b")?);
-    let mut rows = Vec::new();
-    for i in 0..20 {
-        rows.extend(s.trajectory(&mut a, i, 1)?);
-        s.trajectory(&mut b, i + 7, 1).ok();
-    }
-    let ok = rows == reference;
-    report(
-        "independent_instances",
-        "FMI 2.0 §2.1.5 (instances are independent)",
-        if ok { Outcome::Pass } else { Outcome::Fail },
-        false,
-        if ok {
-            "two interleaved instances stay independent"
-        } else {
-            "an interleaved second instance changed the first one's results"
-        },
-    );
+    let mut interleave = || -> fmi2_import::Result<Vec<Vec<f64>>> {
+        let mut rows = Vec::new();
+        for i in 0..20 {
+            s.set_inputs(&mut a, i, 1.0)?;
+            s.set_inputs(&mut b, i, -3.0)?;
+            rows.push(s.step_and_read(&mut a, i)?);
+            s.step_and_read(&mut b, i)?;
+        }
+        Ok(rows)
+    };
+    let (outcome, detail) = match interleave() {
+        Ok(rows) if rows == reference => (Outcome::Pass, "two interleaved instances stay independent".to_string()),
+        Ok(_) => (Outcome::Fail, "an interleaved second instance changed the first one's results".to_string()),
+        // Alone each instance steps fine, so a failure here comes from the other one.
+        Err(e) => (Outcome::Fail, format!("interleaved, the instances disturb each other: {}", e.message)),
+    };
+    report("independent_instances", "FMI 2.0 §2.1.5 (instances are independent)", outcome, false, &detail);
     Ok(())
 }
 

@@ -52,3 +52,15 @@ def test_a_pythonfmu_fmu_gives_the_same_outputs_in_cosim_and_fmpy():
     for (t, y), row in zip(ours, theirs):
         assert abs(t - row["time"]) < 1e-12 and abs(y - row["y"]) < 1e-12, (t, y, row)
     assert ours[-1][1] > 2.5
+
+
+def test_cosim_check_reports_on_a_foreign_fmu_without_failing_itself():
+    with tempfile.TemporaryDirectory() as folder:
+        fmu = build_lag(folder)
+        libpython = os.path.join(sysconfig.get_config_var("LIBDIR"), sysconfig.get_config_var("LDLIBRARY"))
+        for env in (dict(os.environ), dict(os.environ, LD_PRELOAD=libpython, PYTHONHOME=sysconfig.get_config_var("prefix"))):
+            run = subprocess.run([COSIM, "check", fmu], env=env, capture_output=True, text=True, timeout=600)
+            # 0: all passed, 1: findings failed; anything else would be the checker failing.
+            assert run.returncode in (0, 1), run.stderr
+            last = run.stdout.strip().splitlines()[-1]
+            assert last.endswith("skipped") and "passed" in last, run.stdout

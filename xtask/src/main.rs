@@ -53,13 +53,17 @@ fn cargo() -> String {
 }
 
 /// Everything CI runs: the FMUs are built and packed first, then every Rust test
-/// (release, so the physics tests run at full speed), the fmpy suite in a venv,
+/// (release, so the physics tests run at full speed), `cosim check` on both FMUs,
+/// the fmpy suite in a venv,
 /// every example script in a short mode, and a short benchmark pass so the benchmark
 /// code cannot rot.
 fn test() -> Result<(), String> {
     package::build_fmus()?;
     run(&cargo(), &["test", "--workspace", "--release"])?;
     run(&cargo(), &["build", "--release", "-p", "cosim"])?;
+    let cosim = root().join("target/release/cosim");
+    let fmus = ["target/fmu/RigidFlexManipulator3D.fmu", "target/fmu/AILCController.fmu"];
+    run(cosim.to_str().unwrap(), &["check", fmus[0], fmus[1]])?;
     fmpy_suite()?;
     for &(script, short) in EXAMPLES {
         let mut args = vec![script];

@@ -1,0 +1,157 @@
+/* A deliberately faulty FMI 2.0 Co-Simulation FMU for the checker's tests: a
+ * first-order lag y' = u - y whose fault is chosen by the environment variable
+ * FAULTY_FMU (none, crash_in_do_step, leak, broken_reset, global_state,
+ * accepts_illegal_calls, accepts_wrong_guid, hang_in_do_step). */
+#include <signal.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+typedef void *fmi2Component;
+typedef unsigned int fmi2ValueReference;
+typedef int fmi2Status;
+enum { OK = 0, ERROR = 3 };
+#define GUID "{faulty-0000-0000-0000-000000000001}"
+
+typedef struct {
+    void (*logger)(void *, const char *, int, const char *, const char *, ...);
+    void *allocate, *free_memory, *step_finished;
+    void *env;
+} callbacks;
+
+typedef struct {
+    double y, u, time;
+    int state; /* 0 instantiated, 1 init, 2 step complete, 3 terminated */
+    char *leak;
+} instance;
+
+static instance shared; /* used by the global_state fault */
+
+static int fault(const char *name) {
+    const char *f = getenv("FAULTY_FMU");
+    return f != NULL && strcmp(f, name) == 0;
+}
+
+static instance *self(fmi2Component c) { return fault("global_state") ? &shared : (instance *)c; }
+
+static int allowed(instance *s, int states) { return fault("accepts_illegal_calls") || (states & (1 << s->state)); }
+
+const char *fmi2GetTypesPlatform(void) { return "default"; }
+const char *fmi2GetVersion(void) { return "2.0"; }
+fmi2Status fmi2SetDebugLogging(fmi2Component c, int on, size_t n, const char *const cats[]) {
+    (void)c; (void)on;
+    for (size_t i = 0; i < n; i++)
+        if (strcmp(cats[i], "logAll") != 0) return ERROR;
+    return OK;
+}
+
+fmi2Component fmi2Instantiate(const char *name, int type, const char *guid, const char *res, const callbacks *cb,
+                              int visible, int logging) {
+    (void)name; (void)res; (void)cb; (void)visible; (void)logging;
+    if (type != 1) return NULL;
+    if (!fault("accepts_wrong_guid") && (guid == NULL || strcmp(guid, GUID) != 0)) return NULL;
+    instance *s = calloc(1, sizeof(instance));
+    if (fault("global_state")) memset(&shared, 0, sizeof shared);
+    return s;
+}
+
+void fmi2FreeInstance(fmi2Component c) {
+    instance *s = (instance *)c;
+    if (s == NULL) return;
+    if (fault("leak")) return; /* never freed */
+    free(s);
+}
+
+fmi2Status fmi2SetupExperiment(fmi2Component c, int td, double tol, double start, int sd, double stop) {
+    (void)td; (void)tol; (void)sd; (void)stop;
+    instance *s = self(c);
+    if (!allowed(s, 1 << 0)) return ERROR;
+    s->time = start;
+    return OK;
+}
+fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
+    instance *s = self(c);
+    if (!allowed(s, 1 << 0)) return ERROR;
+    s->state = 1;
+    return OK;
+}
+fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
+    instance *s = self(c);
+    if (!allowed(s, 1 << 1)) return ERROR;
+    s->state = 2;
+    if (fault("leak")) {
+        s->leak = malloc(1 << 16);
+        if (s->leak) memset(s->leak, 1, 1 << 16);
+    }
+    return OK;
+}
+fmi2Status fmi2Terminate(fmi2Component c) {
+    instance *s = self(c);
+    if (!allowed(s, 1 << 2)) return ERROR;
+    s->state = 3;
+    return OK;
+}
+fmi2Status fmi2Reset(fmi2Component c) {
+    instance *s = self(c);
+    s->state = 0;
+    if (!fault("broken_reset")) s->y = 0; /* the broken reset keeps y */
+    s->u = 0;
+    s->time = 0;
+    return OK;
+}
+static fmi2Status get_set(fmi2Component c, const fmi2ValueReference vr[], size_t n, double v[], int set) {
+    instance *s = self(c);
+    if (!allowed(s, set ? 0x7 : 0xE)) return ERROR;
+    for (size_t i = 0; i < n; i++) {
+        if (vr[i] == 0) { if (set) return ERROR; v[i] = s->y; }
+        else if (vr[i] == 1) {
+            if (set && v[i] != v[i]) return ERROR; /* NaN */
+            if (set) s->u = v[i]; else v[i] = s->u;
+        }
+        else return ERROR;
+    }
+    return OK;
+}
+fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, double v[]) { return get_set(c, vr, n, v, 0); }
+fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, const double v[]) {
+    return get_set(c, vr, n, (double *)v, 1);
+}
+fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, int v[]) { (void)c; (void)vr; (void)n; (void)v; return ERROR; }
+fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, int v[]) { (void)c; (void)vr; (void)n; (void)v; return ERROR; }
+fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, const char *v[]) { (void)c; (void)vr; (void)n; (void)v; return ERROR; }
+fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, const int v[]) { (void)c; (void)vr; (void)n; (void)v; return ERROR; }
+fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, const int v[]) { (void)c; (void)vr; (void)n; (void)v; return ERROR; }
+fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, const char *const v[]) { (void)c; (void)vr; (void)n; (void)v; return ERROR; }
+fmi2Status fmi2GetFMUstate(fmi2Component c, void **s) { (void)c; (void)s; return ERROR; }
+fmi2Status fmi2SetFMUstate(fmi2Component c, void *s) { (void)c; (void)s; return ERROR; }
+fmi2Status fmi2FreeFMUstate(fmi2Component c, void **s) { (void)c; (void)s; return ERROR; }
+fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, void *s, size_t *n) { (void)c; (void)s; (void)n; return ERROR; }
+fmi2Status fmi2SerializeFMUstate(fmi2Component c, void *s, char b[], size_t n) { (void)c; (void)s; (void)b; (void)n; return ERROR; }
+fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const char b[], size_t n, void **s) { (void)c; (void)b; (void)n; (void)s; return ERROR; }
+fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference a[], size_t na, const fmi2ValueReference b[],
+                                        size_t nb, const double dv[], double du[]) {
+    (void)c; (void)a; (void)na; (void)b; (void)nb; (void)dv; (void)du; return ERROR;
+}
+fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n, const int o[], const double v[]) {
+    (void)c; (void)vr; (void)n; (void)o; (void)v; return ERROR;
+}
+fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n, const int o[], double v[]) {
+    (void)c; (void)vr; (void)n; (void)o; (void)v; return ERROR;
+}
+fmi2Status fmi2DoStep(fmi2Component c, double t, double h, int no_prior) {
+    (void)no_prior;
+    instance *s = self(c);
+    if (!allowed(s, 1 << 2)) return ERROR;
+    if (fault("crash_in_do_step")) raise(SIGSEGV);
+    if (fault("hang_in_do_step")) for (;;) pause();
+    if (!fault("accepts_illegal_calls") && (h <= 0 || t < s->time - 1e-9 || t > s->time + 1e-9)) return ERROR;
+    s->y += h * (s->u - s->y);
+    s->time = t + h;
+    return OK;
+}
+fmi2Status fmi2CancelStep(fmi2Component c) { (void)c; return ERROR; }
+fmi2Status fmi2GetStatus(fmi2Component c, int k, int *v) { (void)c; (void)k; (void)v; return 2; }
+fmi2Status fmi2GetRealStatus(fmi2Component c, int k, double *v) { (void)c; (void)k; (void)v; return 2; }
+fmi2Status fmi2GetIntegerStatus(fmi2Component c, int k, int *v) { (void)c; (void)k; (void)v; return 2; }
+fmi2Status fmi2GetBooleanStatus(fmi2Component c, int k, int *v) { (void)c; (void)k; (void)v; return 2; }
+fmi2Status fmi2GetStringStatus(fmi2Component c, int k, const char **v) { (void)c; (void)k; (void)v; return 2; }
