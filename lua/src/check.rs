@@ -45,9 +45,14 @@ fn report(id: &str, section: &str, outcome: Outcome, policy: bool, detail: &str)
     let _ = std::io::stdout().flush();
 }
 
+/// Whether this process is a scenario child that reports each FMI call it makes.
+static TRACE_CALLS: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
 fn calling(name: &str) {
-    println!("CALL\t{name}");
-    let _ = std::io::stdout().flush();
+    if TRACE_CALLS.load(std::sync::atomic::Ordering::Relaxed) {
+        println!("CALL\t{name}");
+        let _ = std::io::stdout().flush();
+    }
 }
 
 const SCENARIOS: &[&str] = &[
@@ -257,6 +262,7 @@ fn failure(scenario: &str, detail: &str) -> Finding {
 
 struct Subject {
     fmu: Fmu,
+    path: std::path::PathBuf,
     step: f64,
     stop: f64,
 }
@@ -337,19 +343,51 @@ impl Subject {
     }
 }
 
+impl Subject {
+    fn open(path: &Path) -> fmi2_import::Result<Subject> {
+        let fmu = Fmu::open(path)?;
+        let de = fmu.description.default_experiment.clone().unwrap_or_default();
+        let step = de.step_size.filter(|s| *s > 0.0).unwrap_or(1e-3).min(0.01);
+        let stop = de.stop_time.unwrap_or(1.0);
+        Ok(Subject { fmu, path: path.to_path_buf(), step, stop })
+    }
+}
+
+/// `cosim __check-restore FMU STATEFILE`: deserializes a state into a fresh instance,
+/// continues from step 10 as `fmu_state` does, and prints the rows.
+pub fn restore_child(path: &Path, state_file: &Path) -> i32 {
+    let run = || -> fmi2_import::Result<String> {
+        let s = Subject::open(path)?;
+        let bytes = std::fs::read(state_file).map_err(|e| fmi2_import::Error::new(e.to_string()))?;
+        let mut inst = Instance::instantiate(Arc::clone(&s.fmu.binary), "restore", &s.md().guid, None, false, false)?;
+        let state = inst.deserialize_state(&bytes)?;
+        inst.set_state(state)?;
+        let rows = s.trajectory(&mut inst, 10, 10)?;
+        inst.free_state(state)?;
+        Ok(format!("{rows:?}"))
+    };
+    match run() {
+        Ok(rows) => {
+            println!("{rows}");
+            0
+        }
+        Err(e) => {
+            println!("error: {}", e.message);
+            1
+        }
+    }
+}
+
 /// The entry point of `cosim __check-scenario NAME FMU`.
 pub fn child(scenario: &str, path: &Path) -> i32 {
-    let fmu = match Fmu::open(path) {
-        Ok(f) => f,
+    TRACE_CALLS.store(true, std::sync::atomic::Ordering::Relaxed);
+    let s = match Subject::open(path) {
+        Ok(s) => s,
         Err(e) => {
             report(scenario, "loading", Outcome::Fail, false, &e.message);
             return 0;
         }
     };
-    let de = fmu.description.default_experiment.clone().unwrap_or_default();
-    let step = de.step_size.filter(|s| *s > 0.0).unwrap_or(1e-3).min(0.01);
-    let stop = de.stop_time.unwrap_or(1.0);
-    let s = Subject { fmu, step, stop };
     let result = match scenario {
         "platform" => platform(&s),
         "normal_run" => normal_run(&s),
@@ -615,6 +653,28 @@ fn fmu_state(s: &Subject) -> Checked {
             if elsewhere == first { "the fresh instance repeats the trajectory" } else { "the fresh instance differs" }
         ),
     );
+    // And in another process: a fresh `cosim __check-restore` reads the bytes back.
+    let file = std::env::temp_dir().join(format!("cosim-check-state-{}.bin", std::process::id()));
+    let elsewhere_process =
+        std::fs::write(&file, &bytes).map_err(|e| fmi2_import::Error::new(e.to_string())).and_then(|_| {
+            let out = Command::new(std::env::current_exe().expect("own executable"))
+                .arg("__check-restore")
+                .arg(&s.path)
+                .arg(&file)
+                .output()
+                .map_err(|e| fmi2_import::Error::new(e.to_string()))?;
+            Ok(String::from_utf8_lossy(&out.stdout).trim().to_string())
+        });
+    let _ = std::fs::remove_file(&file);
+    let expected = format!("{first:?}");
+    let (outcome, detail) = match elsewhere_process {
+        Ok(rows) if rows == expected => {
+            (Outcome::Pass, "a fresh instance in another process repeats the trajectory".to_string())
+        }
+        Ok(rows) => (Outcome::Fail, format!("the other process gave {}", rows.chars().take(200).collect::<String>())),
+        Err(e) => (Outcome::Fail, e.message),
+    };
+    report("serialized_state_process", "FMI 2.0 §2.1.8 (serialized state in another process)", outcome, false, &detail);
     calling("fmi2FreeFMUstate");
     inst.free_state(state)?;
     other.free_state(restored)

@@ -12,6 +12,10 @@ fn main() -> ExitCode {
     let mut args: Vec<String> = std::env::args().skip(1).collect();
     match args.first().map(String::as_str) {
         Some("check") => return check(&args[1..]),
+        Some("__check-restore") if args.len() == 3 => {
+            let (fmu, state) = (std::path::Path::new(&args[1]), std::path::Path::new(&args[2]));
+            return ExitCode::from(cosim::check::restore_child(fmu, state) as u8);
+        }
         Some("__check-scenario") if args.len() == 3 => {
             return ExitCode::from(cosim::check::child(&args[1], std::path::Path::new(&args[2])) as u8)
         }
