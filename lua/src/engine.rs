@@ -184,6 +184,8 @@ pub struct System {
     pub trials: Vec<Trial>,
     /// Called after each communication point with (step, total steps).
     pub progress: Option<Box<dyn FnMut(usize, usize)>>,
+    running: Option<Running>,
+    saved: Vec<Option<Saved>>,
 }
 
 fn causality_name(c: Causality) -> &'static str {
@@ -216,6 +218,8 @@ impl System {
             recorded: Vec::new(),
             trials: Vec::new(),
             progress: None,
+            running: None,
+            saved: Vec::new(),
         })
     }
 
@@ -564,64 +568,182 @@ impl System {
     }
 
     /// Runs one trial from start to stop and keeps its results. Every instance is
-    /// terminated at the end, also after an error (so an FMU that persists at
-    /// terminate, like a learning controller, sees a clean end only on success: a
-    /// failed trial's error is returned after the instances were terminated or reset).
+    /// terminated at the end (so an FMU that persists at terminate, like a learning
+    /// controller, writes); after an error the instances are reset instead, and the
+    /// failed trial writes nothing.
     pub fn run_trial(&mut self) -> Result<&Trial> {
+        self.initialize()?;
+        self.step_until(self.stop)?;
+        self.finish()
+    }
+
+    /// Starts a trial: instantiates or resets every unit, applies the script's values,
+    /// initializes, and records the first row.
+    pub fn initialize(&mut self) -> Result<()> {
+        if self.running.is_some() {
+            return Err(Error::new("a trial is running already: finish it first"));
+        }
         let order = self.evaluation_order()?;
-        let outcome = self.simulate(&order);
+        let mut plan = self.plan(&order);
+        let outcome = (|| {
+            self.prepare()?;
+            self.propagate(&mut plan, self.start)?;
+            for &u in &order {
+                self.instance(u).exit_initialization_mode()?;
+            }
+            let mut trial = Trial {
+                names: self.recorded.iter().map(|v| v.name.clone()).collect(),
+                time: Vec::new(),
+                columns: vec![Vec::new(); self.recorded.len()],
+            };
+            self.propagate(&mut plan, self.start)?;
+            self.record_row(&mut plan, &mut trial, self.start)?;
+            Ok(trial)
+        })();
         match outcome {
             Ok(trial) => {
-                for u in &mut self.units {
-                    u.instance.as_mut().unwrap().terminate()?;
-                }
-                self.trials.push(trial);
-                Ok(self.trials.last().unwrap())
+                let steps = ((self.stop - self.start) / self.step).round() as usize;
+                self.running = Some(Running { plan, order, trial, step: 0, steps });
+                Ok(())
             }
-            Err(e) => {
-                // Leave the instances reusable; a failed trial writes nothing.
-                for u in &mut self.units {
-                    if let Some(inst) = u.instance.as_mut() {
-                        let _ = inst.reset();
-                    }
-                }
-                Err(e)
-            }
+            Err(e) => Err(self.abort(e)),
         }
     }
 
-    fn simulate(&mut self, order: &[usize]) -> Result<Trial> {
-        let mut plan = self.plan(order);
-        self.prepare()?;
-        self.propagate(&mut plan, self.start)?;
-        for &u in order {
-            self.instance(u).exit_initialization_mode()?;
-        }
-        let mut trial = Trial {
-            names: self.recorded.iter().map(|v| v.name.clone()).collect(),
-            time: Vec::new(),
-            columns: vec![Vec::new(); self.recorded.len()],
-        };
-        self.propagate(&mut plan, self.start)?;
-        self.record_row(&mut plan, &mut trial, self.start)?;
-        let steps = ((self.stop - self.start) / self.step).round() as usize;
-        for i in 0..steps {
-            let t = self.start + i as f64 * self.step;
-            let h = if i + 1 == steps { self.stop - t } else { self.step };
-            for &u in order {
-                self.instance(u).do_step(t, h)?;
-            }
-            let next = if i + 1 == steps { self.stop } else { self.start + (i + 1) as f64 * self.step };
-            self.propagate(&mut plan, next)?;
-            if (i + 1) % self.decimation == 0 || i + 1 == steps {
-                self.record_row(&mut plan, &mut trial, next)?;
-            }
-            if let Some(p) = self.progress.as_mut() {
-                p(i + 1, steps);
-            }
-        }
-        Ok(trial)
+    /// Time of the running trial, if one runs.
+    pub fn time(&self) -> Option<f64> {
+        self.running.as_ref().map(|r| self.point(r.step, r.steps))
     }
+
+    /// Communication point `i` of `steps`: start + i·h, the last one exactly stop.
+    fn point(&self, i: usize, steps: usize) -> f64 {
+        if i >= steps {
+            self.stop
+        } else {
+            self.start + i as f64 * self.step
+        }
+    }
+
+    /// Steps the running trial up to time `t` (at most to stop).
+    pub fn step_until(&mut self, t: f64) -> Result<()> {
+        let mut run = self.running.take().ok_or_else(|| Error::new("no trial is running: initialize first"))?;
+        let tolerance = 1e-9 * self.step;
+        let outcome = (|| {
+            while run.step < run.steps && self.point(run.step + 1, run.steps) <= t + tolerance {
+                let (i, steps) = (run.step, run.steps);
+                let now = self.point(i, steps);
+                let next = self.point(i + 1, steps);
+                for k in 0..run.order.len() {
+                    let u = run.order[k];
+                    self.instance(u).do_step(now, next - now)?;
+                }
+                self.propagate(&mut run.plan, next)?;
+                if (i + 1) % self.decimation == 0 || i + 1 == steps {
+                    self.record_row(&mut run.plan, &mut run.trial, next)?;
+                }
+                run.step += 1;
+                if let Some(p) = self.progress.as_mut() {
+                    p(i + 1, steps);
+                }
+            }
+            Ok(())
+        })();
+        match outcome {
+            Ok(()) => {
+                self.running = Some(run);
+                Ok(())
+            }
+            Err(e) => Err(self.abort(e)),
+        }
+    }
+
+    /// Ends the running trial (wherever it stands): terminates every instance and keeps
+    /// the results.
+    pub fn finish(&mut self) -> Result<&Trial> {
+        let run = self.running.take().ok_or_else(|| Error::new("no trial is running"))?;
+        for k in 0..self.units.len() {
+            if let Err(e) = self.instance(k).terminate() {
+                return Err(self.abort(e));
+            }
+        }
+        self.trials.push(run.trial);
+        Ok(self.trials.last().unwrap())
+    }
+
+    /// After an error: resets every instance so the system can run again, and drops
+    /// the trial in progress.
+    fn abort(&mut self, e: Error) -> Error {
+        self.running = None;
+        for u in &mut self.units {
+            if let Some(inst) = u.instance.as_mut() {
+                let _ = inst.reset();
+            }
+        }
+        e
+    }
+
+    /// Saves every instance's FMU state and the trial's progress; returns a handle.
+    pub fn save_state(&mut self) -> Result<usize> {
+        let run = self.running.as_ref().ok_or_else(|| Error::new("save_state needs a running trial"))?;
+        let (step, rows) = (run.step, run.trial.time.len());
+        let mut states = Vec::with_capacity(self.units.len());
+        for k in 0..self.units.len() {
+            states.push(self.instance(k).get_state()?);
+        }
+        self.saved.push(Some(Saved { states, step, rows }));
+        Ok(self.saved.len() - 1)
+    }
+
+    /// Returns the running trial to a saved state: every instance's FMU state, the
+    /// step, and the recorded rows up to then.
+    pub fn restore_state(&mut self, handle: usize) -> Result<()> {
+        let saved = self
+            .saved
+            .get(handle)
+            .and_then(Option::as_ref)
+            .ok_or_else(|| Error::new(format!("no saved state {handle}")))?;
+        let (states, step, rows) = (saved.states.clone(), saved.step, saved.rows);
+        if self.running.is_none() {
+            return Err(Error::new("restore_state needs a running trial"));
+        }
+        for (k, state) in states.into_iter().enumerate() {
+            self.instance(k).set_state(state)?;
+        }
+        let run = self.running.as_mut().unwrap();
+        run.step = step;
+        run.trial.time.truncate(rows);
+        run.trial.columns.iter_mut().for_each(|c| c.truncate(rows));
+        Ok(())
+    }
+}
+
+impl Drop for System {
+    /// FMU states belong to their instances: free them before the instances go.
+    fn drop(&mut self) {
+        for saved in self.saved.drain(..).flatten() {
+            for (k, state) in saved.states.into_iter().enumerate() {
+                if let Some(inst) = self.units[k].instance.as_mut() {
+                    let _ = inst.free_state(state);
+                }
+            }
+        }
+    }
+}
+
+/// A trial in progress.
+struct Running {
+    plan: Plan,
+    order: Vec<usize>,
+    trial: Trial,
+    step: usize,
+    steps: usize,
+}
+
+/// FMU states of every unit, with the trial's progress when they were taken.
+struct Saved {
+    states: Vec<fmi2_import::binary::FmuState>,
+    step: usize,
+    rows: usize,
 }
 
 fn value_type(v: &Value) -> &'static str {

@@ -135,6 +135,17 @@ impl UserData for LuaSystem {
             let trial = this.system.run_trial().map_err(lua_error)?.clone();
             Ok(LuaTrial { trial: Arc::new(trial), number: this.system.trials.len(), output: this.output.clone() })
         });
+        methods.add_method_mut("initialize", |_, this, ()| this.system.initialize().map_err(lua_error));
+        methods.add_method_mut("step_until", |_, this, t: f64| this.system.step_until(t).map_err(lua_error));
+        methods.add_method("time", |_, this, ()| Ok(this.system.time()));
+        methods.add_method_mut("finish", |_, this, ()| {
+            let trial = this.system.finish().map_err(lua_error)?.clone();
+            Ok(LuaTrial { trial: Arc::new(trial), number: this.system.trials.len(), output: this.output.clone() })
+        });
+        methods.add_method_mut("save_state", |_, this, ()| this.system.save_state().map_err(lua_error));
+        methods.add_method_mut("restore_state", |_, this, handle: usize| {
+            this.system.restore_state(handle).map_err(lua_error)
+        });
         methods.add_method("trial", |_, this, k: usize| {
             let trial = this.system.trials.get(k.wrapping_sub(1)).ok_or_else(|| {
                 mlua::Error::RuntimeError(format!("trial {k} does not exist ({} run so far)", this.system.trials.len()))

@@ -204,3 +204,31 @@ fn the_cli_exits_non_zero_on_errors() {
     assert!(stderr.contains("fail.lua:2: stop here"), "{stderr}");
     assert_eq!(String::from_utf8_lossy(&out.stdout), "hello\n");
 }
+
+#[test]
+fn trials_in_pieces_and_saved_states_repeat_the_run() {
+    let s = Scratch::new("pieces");
+    let script = CLOSED_LOOP.replace(
+        "for k = 1, 2 do sys:run():csv(\"trial\" .. k .. \".csv\") end",
+        r#"
+sys:run():csv("whole.csv")
+sys:set("ctrl.memory_file", cosim.output .. "/memory2.csv")
+sys:initialize()
+sys:step_until(0.1)
+assert(math.abs(sys:time() - 0.1) < 1e-12, "time " .. sys:time())
+local saved = sys:save_state()
+sys:step_until(0.2)
+local first = sys:get("plant.theta2")
+sys:restore_state(saved)
+assert(math.abs(sys:time() - 0.1) < 1e-12)
+sys:step_until(0.2)
+assert(sys:get("plant.theta2") == first, "restored run differs")
+sys:step_until(1.0)
+sys:finish():csv("pieces.csv")
+"#,
+    );
+    let out = s.run("pieces.lua", &script).unwrap();
+    let (_, whole) = read_csv(&out.join("whole.csv"));
+    let (_, pieces) = read_csv(&out.join("pieces.csv"));
+    assert_eq!(whole, pieces, "a trial run in pieces, with a state restored midway, equals the whole run");
+}
