@@ -194,10 +194,135 @@ impl UserData for LuaTrial {
     }
 }
 
-/// Registers the `cosim` table in `lua`.
-pub fn register(lua: &Lua, output: Output, args: &[String]) -> mlua::Result<()> {
+/// A value that crosses between Lua states (jobs and results of `cosim.parallel`).
+#[derive(Clone, Debug)]
+enum Scalar {
+    Number(f64),
+    Text(String),
+    Flag(bool),
+}
+
+type Record = Vec<(String, Scalar)>;
+
+fn to_record(t: &Table) -> mlua::Result<Record> {
+    let mut out = Vec::new();
+    for pair in t.pairs::<LuaValue, LuaValue>() {
+        let (k, v) = pair?;
+        let key = match k {
+            LuaValue::String(s) => s.to_str()?.to_string(),
+            LuaValue::Integer(i) => i.to_string(),
+            other => {
+                return Err(mlua::Error::RuntimeError(format!(
+                    "keys must be strings or integers, not {}",
+                    other.type_name()
+                )))
+            }
+        };
+        let value = match v {
+            LuaValue::Integer(i) => Scalar::Number(i as f64),
+            LuaValue::Number(x) => Scalar::Number(x),
+            LuaValue::String(s) => Scalar::Text(s.to_str()?.to_string()),
+            LuaValue::Boolean(b) => Scalar::Flag(b),
+            other => {
+                return Err(mlua::Error::RuntimeError(format!(
+                    "'{key}': only numbers, strings and booleans cross workers, not {}",
+                    other.type_name()
+                )))
+            }
+        };
+        out.push((key, value));
+    }
+    Ok(out)
+}
+
+fn from_record(lua: &Lua, r: &Record) -> mlua::Result<Table> {
+    let t = lua.create_table()?;
+    for (k, v) in r {
+        let key: LuaValue = match k.parse::<i64>() {
+            Ok(i) => LuaValue::Integer(i),
+            Err(_) => LuaValue::String(lua.create_string(k)?),
+        };
+        match v {
+            Scalar::Number(x) => t.set(key, *x)?,
+            Scalar::Text(s) => t.set(key, s.as_str())?,
+            Scalar::Flag(b) => t.set(key, *b)?,
+        }
+    }
+    Ok(t)
+}
+
+/// Runs `script` once per job on `workers` threads, each run in its own Lua state
+/// with its own FMU instances and `cosim.job` set; returns what each run returned.
+fn parallel(
+    script: &Path,
+    output: &Output,
+    args: &[String],
+    jobs: Vec<Record>,
+    workers: usize,
+) -> Vec<Result<Record, String>> {
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let results = std::sync::Mutex::new(vec![None; jobs.len()]);
+    std::thread::scope(|scope| {
+        for _ in 0..workers.max(1).min(jobs.len().max(1)) {
+            scope.spawn(|| loop {
+                let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(job) = jobs.get(k) else { break };
+                let outcome = run_job(script, output, args, job);
+                results.lock().unwrap()[k] = Some(outcome);
+            });
+        }
+    });
+    results.into_inner().unwrap().into_iter().map(|r| r.unwrap_or_else(|| Err("job did not run".into()))).collect()
+}
+
+fn run_job(script: &Path, output: &Output, args: &[String], job: &Record) -> Result<Record, String> {
+    let lua = Lua::new();
+    let setup = || -> mlua::Result<()> {
+        register(&lua, output.clone(), args, Some(script))?;
+        let cosim: Table = lua.globals().get("cosim")?;
+        cosim.set("job", from_record(&lua, job)?)?;
+        Ok(())
+    };
+    setup().map_err(|e| e.to_string())?;
+    let code = std::fs::read_to_string(script).map_err(|e| format!("{}: {e}", script.display()))?;
+    let returned: Option<Table> =
+        lua.load(&code).set_name(format!("@{}", script.display())).eval().map_err(|e| e.to_string())?;
+    returned.map(|t| to_record(&t).map_err(|e| e.to_string())).unwrap_or_else(|| Ok(Vec::new()))
+}
+
+/// Registers the `cosim` table in `lua`; `script` is the running script's path, which
+/// `cosim.parallel` re-runs in its workers.
+pub fn register(lua: &Lua, output: Output, args: &[String], script: Option<&Path>) -> mlua::Result<()> {
     let cosim = lua.create_table()?;
+    if let Some(script) = script {
+        // `require` finds modules beside the script and in its lib/ folder.
+        let dir = script.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        let package: Table = lua.globals().get("package")?;
+        let path: String = package.get("path")?;
+        let here = dir.display();
+        package.set("path", format!("{here}/?.lua;{here}/lib/?.lua;{path}"))?;
+        let (script, out, args_owned) = (script.to_path_buf(), output.clone(), args.to_vec());
+        cosim.set(
+            "parallel",
+            lua.create_function(move |lua, spec: Table| {
+                let jobs: Vec<Record> = spec
+                    .get::<Table>("jobs")?
+                    .sequence_values::<Table>()
+                    .map(|t| t.and_then(|t| to_record(&t)))
+                    .collect::<mlua::Result<_>>()?;
+                let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+                let workers = spec.get::<Option<usize>>("workers")?.unwrap_or(cores);
+                let results = lua.create_table()?;
+                for (k, r) in parallel(&script, &out, &args_owned, jobs, workers).into_iter().enumerate() {
+                    let r = r.map_err(|e| mlua::Error::RuntimeError(format!("parallel job {}: {e}", k + 1)))?;
+                    results.set(k + 1, from_record(lua, &r)?)?;
+                }
+                Ok(results)
+            })?,
+        )?;
+    }
     let out = output.clone();
+    let in_worker = std::thread::current().name() != Some("main");
     cosim.set(
         "system",
         lua.create_function(move |_, options: Option<Table>| {
@@ -210,7 +335,7 @@ pub fn register(lua: &Lua, output: Output, args: &[String]) -> mlua::Result<()> 
                 system.jacobi = o.get::<Option<bool>>("jacobi")?.unwrap_or(false);
                 system.decimation = o.get::<Option<usize>>("decimation")?.unwrap_or(1).max(1);
             }
-            if std::io::stderr().is_terminal() {
+            if std::io::stderr().is_terminal() && !in_worker {
                 system.progress = Some(progress_bar());
             }
             Ok(LuaSystem { system, output: out.clone() })
@@ -274,13 +399,7 @@ pub fn run_file(script: &Path, output: Output, args: &[String]) -> Result<(), St
     let code = std::fs::read_to_string(script).map_err(|e| format!("{}: {e}", script.display()))?;
     std::fs::create_dir_all(&output.dir).map_err(|e| format!("{}: {e}", output.dir.display()))?;
     let lua = Lua::new();
-    register(&lua, output, args).map_err(|e| e.to_string())?;
-    // `require` finds modules beside the script and in its lib/ folder.
-    let dir = script.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let package: Table = lua.globals().get("package").map_err(|e| e.to_string())?;
-    let path: String = package.get("path").map_err(|e| e.to_string())?;
-    let here = dir.display();
-    package.set("path", format!("{here}/?.lua;{here}/lib/?.lua;{path}")).map_err(|e| e.to_string())?;
+    register(&lua, output, args, Some(script)).map_err(|e| e.to_string())?;
     lua.load(&code).set_name(format!("@{}", script.display())).exec().map_err(|e| e.to_string())
 }
 

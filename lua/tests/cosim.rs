@@ -232,3 +232,32 @@ sys:finish():csv("pieces.csv")
     let (_, pieces) = read_csv(&out.join("pieces.csv"));
     assert_eq!(whole, pieces, "a trial run in pieces, with a state restored midway, equals the whole run");
 }
+
+#[test]
+fn parallel_workers_give_the_results_of_sequential_runs_in_job_order() {
+    let s = Scratch::new("parallel");
+    let script = r#"
+local function final_angle(torque)
+  local sys = cosim.system{ stop = 0.05, step = 1e-3 }
+  sys:add("plant", "PLANT")
+  sys:set("plant.saturation", false)
+  sys:input("plant.tau1", torque)
+  sys:record("plant.theta1")
+  return sys:run():summary("plant.theta1").final
+end
+if cosim.job then return { torque = cosim.job.torque, angle = final_angle(cosim.job.torque) } end
+local jobs = {}
+for k = 1, 5 do jobs[k] = { torque = 0.5 * k } end
+local results = cosim.parallel{ jobs = jobs, workers = 2 }
+assert(#results == 5, "five results")
+for k = 1, 5 do
+  assert(results[k].torque == 0.5 * k, "job order")
+  assert(results[k].angle == final_angle(0.5 * k), "worker result differs from a sequential run")
+end
+"#;
+    s.run("parallel.lua", script).unwrap();
+    let e = s
+        .run("bad.lua", "if cosim.job then error('worker failed') end\ncosim.parallel{ jobs = { {} } }\n")
+        .unwrap_err();
+    assert!(e.contains("parallel job 1") && e.contains("worker failed"), "{e}");
+}
