@@ -112,6 +112,13 @@ pub fn check(path: &Path, options: &Options) -> Vec<Finding> {
             return findings;
         }
     };
+    let lint = md.lint();
+    add(
+        "model_structure",
+        "FMI 2.0 §2.2.8 (InitialUnknowns), §2.2.7 (names)",
+        if lint.is_empty() { Outcome::Pass } else { Outcome::Fail },
+        if lint.is_empty() { "InitialUnknowns complete, names clean".into() } else { lint.join("; ") },
+    );
     let Some(cs) = md.co_simulation.clone() else {
         add("co_simulation", "FMI 2.0 §4.3 (CoSimulation element)", Outcome::Fail, "no CoSimulation element".into());
         return findings;
@@ -685,51 +692,174 @@ fn refused(code: i32) -> bool {
     matches!(Status::from_code(code), Status::Error | Status::Fatal | Status::Discard)
 }
 
+/// The forbidden calls of the standard's table (FMI 2.0 §4.2.4) in the four states a
+/// master reaches in order, probed one by one: each must be refused.
 fn calling_sequence(s: &Subject) -> Checked {
     let f = &s.fmu.binary.functions;
     let inst = s.instantiate("sequence")?;
     let c = inst.component;
-    let vr = s.md().variables.first().map_or(0, |v| v.value_reference);
-    let mut x = [0.0];
+    let first_of = |ty: Type| s.md().variables.iter().find(|v| v.ty == ty).map_or(0, |v| v.value_reference);
+    let (real, integer, boolean, string) =
+        (first_of(Type::Real), first_of(Type::Integer), first_of(Type::Boolean), first_of(Type::String));
+    let input = s.real_inputs().first().map(|(vr, _)| *vr);
     let mut wrong = Vec::new();
+    let (mut x, mut i, mut b, mut text, mut time) = ([0.0], [0], [0], [std::ptr::null()], 0.0);
+    let order = [0i32];
+    // Each probe: (name, call). Calls with outputs write into locals above.
     let mut probe = |state: &str, name: &str, code: i32| {
         if !refused(code) {
             wrong.push(format!("{name} in {state} returned {}", Status::from_code(code).name()));
         }
     };
     unsafe {
-        calling("fmi2DoStep");
-        probe("Instantiated", "fmi2DoStep", (f.fmi2DoStep)(c, 0.0, s.step, 1));
-        calling("fmi2ExitInitializationMode");
-        probe("Instantiated", "fmi2ExitInitializationMode", (f.fmi2ExitInitializationMode)(c));
-        calling("fmi2Terminate");
-        probe("Instantiated", "fmi2Terminate", (f.fmi2Terminate)(c));
-        if s.md().variables.first().is_some_and(|v| v.ty == Type::Real) {
-            calling("fmi2GetReal");
-            probe("Instantiated", "fmi2GetReal", (f.fmi2GetReal)(c, &vr, 1, x.as_mut_ptr()));
+        let state = "Instantiated";
+        for (name, code) in [
+            ("fmi2ExitInitializationMode", {
+                calling("fmi2ExitInitializationMode");
+                (f.fmi2ExitInitializationMode)(c)
+            }),
+            ("fmi2Terminate", {
+                calling("fmi2Terminate");
+                (f.fmi2Terminate)(c)
+            }),
+            ("fmi2DoStep", {
+                calling("fmi2DoStep");
+                (f.fmi2DoStep)(c, 0.0, s.step, 1)
+            }),
+            ("fmi2GetReal", {
+                calling("fmi2GetReal");
+                (f.fmi2GetReal)(c, &real, 1, x.as_mut_ptr())
+            }),
+            ("fmi2GetInteger", {
+                calling("fmi2GetInteger");
+                (f.fmi2GetInteger)(c, &integer, 1, i.as_mut_ptr())
+            }),
+            ("fmi2GetBoolean", {
+                calling("fmi2GetBoolean");
+                (f.fmi2GetBoolean)(c, &boolean, 1, b.as_mut_ptr())
+            }),
+            ("fmi2GetString", {
+                calling("fmi2GetString");
+                (f.fmi2GetString)(c, &string, 1, text.as_mut_ptr())
+            }),
+            ("fmi2GetRealOutputDerivatives", {
+                calling("fmi2GetRealOutputDerivatives");
+                (f.fmi2GetRealOutputDerivatives)(c, &real, 1, order.as_ptr(), x.as_mut_ptr())
+            }),
+            ("fmi2CancelStep", {
+                calling("fmi2CancelStep");
+                (f.fmi2CancelStep)(c)
+            }),
+            ("fmi2GetRealStatus", {
+                calling("fmi2GetRealStatus");
+                (f.fmi2GetRealStatus)(c, 2, &mut time)
+            }),
+        ] {
+            probe(state, name, code);
         }
-        (f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0);
-        (f.fmi2EnterInitializationMode)(c);
-        calling("fmi2DoStep");
-        probe("Initialization Mode", "fmi2DoStep", (f.fmi2DoStep)(c, 0.0, s.step, 1));
-        calling("fmi2EnterInitializationMode");
-        probe("Initialization Mode", "fmi2EnterInitializationMode", (f.fmi2EnterInitializationMode)(c));
-        (f.fmi2ExitInitializationMode)(c);
         calling("fmi2SetupExperiment");
-        probe("Step Complete", "fmi2SetupExperiment", (f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0));
+        (f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0);
         calling("fmi2EnterInitializationMode");
-        probe("Step Complete", "fmi2EnterInitializationMode", (f.fmi2EnterInitializationMode)(c));
+        (f.fmi2EnterInitializationMode)(c);
+        let state = "Initialization Mode";
+        for (name, code) in [
+            ("fmi2SetupExperiment", {
+                calling("fmi2SetupExperiment");
+                (f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0)
+            }),
+            ("fmi2EnterInitializationMode", {
+                calling("fmi2EnterInitializationMode");
+                (f.fmi2EnterInitializationMode)(c)
+            }),
+            ("fmi2Terminate", {
+                calling("fmi2Terminate");
+                (f.fmi2Terminate)(c)
+            }),
+            ("fmi2DoStep", {
+                calling("fmi2DoStep");
+                (f.fmi2DoStep)(c, 0.0, s.step, 1)
+            }),
+            ("fmi2CancelStep", {
+                calling("fmi2CancelStep");
+                (f.fmi2CancelStep)(c)
+            }),
+            ("fmi2GetRealStatus", {
+                calling("fmi2GetRealStatus");
+                (f.fmi2GetRealStatus)(c, 2, &mut time)
+            }),
+        ] {
+            probe(state, name, code);
+        }
+        calling("fmi2ExitInitializationMode");
+        (f.fmi2ExitInitializationMode)(c);
+        let state = "Step Complete";
+        for (name, code) in [
+            ("fmi2SetupExperiment", {
+                calling("fmi2SetupExperiment");
+                (f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0)
+            }),
+            ("fmi2EnterInitializationMode", {
+                calling("fmi2EnterInitializationMode");
+                (f.fmi2EnterInitializationMode)(c)
+            }),
+            ("fmi2ExitInitializationMode", {
+                calling("fmi2ExitInitializationMode");
+                (f.fmi2ExitInitializationMode)(c)
+            }),
+            ("fmi2CancelStep", {
+                calling("fmi2CancelStep");
+                (f.fmi2CancelStep)(c)
+            }),
+        ] {
+            probe(state, name, code);
+        }
         calling("fmi2Terminate");
         (f.fmi2Terminate)(c);
-        calling("fmi2DoStep");
-        probe("Terminated", "fmi2DoStep", (f.fmi2DoStep)(c, 0.0, s.step, 1));
+        let state = "Terminated";
+        let mut probes = vec![
+            ("fmi2SetupExperiment", {
+                calling("fmi2SetupExperiment");
+                (f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0)
+            }),
+            ("fmi2EnterInitializationMode", {
+                calling("fmi2EnterInitializationMode");
+                (f.fmi2EnterInitializationMode)(c)
+            }),
+            ("fmi2ExitInitializationMode", {
+                calling("fmi2ExitInitializationMode");
+                (f.fmi2ExitInitializationMode)(c)
+            }),
+            ("fmi2Terminate", {
+                calling("fmi2Terminate");
+                (f.fmi2Terminate)(c)
+            }),
+            ("fmi2DoStep", {
+                calling("fmi2DoStep");
+                (f.fmi2DoStep)(c, 0.0, s.step, 1)
+            }),
+            ("fmi2CancelStep", {
+                calling("fmi2CancelStep");
+                (f.fmi2CancelStep)(c)
+            }),
+        ];
+        if let Some(vr) = input {
+            calling("fmi2SetReal");
+            probes.push(("fmi2SetReal (input)", (f.fmi2SetReal)(c, &vr, 1, &0.0)));
+        }
+        for (name, code) in probes {
+            probe(state, name, code);
+        }
     }
     report(
         "calling_sequence",
         "FMI 2.0 §4.2.4 (state machine: forbidden calls return fmi2Error)",
         if wrong.is_empty() { Outcome::Pass } else { Outcome::Fail },
         false,
-        &if wrong.is_empty() { "every forbidden call probed was refused".to_string() } else { wrong.join("; ") },
+        &if wrong.is_empty() {
+            "every forbidden call of the table in Instantiated, Initialization Mode, Step Complete and Terminated was refused".to_string()
+        } else {
+            wrong.join("; ")
+        },
     );
     Ok(())
 }

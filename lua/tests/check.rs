@@ -16,7 +16,10 @@ const FAULTY_XML: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
     <ScalarVariable name="y" valueReference="0" causality="output"><Real/></ScalarVariable>
     <ScalarVariable name="u" valueReference="1" causality="input"><Real start="0"/></ScalarVariable>
   </ModelVariables>
-  <ModelStructure><Outputs><Unknown index="1" dependencies=""/></Outputs></ModelStructure>
+  <ModelStructure>
+    <Outputs><Unknown index="1" dependencies=""/></Outputs>
+    <InitialUnknowns><Unknown index="1"/></InitialUnknowns>
+  </ModelStructure>
 </fmiModelDescription>
 "#;
 

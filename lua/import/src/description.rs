@@ -149,6 +149,47 @@ impl ModelDescription {
         Self::parse(&text).map_err(|e| Error::new(format!("modelDescription.xml{}", e.message)))
     }
 
+    /// Rules of the standard that many FMUs in use break without harm to a master
+    /// (fmpy runs them too), so they do not stop loading: `cosim check` reports them.
+    /// FMI 2.0 §2.2.8: InitialUnknowns lists exactly the outputs with initial approx or
+    /// calculated and the calculated parameters (Co-Simulation). §2.2.7: flat names hold
+    /// no CR, LF or TAB.
+    pub fn lint(&self) -> Vec<String> {
+        let mut problems = Vec::new();
+        let expected: HashSet<usize> = self
+            .variables
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| {
+                let (default, _) = initial_rule(v.causality, v.variability);
+                let initial = v.initial.or(default);
+                (v.causality == Causality::Output && matches!(initial, Some(Initial::Approx | Initial::Calculated)))
+                    || v.causality == Causality::CalculatedParameter
+            })
+            .map(|(i, _)| i + 1)
+            .collect();
+        let listed: HashSet<usize> = self.initial_unknowns.iter().map(|u| u.index).collect();
+        if self.derivatives.is_empty() && listed != expected {
+            let names = |set: &HashSet<usize>| {
+                let mut n: Vec<&str> =
+                    set.iter().filter_map(|i| self.variables.get(i - 1)).map(|v| v.name.as_str()).collect();
+                n.sort_unstable();
+                n.join(", ")
+            };
+            problems.push(format!(
+                "ModelStructure/InitialUnknowns must list {{{}}} but lists {{{}}} (2.2.8)",
+                names(&expected),
+                names(&listed)
+            ));
+        }
+        for v in &self.variables {
+            if v.name.contains(['\r', '\n', '\t']) {
+                problems.push(format!(":{}: variable name {:?} holds a CR, LF or TAB (2.2.7)", v.line, v.name));
+            }
+        }
+        problems
+    }
+
     /// Parses and checks. Error messages start with ":<line>: " so callers can prefix
     /// the file name.
     pub fn parse(text: &str) -> Result<ModelDescription> {

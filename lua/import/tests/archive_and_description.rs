@@ -161,3 +161,15 @@ fn the_shipped_model_descriptions_parse_and_pass_the_checks() {
         assert!(md.variables.len() > 20 && !md.outputs.is_empty());
     }
 }
+
+#[test]
+fn lint_reports_incomplete_initial_unknowns_without_refusing_the_fmu() {
+    // MINIMAL declares the output y but no InitialUnknowns: loadable, but not clean.
+    let md = ModelDescription::parse(MINIMAL).unwrap();
+    let problems = md.lint();
+    assert_eq!(problems.len(), 1, "{problems:?}");
+    assert!(problems[0].contains("must list {y} but lists {}"), "{}", problems[0]);
+    let complete =
+        MINIMAL.replacen("</Outputs>", "</Outputs><InitialUnknowns><Unknown index=\"3\"/></InitialUnknowns>", 1);
+    assert!(ModelDescription::parse(&complete).unwrap().lint().is_empty());
+}
