@@ -182,6 +182,9 @@ pub struct System {
     pub inputs: Vec<ExternalInput>,
     pub recorded: Vec<VarRef>,
     pub trials: Vec<Trial>,
+    /// Variable communication steps: h as a function of the communication point t;
+    /// None: the fixed `step`.
+    pub variable_step: Option<Box<dyn FnMut(f64) -> Result<f64>>>,
     /// Called after each communication point with (step, total steps).
     pub progress: Option<Box<dyn FnMut(usize, usize)>>,
     running: Option<Running>,
@@ -217,6 +220,7 @@ impl System {
             inputs: Vec::new(),
             recorded: Vec::new(),
             trials: Vec::new(),
+            variable_step: None,
             progress: None,
             running: None,
             saved: Vec::new(),
@@ -583,6 +587,20 @@ impl System {
         if self.running.is_some() {
             return Err(Error::new("a trial is running already: finish it first"));
         }
+        if self.variable_step.is_some() {
+            if let Some(u) = self.units.iter().find(|u| {
+                !u.fmu
+                    .description
+                    .co_simulation
+                    .as_ref()
+                    .is_some_and(|cs| cs.can_handle_variable_communication_step_size)
+            }) {
+                return Err(Error::new(format!(
+                    "'{}' cannot handle variable communication steps (canHandleVariableCommunicationStepSize is false)",
+                    u.name
+                )));
+            }
+        }
         let order = self.evaluation_order()?;
         let mut plan = self.plan(&order);
         let outcome = (|| {
@@ -603,7 +621,7 @@ impl System {
         match outcome {
             Ok(trial) => {
                 let steps = ((self.stop - self.start) / self.step).round() as usize;
-                self.running = Some(Running { plan, order, trial, step: 0, steps });
+                self.running = Some(Running { plan, order, trial, step: 0, steps, time: self.start });
                 Ok(())
             }
             Err(e) => Err(self.abort(e)),
@@ -612,16 +630,34 @@ impl System {
 
     /// Time of the running trial, if one runs.
     pub fn time(&self) -> Option<f64> {
-        self.running.as_ref().map(|r| self.point(r.step, r.steps))
+        self.running.as_ref().map(|r| r.time)
     }
 
-    /// Communication point `i` of `steps`: start + i·h, the last one exactly stop.
-    fn point(&self, i: usize, steps: usize) -> f64 {
-        if i >= steps {
-            self.stop
-        } else {
-            self.start + i as f64 * self.step
+    /// The communication point after the running one, or None at stop. Fixed steps:
+    /// start + i·h (no accumulated drift), the last exactly stop. Variable steps:
+    /// t + h(t), clipped to stop.
+    fn next_point(&mut self, run: &Running) -> Result<Option<f64>> {
+        if run.time >= self.stop {
+            return Ok(None);
         }
+        let next = match self.variable_step.as_mut() {
+            None if run.step + 1 >= run.steps => self.stop,
+            None => self.start + (run.step + 1) as f64 * self.step,
+            Some(h) => {
+                let h = h(run.time)?;
+                if !(h.is_finite() && h > 0.0) {
+                    return Err(Error::new(format!("the step function gave h = {h} at t = {}", run.time)));
+                }
+                let next = run.time + h;
+                // Do not leave a sliver before stop.
+                if next >= self.stop - 1e-9 * h {
+                    self.stop
+                } else {
+                    next
+                }
+            }
+        };
+        Ok(Some(next))
     }
 
     /// Steps the running trial up to time `t` (at most to stop).
@@ -629,21 +665,27 @@ impl System {
         let mut run = self.running.take().ok_or_else(|| Error::new("no trial is running: initialize first"))?;
         let tolerance = 1e-9 * self.step;
         let outcome = (|| {
-            while run.step < run.steps && self.point(run.step + 1, run.steps) <= t + tolerance {
-                let (i, steps) = (run.step, run.steps);
-                let now = self.point(i, steps);
-                let next = self.point(i + 1, steps);
+            loop {
+                let now = run.time;
+                let Some(next) = self.next_point(&run)? else { break };
+                if next > t + tolerance {
+                    break;
+                }
                 for k in 0..run.order.len() {
                     let u = run.order[k];
                     self.instance(u).do_step(now, next - now)?;
                 }
                 self.propagate(&mut run.plan, next)?;
-                if (i + 1) % self.decimation == 0 || i + 1 == steps {
+                run.step += 1;
+                run.time = next;
+                let last = next >= self.stop;
+                if run.step % self.decimation == 0 || last {
                     self.record_row(&mut run.plan, &mut run.trial, next)?;
                 }
-                run.step += 1;
                 if let Some(p) = self.progress.as_mut() {
-                    p(i + 1, steps);
+                    // By time, so variable steps report truthfully too.
+                    let total = 1000;
+                    p((((next - self.start) / (self.stop - self.start)) * total as f64) as usize, total);
                 }
             }
             Ok(())
@@ -685,12 +727,12 @@ impl System {
     /// Saves every instance's FMU state and the trial's progress; returns a handle.
     pub fn save_state(&mut self) -> Result<usize> {
         let run = self.running.as_ref().ok_or_else(|| Error::new("save_state needs a running trial"))?;
-        let (step, rows) = (run.step, run.trial.time.len());
+        let (step, time, rows) = (run.step, run.time, run.trial.time.len());
         let mut states = Vec::with_capacity(self.units.len());
         for k in 0..self.units.len() {
             states.push(self.instance(k).get_state()?);
         }
-        self.saved.push(Some(Saved { states, step, rows }));
+        self.saved.push(Some(Saved { states, step, time, rows }));
         Ok(self.saved.len() - 1)
     }
 
@@ -702,7 +744,7 @@ impl System {
             .get(handle)
             .and_then(Option::as_ref)
             .ok_or_else(|| Error::new(format!("no saved state {handle}")))?;
-        let (states, step, rows) = (saved.states.clone(), saved.step, saved.rows);
+        let (states, step, time, rows) = (saved.states.clone(), saved.step, saved.time, saved.rows);
         if self.running.is_none() {
             return Err(Error::new("restore_state needs a running trial"));
         }
@@ -711,6 +753,7 @@ impl System {
         }
         let run = self.running.as_mut().unwrap();
         run.step = step;
+        run.time = time;
         run.trial.time.truncate(rows);
         run.trial.columns.iter_mut().for_each(|c| c.truncate(rows));
         Ok(())
@@ -737,12 +780,15 @@ struct Running {
     trial: Trial,
     step: usize,
     steps: usize,
+    /// The current communication point.
+    time: f64,
 }
 
 /// FMU states of every unit, with the trial's progress when they were taken.
 struct Saved {
     states: Vec<fmi2_import::binary::FmuState>,
     step: usize,
+    time: f64,
     rows: usize,
 }
 

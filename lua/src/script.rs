@@ -329,8 +329,17 @@ pub fn register(lua: &Lua, output: Output, args: &[String], script: Option<&Path
             let get = |key: &str, default: f64| -> mlua::Result<f64> {
                 Ok(options.as_ref().map(|o| o.get::<Option<f64>>(key)).transpose()?.flatten().unwrap_or(default))
             };
-            let mut system =
-                System::new(get("start", 0.0)?, get("stop", 1.0)?, get("step", 1e-3)?).map_err(lua_error)?;
+            // `step` is a number, or a function of t for variable communication steps.
+            let step_function = match options.as_ref().map(|o| o.get::<LuaValue>("step")).transpose()? {
+                Some(LuaValue::Function(f)) => Some(f),
+                _ => None,
+            };
+            let fixed = if step_function.is_some() { 1e-3 } else { get("step", 1e-3)? };
+            let mut system = System::new(get("start", 0.0)?, get("stop", 1.0)?, fixed).map_err(lua_error)?;
+            if let Some(f) = step_function {
+                system.variable_step =
+                    Some(Box::new(move |t| f.call::<f64>(t).map_err(|e| fmi2_import::Error::new(e.to_string()))));
+            }
             if let Some(o) = &options {
                 system.jacobi = o.get::<Option<bool>>("jacobi")?.unwrap_or(false);
                 system.decimation = o.get::<Option<usize>>("decimation")?.unwrap_or(1).max(1);

@@ -261,3 +261,38 @@ end
         .unwrap_err();
     assert!(e.contains("parallel job 1") && e.contains("worker failed"), "{e}");
 }
+
+#[test]
+fn variable_communication_steps_follow_the_step_function() {
+    let s = Scratch::new("variable");
+    let script = r#"
+local function final(step)
+  local sys = cosim.system{ stop = 0.2, step = step }
+  sys:add("plant", "PLANT")
+  sys:set("plant.saturation", false)
+  sys:input("plant.tau1", 0.5)
+  sys:record("plant.theta1")
+  return sys:run()
+end
+local variable = final(function(t) if t < 0.1 - 1e-9 then return 2.5e-4 else return 1e-3 end end)
+local time = variable:column("time")
+assert(#time == 401 + 100, "points: " .. #time)
+assert(math.abs(time[402] - time[401] - 1e-3) < 1e-12 and math.abs(time[2] - 2.5e-4) < 1e-15)
+assert(time[#time] == 0.2, "ends exactly at stop")
+-- With a constant input the communication grid must not change the motion.
+local fixed = final(2.5e-4)
+local a, b = variable:summary("plant.theta1").final, fixed:summary("plant.theta1").final
+assert(math.abs(a - b) < 1e-9 * math.abs(b), string.format("%.17g vs %.17g", a, b))
+"#;
+    s.run("variable.lua", script).unwrap();
+    // An FMU that declares it cannot take variable steps is refused before it runs.
+    let xml = fmi2_export::xml::model_description::<Plant>()
+        .replace("canHandleVariableCommunicationStepSize=\"true\"", "canHandleVariableCommunicationStepSize=\"false\"");
+    let binary = std::fs::read(fmu_testkit::built_library("rigid-flex-manipulator")).unwrap();
+    let fixed_only = s.dir.join("FixedOnly.fmu");
+    fmu_testkit::write_fmu(&fixed_only, "RigidFlexManipulator3D", &xml, &binary, "").unwrap();
+    let e = s
+        .run("refused.lua", &format!("local sys = cosim.system{{ stop = 0.01, step = function(t) return 1e-3 end }}\nsys:add('p', '{}')\nsys:run()\n", fixed_only.display()))
+        .unwrap_err();
+    assert!(e.contains("'p' cannot handle variable communication steps"), "{e}");
+}
