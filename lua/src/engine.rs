@@ -157,6 +157,8 @@ struct UnitPlan {
     unit: usize,
     sources: Vec<Gather>,
     external: Vec<(usize, usize)>,
+    /// Integer and Boolean connections, set one by one.
+    discrete: Vec<usize>,
     set_vrs: Vec<u32>,
     values: Vec<f64>,
 }
@@ -305,11 +307,8 @@ impl System {
         if fv.ty != tv.ty {
             return Err(Error::new(format!("cannot connect '{from}' ({}) to '{to}' ({})", fv.ty.name(), tv.ty.name())));
         }
-        if fv.ty != Type::Real {
-            return Err(Error::new(format!(
-                "connections of {} variables are not supported yet ('{from}')",
-                fv.ty.name()
-            )));
+        if fv.ty == Type::String {
+            return Err(Error::new(format!("String variables cannot be connected ('{from}')")));
         }
         if let (Some(a), Some(b)) = (&fv.unit, &tv.unit) {
             if a != b {
@@ -470,6 +469,10 @@ impl System {
         for &unit in order {
             let mut p = UnitPlan { unit, ..UnitPlan::default() };
             for (k, c) in self.connections.iter().enumerate().filter(|(_, c)| c.to.unit == unit) {
+                if c.from.ty != Type::Real {
+                    p.discrete.push(k);
+                    continue;
+                }
                 let group = match p.sources.iter().position(|g| g.unit == c.from.unit) {
                     Some(g) => g,
                     None => {
@@ -512,6 +515,10 @@ impl System {
         if self.jacobi {
             // Every source value before any input is set.
             for p in &plan.units {
+                for &k in &p.discrete {
+                    let from = self.connections[k].from.clone();
+                    plan.snapshot[k] = self.read(&from)?;
+                }
                 for g in &p.sources {
                     plan.buffer.resize(g.vrs.len(), 0.0);
                     self.instance(g.unit).get_real(&g.vrs, &mut plan.buffer)?;
@@ -547,6 +554,14 @@ impl System {
             if !p.set_vrs.is_empty() {
                 let unit = p.unit;
                 self.instance(unit).set_real(&p.set_vrs, &p.values)?;
+            }
+            for &k in &p.discrete {
+                let (from, to) = (self.connections[k].from.clone(), self.connections[k].to.clone());
+                let value = if self.jacobi { plan.snapshot[k] } else { self.read(&from)? };
+                match to.ty {
+                    Type::Boolean => self.instance(to.unit).set_boolean(&[to.vr], &[value != 0.0])?,
+                    _ => self.instance(to.unit).set_integer(&[to.vr], &[value as i32])?,
+                }
             }
         }
         Ok(())

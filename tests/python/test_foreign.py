@@ -26,11 +26,21 @@ sys:run():csv("lag.csv")
 """
 
 
-def build_lag(folder):
-    shutil.copy(os.path.join(HERE, "foreign", "Lag.py"), folder)
-    subprocess.run([sys.executable, "-m", "pythonfmu", "build", "-f", "Lag.py"], cwd=folder, check=True,
+def build(folder, name):
+    shutil.copy(os.path.join(HERE, "foreign", f"{name}.py"), folder)
+    subprocess.run([sys.executable, "-m", "pythonfmu", "build", "-f", f"{name}.py"], cwd=folder, check=True,
                    stdout=subprocess.DEVNULL)
-    return os.path.join(folder, "Lag.fmu")
+    return os.path.join(folder, f"{name}.fmu")
+
+
+def build_lag(folder):
+    return build(folder, "Lag")
+
+
+def python_host_env():
+    """pythonfmu's binary expects the Python runtime in the host process, as in fmpy."""
+    libpython = os.path.join(sysconfig.get_config_var("LIBDIR"), sysconfig.get_config_var("LDLIBRARY"))
+    return dict(os.environ, LD_PRELOAD=libpython, PYTHONHOME=sysconfig.get_config_var("prefix"))
 
 
 def test_a_pythonfmu_fmu_gives_the_same_outputs_in_cosim_and_fmpy():
@@ -39,10 +49,7 @@ def test_a_pythonfmu_fmu_gives_the_same_outputs_in_cosim_and_fmpy():
         script = os.path.join(folder, "lag.lua")
         with open(script, "w") as f:
             f.write(SCRIPT)
-        # pythonfmu's binary expects the Python runtime in the host process, as in fmpy.
-        libpython = os.path.join(sysconfig.get_config_var("LIBDIR"), sysconfig.get_config_var("LDLIBRARY"))
-        env = dict(os.environ, LD_PRELOAD=libpython, PYTHONHOME=sysconfig.get_config_var("prefix"))
-        subprocess.run([COSIM, "--output", os.path.join(folder, "out"), script, fmu], check=True, env=env)
+        subprocess.run([COSIM, "--output", os.path.join(folder, "out"), script, fmu], check=True, env=python_host_env())
         with open(os.path.join(folder, "out", "lag.csv")) as f:
             ours = [(float(r["time"]), float(r["lag.y"])) for r in csv.DictReader(f)]
         signals = np.array([(0.0, 0.0), (1.0, 1.0), (2.0, 1.0)], dtype=[("time", float), ("u", float)])
@@ -57,10 +64,36 @@ def test_a_pythonfmu_fmu_gives_the_same_outputs_in_cosim_and_fmpy():
 def test_cosim_check_reports_on_a_foreign_fmu_without_failing_itself():
     with tempfile.TemporaryDirectory() as folder:
         fmu = build_lag(folder)
-        libpython = os.path.join(sysconfig.get_config_var("LIBDIR"), sysconfig.get_config_var("LDLIBRARY"))
-        for env in (dict(os.environ), dict(os.environ, LD_PRELOAD=libpython, PYTHONHOME=sysconfig.get_config_var("prefix"))):
+        for env in (dict(os.environ), python_host_env()):
             run = subprocess.run([COSIM, "check", fmu], env=env, capture_output=True, text=True, timeout=600)
             # 0: all passed, 1: findings failed; anything else would be the checker failing.
             assert run.returncode in (0, 1), run.stderr
             last = run.stdout.strip().splitlines()[-1]
             assert last.endswith("skipped") and "passed" in last, run.stdout
+
+
+RELAYS = """
+local sys = cosim.system{ stop = 0.05, step = 0.01 }
+sys:add("a", arg[1])
+sys:add("b", arg[1])
+sys:set{ ["a.k"] = 3, ["a.b"] = true }
+sys:connect("a.k2", "b.k")
+sys:connect("a.b2", "b.b")
+sys:record("a.k2", "a.b2", "b.k2", "b.b2")
+sys:run():csv("relays.csv")
+"""
+
+
+def test_integer_and_boolean_connections_carry_values_between_foreign_fmus():
+    with tempfile.TemporaryDirectory() as folder:
+        fmu = build(folder, "Relay")
+        script = os.path.join(folder, "relays.lua")
+        with open(script, "w") as f:
+            f.write(RELAYS)
+        subprocess.run([COSIM, "--output", os.path.join(folder, "out"), script, fmu], check=True, env=python_host_env())
+        with open(os.path.join(folder, "out", "relays.csv")) as f:
+            rows = list(csv.DictReader(f))
+    last = rows[-1]
+    # a doubles 3 and negates true; b doubles and negates what it received.
+    assert float(last["a.k2"]) == 6 and float(last["a.b2"]) == 0
+    assert float(last["b.k2"]) == 12 and float(last["b.b2"]) == 1
