@@ -396,6 +396,16 @@ pub fn register(lua: &Lua, output: Output, args: &[String], script: Option<&Path
             write_figure(&out, &spec.get::<String>("file")?, &heat_map(&map))
         })?,
     )?;
+    cosim.set(
+        "csv",
+        lua.create_function(|lua, (path, column): (String, String)| {
+            let (t, v) = read_csv_signal(Path::new(&path), &column).map_err(mlua::Error::RuntimeError)?;
+            let table = lua.create_table()?;
+            table.set("t", t)?;
+            table.set("v", v)?;
+            Ok(table)
+        })?,
+    )?;
     cosim.set("output", output.dir.display().to_string())?;
     cosim.set("args", lua.create_sequence_from(args.iter().cloned())?)?;
     lua.globals().set("cosim", cosim)?;
@@ -432,4 +442,30 @@ fn progress_bar() -> Box<dyn FnMut(usize, usize)> {
             }
         }
     })
+}
+
+/// A signal from a CSV file with a header: the first column is time, `column` names
+/// the values (the format cosim and fmpy write).
+fn read_csv_signal(path: &Path, column: &str) -> Result<(Vec<f64>, Vec<f64>), String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut lines = text.lines().enumerate();
+    let (_, header) = lines.next().ok_or_else(|| format!("{}: empty file", path.display()))?;
+    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let k = names
+        .iter()
+        .position(|n| *n == column)
+        .ok_or_else(|| format!("{}: no column '{column}' (columns: {})", path.display(), names.join(", ")))?;
+    let (mut t, mut v) = (Vec::new(), Vec::new());
+    for (n, line) in lines.filter(|(_, l)| !l.trim().is_empty()) {
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let number = |i: usize| -> Result<f64, String> {
+            cells
+                .get(i)
+                .and_then(|c| c.parse::<f64>().ok())
+                .ok_or_else(|| format!("{}:{}: column {} is not a number", path.display(), n + 1, i + 1))
+        };
+        t.push(number(0)?);
+        v.push(number(k)?);
+    }
+    Ok((t, v))
 }

@@ -296,3 +296,27 @@ assert(math.abs(a - b) < 1e-9 * math.abs(b), string.format("%.17g vs %.17g", a, 
         .unwrap_err();
     assert!(e.contains("'p' cannot handle variable communication steps"), "{e}");
 }
+
+#[test]
+fn csv_signals_drive_inputs_by_interpolation() {
+    let s = Scratch::new("csv");
+    std::fs::write(s.dir.join("torque.csv"), "time,tau,other\n0,0,9\n0.1,1,9\n0.2,1,9\n").unwrap();
+    let script = format!(
+        r#"
+local signal = cosim.csv("{}", "tau")
+assert(#signal.t == 3 and signal.v[2] == 1)
+local sys = cosim.system{{ stop = 0.2, step = 0.05 }}
+sys:add("plant", "PLANT")
+sys:set("plant.saturation", false)
+sys:input("plant.tau1", signal)
+sys:record("plant.tau_sat1")
+local column = sys:run():column("plant.tau_sat1")
+assert(column[1] == 0 and math.abs(column[2] - 0.5) < 1e-15 and column[3] == 1, table.concat(column, " "))
+local ok, err = pcall(cosim.csv, "{}", "missing")
+assert(not ok and tostring(err):find("no column 'missing'"), tostring(err))
+"#,
+        s.dir.join("torque.csv").display(),
+        s.dir.join("torque.csv").display()
+    );
+    s.run("csv.lua", &script).unwrap();
+}
