@@ -692,162 +692,138 @@ fn refused(code: i32) -> bool {
     matches!(Status::from_code(code), Status::Error | Status::Fatal | Status::Discard)
 }
 
+/// One call the calling-sequence check probes.
+#[derive(Clone, Copy)]
+enum Probe {
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    DoStep,
+    GetReal,
+    GetInteger,
+    GetBoolean,
+    GetString,
+    GetRealOutputDerivatives,
+    CancelStep,
+    GetRealStatus,
+    SetRealInput,
+}
+
 /// The forbidden calls of the standard's table (FMI 2.0 §4.2.4) in the four states a
-/// master reaches in order, probed one by one: each must be refused.
+/// master passes through in order.
+const FORBIDDEN: [(&str, &[Probe]); 4] = {
+    use Probe::*;
+    [
+        (
+            "Instantiated",
+            &[
+                ExitInitializationMode,
+                Terminate,
+                DoStep,
+                GetReal,
+                GetInteger,
+                GetBoolean,
+                GetString,
+                GetRealOutputDerivatives,
+                CancelStep,
+                GetRealStatus,
+            ],
+        ),
+        (
+            "Initialization Mode",
+            &[SetupExperiment, EnterInitializationMode, Terminate, DoStep, CancelStep, GetRealStatus],
+        ),
+        ("Step Complete", &[SetupExperiment, EnterInitializationMode, ExitInitializationMode, CancelStep]),
+        (
+            "Terminated",
+            &[
+                SetupExperiment,
+                EnterInitializationMode,
+                ExitInitializationMode,
+                Terminate,
+                DoStep,
+                CancelStep,
+                SetRealInput,
+            ],
+        ),
+    ]
+};
+
+impl Probe {
+    fn name(self) -> &'static str {
+        match self {
+            Probe::SetupExperiment => "fmi2SetupExperiment",
+            Probe::EnterInitializationMode => "fmi2EnterInitializationMode",
+            Probe::ExitInitializationMode => "fmi2ExitInitializationMode",
+            Probe::Terminate => "fmi2Terminate",
+            Probe::DoStep => "fmi2DoStep",
+            Probe::GetReal => "fmi2GetReal",
+            Probe::GetInteger => "fmi2GetInteger",
+            Probe::GetBoolean => "fmi2GetBoolean",
+            Probe::GetString => "fmi2GetString",
+            Probe::GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
+            Probe::CancelStep => "fmi2CancelStep",
+            Probe::GetRealStatus => "fmi2GetRealStatus",
+            Probe::SetRealInput => "fmi2SetReal (input)",
+        }
+    }
+
+    /// Makes the call (reporting it first), with the first variable of each type as
+    /// argument. None: the FMU has nothing to probe this call with.
+    fn call(self, s: &Subject, c: fmi2_import::binary::Component) -> Option<i32> {
+        let f = &s.fmu.binary.functions;
+        let first_of = |ty: Type| s.md().variables.iter().find(|v| v.ty == ty).map_or(0, |v| v.value_reference);
+        let (mut x, mut i, mut b, mut text, mut time) = ([0.0], [0], [0], [std::ptr::null()], 0.0);
+        let input = s.real_inputs().first().map(|(vr, _)| *vr);
+        if matches!(self, Probe::SetRealInput) && input.is_none() {
+            return None;
+        }
+        calling(self.name().split(' ').next().unwrap());
+        // SAFETY: the arguments are valid pointers to locals of the right types.
+        Some(unsafe {
+            match self {
+                Probe::SetupExperiment => (f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0),
+                Probe::EnterInitializationMode => (f.fmi2EnterInitializationMode)(c),
+                Probe::ExitInitializationMode => (f.fmi2ExitInitializationMode)(c),
+                Probe::Terminate => (f.fmi2Terminate)(c),
+                Probe::DoStep => (f.fmi2DoStep)(c, 0.0, s.step, 1),
+                Probe::GetReal => (f.fmi2GetReal)(c, &first_of(Type::Real), 1, x.as_mut_ptr()),
+                Probe::GetInteger => (f.fmi2GetInteger)(c, &first_of(Type::Integer), 1, i.as_mut_ptr()),
+                Probe::GetBoolean => (f.fmi2GetBoolean)(c, &first_of(Type::Boolean), 1, b.as_mut_ptr()),
+                Probe::GetString => (f.fmi2GetString)(c, &first_of(Type::String), 1, text.as_mut_ptr()),
+                Probe::GetRealOutputDerivatives => {
+                    (f.fmi2GetRealOutputDerivatives)(c, &first_of(Type::Real), 1, [0].as_ptr(), x.as_mut_ptr())
+                }
+                Probe::CancelStep => (f.fmi2CancelStep)(c),
+                Probe::GetRealStatus => (f.fmi2GetRealStatus)(c, 2, &mut time),
+                Probe::SetRealInput => (f.fmi2SetReal)(c, &input.unwrap(), 1, &0.0),
+            }
+        })
+    }
+}
+
 fn calling_sequence(s: &Subject) -> Checked {
-    let f = &s.fmu.binary.functions;
     let inst = s.instantiate("sequence")?;
     let c = inst.component;
-    let first_of = |ty: Type| s.md().variables.iter().find(|v| v.ty == ty).map_or(0, |v| v.value_reference);
-    let (real, integer, boolean, string) =
-        (first_of(Type::Real), first_of(Type::Integer), first_of(Type::Boolean), first_of(Type::String));
-    let input = s.real_inputs().first().map(|(vr, _)| *vr);
+    // The legal calls that lead from each state of FORBIDDEN to the next.
+    let transitions: [&[Probe]; 4] = [
+        &[Probe::SetupExperiment, Probe::EnterInitializationMode],
+        &[Probe::ExitInitializationMode],
+        &[Probe::Terminate],
+        &[],
+    ];
     let mut wrong = Vec::new();
-    let (mut x, mut i, mut b, mut text, mut time) = ([0.0], [0], [0], [std::ptr::null()], 0.0);
-    let order = [0i32];
-    // Each probe: (name, call). Calls with outputs write into locals above.
-    let mut probe = |state: &str, name: &str, code: i32| {
-        if !refused(code) {
-            wrong.push(format!("{name} in {state} returned {}", Status::from_code(code).name()));
+    for ((state, probes), next) in FORBIDDEN.iter().zip(transitions) {
+        for probe in probes.iter() {
+            if let Some(code) = probe.call(s, c) {
+                if !refused(code) {
+                    wrong.push(format!("{} in {state} returned {}", probe.name(), Status::from_code(code).name()));
+                }
+            }
         }
-    };
-    unsafe {
-        let state = "Instantiated";
-        for (name, code) in [
-            ("fmi2ExitInitializationMode", {
-                calling("fmi2ExitInitializationMode");
-                (f.fmi2ExitInitializationMode)(c)
-            }),
-            ("fmi2Terminate", {
-                calling("fmi2Terminate");
-                (f.fmi2Terminate)(c)
-            }),
-            ("fmi2DoStep", {
-                calling("fmi2DoStep");
-                (f.fmi2DoStep)(c, 0.0, s.step, 1)
-            }),
-            ("fmi2GetReal", {
-                calling("fmi2GetReal");
-                (f.fmi2GetReal)(c, &real, 1, x.as_mut_ptr())
-            }),
-            ("fmi2GetInteger", {
-                calling("fmi2GetInteger");
-                (f.fmi2GetInteger)(c, &integer, 1, i.as_mut_ptr())
-            }),
-            ("fmi2GetBoolean", {
-                calling("fmi2GetBoolean");
-                (f.fmi2GetBoolean)(c, &boolean, 1, b.as_mut_ptr())
-            }),
-            ("fmi2GetString", {
-                calling("fmi2GetString");
-                (f.fmi2GetString)(c, &string, 1, text.as_mut_ptr())
-            }),
-            ("fmi2GetRealOutputDerivatives", {
-                calling("fmi2GetRealOutputDerivatives");
-                (f.fmi2GetRealOutputDerivatives)(c, &real, 1, order.as_ptr(), x.as_mut_ptr())
-            }),
-            ("fmi2CancelStep", {
-                calling("fmi2CancelStep");
-                (f.fmi2CancelStep)(c)
-            }),
-            ("fmi2GetRealStatus", {
-                calling("fmi2GetRealStatus");
-                (f.fmi2GetRealStatus)(c, 2, &mut time)
-            }),
-        ] {
-            probe(state, name, code);
-        }
-        calling("fmi2SetupExperiment");
-        (f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0);
-        calling("fmi2EnterInitializationMode");
-        (f.fmi2EnterInitializationMode)(c);
-        let state = "Initialization Mode";
-        for (name, code) in [
-            ("fmi2SetupExperiment", {
-                calling("fmi2SetupExperiment");
-                (f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0)
-            }),
-            ("fmi2EnterInitializationMode", {
-                calling("fmi2EnterInitializationMode");
-                (f.fmi2EnterInitializationMode)(c)
-            }),
-            ("fmi2Terminate", {
-                calling("fmi2Terminate");
-                (f.fmi2Terminate)(c)
-            }),
-            ("fmi2DoStep", {
-                calling("fmi2DoStep");
-                (f.fmi2DoStep)(c, 0.0, s.step, 1)
-            }),
-            ("fmi2CancelStep", {
-                calling("fmi2CancelStep");
-                (f.fmi2CancelStep)(c)
-            }),
-            ("fmi2GetRealStatus", {
-                calling("fmi2GetRealStatus");
-                (f.fmi2GetRealStatus)(c, 2, &mut time)
-            }),
-        ] {
-            probe(state, name, code);
-        }
-        calling("fmi2ExitInitializationMode");
-        (f.fmi2ExitInitializationMode)(c);
-        let state = "Step Complete";
-        for (name, code) in [
-            ("fmi2SetupExperiment", {
-                calling("fmi2SetupExperiment");
-                (f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0)
-            }),
-            ("fmi2EnterInitializationMode", {
-                calling("fmi2EnterInitializationMode");
-                (f.fmi2EnterInitializationMode)(c)
-            }),
-            ("fmi2ExitInitializationMode", {
-                calling("fmi2ExitInitializationMode");
-                (f.fmi2ExitInitializationMode)(c)
-            }),
-            ("fmi2CancelStep", {
-                calling("fmi2CancelStep");
-                (f.fmi2CancelStep)(c)
-            }),
-        ] {
-            probe(state, name, code);
-        }
-        calling("fmi2Terminate");
-        (f.fmi2Terminate)(c);
-        let state = "Terminated";
-        let mut probes = vec![
-            ("fmi2SetupExperiment", {
-                calling("fmi2SetupExperiment");
-                (f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0)
-            }),
-            ("fmi2EnterInitializationMode", {
-                calling("fmi2EnterInitializationMode");
-                (f.fmi2EnterInitializationMode)(c)
-            }),
-            ("fmi2ExitInitializationMode", {
-                calling("fmi2ExitInitializationMode");
-                (f.fmi2ExitInitializationMode)(c)
-            }),
-            ("fmi2Terminate", {
-                calling("fmi2Terminate");
-                (f.fmi2Terminate)(c)
-            }),
-            ("fmi2DoStep", {
-                calling("fmi2DoStep");
-                (f.fmi2DoStep)(c, 0.0, s.step, 1)
-            }),
-            ("fmi2CancelStep", {
-                calling("fmi2CancelStep");
-                (f.fmi2CancelStep)(c)
-            }),
-        ];
-        if let Some(vr) = input {
-            calling("fmi2SetReal");
-            probes.push(("fmi2SetReal (input)", (f.fmi2SetReal)(c, &vr, 1, &0.0)));
-        }
-        for (name, code) in probes {
-            probe(state, name, code);
+        for step in next {
+            step.call(s, c);
         }
     }
     report(
