@@ -48,6 +48,11 @@ fn report(id: &str, section: &str, outcome: Outcome, policy: bool, detail: &str)
 /// Whether this process is a scenario child that reports each FMI call it makes.
 static TRACE_CALLS: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
+/// Reports a check that passes when `ok`.
+fn verdict(id: &str, section: &str, policy: bool, ok: bool, detail: &str) {
+    report(id, section, if ok { Outcome::Pass } else { Outcome::Fail }, policy, detail);
+}
+
 fn calling(name: &str) {
     if TRACE_CALLS.load(std::sync::atomic::Ordering::Relaxed) {
         println!("CALL\t{name}");
@@ -432,15 +437,14 @@ fn platform(s: &Subject) -> Checked {
     let platform = c_str(unsafe { (f.fmi2GetTypesPlatform)() });
     calling("fmi2GetVersion");
     let version = c_str(unsafe { (f.fmi2GetVersion)() });
-    let outcome = |ok: bool| if ok { Outcome::Pass } else { Outcome::Fail };
-    report(
+    verdict(
         "types_platform",
         "FMI 2.0 §2.1.4 (fmi2GetTypesPlatform = \"default\")",
-        outcome(platform == "default"),
         false,
+        platform == "default",
         &platform,
     );
-    report("version", "FMI 2.0 §2.1.4 (fmi2GetVersion = \"2.0\")", outcome(version == "2.0"), false, &version);
+    verdict("version", "FMI 2.0 §2.1.4 (fmi2GetVersion = \"2.0\")", false, version == "2.0", &version);
     Ok(())
 }
 
@@ -484,11 +488,11 @@ fn normal_run(s: &Subject) -> Checked {
             Err(e) => mismatches.push(format!("{}: {}", v.name, e.message)),
         }
     }
-    report(
+    verdict(
         "start_values",
         "FMI 2.0 §2.2.7 (start values hold after instantiation)",
-        if mismatches.is_empty() { Outcome::Pass } else { Outcome::Fail },
         false,
+        mismatches.is_empty(),
         &if mismatches.is_empty() {
             "every declared start value reads back".to_string()
         } else {
@@ -499,11 +503,11 @@ fn normal_run(s: &Subject) -> Checked {
     inst.exit_initialization_mode()?;
     let rows = s.trajectory(&mut inst, 0, 20)?;
     let finite = rows.iter().flatten().all(|x| x.is_finite());
-    report(
+    verdict(
         "finite_outputs",
         "policy: outputs are finite numbers",
-        if finite { Outcome::Pass } else { Outcome::Fail },
         true,
+        finite,
         &format!("{} steps of {} s", rows.len(), s.step),
     );
     calling("fmi2Terminate");
@@ -532,11 +536,11 @@ fn reset(s: &Subject) -> Checked {
     inst.exit_initialization_mode()?;
     let again = s.trajectory(&mut inst, 0, 20)?;
     let ok = again == reference;
-    report(
+    verdict(
         "reset",
         "FMI 2.0 §2.1.6 (fmi2Reset returns to the instantiated state)",
-        if ok { Outcome::Pass } else { Outcome::Fail },
         false,
+        ok,
         if ok {
             "a run after fmi2Reset equals a fresh instance's"
         } else {
@@ -595,11 +599,11 @@ fn cycles(s: &Subject) -> Checked {
         cycle()?;
     }
     let growth = resident().saturating_sub(before);
-    report(
+    verdict(
         "no_leak",
         "policy: no memory growth over 1000 instantiate/free cycles",
-        if growth < 4 << 20 { Outcome::Pass } else { Outcome::Fail },
         true,
+        growth < 4 << 20,
         &format!("resident memory grew by {growth} bytes"),
     );
     Ok(())
@@ -619,11 +623,11 @@ fn fmu_state(s: &Subject) -> Checked {
     calling("fmi2SetFMUstate");
     inst.set_state(state)?;
     let again = s.trajectory(&mut inst, 10, 10)?;
-    report(
+    verdict(
         "fmu_state",
         "FMI 2.0 §2.1.8 (get and set FMU state)",
-        if again == first { Outcome::Pass } else { Outcome::Fail },
         false,
+        again == first,
         if again == first {
             "a restored state repeats the trajectory"
         } else {
@@ -649,11 +653,11 @@ fn fmu_state(s: &Subject) -> Checked {
     calling("fmi2SetFMUstate");
     other.set_state(restored)?;
     let elsewhere = s.trajectory(&mut other, 10, 10)?;
-    report(
+    verdict(
         "serialized_state",
         "FMI 2.0 §2.1.8 (serialized state in a fresh instance)",
-        if elsewhere == first { Outcome::Pass } else { Outcome::Fail },
         false,
+        elsewhere == first,
         &format!(
             "{} bytes; {}",
             bytes.len(),
@@ -826,11 +830,11 @@ fn calling_sequence(s: &Subject) -> Checked {
             step.call(s, c);
         }
     }
-    report(
+    verdict(
         "calling_sequence",
         "FMI 2.0 §4.2.4 (state machine: forbidden calls return fmi2Error)",
-        if wrong.is_empty() { Outcome::Pass } else { Outcome::Fail },
         false,
+        wrong.is_empty(),
         &if wrong.is_empty() {
             "every forbidden call of the table in Instantiated, Initialization Mode, Step Complete and Terminated was refused".to_string()
         } else {
@@ -865,11 +869,11 @@ fn invalid_arguments(s: &Subject) -> Checked {
             wrong.push("fmi2DoStep accepted a communication point that does not continue".into());
         }
     }
-    report(
+    verdict(
         "invalid_arguments",
         "FMI 2.0 §2.1.7, §4.2.2 (invalid value references, step sizes, communication points)",
-        if wrong.is_empty() { Outcome::Pass } else { Outcome::Fail },
         false,
+        wrong.is_empty(),
         &if wrong.is_empty() { "all refused".to_string() } else { wrong.join("; ") },
     );
     Ok(())
@@ -890,20 +894,20 @@ fn instantiation(s: &Subject) -> Checked {
         !c.is_null()
     };
     let wrong_guid = instantiate(1, "{00000000-0000-0000-0000-000000000000}", &*callbacks.functions);
-    report(
+    verdict(
         "wrong_guid",
         "FMI 2.0 §2.1.5 (fmi2Instantiate checks the GUID)",
-        if wrong_guid { Outcome::Fail } else { Outcome::Pass },
         false,
+        !wrong_guid,
         if wrong_guid { "an instance was created for a wrong GUID" } else { "NULL for a wrong GUID" },
     );
     if s.md().model_exchange_identifier.is_none() {
         let wrong_type = instantiate(0, &s.md().guid, &*callbacks.functions);
-        report(
+        verdict(
             "wrong_fmu_type",
             "FMI 2.0 §2.1.5 (fmi2Instantiate checks fmuType)",
-            if wrong_type { Outcome::Fail } else { Outcome::Pass },
             false,
+            !wrong_type,
             if wrong_type {
                 "a Model Exchange instance was created by a Co-Simulation-only FMU"
             } else {
@@ -925,19 +929,19 @@ fn logging(s: &Subject) -> Checked {
     };
     let declared: Vec<&str> = s.md().log_categories.iter().map(String::as_str).collect();
     let accepted = declared.iter().all(|c| !refused(set(&[c])));
-    report(
+    verdict(
         "log_categories",
         "FMI 2.0 §2.1.5 (fmi2SetDebugLogging with declared categories)",
-        if accepted { Outcome::Pass } else { Outcome::Fail },
         false,
+        accepted,
         &format!("{} declared categories", declared.len()),
     );
     let unknown = refused(set(&["no-such-category-xyz"]));
-    report(
+    verdict(
         "unknown_log_category",
         "policy: an undeclared log category is rejected",
-        if unknown { Outcome::Pass } else { Outcome::Fail },
         true,
+        unknown,
         if unknown { "refused" } else { "accepted an undeclared category" },
     );
     Ok(())
@@ -959,11 +963,11 @@ fn nan_inputs(s: &Subject) -> Checked {
         })
         .map(|(_, n)| n.as_str())
         .collect();
-    report(
+    verdict(
         "nan_inputs",
         "policy: NaN inputs are rejected",
-        if accepted.is_empty() { Outcome::Pass } else { Outcome::Fail },
         true,
+        accepted.is_empty(),
         &if accepted.is_empty() {
             format!("{} inputs refuse NaN", inputs.len())
         } else {
@@ -1001,11 +1005,11 @@ fn out_of_range(s: &Subject) -> Checked {
         })
         .map(|v| v.name.as_str())
         .collect();
-    report(
+    verdict(
         "out_of_range",
         "policy: parameters below min are rejected",
-        if accepted.is_empty() { Outcome::Pass } else { Outcome::Fail },
         true,
+        accepted.is_empty(),
         &if accepted.is_empty() {
             format!("{} bounded parameters refuse values below min", bounded.len())
         } else {
