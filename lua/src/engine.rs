@@ -432,8 +432,6 @@ impl System {
             match &mut u.instance {
                 Some(inst) => inst.reset()?,
                 None => {
-                    let cs = u.fmu.description.co_simulation.as_ref().expect("checked at open");
-                    let _ = cs;
                     let resources = format!("file://{}/resources", u.fmu.archive.root().display());
                     u.instance = Some(Instance::instantiate(
                         u.fmu.binary.clone(),
