@@ -947,74 +947,66 @@ fn logging(s: &Subject) -> Checked {
     Ok(())
 }
 
+/// Sets each Real variable to its bad value, one call each; the policy check passes
+/// when every call is refused.
+fn refuses_each(
+    s: &Subject,
+    inst: &Instance,
+    id: &str,
+    section: &str,
+    targets: &[(u32, &str, f64)],
+    refused_all: &str,
+) {
+    let f = &s.fmu.binary.functions;
+    let accepted: Vec<&str> = targets
+        .iter()
+        .filter(|(vr, _, bad)| {
+            calling("fmi2SetReal");
+            !refused(unsafe { (f.fmi2SetReal)(inst.component, vr, 1, bad) })
+        })
+        .map(|(_, name, _)| *name)
+        .collect();
+    let detail =
+        if accepted.is_empty() { refused_all.to_string() } else { format!("accepted: {}", accepted.join(", ")) };
+    verdict(id, section, true, accepted.is_empty(), &detail);
+}
+
 fn nan_inputs(s: &Subject) -> Checked {
+    let (id, section) = ("nan_inputs", "policy: NaN inputs are rejected");
     let inputs = s.real_inputs();
     if inputs.is_empty() {
-        report("nan_inputs", "policy: NaN inputs are rejected", Outcome::Skip, true, "no Real inputs");
+        report(id, section, Outcome::Skip, true, "no Real inputs");
         return Ok(());
     }
-    let f = &s.fmu.binary.functions;
     let inst = s.ready("nan")?;
-    let accepted: Vec<&str> = inputs
-        .iter()
-        .filter(|(vr, _)| {
-            calling("fmi2SetReal");
-            !refused(unsafe { (f.fmi2SetReal)(inst.component, vr, 1, &f64::NAN) })
-        })
-        .map(|(_, n)| n.as_str())
-        .collect();
-    verdict(
-        "nan_inputs",
-        "policy: NaN inputs are rejected",
-        true,
-        accepted.is_empty(),
-        &if accepted.is_empty() {
-            format!("{} inputs refuse NaN", inputs.len())
-        } else {
-            format!("accepted NaN: {}", accepted.join(", "))
-        },
-    );
+    let targets: Vec<(u32, &str, f64)> = inputs.iter().map(|(vr, name)| (*vr, name.as_str(), f64::NAN)).collect();
+    refuses_each(s, &inst, id, section, &targets, &format!("{} inputs refuse NaN", inputs.len()));
     Ok(())
 }
 
 fn out_of_range(s: &Subject) -> Checked {
-    let bounded: Vec<_> = s
+    let (id, section) = ("out_of_range", "policy: parameters below min are rejected");
+    let targets: Vec<(u32, &str, f64)> = s
         .md()
         .variables
         .iter()
-        .filter(|v| v.ty == Type::Real && v.causality == Causality::Parameter && v.min.is_some_and(f64::is_finite))
+        .filter(|v| v.ty == Type::Real && v.causality == Causality::Parameter)
+        .filter_map(|v| {
+            v.min.filter(|m| m.is_finite()).map(|m| (v.value_reference, v.name.as_str(), m - 1.0 - m.abs()))
+        })
         .collect();
-    if bounded.is_empty() {
-        report(
-            "out_of_range",
-            "policy: parameters below min are rejected",
-            Outcome::Skip,
-            true,
-            "no Real parameter declares a min",
-        );
+    if targets.is_empty() {
+        report(id, section, Outcome::Skip, true, "no Real parameter declares a min");
         return Ok(());
     }
-    let f = &s.fmu.binary.functions;
     let inst = s.instantiate("range")?;
-    let accepted: Vec<&str> = bounded
-        .iter()
-        .filter(|v| {
-            let below = v.min.unwrap() - 1.0 - v.min.unwrap().abs();
-            calling("fmi2SetReal");
-            !refused(unsafe { (f.fmi2SetReal)(inst.component, &v.value_reference, 1, &below) })
-        })
-        .map(|v| v.name.as_str())
-        .collect();
-    verdict(
-        "out_of_range",
-        "policy: parameters below min are rejected",
-        true,
-        accepted.is_empty(),
-        &if accepted.is_empty() {
-            format!("{} bounded parameters refuse values below min", bounded.len())
-        } else {
-            format!("accepted: {}", accepted.join(", "))
-        },
+    refuses_each(
+        s,
+        &inst,
+        id,
+        section,
+        &targets,
+        &format!("{} bounded parameters refuse values below min", targets.len()),
     );
     Ok(())
 }
