@@ -38,7 +38,7 @@ fn drive(i: usize, inst: &Instance) {
 }
 
 fn run(inst: &Instance, steps: usize) -> Vec<Vec<f64>> {
-    inst.trajectory(0.0, H, steps, &outputs(), &drive)
+    inst.trajectory(0, H, steps, &outputs(), &drive)
 }
 
 fn subject() -> Subject {

@@ -30,15 +30,7 @@ impl Subject {
     }
 
     pub fn run(&self, inst: &Instance, first_step: usize, steps: usize) -> Vec<Vec<f64>> {
-        let drive = self.drive;
-        let h = self.step;
-        let mut rows = Vec::with_capacity(steps);
-        for i in first_step..first_step + steps {
-            drive(i, inst);
-            assert_eq!(inst.do_step(i as f64 * h, h), Fmi2Status::Ok, "step {i}: {:?}", inst.callbacks.messages());
-            rows.push(inst.get_real(&self.outputs).unwrap());
-        }
-        rows
+        inst.trajectory(first_step, self.step, steps, &self.outputs, &self.drive)
     }
 
     /// A fresh, initialized instance's first `steps` rows.

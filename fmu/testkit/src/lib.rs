@@ -213,20 +213,20 @@ impl<'a> Instance<'a> {
         }
     }
 
-    /// Steps from `t0` with step `h`, calling `drive(i, self)` before each step and
-    /// recording `outputs` after it.
+    /// Steps `steps` communication steps of size `h` from step `first` (t = i·h),
+    /// calling `drive(i, self)` before step i and recording `outputs` after it.
     pub fn trajectory(
         &self,
-        t0: f64,
+        first: usize,
         h: f64,
         steps: usize,
         outputs: &[u32],
         drive: &dyn Fn(usize, &Instance),
     ) -> Vec<Vec<f64>> {
         let mut rows = Vec::with_capacity(steps);
-        for i in 0..steps {
+        for i in first..first + steps {
             drive(i, self);
-            let status = self.do_step(t0 + i as f64 * h, h);
+            let status = self.do_step(i as f64 * h, h);
             assert_eq!(status, Fmi2Status::Ok, "step {i}: {:?}", self.callbacks.messages());
             rows.push(self.get_real(outputs).unwrap());
         }
