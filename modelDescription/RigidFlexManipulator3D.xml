@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RigidFlexManipulator3D" guid="{375f7626-f334-fe8d-cbbb-2d68f815c08d}" description="3D two-link rigid-flexible manipulator (Zhang et al., Actuators 2022): rigid shoulder link, Euler-Bernoulli flexible forearm with assumed modes, rotating base; energy-consistent equations of motion" author="rigid-flex-ailc contributors" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RigidFlexManipulator3D" guid="{e944eb69-29dc-c0f8-a270-193a08da0c61}" description="3D two-link rigid-flexible manipulator (Zhang et al., Actuators 2022): rigid shoulder link, Euler-Bernoulli flexible forearm with assumed modes, rotating base; energy-consistent equations of motion" author="rigid-flex-ailc contributors" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RigidFlexManipulator3D" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -31,6 +31,9 @@
     </Unit>
     <Unit name="J">
       <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -105,8 +108,8 @@
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
     <!-- index 17 -->
-    <ScalarVariable name="tolerance" valueReference="16" description="Relative tolerance of the adaptive Dormand-Prince 5(4) integrator (absolute tolerance 1e-3 times this)" causality="parameter" variability="fixed">
-      <Real min="1e-14" max="0.001" start="1e-8"/>
+    <ScalarVariable name="max_step" valueReference="16" description="Largest sub-step of the fixed-step RK4 integrator (shorter where the stiffest mode needs it); error falls as its 4th power" causality="parameter" variability="fixed">
+      <Real unit="s" min="1e-7" max="0.05" start="0.001"/>
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable name="tau1" valueReference="17" description="Commanded shoulder torque tau01" causality="input" variability="continuous">

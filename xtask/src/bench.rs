@@ -1,12 +1,13 @@
 //! Benchmarks, printing figures (not timed tests):
 //! - the plant through its C ABI: 10 s simulated at h = 0.25 ms and 1 ms for n_modes
 //!   1..10: wall time, real-time factor, cost per communication step and the
-//!   tip-deflection error against a converged run (12 modes, tolerance 1e-12);
+//!   tip-deflection error against a converged run (12 modes, sub-steps of 10 µs);
 //! - the paper campaign through `cosim` against the same FMI calls in a plain Rust loop
 //!   and in a Python fmpy loop, in one run: per-trial times, their ratios, and the
 //!   master's own time per communication step and connection.
 //! `--quick` runs 1 s for two resolutions so CI keeps the code working;
-//! `--tolerance X` sets the integrator's tolerance instead of the default.
+//! `--max-step X` sets the integrator's largest sub-step instead of the default;
+//! `plant` or `campaign` runs only that part.
 
 use fmi2_export::types::Fmi2Status;
 use fmi2_export::xml::{guid, index_of};
@@ -28,7 +29,7 @@ struct Run {
     tip: Vec<f64>,
 }
 
-fn simulate(fmu: &Fmu, n_modes: i32, tolerance: Option<f64>, h: f64, duration: f64) -> Result<Run, String> {
+fn simulate(fmu: &Fmu, n_modes: i32, max_step: Option<f64>, h: f64, duration: f64) -> Result<Run, String> {
     let inst = Instance::new(fmu, "bench", &guid::<Plant>()).ok_or("instantiation failed")?;
     let check = |s: Fmi2Status, what: &str| {
         if s == Fmi2Status::Ok {
@@ -38,8 +39,8 @@ fn simulate(fmu: &Fmu, n_modes: i32, tolerance: Option<f64>, h: f64, duration: f
         }
     };
     check(inst.set_integer(&[vr("n_modes")], &[n_modes]), "n_modes")?;
-    if let Some(tol) = tolerance {
-        check(inst.set_real(&[vr("tolerance")], &[tol]), "tolerance")?;
+    if let Some(step) = max_step {
+        check(inst.set_real(&[vr("max_step")], &[step]), "max_step")?;
     }
     inst.initialize(0.0, None);
     let steps = (duration / h).round() as usize;
@@ -57,11 +58,11 @@ fn simulate(fmu: &Fmu, n_modes: i32, tolerance: Option<f64>, h: f64, duration: f
 
 pub fn run(args: &[String]) -> Result<(), String> {
     let quick = args.iter().any(|a| a == "--quick");
-    let tolerance = match args.iter().position(|a| a == "--tolerance") {
+    let max_step = match args.iter().position(|a| a == "--max-step") {
         Some(i) => Some(
             args.get(i + 1)
                 .and_then(|v| v.parse::<f64>().ok())
-                .ok_or("--tolerance needs a number, for example --tolerance 1e-6")?,
+                .ok_or("--max-step needs a number of seconds, for example --max-step 2.5e-4")?,
         ),
         None => None,
     };
@@ -69,25 +70,33 @@ pub fn run(args: &[String]) -> Result<(), String> {
     if !library.exists() {
         crate::run(&crate::cargo(), &["build", "--release", "-p", "rigid-flex-manipulator"])?;
     }
-    plant_table(&library, quick, tolerance)?;
-    campaign(quick)
+    // `plant` or `campaign` alone runs only that part.
+    let only = |part: &str| args.iter().any(|a| a == part);
+    let all = !only("plant") && !only("campaign");
+    if all || only("plant") {
+        plant_table(&library, quick, max_step)?;
+    }
+    if all || only("campaign") {
+        campaign(quick)?;
+    }
+    Ok(())
 }
 
-fn plant_table(library: &std::path::Path, quick: bool, tolerance: Option<f64>) -> Result<(), String> {
+fn plant_table(library: &std::path::Path, quick: bool, max_step: Option<f64>) -> Result<(), String> {
     let fmu = Fmu::load(library).map_err(|e| e.to_string())?;
     let duration = if quick { 1.0 } else { 10.0 };
     let resolutions: Vec<i32> = if quick { vec![1, 4] } else { (1..=10).collect() };
-    let shown = tolerance.map_or("default".to_string(), |t| format!("{t:e}"));
-    println!("RigidFlexManipulator3D through its C ABI, {duration} s simulated, tolerance {shown}");
-    println!("tip error: max |w_tip - w_tip(converged)| over the run; converged = 12 modes, tolerance 1e-12");
+    let shown = max_step.map_or("default".to_string(), |t| format!("{t:e} s"));
+    println!("RigidFlexManipulator3D through its C ABI, {duration} s simulated, max_step {shown}");
+    println!("tip error: max |w_tip - w_tip(converged)| over the run; converged = 12 modes, max_step 1e-5 s");
     println!(
         "{:>8} {:>7} {:>10} {:>10} {:>13} {:>12}",
         "h (ms)", "n_modes", "wall (ms)", "x realtime", "ns per step", "tip err (m)"
     );
     for h in [1e-3, 2.5e-4] {
-        let reference = simulate(&fmu, 12, Some(1e-12), h, duration)?;
+        let reference = simulate(&fmu, 12, Some(1e-5), h, duration)?;
         for &n in &resolutions {
-            let r = simulate(&fmu, n, tolerance, h, duration)?;
+            let r = simulate(&fmu, n, max_step, h, duration)?;
             let error = r.tip.iter().zip(&reference.tip).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
             let steps = r.tip.len() as f64;
             println!(

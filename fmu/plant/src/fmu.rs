@@ -8,8 +8,8 @@ use fmi2_export::{DefaultExperiment, Experiment, Logger, Model, ModelError, Mode
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 
-/// Default relative tolerance of the integrator (the parameter `tolerance`).
-pub const DEFAULT_TOLERANCE: f64 = 1e-8;
+/// Default largest integrator sub-step, s (the parameter `max_step`).
+pub const DEFAULT_MAX_STEP: f64 = 1e-3;
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Plant {
@@ -17,7 +17,7 @@ pub struct Plant {
     saturation: bool,
     tau0_bar: f64,
     theta0: [f64; 3],
-    tolerance: f64,
+    max_step: f64,
     /// Commanded torques τ0i and disturbances d_i, N m.
     tau: [f64; 3],
     d: [f64; 3],
@@ -36,6 +36,7 @@ const UNITS: &[Unit] = &[
     Unit::new("N.m2", 1, 3, -2, 0),
     Unit::new("m/s2", 0, 1, -2, 0),
     Unit::new("J", 1, 2, -2, 0),
+    Unit::new("s", 0, 0, 1, 0),
 ];
 
 /// Smallest value accepted where physics demands a strictly positive one.
@@ -183,14 +184,14 @@ static VARIABLES: &[Variable<Plant>] = &[
     parameter!("theta2_0", "Initial elbow angle", Some("rad"), 0.0, None, None, Fixed, theta0[1]),
     parameter!("theta3_0", "Initial base angle", Some("rad"), 0.0, None, None, Fixed, theta0[2]),
     parameter!(
-        "tolerance",
-        "Relative tolerance of the adaptive Dormand-Prince 5(4) integrator (absolute tolerance 1e-3 times this)",
-        None,
-        DEFAULT_TOLERANCE,
-        Some(1e-14),
-        Some(1e-3),
+        "max_step",
+        "Largest sub-step of the fixed-step RK4 integrator (shorter where the stiffest mode needs it); error falls as its 4th power",
+        Some("s"),
+        DEFAULT_MAX_STEP,
+        Some(1e-7),
+        Some(0.05),
         Fixed,
-        tolerance
+        max_step
     ),
     input!("tau1", "Commanded shoulder torque tau01", tau, 0),
     input!("tau2", "Commanded elbow torque tau02", tau, 1),
@@ -216,17 +217,17 @@ static VARIABLES: &[Variable<Plant>] = &[
         dependencies: Dependencies::On(&["tau3"]),
         ..output!("tau_sat3", "Base torque after saturation, d excluded", Some("N.m"), |p| p.tau_sat(2))
     },
-    output!("w_tip", "Tip deflection w(l2, t)", Some("m"), |p| p.deflection_at(1.0)),
-    output!("w_01", "Deflection at 0.1 l2", Some("m"), |p| p.deflection_at(0.1)),
-    output!("w_02", "Deflection at 0.2 l2", Some("m"), |p| p.deflection_at(0.2)),
-    output!("w_03", "Deflection at 0.3 l2", Some("m"), |p| p.deflection_at(0.3)),
-    output!("w_04", "Deflection at 0.4 l2", Some("m"), |p| p.deflection_at(0.4)),
-    output!("w_05", "Deflection at 0.5 l2", Some("m"), |p| p.deflection_at(0.5)),
-    output!("w_06", "Deflection at 0.6 l2", Some("m"), |p| p.deflection_at(0.6)),
-    output!("w_07", "Deflection at 0.7 l2", Some("m"), |p| p.deflection_at(0.7)),
-    output!("w_08", "Deflection at 0.8 l2", Some("m"), |p| p.deflection_at(0.8)),
-    output!("w_09", "Deflection at 0.9 l2", Some("m"), |p| p.deflection_at(0.9)),
-    output!("w_10", "Deflection at l2 (same as w_tip)", Some("m"), |p| p.deflection_at(1.0)),
+    output!("w_tip", "Tip deflection w(l2, t)", Some("m"), |p| p.deflection_at(9)),
+    output!("w_01", "Deflection at 0.1 l2", Some("m"), |p| p.deflection_at(0)),
+    output!("w_02", "Deflection at 0.2 l2", Some("m"), |p| p.deflection_at(1)),
+    output!("w_03", "Deflection at 0.3 l2", Some("m"), |p| p.deflection_at(2)),
+    output!("w_04", "Deflection at 0.4 l2", Some("m"), |p| p.deflection_at(3)),
+    output!("w_05", "Deflection at 0.5 l2", Some("m"), |p| p.deflection_at(4)),
+    output!("w_06", "Deflection at 0.6 l2", Some("m"), |p| p.deflection_at(5)),
+    output!("w_07", "Deflection at 0.7 l2", Some("m"), |p| p.deflection_at(6)),
+    output!("w_08", "Deflection at 0.8 l2", Some("m"), |p| p.deflection_at(7)),
+    output!("w_09", "Deflection at 0.9 l2", Some("m"), |p| p.deflection_at(8)),
+    output!("w_10", "Deflection at l2 (same as w_tip)", Some("m"), |p| p.deflection_at(9)),
     output!("tip_x", "Tip position X, deflection included", Some("m"), |p| p.tip(0)),
     output!("tip_y", "Tip position Y, deflection included", Some("m"), |p| p.tip(1)),
     output!("tip_z", "Tip position Z, deflection included", Some("m"), |p| p.tip(2)),
@@ -243,7 +244,7 @@ impl Plant {
     }
 
     fn initial_simulation(&self) -> Simulation {
-        Simulation::new(self.params.clone(), self.theta0, self.tolerance)
+        Simulation::new(self.params.clone(), self.theta0, self.max_step)
     }
 
     fn q(&self, i: usize) -> f64 {
@@ -254,14 +255,15 @@ impl Plant {
         self.sim.as_ref().map_or(0.0, |s| s.qd()[i])
     }
 
-    /// ω at `fraction`·l2, m (zero before initialization: the beam starts undeflected).
-    fn deflection_at(&self, fraction: f64) -> f64 {
-        self.sim.as_ref().map_or(0.0, |s| s.arm.deflection(s.q(), fraction * s.arm.params.l2))
+    /// ω at the station (k+1)/10 · l2, m (zero before initialization: the beam starts
+    /// undeflected).
+    fn deflection_at(&self, station: usize) -> f64 {
+        self.sim.as_ref().map_or(0.0, |s| s.arm.deflection_at_station(s.q(), station))
     }
 
     fn tip(&self, axis: usize) -> f64 {
         let sim = self.simulation();
-        sim.arm.tip_position(sim.q(), self.deflection_at(1.0))[axis]
+        sim.arm.tip_position(sim.q(), self.deflection_at(9))[axis]
     }
 
     fn tau_sat(&self, i: usize) -> f64 {
@@ -298,7 +300,7 @@ impl Model for Plant {
             saturation: true,
             tau0_bar: 6.0,
             theta0: [0.0; 3],
-            tolerance: DEFAULT_TOLERANCE,
+            max_step: DEFAULT_MAX_STEP,
             tau: [0.0; 3],
             d: [0.0; 3],
             sim: None,

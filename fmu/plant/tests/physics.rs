@@ -31,10 +31,15 @@ fn pulse(t: f64) -> [f64; 3] {
     }
 }
 
-/// Largest relative energy drift over 10 s after an excitation, zero input, no damping.
-fn energy_drift(params: Params, theta0: [f64; 3], tolerance: f64, excitation: fn(f64) -> [f64; 3]) -> f64 {
-    let mut sim = Simulation::new(params, theta0, tolerance);
-    let h = 1e-3;
+/// The FMU's defaults: its `max_step` and its DefaultExperiment's communication step.
+const DEFAULT_MAX_STEP: f64 = rigid_flex_manipulator::fmu::DEFAULT_MAX_STEP;
+const DEFAULT_STEP: f64 = 2.5e-4;
+
+/// Largest relative energy drift over 10 s after an excitation, zero input, no damping,
+/// at the default communication step.
+fn energy_drift(params: Params, theta0: [f64; 3], max_step: f64, excitation: fn(f64) -> [f64; 3]) -> f64 {
+    let mut sim = Simulation::new(params, theta0, max_step);
+    let h = DEFAULT_STEP;
     // The excitation acts for the first 0.2 s; measure from its end.
     run(&mut sim, 0.2, h, excitation, |_, _| {});
     let e0 = sim.energy();
@@ -136,9 +141,14 @@ fn modal_integrals_match_quadrature() {
 /// Natural frequencies of the linearization at rest about q = 0 with the
 /// coordinates in `held` locked, from the model's own mass and stiffness.
 fn small_vibration_frequencies(arm: &Arm, held: &[usize]) -> Vec<f64> {
+    small_vibration_frequencies_at(arm, &vec![0.0; arm.dof()], held)
+}
+
+/// The same about the rest configuration `q` (undeflected beam).
+fn small_vibration_frequencies_at(arm: &Arm, q: &[f64], held: &[usize]) -> Vec<f64> {
     let d = arm.dof();
     let free: Vec<usize> = (0..d).filter(|i| !held.contains(i)).collect();
-    let full = arm.mass_matrix(&vec![0.0; d]);
+    let full = arm.mass_matrix(q);
     let m = DMatrix::from_fn(free.len(), free.len(), |i, j| full[free[i] * d + free[j]]);
     let k = DMatrix::from_fn(free.len(), free.len(), |i, j| {
         if i == j && free[i] >= 3 {
@@ -153,6 +163,43 @@ fn small_vibration_frequencies(arm: &Arm, held: &[usize]) -> Vec<f64> {
     let mut w: Vec<f64> = SymmetricEigen::new(a).eigenvalues.iter().filter(|&&x| x > 1e-6).map(|x| x.sqrt()).collect();
     w.sort_by(f64::total_cmp);
     w
+}
+
+#[test]
+fn the_stable_step_comes_from_the_fastest_vibration_at_any_elbow_angle() {
+    // RK4's stability interval on the imaginary axis over the margin the plant keeps.
+    let margin = 2.0 * 2f64.sqrt() / 2.5;
+    for (n_modes, j2, ei) in [(1, 0.02, 9.0), (4, 0.02, 9.0), (4, 0.001, 90.0), (12, 0.02, 9.0)] {
+        let arm = Arm::new(Params { n_modes, j2, ei, ..Params::default() });
+        let estimate = arm.fastest_vibration();
+        let exact = (0..=36)
+            .map(|i| {
+                let mut q = vec![0.0; arm.dof()];
+                q[1] = std::f64::consts::PI * i as f64 / 36.0;
+                *small_vibration_frequencies_at(&arm, &q, &[2]).last().unwrap()
+            })
+            .fold(0.0, f64::max);
+        println!("n_modes {n_modes}, J2 {j2}, EI {ei}: estimate {estimate:.4} rad/s, exact max over θ2 {exact:.4}");
+        assert!(exact <= estimate * margin, "estimate {estimate} leaves no margin under {exact}");
+        assert!(estimate <= exact * (1.0 + 1e-6), "estimate {estimate} above every configuration's {exact}");
+    }
+}
+
+#[test]
+fn long_steps_stay_stable_with_many_stiff_damped_modes() {
+    // 12 modes (fastest ≈ 24 000 rad/s) damped at ζ = 2: the sub-step must follow
+    // the damped modes' eigenvalues, and 0.05 s steps agree with 1 ms steps under
+    // a constant torque (the integrator sees the same held input either way).
+    let params = Params { n_modes: 12, zeta: 2.0, ..Params::default() };
+    let force = [0.8, -0.5, 0.3];
+    let mut coarse = Simulation::new(params.clone(), [0.1, 0.2, 0.0], 0.05);
+    let mut fine = Simulation::new(params, [0.1, 0.2, 0.0], 0.05);
+    run(&mut coarse, 1.0, 0.05, |_| force, |_, _| {});
+    run(&mut fine, 1.0, 1e-3, |_| force, |_, _| {});
+    let difference = coarse.q().iter().zip(fine.q()).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    println!("after 1 s: max |q(0.05 s steps) - q(1 ms steps)| = {difference:.2e}, |θ1| = {:.3}", coarse.q()[0]);
+    assert!(coarse.q()[0].abs() > 0.1, "the torque must move the arm");
+    assert!(difference < 1e-9, "coarse and fine communication steps differ by {difference:e}");
 }
 
 #[test]
@@ -234,23 +281,23 @@ fn hub_beam_frequencies_converge_to_the_exact_values() {
 
 #[test]
 fn energy_is_conserved_after_a_torque_pulse() {
-    let drift = energy_drift(Params::default(), [0.0; 3], 1e-8, pulse);
-    println!("torque pulse, default tolerance: |dE|/E = {drift:.3e}");
+    let drift = energy_drift(Params::default(), [0.0; 3], DEFAULT_MAX_STEP, pulse);
+    println!("torque pulse, default settings: |dE|/E = {drift:.3e}");
     assert!(drift <= 1e-6, "energy drift {drift:e}");
 }
 
 #[test]
 fn energy_is_conserved_falling_under_gravity() {
     let params = Params { g: 9.81, ..Params::default() };
-    let drift = energy_drift(params, [0.3, 0.5, 0.0], 1e-8, |_| [0.0, 0.0, 0.0]);
-    println!("gravity swing, default tolerance: |dE|/E = {drift:.3e}");
+    let drift = energy_drift(params, [0.3, 0.5, 0.0], DEFAULT_MAX_STEP, |_| [0.0, 0.0, 0.0]);
+    println!("gravity swing, default settings: |dE|/E = {drift:.3e}");
     assert!(drift <= 1e-6, "energy drift {drift:e}");
 }
 
 #[test]
 fn power_balance_with_torques_disturbances_and_damping() {
     let params = Params { g: 9.81, zeta: 0.02, ..Params::default() };
-    let mut sim = Simulation::new(params, [0.2, 0.3, 0.0], 1e-10);
+    let mut sim = Simulation::new(params, [0.2, 0.3, 0.0], 1e-5);
     let force = |t: f64| [2.0 * (3.0 * t).sin() + 0.5, -1.5 * (2.0 * t).cos(), 0.8 * (5.0 * t).sin()];
     let h = 1e-4;
     let e0 = sim.energy();
@@ -280,20 +327,20 @@ fn power_balance_with_torques_disturbances_and_damping() {
 }
 
 #[test]
-fn energy_drift_falls_as_tolerance_tightens() {
+fn energy_drift_falls_as_the_sub_step_shrinks() {
     let mut previous = f64::INFINITY;
-    for tolerance in [1e-6, 1e-8, 1e-10, 1e-12] {
-        let drift = energy_drift(Params::default(), [0.0; 3], tolerance, pulse);
-        println!("tolerance {tolerance:e}: |dE|/E = {drift:.3e}");
-        assert!(drift < previous, "drift must fall with tolerance");
+    for max_step in [DEFAULT_STEP, 1e-4, 5e-5, 2.5e-5] {
+        let drift = energy_drift(Params::default(), [0.0; 3], max_step, pulse);
+        println!("max_step {max_step:e} s: |dE|/E = {drift:.3e}");
+        assert!(drift < previous, "drift must fall with the sub-step");
         previous = drift;
     }
-    assert!(previous <= 1e-10, "tightest tolerance reaches {previous:e}");
+    assert!(previous <= 1e-10, "the shortest sub-step reaches {previous:e}");
 }
 
 /// Tip deflection and angles over 3 s under a fixed smooth torque profile.
-fn response(n_modes: usize, tolerance: f64) -> Vec<[f64; 4]> {
-    let mut sim = Simulation::new(Params { n_modes, ..Params::default() }, [0.0; 3], tolerance);
+fn response(n_modes: usize, max_step: f64) -> Vec<[f64; 4]> {
+    let mut sim = Simulation::new(Params { n_modes, ..Params::default() }, [0.0; 3], max_step);
     let mut out = Vec::new();
     let profile = |t: f64| [1.5 * (4.0 * t).sin(), -1.0 * (6.0 * t).sin(), 0.8 * (3.0 * t).sin()];
     run(&mut sim, 3.0, 1e-3, profile, |_, s| {
@@ -304,13 +351,13 @@ fn response(n_modes: usize, tolerance: f64) -> Vec<[f64; 4]> {
 
 #[test]
 fn angles_and_tip_deflection_converge_in_n_modes() {
-    let reference = response(12, 1e-11);
+    let reference = response(12, 2.5e-5);
     let peak_tip = reference.iter().map(|r| r[3].abs()).fold(0.0, f64::max);
     println!("converged run (12 modes): peak |w_tip| = {peak_tip:.4e} m");
     println!("n_modes  max|dθ1|    max|dθ2|    max|dθ3|    max|dw_tip| (m)");
     let mut tip_errors = Vec::new();
     for n in 1..=10 {
-        let run = response(n, 1e-11);
+        let run = response(n, 2.5e-5);
         let mut worst = [0.0f64; 4];
         for (a, b) in run.iter().zip(&reference) {
             for i in 0..4 {
@@ -421,7 +468,7 @@ fn stiff_beam_approaches_an_independent_rigid_model() {
     let rigid = RigidArm { p: base.clone() }.simulate(profile, duration, h);
     let mut differences = Vec::new();
     for ei in [9e2, 9e3, 9e4] {
-        let mut sim = Simulation::new(Params { ei, ..base.clone() }, [0.0; 3], 1e-10);
+        let mut sim = Simulation::new(Params { ei, ..base.clone() }, [0.0; 3], 1e-5);
         let mut worst: f64 = 0.0;
         let mut i = 0;
         run(&mut sim, duration, h, profile, |_, s| {

@@ -68,6 +68,12 @@ pub struct Arm {
     k: Vec<f64>,
     /// Clamped-free natural frequencies ω_j = β_j² √(EI/ρ), rad/s.
     omega: Vec<f64>,
+    /// Σa_j², Σa_j b_j, Σb_j²: the modal sums of the Schur complement of M_ηη.
+    aa: f64,
+    ab: f64,
+    bb: f64,
+    /// φ_j at the stations l2/10, 2 l2/10, ..., l2; row k holds the n shapes at station k.
+    station_shapes: Vec<f64>,
 }
 
 /// Generalized velocities and positions: the ODE state is (q, q̇).
@@ -88,19 +94,25 @@ struct Kinematics {
     s0: f64,
     s1x: f64,
     sw2: f64,
-    /// d/dt of ∫ω dx, and Σ η_j η̇_j.
+    /// d/dt of ∫ω dx and of ∫xω dx, and Σ η_j η̇_j.
     s0_dot: f64,
+    s1x_dot: f64,
     eta_eta_dot: f64,
 }
 
 impl Arm {
     pub fn new(params: Params) -> Arm {
         let modes: Vec<Mode> = (1..=params.n_modes).map(|j| Mode::new(j, params.l2)).collect();
-        let a = modes.iter().map(Mode::integral).collect();
-        let b = modes.iter().map(Mode::first_moment).collect();
+        let a: Vec<f64> = modes.iter().map(Mode::integral).collect();
+        let b: Vec<f64> = modes.iter().map(Mode::first_moment).collect();
+        let dot = |u: &[f64], v: &[f64]| u.iter().zip(v).map(|(u, v)| u * v).sum::<f64>();
+        let (aa, ab, bb) = (dot(&a, &a), dot(&a, &b), dot(&b, &b));
+        let l2 = params.l2;
+        let station_shapes =
+            (1..=10).flat_map(|k| modes.iter().map(move |m| m.shape(k as f64 / 10.0 * l2))).collect();
         let k = modes.iter().map(|m| params.ei * m.beta.powi(4) * params.l2).collect();
         let omega = modes.iter().map(|m| m.beta * m.beta * (params.ei / params.rho).sqrt()).collect();
-        Arm { params, modes, a, b, k, omega }
+        Arm { params, modes, a, b, k, omega, aa, ab, bb, station_shapes }
     }
 
     pub fn n(&self) -> usize {
@@ -132,13 +144,15 @@ impl Arm {
     fn kinematics(&self, q: &[f64], qd: &[f64]) -> Kinematics {
         let (s1, c1) = q[0].sin_cos();
         let (s2, c2) = q[1].sin_cos();
-        let (mut s0, mut s1x, mut sum_eta2, mut s0_dot, mut eta_eta_dot) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        let (mut s0, mut s1x, mut sum_eta2) = (0.0, 0.0, 0.0);
+        let (mut s0_dot, mut s1x_dot, mut eta_eta_dot) = (0.0, 0.0, 0.0);
         for j in 0..self.n() {
             let (eta, eta_dot) = (q[3 + j], qd[3 + j]);
             s0 += self.a[j] * eta;
             s1x += self.b[j] * eta;
             sum_eta2 += eta * eta;
             s0_dot += self.a[j] * eta_dot;
+            s1x_dot += self.b[j] * eta_dot;
             eta_eta_dot += eta * eta_dot;
         }
         Kinematics {
@@ -152,6 +166,7 @@ impl Arm {
             s1x,
             sw2: self.params.l2 * sum_eta2,
             s0_dot,
+            s1x_dot,
             eta_eta_dot,
         }
     }
@@ -284,6 +299,10 @@ impl Arm {
         let iz_theta1 = -2.0 * p.m * p.l1 * p.l1 * k.c1 * k.s1 - 2.0 * rho * rz;
         let iz_theta2 = -2.0 * rho * rz_upper;
         let th3d2_half = 0.5 * th3d * th3d;
+        // Σ_j ∂I_z/∂η_j η̇_j with ∂I_z/∂η_j = −2ρ sin φ (l1 cos θ1 a_j + cos φ b_j − sin φ l2 η_j).
+        let iz_eta_dot =
+            -2.0 * rho * k.sphi * (p.l1 * k.c1 * k.s0_dot + k.cphi * k.s1x_dot - k.sphi * p.l2 * k.eta_eta_dot);
+        let iz_dot = iz_theta1 * th1d + iz_theta2 * th2d + iz_eta_dot;
 
         // Gravity.
         let gz_upper = k.cphi * bx - k.sphi * k.s0;
@@ -292,43 +311,94 @@ impl Arm {
 
         let f1 = torque[0] - bias1 + th3d2_half * iz_theta1 - u_theta1;
         let f2 = torque[1] - bias2 + th3d2_half * iz_theta2 - u_theta2;
-        let mut iz_dot = iz_theta1 * th1d + iz_theta2 * th2d;
 
-        // Modal rows, eliminated through the diagonal M_ηη = ρ l2 (a Schur complement
-        // leaves a 2×2 system for θ̈1, θ̈2).
-        let (mut m11, mut m12, mut m22) = self.planar_mass(&k);
-        let (mut g1, mut g2) = (f1, f2);
-        let mut f_eta = [0.0; MAX_MODES];
-        let mut m1 = [0.0; MAX_MODES];
-        let mut m2 = [0.0; MAX_MODES];
+        // The modal equations' right-hand sides, f_j = α_a a_j + α_b b_j + (β − K_j) η_j
+        // − D_j η̇_j: centrifugal and Coriolis terms of the plane (ρ l2 φ̇² η_j,
+        // −ρ l1 sin θ2 θ̇1² a_j), of the base rotation (½θ̇3² ∂I_z/∂η_j) and gravity.
+        let alpha_a = -rho * p.l1 * k.s2 * th1d * th1d
+            - 2.0 * th3d2_half * rho * k.sphi * p.l1 * k.c1
+            - p.g * rho * k.cphi;
+        let alpha_b = -2.0 * th3d2_half * rho * k.sphi * k.cphi;
+        let beta = rho * p.l2 * (phid * phid + th3d * th3d * k.sphi * k.sphi);
+        // The elastic and damping part of f_j is kept in qdd until θ̈ is known.
+        let (mut a_elastic, mut b_elastic) = (0.0, 0.0);
         for j in 0..n {
-            let (eta, eta_dot) = (q[3 + j], qd[3 + j]);
-            let r_phi = p.l1 * k.c1 * self.a[j] + k.cphi * self.b[j] - k.sphi * p.l2 * eta;
-            let iz_eta = -2.0 * rho * k.sphi * r_phi;
-            iz_dot += iz_eta * eta_dot;
-            let bias = -rho * p.l1 * k.s2 * self.a[j] * th2d * th1d
-                - (rho * p.l2 * eta * phid * phid - rho * p.l1 * k.s2 * self.a[j] * th1d * phid);
-            let u_eta = self.k[j] * eta + p.g * rho * k.cphi * self.a[j];
-            let f = -bias + th3d2_half * iz_eta - u_eta - self.damping(j) * eta_dot;
-            m1[j] = rho * (p.l1 * k.c2 * self.a[j] + self.b[j]);
-            m2[j] = rho * self.b[j];
-            f_eta[j] = f;
-            let (m1_scaled, m2_scaled) = (m1[j] * inv_me, m2[j] * inv_me);
-            m11 -= m1[j] * m1_scaled;
-            m12 -= m1[j] * m2_scaled;
-            m22 -= m2[j] * m2_scaled;
-            g1 -= m1_scaled * f;
-            g2 -= m2_scaled * f;
+            let e = (beta - self.k[j]) * q[3 + j] - self.damping(j) * qd[3 + j];
+            qdd[3 + j] = e;
+            a_elastic += self.a[j] * e;
+            b_elastic += self.b[j] * e;
         }
-        let inv_det = 1.0 / (m11 * m22 - m12 * m12);
-        let th1dd = (g1 * m22 - g2 * m12) * inv_det;
-        let th2dd = (m11 * g2 - m12 * g1) * inv_det;
+        // Σ a_j f_j and Σ b_j f_j.
+        let a_f = alpha_a * self.aa + alpha_b * self.ab + a_elastic;
+        let b_f = alpha_a * self.ab + alpha_b * self.bb + b_elastic;
+
+        // The modal rows are eliminated through the diagonal M_ηη (a Schur complement
+        // leaves a 2×2 system for θ̈1, θ̈2). With M_1j = ρ(l1 cos θ2 a_j + b_j) and
+        // M_2j = ρ b_j its sums over the modes need only Σa², Σab, Σb².
+        let (m11, m12, m22) = self.planar_mass(&k);
+        let lc = p.l1 * k.c2;
+        let rho2_me = rho * rho * inv_me;
+        let s11 = m11 - rho2_me * (lc * lc * self.aa + 2.0 * lc * self.ab + self.bb);
+        let s12 = m12 - rho2_me * (lc * self.ab + self.bb);
+        let s22 = m22 - rho2_me * self.bb;
+        let rho_me = rho * inv_me;
+        let g1 = f1 - rho_me * (lc * a_f + b_f);
+        let g2 = f2 - rho_me * b_f;
+        let inv_det = 1.0 / (s11 * s22 - s12 * s12);
+        let th1dd = (g1 * s22 - g2 * s12) * inv_det;
+        let th2dd = (s11 * g2 - s12 * g1) * inv_det;
         qdd[0] = th1dd;
         qdd[1] = th2dd;
         qdd[2] = (torque[2] - iz_dot * th3d) / self.base_inertia(&k);
+        let (alpha_a, alpha_b) = (alpha_a - rho * lc * th1dd, alpha_b - rho * (th1dd + th2dd));
         for j in 0..n {
-            qdd[3 + j] = (f_eta[j] - m1[j] * th1dd - m2[j] * th2dd) * inv_me;
+            qdd[3 + j] = (alpha_a * self.a[j] + alpha_b * self.b[j] + qdd[3 + j]) * inv_me;
         }
+    }
+
+    /// The fastest vibration of the arm, rad/s: the largest ω with ω² an eigenvalue
+    /// of M⁻¹K over the modal coordinates, the joints free (which raises it above the
+    /// clamped-free ω_n). It sets the stable step of an explicit integrator. Found by
+    /// power iteration on the model's own accelerations at rest, without gravity, over
+    /// elbow angles across the range (the mass matrix varies with cos θ2 only).
+    pub fn fastest_vibration(&self) -> f64 {
+        let mut unloaded = self.clone();
+        unloaded.params.g = 0.0;
+        unloaded.params.zeta = 0.0;
+        let (n, dof) = (self.n(), self.dof());
+        let qd = vec![0.0; dof];
+        let mut qdd = vec![0.0; dof];
+        let mut fastest: f64 = 0.0;
+        for elbow in [0.0, 0.25, 0.5, 0.75, 1.0] {
+            let mut q = vec![0.0; dof];
+            q[1] = elbow * std::f64::consts::PI;
+            // Start along every mode so that none is missed.
+            q[3..].fill(1.0);
+            let mut eigenvalue = 0.0;
+            for _ in 0..200 {
+                // The map is linear in η up to O(|η|²) terms of M, negligible at this scale.
+                let norm = q[3..].iter().map(|v| v * v).sum::<f64>().sqrt();
+                q[3..].iter_mut().for_each(|v| *v *= 1e-9 / norm);
+                unloaded.accelerations(&Coordinates { q: &q, qd: &qd }, [0.0; 3], &mut qdd);
+                let next: f64 = qdd[3..].iter().map(|v| v * v).sum::<f64>().sqrt() / 1e-9;
+                for j in 0..n {
+                    q[3 + j] = -qdd[3 + j];
+                }
+                let settled = (next - eigenvalue).abs() <= 1e-12 * next;
+                eigenvalue = next;
+                if settled {
+                    break;
+                }
+            }
+            fastest = fastest.max(eigenvalue.sqrt());
+        }
+        fastest
+    }
+
+    /// ω at the station (k+1)/10 · l2, k = 0..9, from shapes tabulated at construction.
+    pub fn deflection_at_station(&self, q: &[f64], k: usize) -> f64 {
+        let shapes = &self.station_shapes[k * self.n()..(k + 1) * self.n()];
+        shapes.iter().zip(&q[3..]).map(|(phi, eta)| phi * eta).sum()
     }
 
     /// ω(x) for the given modal coordinates, m.

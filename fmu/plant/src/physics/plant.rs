@@ -1,7 +1,7 @@
 //! The manipulator in time: state, integrator, and the actuator saturation of eq. (2).
 
 use super::arm::{Arm, Coordinates, Params};
-use super::ode::{Dopri5, OdeError};
+use super::ode::{OdeError, Rk4};
 use serde::{Deserialize, Serialize};
 
 /// τ̄0 · sat(τ/τ̄0, 1), paper eq. (2), N m.
@@ -9,17 +9,21 @@ pub fn saturate(tau: f64, bound: f64) -> f64 {
     tau.clamp(-bound, bound)
 }
 
-/// Absolute tolerance of the integrator relative to its relative tolerance: states
-/// are angles (rad), rates (rad/s) and modal deflections (m, ~1e-3), so an absolute
-/// floor of rtol·1e-3 keeps deflections resolved to a part in 1e3 of the tolerance.
-const ATOL_PER_RTOL: f64 = 1e-3;
+/// |λ|·h that RK4 is given per step: its stability interval on the imaginary axis is
+/// 2√2 ≈ 2.83 (2.79 on the negative real axis); the margin covers the estimate of the
+/// fastest vibration and the elbow angles between those it was sampled at.
+const STABLE_RATE_TIMES_STEP: f64 = 2.5;
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Simulation {
     pub arm: Arm,
     /// (q, q̇) with q = (θ1, θ2, θ3, η_1..η_n).
     y: Vec<f64>,
-    solver: Dopri5,
+    solver: Rk4,
+    /// Largest sub-step asked for, s: the accuracy setting.
+    max_step: f64,
+    /// The arm's fastest vibration (rad/s), which bounds the stable sub-step.
+    fastest_vibration: f64,
     /// Where a step is computed before it is committed (reused, not serialized).
     #[serde(skip)]
     work: Vec<f64>,
@@ -27,12 +31,13 @@ pub struct Simulation {
 
 impl Simulation {
     /// At rest with an undeflected beam at the given angles (model.md: every trial
-    /// starts that way).
-    pub fn new(params: Params, theta0: [f64; 3], tolerance: f64) -> Simulation {
+    /// starts that way); sub-steps no longer than `max_step` (s) and stable.
+    pub fn new(params: Params, theta0: [f64; 3], max_step: f64) -> Simulation {
         let arm = Arm::new(params);
         let mut y = vec![0.0; 2 * arm.dof()];
         y[..3].copy_from_slice(&theta0);
-        Simulation { arm, y, solver: Dopri5::new(tolerance, tolerance * ATOL_PER_RTOL), work: Vec::new() }
+        let fastest_vibration = arm.fastest_vibration();
+        Simulation { arm, y, solver: Rk4::default(), max_step, fastest_vibration, work: Vec::new() }
     }
 
     pub fn q(&self) -> &[f64] {
@@ -51,33 +56,40 @@ impl Simulation {
         self.arm.energy(&self.coordinates())
     }
 
-    pub fn solver_stats(&self) -> super::ode::Stats {
-        self.solver.stats
+    /// Right-hand-side evaluations so far.
+    pub fn evaluations(&self) -> u64 {
+        self.solver.evaluations
+    }
+
+    /// The sub-step actually used: `max_step`, or less where stability demands. The
+    /// largest eigenvalue of a mode damped at ratio ζ has modulus ≤ ω(ζ + √(1 + ζ²)).
+    pub fn substep_limit(&self) -> f64 {
+        let zeta = self.arm.params.zeta;
+        let rate = self.fastest_vibration * (zeta + (1.0 + zeta * zeta).sqrt());
+        self.max_step.min(STABLE_RATE_TIMES_STEP / rate)
     }
 
     /// Advances by `h` with the generalized joint forces held. On failure the state
     /// is left as it was.
     pub fn advance(&mut self, generalized_force: [f64; 3], h: f64) -> Result<(), OdeError> {
-        let dof = self.arm.dof();
+        let limit = self.substep_limit();
         let arm = &self.arm;
         let y = &mut self.work;
         y.clear();
         y.extend_from_slice(&self.y);
-        let rhs = |y: &[f64], dy: &mut [f64]| {
-            let (q, qd) = y.split_at(dof);
-            dy[..dof].copy_from_slice(qd);
-            arm.accelerations(&Coordinates { q, qd }, generalized_force, &mut dy[dof..]);
+        let (q, qd) = y.split_at_mut(arm.dof());
+        let accel = |q: &[f64], qd: &[f64], qdd: &mut [f64]| {
+            arm.accelerations(&Coordinates { q, qd }, generalized_force, qdd);
         };
-        self.solver.integrate(rhs, y, 0.0, h)?;
-        if y.iter().any(|v| !v.is_finite()) {
-            return Err(OdeError::NotFinite { t: h });
-        }
+        self.solver.integrate(accel, q, qd, h, limit)?;
         std::mem::swap(&mut self.y, &mut self.work);
         Ok(())
     }
 
     /// Consistency of a deserialized simulation.
     pub fn is_consistent(&self) -> bool {
-        self.arm.is_consistent() && self.y.len() == 2 * self.arm.dof()
+        self.arm.is_consistent()
+            && self.y.len() == 2 * self.arm.dof()
+            && self.fastest_vibration == self.arm.fastest_vibration()
     }
 }
