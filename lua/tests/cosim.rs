@@ -270,6 +270,8 @@ local function final(step)
   local sys = cosim.system{ stop = 0.2, step = step }
   sys:add("plant", "PLANT")
   sys:set("plant.saturation", false)
+  -- Sub-steps of 0.25 ms on either grid, so only the grid differs.
+  sys:set("plant.max_step", 2.5e-4)
   sys:input("plant.tau1", 0.5)
   sys:record("plant.theta1")
   return sys:run()

@@ -9,6 +9,7 @@
 //! base rotation ½ I_z θ̇3², and M_ηη = ρ l2 I, which the solver exploits.
 
 use super::modes::Mode;
+use super::trig::sin_cos;
 use serde::{Deserialize, Serialize};
 
 /// Largest supported beam resolution.
@@ -142,17 +143,16 @@ impl Arm {
     }
 
     fn kinematics(&self, q: &[f64], qd: &[f64]) -> Kinematics {
-        let (s1, c1) = q[0].sin_cos();
-        let (s2, c2) = q[1].sin_cos();
+        let (s1, c1) = sin_cos(q[0]);
+        let (s2, c2) = sin_cos(q[1]);
         let (mut s0, mut s1x, mut sum_eta2) = (0.0, 0.0, 0.0);
         let (mut s0_dot, mut s1x_dot, mut eta_eta_dot) = (0.0, 0.0, 0.0);
-        for j in 0..self.n() {
-            let (eta, eta_dot) = (q[3 + j], qd[3 + j]);
-            s0 += self.a[j] * eta;
-            s1x += self.b[j] * eta;
+        for (((&eta, &eta_dot), a), b) in q[3..].iter().zip(&qd[3..]).zip(&self.a).zip(&self.b) {
+            s0 += a * eta;
+            s1x += b * eta;
             sum_eta2 += eta * eta;
-            s0_dot += self.a[j] * eta_dot;
-            s1x_dot += self.b[j] * eta_dot;
+            s0_dot += a * eta_dot;
+            s1x_dot += b * eta_dot;
             eta_eta_dot += eta * eta_dot;
         }
         Kinematics {
@@ -264,14 +264,18 @@ impl Arm {
 
     /// D_j = 2ζ ω_j ρ∫φ_j² dx.
     fn damping(&self, j: usize) -> f64 {
-        2.0 * self.params.zeta * self.omega[j] * self.params.rho * self.params.l2
+        self.damping_per_omega() * self.omega[j]
+    }
+
+    /// D_j / ω_j = 2ζ ρ l2 (∫φ_j² dx = l2 for every mode).
+    fn damping_per_omega(&self) -> f64 {
+        2.0 * self.params.zeta * self.params.rho * self.params.l2
     }
 
     /// q̈ from Lagrange's equations M q̈ = Q − Ṁq̇ + ∂T/∂q − ∂U/∂q − Dη̇, where Q are
     /// the joint torques (generalized forces on θ1, θ2, θ3).
     pub fn accelerations(&self, c: &Coordinates, torque: [f64; 3], qdd: &mut [f64]) {
         let p = &self.params;
-        let n = self.n();
         let (q, qd) = (c.q, c.qd);
         let k = self.kinematics(q, qd);
         let (a_x2, bx) = self.beam_moments();
@@ -322,11 +326,13 @@ impl Arm {
         let beta = rho * p.l2 * (phid * phid + th3d * th3d * k.sphi * k.sphi);
         // The elastic and damping part of f_j is kept in qdd until θ̈ is known.
         let (mut a_elastic, mut b_elastic) = (0.0, 0.0);
-        for j in 0..n {
-            let e = (beta - self.k[j]) * q[3 + j] - self.damping(j) * qd[3 + j];
-            qdd[3 + j] = e;
-            a_elastic += self.a[j] * e;
-            b_elastic += self.b[j] * e;
+        let damping_per_omega = self.damping_per_omega();
+        let modal = q[3..].iter().zip(&qd[3..]).zip(self.k.iter().zip(&self.omega)).zip(self.a.iter().zip(&self.b));
+        for ((((&eta, &eta_dot), (k_j, omega_j)), (a, b)), out) in modal.zip(&mut qdd[3..]) {
+            let e = (beta - k_j) * eta - damping_per_omega * omega_j * eta_dot;
+            *out = e;
+            a_elastic += a * e;
+            b_elastic += b * e;
         }
         // Σ a_j f_j and Σ b_j f_j.
         let a_f = alpha_a * self.aa + alpha_b * self.ab + a_elastic;
@@ -351,8 +357,8 @@ impl Arm {
         qdd[1] = th2dd;
         qdd[2] = (torque[2] - iz_dot * th3d) / self.base_inertia(&k);
         let (alpha_a, alpha_b) = (alpha_a - rho * lc * th1dd, alpha_b - rho * (th1dd + th2dd));
-        for j in 0..n {
-            qdd[3 + j] = (alpha_a * self.a[j] + alpha_b * self.b[j] + qdd[3 + j]) * inv_me;
+        for ((out, a), b) in qdd[3..].iter_mut().zip(&self.a).zip(&self.b) {
+            *out = (alpha_a * a + alpha_b * b + *out) * inv_me;
         }
     }
 

@@ -5,3 +5,4 @@ pub mod arm;
 pub mod modes;
 pub mod ode;
 pub mod plant;
+pub mod trig;

@@ -71,9 +71,11 @@ impl Rk4 {
             s.q.resize(n, 0.0);
         }
         let h = span / steps;
-        let [a1, a2, a3, a4] = &mut s.a;
-        let [v2, v3, v4] = &mut s.v;
-        let sq = &mut s.q;
+        // Slices of one length let the loops below run without bounds checks.
+        let qd = &mut qd[..n];
+        let [a1, a2, a3, a4] = s.a.each_mut().map(|a| &mut a[..n]);
+        let [v2, v3, v4] = s.v.each_mut().map(|v| &mut v[..n]);
+        let sq = &mut s.q[..n];
         for step in 0..steps as u64 {
             accel(q, qd, a1);
             stage(sq, v2, q, qd, 0.5 * h, qd, a1);
@@ -98,8 +100,10 @@ impl Rk4 {
 
 /// The stage point (q + c·v_prev, q̇ + c·a_prev) of the previous stage's derivative.
 fn stage(sq: &mut [f64], sv: &mut [f64], q: &[f64], qd: &[f64], c: f64, v_prev: &[f64], a_prev: &[f64]) {
-    for i in 0..q.len() {
-        sq[i] = q[i] + c * v_prev[i];
-        sv[i] = qd[i] + c * a_prev[i];
+    for (sq, (q, v_prev)) in sq.iter_mut().zip(q.iter().zip(v_prev)) {
+        *sq = q + c * v_prev;
+    }
+    for (sv, (qd, a_prev)) in sv.iter_mut().zip(qd.iter().zip(a_prev)) {
+        *sv = qd + c * a_prev;
     }
 }
