@@ -1,6 +1,6 @@
 //! Benchmarks, printing figures (not timed tests):
 //! - the plant through its C ABI: 10 s simulated at h = 0.25 ms and 1 ms for n_modes
-//!   1..10: wall time, real-time factor, cost per communication step and the
+//!   1..10: wall time (fastest of 5 repeats), real-time factor, cost per communication step and the
 //!   tip-deflection error against a converged run (12 modes, sub-steps of 10 µs);
 //! - the paper campaign through `cosim` against the same FMI calls in a plain Rust loop
 //!   and in a Python fmpy loop, in one run: per-trial times, their ratios, and the
@@ -25,35 +25,48 @@ fn torques(t: f64) -> [f64; 3] {
 }
 
 struct Run {
+    /// Wall time of the fastest repeat, s.
     seconds: f64,
     tip: Vec<f64>,
 }
 
+/// Repeats of each timed run; the fastest counts, as the one least disturbed by the
+/// rest of a shared machine (every repeat computes the same trajectory).
+const REPEATS: usize = 5;
+
 fn simulate(fmu: &Fmu, n_modes: i32, max_step: Option<f64>, h: f64, duration: f64) -> Result<Run, String> {
-    let inst = Instance::new(fmu, "bench", &guid::<Plant>()).ok_or("instantiation failed")?;
-    let check = |s: Fmi2Status, what: &str| {
-        if s == Fmi2Status::Ok {
-            Ok(())
-        } else {
-            Err(format!("{what}: {s:?} {:?}", inst.callbacks.messages()))
-        }
-    };
-    check(inst.set_integer(&[vr("n_modes")], &[n_modes]), "n_modes")?;
-    if let Some(step) = max_step {
-        check(inst.set_real(&[vr("max_step")], &[step]), "max_step")?;
-    }
-    inst.initialize(0.0, None);
     let steps = (duration / h).round() as usize;
-    let (inputs, tip_vr) = ([vr("tau1"), vr("tau2"), vr("tau3")], [vr("w_tip")]);
-    let mut tip = Vec::with_capacity(steps);
-    let start = Instant::now();
-    for i in 0..steps {
-        let t = i as f64 * h;
-        inst.set_real(&inputs, &torques(t));
-        check(inst.do_step(t, h), "doStep")?;
-        tip.push(inst.get_real(&tip_vr).map_err(|s| format!("getReal: {s:?}"))?[0]);
+    // Inputs are tabulated beforehand so that only the FMI calls are timed.
+    let inputs: Vec<[f64; 3]> = (0..steps).map(|i| torques(i as f64 * h)).collect();
+    let (input_vrs, tip_vr) = ([vr("tau1"), vr("tau2"), vr("tau3")], [vr("w_tip")]);
+    let mut best = Run { seconds: f64::INFINITY, tip: vec![0.0; steps] };
+    for _ in 0..REPEATS {
+        let inst = Instance::new(fmu, "bench", &guid::<Plant>()).ok_or("instantiation failed")?;
+        let check = |s: Fmi2Status, what: &str| {
+            if s == Fmi2Status::Ok {
+                Ok(())
+            } else {
+                Err(format!("{what}: {s:?} {:?}", inst.callbacks.messages()))
+            }
+        };
+        check(inst.set_integer(&[vr("n_modes")], &[n_modes]), "n_modes")?;
+        if let Some(step) = max_step {
+            check(inst.set_real(&[vr("max_step")], &[step]), "max_step")?;
+        }
+        inst.initialize(0.0, None);
+        let mut tip = vec![0.0; steps];
+        let start = Instant::now();
+        for (i, (input, tip)) in inputs.iter().zip(tip.chunks_exact_mut(1)).enumerate() {
+            inst.set_real(&input_vrs, input);
+            check(inst.do_step(i as f64 * h, h), "doStep")?;
+            inst.get_real_into(&tip_vr, tip).map_err(|s| format!("getReal: {s:?}"))?;
+        }
+        let seconds = start.elapsed().as_secs_f64();
+        if seconds < best.seconds {
+            best = Run { seconds, tip };
+        }
     }
-    Ok(Run { seconds: start.elapsed().as_secs_f64(), tip })
+    Ok(best)
 }
 
 pub fn run(args: &[String]) -> Result<(), String> {
@@ -67,9 +80,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
         None => None,
     };
     let library = crate::root().join("target/release/librigid_flex_manipulator.so");
-    if !library.exists() {
-        crate::run(&crate::cargo(), &["build", "--release", "-p", "rigid-flex-manipulator"])?;
-    }
+    crate::run(&crate::cargo(), &["build", "--release", "-p", "rigid-flex-manipulator"])?;
     // `plant` or `campaign` alone runs only that part.
     let only = |part: &str| args.iter().any(|a| a == part);
     let all = !only("plant") && !only("campaign");
@@ -126,9 +137,9 @@ fn campaign(quick: bool) -> Result<(), String> {
     let root = crate::root();
     let fmus = root.join("target/fmu");
     let (plant, ctrl) = (fmus.join("RigidFlexManipulator3D.fmu"), fmus.join("AILCController.fmu"));
-    if !plant.exists() || !ctrl.exists() {
-        crate::package::build_fmus()?;
-    }
+    // Always rebuilt (cargo makes it cheap when nothing changed): a stale FMU would
+    // time old code.
+    crate::package::build_fmus()?;
     crate::run(&crate::cargo(), &["build", "--release", "-p", "cosim"])?;
     let scratch = root.join("target/bench");
     std::fs::create_dir_all(&scratch).map_err(|e| e.to_string())?;

@@ -86,18 +86,19 @@ pub fn format(memory: &Memory) -> String {
     let _ = writeln!(out, "# tau_bar: {}", join(g.iter().map(|j| j.tau_bar)));
     let _ = writeln!(out, "# samples: {}", p.len());
     out.push_str("time,tau_ilc1,tau_ilc2,tau_ilc3,delta_hat1,delta_hat2,delta_hat3\n");
+    // Shortest round-trip decimals by Ryū: std's formatting made writing the memory
+    // a third of a closed-loop trial's time (40 001 rows of 7 numbers per 10 s trial).
+    let mut number = ryu::Buffer::new();
     for k in 0..p.len() {
-        let _ = writeln!(
-            out,
-            "{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
-            p.times[k],
-            p.tau_ilc[0][k],
-            p.tau_ilc[1][k],
-            p.tau_ilc[2][k],
-            p.delta_hat[0][k],
-            p.delta_hat[1][k],
-            p.delta_hat[2][k]
-        );
+        let row = [p.times[k], p.tau_ilc[0][k], p.tau_ilc[1][k], p.tau_ilc[2][k]];
+        let row = row.into_iter().chain([p.delta_hat[0][k], p.delta_hat[1][k], p.delta_hat[2][k]]);
+        for (i, value) in row.enumerate() {
+            if i > 0 {
+                out.push(',');
+            }
+            out.push_str(number.format(value));
+        }
+        out.push('\n');
     }
     out.push_str("# end\n");
     out

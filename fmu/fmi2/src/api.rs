@@ -500,8 +500,8 @@ pub unsafe fn set_values<M: Model, T: ScalarType>(
             accept(r, x)?;
         }
         for (&r, &x) in vrs.iter().zip(values) {
-            let (v, x) = accept(r, x)?;
-            T::write(&v.kind, &mut inst.model, x);
+            let kind = &M::variables()[r as usize].kind;
+            T::write(kind, &mut inst.model, T::accept(kind, x).expect("accepted above"));
         }
         Ok(Fmi2Status::Ok)
     })

@@ -142,8 +142,14 @@ impl<'a> Instance<'a> {
 
     pub fn get_real(&self, vr: &[u32]) -> Result<Vec<f64>, Fmi2Status> {
         let mut out = vec![0.0; vr.len()];
+        self.get_real_into(vr, &mut out).map(|()| out)
+    }
+
+    /// fmi2GetReal into `out` (as long as `vr`), without allocating: for benchmarks.
+    pub fn get_real_into(&self, vr: &[u32], out: &mut [f64]) -> Result<(), Fmi2Status> {
+        assert_eq!(vr.len(), out.len(), "one output per value reference");
         match status(unsafe { (self.fmu.functions.fmi2GetReal)(self.c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) }) {
-            Fmi2Status::Ok => Ok(out),
+            Fmi2Status::Ok => Ok(()),
             s => Err(s),
         }
     }

@@ -7,6 +7,7 @@ use crate::{Error, Result};
 use std::ffi::{c_void, CStr, CString};
 use std::os::raw::{c_char, c_int};
 use std::ptr;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
 #[derive(Debug, Clone, PartialEq)]
@@ -27,7 +28,10 @@ impl std::fmt::Display for LogRecord {
 /// stderr when `echo` is on.
 #[derive(Debug, Default)]
 pub struct Log {
-    pub records: Mutex<Vec<LogRecord>>,
+    records: Mutex<Vec<LogRecord>>,
+    /// records.len(), readable without the lock: every FMI call notes it to report what
+    /// the call logged, and a lock per call was a measurable share of a step.
+    count: AtomicUsize,
     pub echo: bool,
 }
 
@@ -39,6 +43,7 @@ impl Log {
     pub fn clear(&self) {
         if let Ok(mut r) = self.records.lock() {
             r.clear();
+            self.count.store(0, Ordering::Release);
         }
     }
 
@@ -54,7 +59,7 @@ impl Log {
     }
 
     fn len(&self) -> usize {
-        self.records.lock().map(|r| r.len()).unwrap_or(0)
+        self.count.load(Ordering::Acquire)
     }
 }
 
@@ -97,6 +102,7 @@ unsafe extern "C" fn sink(
     }
     if let Ok(mut records) = log.records.lock() {
         records.push(record);
+        log.count.store(records.len(), Ordering::Release);
     }
 }
 
@@ -110,7 +116,7 @@ pub struct Callbacks {
 
 impl Callbacks {
     pub fn new(echo: bool) -> Callbacks {
-        let log = Arc::new(Log { records: Mutex::new(Vec::new()), echo });
+        let log = Arc::new(Log { echo, ..Log::default() });
         let environment = Box::new(ShimEnvironment { sink, user: Arc::as_ptr(&log) });
         let functions = Box::new(CallbackFunctions {
             logger: Some(fmi2_import_logger),
