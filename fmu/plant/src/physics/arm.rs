@@ -75,6 +75,9 @@ pub struct Arm {
     bb: f64,
     /// φ_j at the stations l2/10, 2 l2/10, ..., l2; row k holds the n shapes at station k.
     station_shapes: Vec<f64>,
+    /// ∫x² dx, ∫x dx over the beam, and 1/M_jj = 1/(ρ l2).
+    beam_moments: (f64, f64),
+    inv_modal_mass: f64,
 }
 
 /// Generalized velocities and positions: the ODE state is (q, q̇).
@@ -113,7 +116,9 @@ impl Arm {
             (1..=10).flat_map(|k| modes.iter().map(move |m| m.shape(k as f64 / 10.0 * l2))).collect();
         let k = modes.iter().map(|m| params.ei * m.beta.powi(4) * params.l2).collect();
         let omega = modes.iter().map(|m| m.beta * m.beta * (params.ei / params.rho).sqrt()).collect();
-        Arm { params, modes, a, b, k, omega, aa, ab, bb, station_shapes }
+        let beam_moments = (l2 * l2 * l2 / 3.0, 0.5 * l2 * l2);
+        let inv_modal_mass = 1.0 / (params.rho * l2);
+        Arm { params, modes, a, b, k, omega, aa, ab, bb, station_shapes, beam_moments, inv_modal_mass }
     }
 
     pub fn n(&self) -> usize {
@@ -171,10 +176,9 @@ impl Arm {
         }
     }
 
-    /// ∫x² dx and ∫x dx over the beam.
+    /// ∫x² dx and ∫x dx over the beam (tabulated: the division is not free).
     fn beam_moments(&self) -> (f64, f64) {
-        let l2 = self.params.l2;
-        (l2 * l2 * l2 / 3.0, 0.5 * l2 * l2)
+        self.beam_moments
     }
 
     /// I_z = J3 + m l1² cos²θ1 + ρ∫r² dx: inertia of everything about the base axis.
@@ -283,7 +287,7 @@ impl Arm {
         let phid = th1d + th2d;
         let rho = p.rho;
         // M_ηη = ρ l2 I; multiplying by its inverse avoids a division per term.
-        let inv_me = 1.0 / (rho * p.l2);
+        let inv_me = self.inv_modal_mass;
 
         // Vertical plane: Ṁq̇ − ∂T/∂q, with P = ∫x² + ∫ω², Q = l1(cos θ2 ∫x − sin θ2 ∫ω).
         let p_dot = 2.0 * p.l2 * k.eta_eta_dot;
