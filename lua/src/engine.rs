@@ -111,10 +111,13 @@ impl Trial {
             out.push_str(n);
         }
         out.push('\n');
-        for (i, t) in self.time.iter().enumerate() {
-            out.push_str(&format!("{t:?}"));
+        // Shortest round-trip decimals by Ryū, several times faster than std's.
+        let mut number = ryu::Buffer::new();
+        for (i, &t) in self.time.iter().enumerate() {
+            out.push_str(number.format(t));
             for c in &self.columns {
-                out.push_str(&format!(",{:?}", c[i]));
+                out.push(',');
+                out.push_str(number.format(c[i]));
             }
             out.push('\n');
         }

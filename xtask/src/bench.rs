@@ -1,6 +1,6 @@
 //! Benchmarks, printing figures (not timed tests):
 //! - the plant through its C ABI: 10 s simulated at h = 0.25 ms and 1 ms for n_modes
-//!   1..10: wall time (fastest of 5 repeats), real-time factor, cost per communication step and the
+//!   1..10: wall time (fastest of 5 rounds), real-time factor, cost per communication step and the
 //!   tip-deflection error against a converged run (12 modes, sub-steps of 10 µs);
 //! - the paper campaign through `cosim` against the same FMI calls in a plain Rust loop
 //!   and in a Python fmpy loop, in one run: per-trial times, their ratios, and the
@@ -25,48 +25,41 @@ fn torques(t: f64) -> [f64; 3] {
 }
 
 struct Run {
-    /// Wall time of the fastest repeat, s.
     seconds: f64,
     tip: Vec<f64>,
 }
 
-/// Repeats of each timed run; the fastest counts, as the one least disturbed by the
-/// rest of a shared machine (every repeat computes the same trajectory).
-const REPEATS: usize = 5;
+/// Rounds over every configuration; each keeps its fastest round, the one least
+/// disturbed by the rest of a shared machine. Rounds rather than back-to-back repeats,
+/// so that a slow spell of the machine does not fall on one configuration only.
+const ROUNDS: usize = 5;
 
 fn simulate(fmu: &Fmu, n_modes: i32, max_step: Option<f64>, h: f64, duration: f64) -> Result<Run, String> {
     let steps = (duration / h).round() as usize;
     // Inputs are tabulated beforehand so that only the FMI calls are timed.
     let inputs: Vec<[f64; 3]> = (0..steps).map(|i| torques(i as f64 * h)).collect();
     let (input_vrs, tip_vr) = ([vr("tau1"), vr("tau2"), vr("tau3")], [vr("w_tip")]);
-    let mut best = Run { seconds: f64::INFINITY, tip: vec![0.0; steps] };
-    for _ in 0..REPEATS {
-        let inst = Instance::new(fmu, "bench", &guid::<Plant>()).ok_or("instantiation failed")?;
-        let check = |s: Fmi2Status, what: &str| {
-            if s == Fmi2Status::Ok {
-                Ok(())
-            } else {
-                Err(format!("{what}: {s:?} {:?}", inst.callbacks.messages()))
-            }
-        };
-        check(inst.set_integer(&[vr("n_modes")], &[n_modes]), "n_modes")?;
-        if let Some(step) = max_step {
-            check(inst.set_real(&[vr("max_step")], &[step]), "max_step")?;
+    let inst = Instance::new(fmu, "bench", &guid::<Plant>()).ok_or("instantiation failed")?;
+    let check = |s: Fmi2Status, what: &str| {
+        if s == Fmi2Status::Ok {
+            Ok(())
+        } else {
+            Err(format!("{what}: {s:?} {:?}", inst.callbacks.messages()))
         }
-        inst.initialize(0.0, None);
-        let mut tip = vec![0.0; steps];
-        let start = Instant::now();
-        for (i, (input, tip)) in inputs.iter().zip(tip.chunks_exact_mut(1)).enumerate() {
-            inst.set_real(&input_vrs, input);
-            check(inst.do_step(i as f64 * h, h), "doStep")?;
-            inst.get_real_into(&tip_vr, tip).map_err(|s| format!("getReal: {s:?}"))?;
-        }
-        let seconds = start.elapsed().as_secs_f64();
-        if seconds < best.seconds {
-            best = Run { seconds, tip };
-        }
+    };
+    check(inst.set_integer(&[vr("n_modes")], &[n_modes]), "n_modes")?;
+    if let Some(step) = max_step {
+        check(inst.set_real(&[vr("max_step")], &[step]), "max_step")?;
     }
-    Ok(best)
+    inst.initialize(0.0, None);
+    let mut tip = vec![0.0; steps];
+    let start = Instant::now();
+    for (i, (input, tip)) in inputs.iter().zip(tip.chunks_exact_mut(1)).enumerate() {
+        inst.set_real(&input_vrs, input);
+        check(inst.do_step(i as f64 * h, h), "doStep")?;
+        inst.get_real_into(&tip_vr, tip).map_err(|s| format!("getReal: {s:?}"))?;
+    }
+    Ok(Run { seconds: start.elapsed().as_secs_f64(), tip })
 }
 
 pub fn run(args: &[String]) -> Result<(), String> {
@@ -100,26 +93,42 @@ fn plant_table(library: &std::path::Path, quick: bool, max_step: Option<f64>) ->
     let shown = max_step.map_or("default".to_string(), |t| format!("{t:e} s"));
     println!("RigidFlexManipulator3D through its C ABI, {duration} s simulated, max_step {shown}");
     println!("tip error: max |w_tip - w_tip(converged)| over the run; converged = 12 modes, max_step 1e-5 s");
+    println!("times: fastest of {ROUNDS} rounds over all rows; slow/fast: slowest round over fastest (machine noise)");
     println!(
-        "{:>8} {:>7} {:>10} {:>10} {:>13} {:>12}",
-        "h (ms)", "n_modes", "wall (ms)", "x realtime", "ns per step", "tip err (m)"
+        "{:>8} {:>7} {:>10} {:>10} {:>13} {:>12} {:>9}",
+        "h (ms)", "n_modes", "wall (ms)", "x realtime", "ns per step", "tip err (m)", "slow/fast"
     );
-    for h in [1e-3, 2.5e-4] {
-        let reference = simulate(&fmu, 12, Some(1e-5), h, duration)?;
-        for &n in &resolutions {
+    let configurations: Vec<(f64, i32)> =
+        [1e-3, 2.5e-4].into_iter().flat_map(|h| resolutions.iter().map(move |&n| (h, n))).collect();
+    let mut fastest = vec![f64::INFINITY; configurations.len()];
+    let mut slowest = vec![0.0f64; configurations.len()];
+    let mut tips = vec![Vec::new(); configurations.len()];
+    for _ in 0..ROUNDS {
+        for (i, &(h, n)) in configurations.iter().enumerate() {
             let r = simulate(&fmu, n, max_step, h, duration)?;
-            let error = r.tip.iter().zip(&reference.tip).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-            let steps = r.tip.len() as f64;
-            println!(
-                "{:>8.2} {:>7} {:>10.2} {:>10.0} {:>13.0} {:>12.2e}",
-                h * 1e3,
-                n,
-                r.seconds * 1e3,
-                duration / r.seconds,
-                r.seconds / steps * 1e9,
-                error
-            );
+            fastest[i] = fastest[i].min(r.seconds);
+            slowest[i] = slowest[i].max(r.seconds);
+            tips[i] = r.tip;
         }
+    }
+    let mut reference = None;
+    for (i, &(h, n)) in configurations.iter().enumerate() {
+        if reference.as_ref().is_none_or(|(step, _): &(f64, Run)| *step != h) {
+            reference = Some((h, simulate(&fmu, 12, Some(1e-5), h, duration)?));
+        }
+        let reference = &reference.as_ref().unwrap().1.tip;
+        let error = tips[i].iter().zip(reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let seconds = fastest[i];
+        println!(
+            "{:>8.2} {:>7} {:>10.2} {:>10.0} {:>13.0} {:>12.2e} {:>9.2}",
+            h * 1e3,
+            n,
+            seconds * 1e3,
+            duration / seconds,
+            seconds / tips[i].len() as f64 * 1e9,
+            error,
+            slowest[i] / seconds
+        );
     }
     Ok(())
 }
@@ -144,17 +153,23 @@ fn campaign(quick: bool) -> Result<(), String> {
     let scratch = root.join("target/bench");
     std::fs::create_dir_all(&scratch).map_err(|e| e.to_string())?;
     let (trials_s, stop_s) = (trials.to_string(), stop.to_string());
-    // cosim runs the PD baseline and then the AILC trials: trials + 1 in all.
-    let (_, cosim_s) = timed(|| {
-        let status = std::process::Command::new(root.join("target/release/cosim"))
-            .args(["--output", scratch.join("cosim").to_str().unwrap(), "examples/paper.lua", &trials_s, &stop_s])
-            .current_dir(&root)
-            .env("COSIM_FMU_DIR", &fmus)
-            .stdout(std::process::Stdio::null())
-            .status()
-            .map_err(|e| e.to_string())?;
-        status.success().then_some(()).ok_or("cosim failed".to_string())
-    })?;
+    let cosim_run = |script: &str| {
+        timed(|| {
+            let status = std::process::Command::new(root.join("target/release/cosim"))
+                .args(["--output", scratch.join("cosim").to_str().unwrap(), script, &trials_s, &stop_s])
+                .current_dir(&root)
+                .env("COSIM_FMU_DIR", &fmus)
+                .stdout(std::process::Stdio::null())
+                .status()
+                .map_err(|e| e.to_string())?;
+            status.success().then_some(()).ok_or(format!("cosim {script} failed"))
+        })
+        .map(|(_, seconds)| seconds)
+    };
+    // paper.lua runs the PD baseline and then the AILC trials (trials + 1 in all) and
+    // writes CSVs and figures; trials.lua runs the AILC trials alone, as the loops do.
+    let paper_s = cosim_run("examples/paper.lua")?;
+    let cosim_s = cosim_run("examples/trials.lua")?;
     let memory = scratch.join("plain-memory.csv");
     let _ = std::fs::remove_file(&memory);
     let (_, plain_s) = timed(|| Ok(fmu_testkit::paper_loop(&plant, &ctrl, trials, stop, h, &memory)))?;
@@ -177,21 +192,22 @@ fn campaign(quick: bool) -> Result<(), String> {
     }
     let fmpy_s: f64 = String::from_utf8_lossy(&out.stdout).trim().parse().map_err(|e| format!("fmpy timing: {e}"))?;
     let steps = (stop / h).round();
-    let (cosim_trial, plain_trial, fmpy_trial) =
-        (cosim_s / (trials + 1) as f64, plain_s / trials as f64, fmpy_s / trials as f64);
+    let (paper_trial, cosim_trial, plain_trial, fmpy_trial) =
+        (paper_s / (trials + 1) as f64, cosim_s / trials as f64, plain_s / trials as f64, fmpy_s / trials as f64);
     // 9 connections and 3 external inputs per communication point.
     let connections = 12.0;
     println!();
     println!(
-        "Paper campaign, {trials} AILC trials x {stop} s, h = {h} s, both FMUs (cosim adds the PD baseline trial)"
+        "Paper campaign, {trials} AILC trials x {stop} s, h = {h} s, both FMUs (paper.lua adds the PD baseline trial)"
     );
     println!("{:<34} {:>12} {:>14}", "driver", "s per trial", "vs cosim");
-    println!("{:<34} {:>12.3} {:>14}", "cosim examples/paper.lua", cosim_trial, "1");
+    println!("{:<34} {:>12.3} {:>14}", "cosim examples/trials.lua", cosim_trial, "1");
+    println!("{:<34} {:>12.3} {:>13.2}x", "cosim examples/paper.lua (+files)", paper_trial, paper_trial / cosim_trial);
     println!("{:<34} {:>12.3} {:>13.2}x", "plain Rust loop, same FMI calls", plain_trial, plain_trial / cosim_trial);
     println!("{:<34} {:>12.3} {:>13.1}x", "Python fmpy loop, same FMI calls", fmpy_trial, fmpy_trial / cosim_trial);
     println!(
-        "master overhead: (cosim - plain loop) / steps / connections = {:.0} ns per connection per step",
-        ((cosim_trial - plain_trial) / steps / connections * 1e9).max(0.0)
+        "master overhead: (trials.lua - plain loop) / steps / connections = {:.0} ns per connection per step",
+        (cosim_trial - plain_trial) / steps / connections * 1e9
     );
     Ok(())
 }

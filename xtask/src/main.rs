@@ -113,6 +113,7 @@ fn fmpy_suite() -> Result<(), String> {
 /// Every example script with the arguments of its short mode.
 const EXAMPLES: &[(&str, &[&str])] = &[
     ("examples/paper.lua", &["2", "0.5"]),
+    ("examples/trials.lua", &["2", "0.5"]),
     ("examples/smooth.lua", &["2", "0.5"]),
     ("examples/gravity.lua", &["2", "0.5"]),
     ("examples/saturation.lua", &["2", "0.5"]),
