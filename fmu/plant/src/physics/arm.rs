@@ -147,6 +147,7 @@ impl Arm {
         self.params.n_modes <= MAX_MODES && *self == Arm::new(self.params.clone())
     }
 
+    #[inline(always)]
     fn kinematics(&self, q: &[f64], qd: &[f64]) -> Kinematics {
         let (s1, c1) = sin_cos(q[0]);
         let (s2, c2) = sin_cos(q[1]);
