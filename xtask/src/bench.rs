@@ -98,25 +98,30 @@ fn plant_table(library: &std::path::Path, quick: bool, max_step: Option<f64>) ->
         "{:>8} {:>7} {:>10} {:>10} {:>13} {:>12} {:>9}",
         "h (ms)", "n_modes", "wall (ms)", "x realtime", "ns per step", "tip err (m)", "slow/fast"
     );
-    let configurations: Vec<(f64, i32)> =
-        [1e-3, 2.5e-4].into_iter().flat_map(|h| resolutions.iter().map(move |&n| (h, n))).collect();
+    let step_sizes = [1e-3, 2.5e-4];
+    // (index into step_sizes, h, n_modes)
+    let configurations: Vec<(usize, f64, i32)> = step_sizes
+        .into_iter()
+        .enumerate()
+        .flat_map(|(k, h)| resolutions.iter().map(move |&n| (k, h, n)))
+        .collect();
     let mut fastest = vec![f64::INFINITY; configurations.len()];
     let mut slowest = vec![0.0f64; configurations.len()];
     let mut tips = vec![Vec::new(); configurations.len()];
     for _ in 0..ROUNDS {
-        for (i, &(h, n)) in configurations.iter().enumerate() {
+        for (i, &(_, h, n)) in configurations.iter().enumerate() {
             let r = simulate(&fmu, n, max_step, h, duration)?;
             fastest[i] = fastest[i].min(r.seconds);
             slowest[i] = slowest[i].max(r.seconds);
             tips[i] = r.tip;
         }
     }
-    let mut reference = None;
-    for (i, &(h, n)) in configurations.iter().enumerate() {
-        if reference.as_ref().is_none_or(|(step, _): &(f64, Run)| *step != h) {
-            reference = Some((h, simulate(&fmu, 12, Some(1e-5), h, duration)?));
-        }
-        let reference = &reference.as_ref().unwrap().1.tip;
+    let references = step_sizes
+        .iter()
+        .map(|&h| simulate(&fmu, 12, Some(1e-5), h, duration).map(|r| r.tip))
+        .collect::<Result<Vec<_>, _>>()?;
+    for (i, &(k, h, n)) in configurations.iter().enumerate() {
+        let reference = &references[k];
         let error = tips[i].iter().zip(reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         let seconds = fastest[i];
         println!(
