@@ -6,13 +6,13 @@ local M = {}
 M.fmus = (os.getenv("COSIM_FMU_DIR") or "target/fmu") .. "/"
 M.target = { 0.1, 0.4, 0.0 }
 
-local pi = math.pi
--- The paper's disturbances d1..d3 (Section 4).
-M.disturbance = {
-  function(t) return 0.24 * (0.3 * math.sin(pi * t)) + math.cos(5 * pi * t) end,
-  function(t) return 0.32 * (0.5 * math.sin(pi * t)) + math.cos(2 * pi * t) end,
-  function(t) return 0.28 * (0.3 * math.sin(pi * t)) + math.cos(4 * pi * t) end,
-}
+-- The paper's disturbances d1..d3 (Section 4), 0.24 (0.3 sin πt) + cos 5πt and so on,
+-- as cosim signals: evaluated natively each step (a Lua function would be called
+-- there), and callable as M.disturbance[i](t).
+local function paper_disturbance(gain, amplitude, cosine_frequency)
+  return gain * cosim.sine{ amplitude = amplitude, frequency = 0.5 } + cosim.cosine{ frequency = cosine_frequency }
+end
+M.disturbance = { paper_disturbance(0.24, 0.3, 2.5), paper_disturbance(0.32, 0.5, 1.0), paper_disturbance(0.28, 0.3, 2.0) }
 
 -- A quintic rise from 0 to `goal` over `rise` seconds, then hold: it starts at θ(0) = 0
 -- with zero rate, so assumption A4 holds. Returns angle and rate functions of time.

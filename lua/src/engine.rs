@@ -2,6 +2,7 @@
 //! evaluation order from the connections and the FMUs' declared dependencies,
 //! trials, and recording. It knows FMI, not Lua and not any particular model.
 
+use crate::signal::Signal;
 use fmi2_import::description::{Causality, ModelDescription, Type, Value, Variability};
 use fmi2_import::instance::Instance;
 use fmi2_import::{Error, Fmu, Result};
@@ -16,55 +17,6 @@ pub struct VarRef {
     pub vr: u32,
     pub ty: Type,
     pub name: String,
-}
-
-/// A time signal for an input: constant, table (linear interpolation, held
-/// beyond the ends) or a function of time.
-pub enum Signal {
-    Constant(f64),
-    Table { t: Vec<f64>, v: Vec<f64> },
-    Function(Box<dyn FnMut(f64) -> Result<f64>>),
-}
-
-impl Signal {
-    pub fn table(t: Vec<f64>, v: Vec<f64>) -> Result<Signal> {
-        if t.is_empty() || t.len() != v.len() {
-            return Err(Error::new(format!(
-                "a table needs as many times as values, and at least one ({} and {})",
-                t.len(),
-                v.len()
-            )));
-        }
-        if t.windows(2).any(|w| w[1] < w[0]) {
-            return Err(Error::new("table times must not decrease"));
-        }
-        Ok(Signal::Table { t, v })
-    }
-
-    fn at(&mut self, time: f64) -> Result<f64> {
-        match self {
-            Signal::Constant(c) => Ok(*c),
-            Signal::Table { t, v } => Ok(interpolate(t, v, time)),
-            Signal::Function(f) => f(time),
-        }
-    }
-}
-
-/// Linear interpolation in a table, held constant beyond its ends.
-pub fn interpolate(t: &[f64], v: &[f64], time: f64) -> f64 {
-    let n = t.len();
-    if time <= t[0] {
-        return v[0];
-    }
-    if time >= t[n - 1] {
-        return v[n - 1];
-    }
-    let k = t.partition_point(|&s| s <= time);
-    let (a, b) = (k - 1, k);
-    if t[b] == t[a] {
-        return v[b];
-    }
-    v[a] + (v[b] - v[a]) * (time - t[a]) / (t[b] - t[a])
 }
 
 pub struct Unit {
@@ -111,8 +63,8 @@ impl Trial {
             out.push_str(n);
         }
         out.push('\n');
-        // Shortest round-trip decimals by Ryū, several times faster than std's.
-        let mut number = ryu::Buffer::new();
+        // Shortest round-trip decimals by Żmij, several times faster than std's.
+        let mut number = zmij::Buffer::new();
         for (i, &t) in self.time.iter().enumerate() {
             out.push_str(number.format(t));
             for c in &self.columns {

@@ -6,3 +6,4 @@ pub mod check;
 pub mod engine;
 pub mod plot;
 pub mod script;
+pub mod signal;

@@ -1,8 +1,9 @@
 //! The Lua API: `cosim.system{...}` returns a system with methods to add FMUs, set
 //! values, connect, feed inputs, record and run trials. See lua/README.md.
 
-use crate::engine::{summarize, Signal, System, Trial};
+use crate::engine::{summarize, System, Trial};
 use crate::plot::{heat_map, line_plot, HeatMap, LinePlot, Series};
+use crate::signal::{Expr, Signal, Source};
 use fmi2_import::description::Value;
 use mlua::{Lua, MultiValue, Table, UserData, UserDataMethods, Value as LuaValue};
 use std::io::IsTerminal;
@@ -74,11 +75,85 @@ fn signal(v: LuaValue) -> mlua::Result<Signal> {
             let values: Vec<f64> = t.get::<Vec<f64>>("v")?;
             Signal::table(times, values).map_err(lua_error)
         }
+        LuaValue::UserData(u) if u.is::<LuaSignal>() => Ok(Signal::Expression(u.borrow::<LuaSignal>()?.0.clone())),
         other => Err(mlua::Error::RuntimeError(format!(
-            "an input is a number, a function of time or a table {{t = {{...}}, v = {{...}}}}, not a {}",
+            "an input is a number, a function of time, a table {{t = {{...}}, v = {{...}}}} or a cosim signal \
+             (cosim.sine{{...}} and the like), not a {}",
             other.type_name()
         ))),
     }
+}
+
+/// A signal expression in Lua: built by cosim.sine, cosine, step and ramp, combined
+/// with numbers and other signals by + - * / and unary -, callable as s(t).
+#[derive(Clone)]
+struct LuaSignal(Expr);
+
+/// A number or a signal as an operand of signal arithmetic.
+fn operand(v: LuaValue) -> mlua::Result<Box<Expr>> {
+    match v {
+        LuaValue::Integer(i) => Ok(Box::new(Expr::Constant(i as f64))),
+        LuaValue::Number(x) => Ok(Box::new(Expr::Constant(x))),
+        LuaValue::UserData(u) if u.is::<LuaSignal>() => Ok(Box::new(u.borrow::<LuaSignal>()?.0.clone())),
+        other => Err(mlua::Error::RuntimeError(format!(
+            "signal arithmetic takes numbers and signals, not a {}",
+            other.type_name()
+        ))),
+    }
+}
+
+impl UserData for LuaSignal {
+    fn add_methods<M: UserDataMethods<Self>>(methods: &mut M) {
+        use mlua::MetaMethod;
+        type Combine = fn(Box<Expr>, Box<Expr>) -> Expr;
+        let operators: [(MetaMethod, Combine); 4] = [
+            (MetaMethod::Add, Expr::Sum),
+            (MetaMethod::Sub, Expr::Difference),
+            (MetaMethod::Mul, Expr::Product),
+            (MetaMethod::Div, Expr::Quotient),
+        ];
+        for (method, combine) in operators {
+            methods.add_meta_function(method, move |_, (a, b): (LuaValue, LuaValue)| {
+                Ok(LuaSignal(combine(operand(a)?, operand(b)?)))
+            });
+        }
+        methods.add_meta_method(MetaMethod::Unm, |_, this, ()| Ok(LuaSignal(Expr::Negation(Box::new(this.0.clone())))));
+        methods.add_meta_method(MetaMethod::Call, |_, this, t: f64| Ok(this.0.at(t)));
+    }
+}
+
+/// The constructor cosim.<name>{...} of a standard source: `shape` reads the source's
+/// own parameters from the option table, which may also give `offset` and `start`;
+/// any other key is an error (a misspelt parameter must not silently default).
+fn source_constructor(
+    lua: &Lua,
+    name: &'static str,
+    keys: &'static [&'static str],
+    shape: fn(&dyn Fn(&str, f64) -> mlua::Result<f64>) -> mlua::Result<Source>,
+) -> mlua::Result<mlua::Function> {
+    lua.create_function(move |lua, options: Option<Table>| {
+        let options = match options {
+            Some(table) => table,
+            None => lua.create_table()?,
+        };
+        for pair in options.pairs::<LuaValue, LuaValue>() {
+            let (key, _) = pair?;
+            let known = key.as_str().is_some_and(|k| keys.contains(&&*k) || ["offset", "start"].contains(&&*k));
+            if !known {
+                let shown = key.as_str().map_or_else(|| format!("a {} key", key.type_name()), |k| format!("'{k}'"));
+                return Err(mlua::Error::RuntimeError(format!(
+                    "cosim.{name}: unknown parameter {shown}; it takes {}, offset and start",
+                    keys.join(", ")
+                )));
+            }
+        }
+        let get =
+            |key: &str, default: f64| -> mlua::Result<f64> { Ok(options.get::<Option<f64>>(key)?.unwrap_or(default)) };
+        let source = shape(&get)?;
+        let expr = Expr::source(source, get("offset", 0.0)?, get("start", 0.0)?)
+            .map_err(|e| mlua::Error::RuntimeError(format!("cosim.{name}: {}", e.message)))?;
+        Ok(LuaSignal(expr))
+    })
 }
 
 /// Names from either varargs ("a", "b") or one table ({"a", "b"}).
@@ -406,6 +481,20 @@ pub fn register(lua: &Lua, output: Output, args: &[String], script: Option<&Path
             Ok(table)
         })?,
     )?;
+    const WAVE: &[&str] = &["amplitude", "frequency", "phase"];
+    type Get<'a> = &'a dyn Fn(&str, f64) -> mlua::Result<f64>;
+    fn wave(get: Get) -> mlua::Result<[f64; 3]> {
+        Ok([get("amplitude", 1.0)?, get("frequency", 1.0)?, get("phase", 0.0)?])
+    }
+    let sine = |get: Get| wave(get).map(|[amplitude, frequency, phase]| Source::Sine { amplitude, frequency, phase });
+    let cosine =
+        |get: Get| wave(get).map(|[amplitude, frequency, phase]| Source::Cosine { amplitude, frequency, phase });
+    let step = |get: Get| Ok(Source::Step { height: get("height", 1.0)? });
+    let ramp = |get: Get| Ok(Source::Ramp { height: get("height", 1.0)?, duration: get("duration", 1.0)? });
+    cosim.set("sine", source_constructor(lua, "sine", WAVE, sine)?)?;
+    cosim.set("cosine", source_constructor(lua, "cosine", WAVE, cosine)?)?;
+    cosim.set("step", source_constructor(lua, "step", &["height"], step)?)?;
+    cosim.set("ramp", source_constructor(lua, "ramp", &["height", "duration"], ramp)?)?;
     cosim.set("output", output.dir.display().to_string())?;
     cosim.set("args", lua.create_sequence_from(args.iter().cloned())?)?;
     lua.globals().set("cosim", cosim)?;

@@ -94,6 +94,32 @@ fn closed_loop_equals_a_plain_loop_of_the_same_calls_trial_by_trial() {
 }
 
 #[test]
+fn signal_expressions_drive_inputs_exactly_as_the_lua_functions_they_spell() {
+    let s = Scratch::new("signals");
+    let functions = s.run("functions.lua", CLOSED_LOOP).unwrap();
+    let by_function: Vec<String> =
+        (1..=2).map(|k| std::fs::read_to_string(functions.join(format!("trial{k}.csv"))).unwrap()).collect();
+    let mut script = CLOSED_LOOP.to_string();
+    for (gain, amplitude, cosine) in [("0.24", "0.3", "5"), ("0.32", "0.5", "2"), ("0.28", "0.3", "4")] {
+        let function = format!(
+            "function(t) return {gain} * ({amplitude} * math.sin(pi * t)) + math.cos({cosine} * pi * t) end"
+        );
+        assert!(script.contains(&function));
+        let frequency = cosine.parse::<f64>().unwrap() / 2.0;
+        let signal = format!(
+            "{gain} * cosim.sine{{ amplitude = {amplitude}, frequency = 0.5 }} + cosim.cosine{{ frequency = {frequency} }}"
+        );
+        script = script.replace(&function, &signal);
+    }
+    std::fs::remove_file(functions.join("memory.csv")).unwrap(); // both runs start from trial 1
+    let signals = s.run("signals.lua", &script).unwrap();
+    for (k, expected) in by_function.iter().enumerate() {
+        let got = std::fs::read_to_string(signals.join(format!("trial{}.csv", k + 1))).unwrap();
+        assert!(got == *expected, "trial {} differs", k + 1);
+    }
+}
+
+#[test]
 fn jacobi_stepping_delays_feedthrough_by_one_step() {
     let s = Scratch::new("jacobi");
     let out = s.run("jacobi.lua", &CLOSED_LOOP.replace("step = 2.5e-4 }", "step = 2.5e-4, jacobi = true }")).unwrap();

@@ -100,11 +100,8 @@ fn plant_table(library: &std::path::Path, quick: bool, max_step: Option<f64>) ->
     );
     let step_sizes = [1e-3, 2.5e-4];
     // (index into step_sizes, h, n_modes)
-    let configurations: Vec<(usize, f64, i32)> = step_sizes
-        .into_iter()
-        .enumerate()
-        .flat_map(|(k, h)| resolutions.iter().map(move |&n| (k, h, n)))
-        .collect();
+    let configurations: Vec<(usize, f64, i32)> =
+        step_sizes.into_iter().enumerate().flat_map(|(k, h)| resolutions.iter().map(move |&n| (k, h, n))).collect();
     let mut fastest = vec![f64::INFINITY; configurations.len()];
     let mut slowest = vec![0.0f64; configurations.len()];
     let mut tips = vec![Vec::new(); configurations.len()];

@@ -12,6 +12,7 @@ use fmi2_export::{DefaultExperiment, Experiment, Logger, Model, ModelError, Mode
 use serde::{Deserialize, Serialize};
 use std::cell::Cell;
 use std::path::Path;
+use std::sync::Arc;
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Controller {
@@ -36,6 +37,13 @@ pub struct Controller {
     /// The commands at the current inputs and time, computed when first read.
     #[serde(skip)]
     commands: Cell<Option<[JointCommand; 3]>>,
+    /// Where the previous trial's profile was last sampled (a search hint).
+    #[serde(skip)]
+    cursor: Cell<usize>,
+    /// What this instance last wrote, kept across fmi2Reset so that the next trial
+    /// need not parse the file when it still holds those bytes.
+    #[serde(skip)]
+    written: Option<Arc<memory::Written>>,
 }
 
 const UNITS: &[Unit] = &[
@@ -251,7 +259,7 @@ impl Controller {
 
     /// Eqs. (10)–(18) for the three joints at the current inputs and trial time.
     fn compute(&self) -> [JointCommand; 3] {
-        let (tau_prev, delta_prev) = self.previous.sample(self.trial_time);
+        let (tau_prev, delta_prev) = self.previous.sample(self.trial_time, &self.cursor);
         [0, 1, 2].map(|i| {
             let e = self.theta[i] - self.theta_d[i];
             let e_dot = self.dtheta[i] - self.dtheta_d[i];
@@ -268,8 +276,9 @@ impl Controller {
     }
 
     /// The memory recorded in this trial, Q-filtered if asked, as it will be stored.
-    fn memory_to_store(&self) -> Memory {
-        let mut profile = self.record.clone();
+    fn memory_to_store(&mut self) -> Memory {
+        // The record is not read after fmi2Terminate (outputs use the previous trial).
+        let mut profile = std::mem::take(&mut self.record);
         if let Some(fc) = self.robustness.q_filter_cutoff {
             for series in profile.tau_ilc.iter_mut().chain(profile.delta_hat.iter_mut()) {
                 law::zero_phase_lowpass(&profile.times, series, fc);
@@ -315,6 +324,8 @@ impl Model for Controller {
             start_time: 0.0,
             trial_time: 0.0,
             commands: Cell::new(None),
+            cursor: Cell::new(0),
+            written: None,
         }
     }
 
@@ -326,7 +337,7 @@ impl Model for Controller {
             return Ok(());
         }
         let path = Path::new(&self.memory_file);
-        let Some(memory) = memory::read(path).map_err(ModelError::error)? else {
+        let Some(memory) = memory::read_or_reuse(path, self.written.as_deref()).map_err(ModelError::error)? else {
             return Ok(()); // no file yet: trial 1, zero memory
         };
         if memory.gains != self.gains {
@@ -356,9 +367,14 @@ impl Model for Controller {
         Ok(())
     }
 
+    fn carry_over_reset(&mut self, previous: Self) {
+        self.written = previous.written;
+    }
+
     fn terminate(&mut self, _log: &Logger) -> Result<(), ModelError> {
         if self.uses_memory() {
-            memory::write(Path::new(&self.memory_file), &self.memory_to_store()).map_err(ModelError::error)?;
+            let stored = self.memory_to_store();
+            self.written = Some(memory::write(Path::new(&self.memory_file), stored).map_err(ModelError::error)?);
         }
         Ok(())
     }

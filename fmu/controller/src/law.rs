@@ -46,16 +46,17 @@ pub struct JointCommand {
 /// τ_{i,k−1}(t) and δ̂_{i,k−1}(t) at the same trial time.
 pub fn ailc(g: &JointGains, r: &Robustness, e: f64, e_dot: f64, tau_prev: f64, delta_prev: f64) -> JointCommand {
     let keep = 1.0 - r.forgetting;
+    let tanh_e_dot = e_dot.tanh();
     // (13)–(15): δ̂_ik = δ̂_i,k−1 + γ_i ė tanh(ė); ė tanh(ė) ≥ 0, so δ̂ never decreases
     // along the trials (without forgetting).
-    let mut delta_hat = keep * delta_prev + g.gamma * e_dot * e_dot.tanh();
+    let mut delta_hat = keep * delta_prev + g.gamma * e_dot * tanh_e_dot;
     if let Some(bound) = r.delta_hat_bound {
         delta_hat = delta_hat.clamp(0.0, bound);
     }
     // (16)–(18): τ_i,k = τ̄_i tanh(τ_i,k−1/τ̄_i) − k_id ė.
     let tau_ilc = keep * g.tau_bar * (tau_prev / g.tau_bar).tanh() - g.kd * e_dot;
     // (10)–(12): τ_0i,k = τ_i,k − k_ip e − δ̂_ik tanh(ė).
-    let tau0 = tau_ilc - g.kp * e - delta_hat * e_dot.tanh();
+    let tau0 = tau_ilc - g.kp * e - delta_hat * tanh_e_dot;
     JointCommand { tau0, tau_ilc, delta_hat, e }
 }
 

@@ -3,13 +3,17 @@
 //!
 //! The file is CSV with a commented header (format version, trial count, gains,
 //! sample count) and a closing `# end` line, so a truncated file is recognised.
-//! Numbers are written in Rust's shortest round-trip form: reading a file back gives
-//! exactly the values written.
+//! Numbers are written in their shortest round-trip form: reading a file back gives
+//! exactly the values written. A file is written only if it can be read back, so a
+//! file that still holds the bytes an instance wrote holds the memory it wrote: the
+//! next trial's read then skips parsing (see [`Written`]).
 
 use crate::law::JointGains;
+use std::cell::Cell;
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::Path;
+use std::sync::Arc;
 
 const MAGIC: &str = "# AILCController trial memory";
 const FORMAT_VERSION: u32 = 1;
@@ -31,6 +35,12 @@ impl Profile {
         self.times.is_empty()
     }
 
+    /// Sample k as a file row: time, τ1..3, δ̂1..3.
+    fn row(&self, k: usize) -> [f64; 7] {
+        let (tau, delta) = (&self.tau_ilc, &self.delta_hat);
+        [self.times[k], tau[0][k], tau[1][k], tau[2][k], delta[0][k], delta[1][k], delta[2][k]]
+    }
+
     pub fn push(&mut self, t: f64, tau_ilc: [f64; 3], delta_hat: [f64; 3]) {
         self.times.push(t);
         for i in 0..3 {
@@ -41,12 +51,25 @@ impl Profile {
 
     /// The profiles at trial time t, linearly interpolated between samples. Past the
     /// last sample (or with no samples) the previous trial counts as zero memory.
-    pub fn sample(&self, t: f64) -> ([f64; 3], [f64; 3]) {
+    /// `cursor` remembers where the last call found its time: a trial moves forward a
+    /// sample or so per step, so the search starts there (any value gives the same
+    /// result).
+    pub fn sample(&self, t: f64, cursor: &Cell<usize>) -> ([f64; 3], [f64; 3]) {
         let n = self.times.len();
         if n == 0 || t > self.times[n - 1] * (1.0 + 1e-12) + 1e-12 {
             return ([0.0; 3], [0.0; 3]);
         }
-        let upper = self.times.partition_point(|&s| s < t);
+        // The first sample at or after t.
+        let mut upper = cursor.get().min(n);
+        if upper > 0 && self.times[upper - 1] >= t {
+            upper = self.times.partition_point(|&s| s < t);
+        } else if upper < n && self.times[upper] < t {
+            upper += 1;
+            if upper < n && self.times[upper] < t {
+                upper += self.times[upper..].partition_point(|&s| s < t);
+            }
+        }
+        cursor.set(upper);
         let at = |series: &[Vec<f64>; 3], w: f64, a: usize, b: usize| {
             [0, 1, 2].map(|i| series[i][a] + w * (series[i][b] - series[i][a]))
         };
@@ -86,13 +109,12 @@ pub fn format(memory: &Memory) -> String {
     let _ = writeln!(out, "# tau_bar: {}", join(g.iter().map(|j| j.tau_bar)));
     let _ = writeln!(out, "# samples: {}", p.len());
     out.push_str("time,tau_ilc1,tau_ilc2,tau_ilc3,delta_hat1,delta_hat2,delta_hat3\n");
-    // Shortest round-trip decimals by Ryū: std's formatting made writing the memory
-    // a third of a closed-loop trial's time (40 001 rows of 7 numbers per 10 s trial).
-    let mut number = ryu::Buffer::new();
+    // Shortest round-trip decimals by Żmij: std's formatting made writing the memory
+    // a third of a closed-loop trial's time (40 001 rows of 7 numbers per 10 s trial),
+    // and Żmij takes two thirds of Ryū's time for the same digits.
+    let mut number = zmij::Buffer::new();
     for k in 0..p.len() {
-        let row = [p.times[k], p.tau_ilc[0][k], p.tau_ilc[1][k], p.tau_ilc[2][k]];
-        let row = row.into_iter().chain([p.delta_hat[0][k], p.delta_hat[1][k], p.delta_hat[2][k]]);
-        for (i, value) in row.enumerate() {
+        for (i, value) in p.row(k).into_iter().enumerate() {
             if i > 0 {
                 out.push(',');
             }
@@ -143,17 +165,18 @@ pub fn parse(text: &str) -> Result<Memory, String> {
     let mut profile = Profile::default();
     for _ in 0..samples {
         let (n, row) = next("all samples")?;
-        let v: Vec<f64> = row
-            .split(',')
-            .map(str::parse)
-            .collect::<Result<_, _>>()
-            .map_err(|_| format!("line {n}: not a row of numbers: '{row}'"))?;
-        if v.len() != 7 || v.iter().any(|x| !x.is_finite()) {
-            return Err(format!("line {n}: expected 7 finite numbers"));
+        let mut v = [0.0; 7];
+        let mut fields = row.split(',');
+        for x in v.iter_mut() {
+            *x = fields
+                .next()
+                .and_then(|f| f.parse().ok())
+                .ok_or_else(|| format!("line {n}: not a row of 7 numbers: '{row}'"))?;
         }
-        if profile.times.last().is_some_and(|&last| v[0] <= last) {
-            return Err(format!("line {n}: time {} does not increase", v[0]));
+        if fields.next().is_some() {
+            return Err(format!("line {n}: more than 7 numbers"));
         }
+        check_sample(profile.times.last().copied(), &v).map_err(|e| format!("line {n}: {e}"))?;
         profile.push(v[0], [v[1], v[2], v[3]], [v[4], v[5], v[6]]);
     }
     let (n, end) = next("'# end'")?;
@@ -164,29 +187,75 @@ pub fn parse(text: &str) -> Result<Memory, String> {
     Ok(Memory { trials, gains, profile })
 }
 
+/// The rule every stored sample obeys, checked when reading and before writing: seven
+/// finite numbers, the time after the previous sample's.
+fn check_sample(previous_time: Option<f64>, row: &[f64; 7]) -> Result<(), String> {
+    if row.iter().any(|x| !x.is_finite()) {
+        return Err("expected 7 finite numbers".into());
+    }
+    match previous_time {
+        Some(last) if row[0] <= last => Err(format!("time {} does not increase", row[0])),
+        _ => Ok(()),
+    }
+}
+
+/// A memory as written and the exact bytes of its file. Parsing is a function of the
+/// bytes alone, so a file that holds these bytes (wherever it is) holds this memory.
+#[derive(Debug)]
+pub struct Written {
+    text: Vec<u8>,
+    memory: Memory,
+}
+
 /// Reads a memory file; a missing file is `None` (trial 1).
 pub fn read(path: &Path) -> Result<Option<Memory>, String> {
-    match std::fs::read_to_string(path) {
-        Ok(text) => parse(&text).map(Some).map_err(|e| format!("memory file {}: {e}", path.display())),
+    read_or_reuse(path, None)
+}
+
+/// As [`read`], but when the file holds the bytes of `last_written`, that memory is
+/// returned without parsing.
+pub fn read_or_reuse(path: &Path, last_written: Option<&Written>) -> Result<Option<Memory>, String> {
+    match std::fs::read(path) {
+        Ok(bytes) => {
+            if let Some(written) = last_written.filter(|w| w.text == bytes) {
+                return Ok(Some(written.memory.clone()));
+            }
+            std::str::from_utf8(&bytes)
+                .map_err(|e| format!("not text ({e})"))
+                .and_then(parse)
+                .map(Some)
+                .map_err(|e| format!("memory file {}: {e}", path.display()))
+        }
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
         Err(e) => Err(format!("memory file {} cannot be read: {e}", path.display())),
     }
 }
 
 /// Replaces the file atomically: writes `<path>.partial`, syncs it, renames it over
-/// the old file. On any failure the old file is untouched.
-pub fn write(path: &Path, memory: &Memory) -> Result<(), String> {
+/// the old file. On any failure the old file is untouched. A memory that could not be
+/// read back (a non-finite value, times not increasing) is refused.
+pub fn write(path: &Path, memory: Memory) -> Result<Arc<Written>, String> {
+    let failed = |why: String| {
+        format!("memory file {} cannot be written: {why}; the previous file is unchanged", path.display())
+    };
+    let p = &memory.profile;
+    for k in 0..p.len() {
+        check_sample(k.checked_sub(1).map(|j| p.times[j]), &p.row(k))
+            .map_err(|e| failed(format!("sample {k} at t = {}: {e}", p.times[k])))?;
+    }
+    let text = format(&memory).into_bytes();
     let mut partial = path.as_os_str().to_owned();
     partial.push(".partial");
     let partial = std::path::PathBuf::from(partial);
     let attempt = || -> std::io::Result<()> {
         let mut file = std::fs::File::create(&partial)?;
-        file.write_all(format(memory).as_bytes())?;
+        file.write_all(&text)?;
         file.sync_all()?;
         std::fs::rename(&partial, path)
     };
     attempt().map_err(|e| {
         let _ = std::fs::remove_file(&partial);
-        format!("memory file {} cannot be written: {e}; the previous file is unchanged", path.display())
-    })
+        failed(e.to_string())
+    })?;
+    Ok(Arc::new(Written { text, memory }))
 }

@@ -228,6 +228,74 @@ fn a_failed_write_keeps_the_previous_file() {
 }
 
 #[test]
+fn a_memory_file_changed_between_trials_is_read_as_it_now_is() {
+    let dir = scratch("edited");
+    let file = dir.join("memory.csv");
+    let fmu = subject().fmu();
+    let inst = subject().instance(&fmu, "edited");
+    let (first, _, _) = trial(&inst, &file, 400, H);
+    // Another program doubles δ̂ in the file this instance just wrote (the instance
+    // keeps what it wrote to skip parsing an unchanged file).
+    let mut edited = memory::read(&file).unwrap().unwrap();
+    edited.profile.delta_hat[0].iter_mut().for_each(|d| *d *= 2.0);
+    std::fs::write(&file, memory::format(&edited)).unwrap();
+    inst.reset();
+    let (second, n, _) = trial(&inst, &file, 400, H);
+    assert_eq!(n, 2);
+    // δ̂_2 = 2 δ̂_1 (the edited file) + γ ė tanh ė = 3 δ̂_1.
+    for k in 0..400 {
+        assert!((second[k][1] - 3.0 * first[k][1]).abs() < 1e-12, "step {k}: the edit was not read");
+    }
+    // Trial 3 reads the unchanged file trial 2 wrote: δ̂_3 = δ̂_2 + γ ė tanh ė = 4 δ̂_1.
+    inst.reset();
+    let (third, n, _) = trial(&inst, &file, 400, H);
+    assert_eq!(n, 3);
+    for k in 0..400 {
+        assert!((third[k][1] - 4.0 * first[k][1]).abs() < 1e-12);
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn a_memory_that_could_not_be_read_back_is_not_written() {
+    let dir = scratch("unreadable");
+    let file = dir.join("memory.csv");
+    let gains = ailc_controller::law::JointGains { kp: 110.0, kd: 60.0, gamma: 10.0, tau_bar: 18.0 };
+    let memory_with = |profile| memory::Memory { trials: 1, gains: [gains; 3], profile };
+    let mut good = memory::Profile::default();
+    good.push(0.0, [1.0; 3], [0.5; 3]);
+    memory::write(&file, memory_with(good.clone())).unwrap();
+    let before = std::fs::read(&file).unwrap();
+    let mut non_finite = good.clone();
+    non_finite.push(1e-3, [f64::INFINITY, 0.0, 0.0], [0.0; 3]);
+    let error = memory::write(&file, memory_with(non_finite)).unwrap_err();
+    assert!(error.contains("sample 1") && error.contains("finite"), "{error}");
+    let mut repeated_time = good;
+    repeated_time.push(0.0, [0.0; 3], [0.0; 3]);
+    let error = memory::write(&file, memory_with(repeated_time)).unwrap_err();
+    assert!(error.contains("does not increase"), "{error}");
+    assert_eq!(std::fs::read(&file).unwrap(), before);
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn sampling_from_any_cursor_gives_the_same_values() {
+    let mut profile = memory::Profile::default();
+    for k in 0..500 {
+        let t = k as f64 * 1e-3 + 1e-4 * (k as f64 * 0.7).sin().abs();
+        profile.push(t, [t.sin(), t * t, -t], [t.cos(), 2.0 * t, 0.5]);
+    }
+    let cursor = std::cell::Cell::new(0);
+    // Forward by small and large strides, backwards, onto samples and past the end.
+    let times = (0..2000).map(|i| (i as f64 * 7.3e-4) % 0.61 - 0.01).chain([0.0, 0.25, 0.499, 1e-3, 0.6]);
+    for t in times {
+        let fresh = profile.sample(t, &std::cell::Cell::new(0));
+        assert_eq!(profile.sample(t, &cursor), fresh, "t = {t}");
+        assert_eq!(profile.sample(t, &std::cell::Cell::new(10_000)), fresh, "t = {t}");
+    }
+}
+
+#[test]
 fn memory_files_round_trip_exactly() {
     let mut profile = memory::Profile::default();
     for k in 0..1000 {

@@ -267,7 +267,8 @@ pub unsafe fn terminate<M: Model>(c: Fmi2Component) -> Fmi2Status {
 /// As for [`instance`].
 pub unsafe fn reset<M: Model>(c: Fmi2Component) -> Fmi2Status {
     with_instance::<M>(c, "fmi2Reset", allowed::RESET, |inst| {
-        inst.model = fresh_model::<M>();
+        let previous = std::mem::replace(&mut inst.model, fresh_model::<M>());
+        inst.model.carry_over_reset(previous);
         inst.state = State::Instantiated;
         inst.experiment = Experiment { start_time: 0.0, stop_time: None, tolerance: None };
         inst.time = 0.0;

@@ -87,6 +87,10 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
         Ok(())
     }
 
+    /// fmi2Reset replaces the model with a fresh one. What the old one held that is no
+    /// state (a cache whose use cannot change any result) may be carried over here.
+    fn carry_over_reset(&mut self, _previous: Self) {}
+
     /// Checks a model restored from serialized bytes for internal consistency.
     fn check_restored(&self) -> Result<(), String> {
         Ok(())

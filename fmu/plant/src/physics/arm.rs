@@ -112,8 +112,7 @@ impl Arm {
         let dot = |u: &[f64], v: &[f64]| u.iter().zip(v).map(|(u, v)| u * v).sum::<f64>();
         let (aa, ab, bb) = (dot(&a, &a), dot(&a, &b), dot(&b, &b));
         let l2 = params.l2;
-        let station_shapes =
-            (1..=10).flat_map(|k| modes.iter().map(move |m| m.shape(k as f64 / 10.0 * l2))).collect();
+        let station_shapes = (1..=10).flat_map(|k| modes.iter().map(move |m| m.shape(k as f64 / 10.0 * l2))).collect();
         let k = modes.iter().map(|m| params.ei * m.beta.powi(4) * params.l2).collect();
         let omega = modes.iter().map(|m| m.beta * m.beta * (params.ei / params.rho).sqrt()).collect();
         let beam_moments = (l2 * l2 * l2 / 3.0, 0.5 * l2 * l2);
@@ -324,9 +323,8 @@ impl Arm {
         // The modal equations' right-hand sides, f_j = α_a a_j + α_b b_j + (β − K_j) η_j
         // − D_j η̇_j: centrifugal and Coriolis terms of the plane (ρ l2 φ̇² η_j,
         // −ρ l1 sin θ2 θ̇1² a_j), of the base rotation (½θ̇3² ∂I_z/∂η_j) and gravity.
-        let alpha_a = -rho * p.l1 * k.s2 * th1d * th1d
-            - 2.0 * th3d2_half * rho * k.sphi * p.l1 * k.c1
-            - p.g * rho * k.cphi;
+        let alpha_a =
+            -rho * p.l1 * k.s2 * th1d * th1d - 2.0 * th3d2_half * rho * k.sphi * p.l1 * k.c1 - p.g * rho * k.cphi;
         let alpha_b = -2.0 * th3d2_half * rho * k.sphi * k.cphi;
         let beta = rho * p.l2 * (phid * phid + th3d * th3d * k.sphi * k.sphi);
         // The elastic and damping part of f_j is kept in qdd until θ̈ is known.
