@@ -101,9 +101,8 @@ fn signal_expressions_drive_inputs_exactly_as_the_lua_functions_they_spell() {
         (1..=2).map(|k| std::fs::read_to_string(functions.join(format!("trial{k}.csv"))).unwrap()).collect();
     let mut script = CLOSED_LOOP.to_string();
     for (gain, amplitude, cosine) in [("0.24", "0.3", "5"), ("0.32", "0.5", "2"), ("0.28", "0.3", "4")] {
-        let function = format!(
-            "function(t) return {gain} * ({amplitude} * math.sin(pi * t)) + math.cos({cosine} * pi * t) end"
-        );
+        let function =
+            format!("function(t) return {gain} * ({amplitude} * math.sin(pi * t)) + math.cos({cosine} * pi * t) end");
         assert!(script.contains(&function));
         let frequency = cosine.parse::<f64>().unwrap() / 2.0;
         let signal = format!(

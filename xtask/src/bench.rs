@@ -33,6 +33,8 @@ struct Run {
 /// disturbed by the rest of a shared machine. Rounds rather than back-to-back repeats,
 /// so that a slow spell of the machine does not fall on one configuration only.
 const ROUNDS: usize = 5;
+/// Rounds of the campaign's drivers (the fmpy loop takes most of the time).
+const CAMPAIGN_ROUNDS: usize = 3;
 
 fn simulate(fmu: &Fmu, n_modes: i32, max_step: Option<f64>, h: f64, duration: f64) -> Result<Run, String> {
     let steps = (duration / h).round() as usize;
@@ -170,29 +172,44 @@ fn campaign(quick: bool) -> Result<(), String> {
     };
     // paper.lua runs the PD baseline and then the AILC trials (trials + 1 in all) and
     // writes CSVs and figures; trials.lua runs the AILC trials alone, as the loops do.
-    let paper_s = cosim_run("examples/paper.lua")?;
-    let cosim_s = cosim_run("examples/trials.lua")?;
     let memory = scratch.join("plain-memory.csv");
-    let _ = std::fs::remove_file(&memory);
-    let (_, plain_s) = timed(|| Ok(fmu_testkit::paper_loop(&plant, &ctrl, trials, stop, h, &memory)))?;
+    let plain_loop = || {
+        let _ = std::fs::remove_file(&memory);
+        timed(|| Ok(fmu_testkit::paper_loop(&plant, &ctrl, trials, stop, h, &memory))).map(|(_, seconds)| seconds)
+    };
     let python = crate::venv_python()?;
     let fmpy_memory = scratch.join("fmpy-memory.csv");
-    let _ = std::fs::remove_file(&fmpy_memory);
     let code = format!(
         "import sys, time; sys.path.insert(0, 'tests/python'); import test_fmus as t; s = time.perf_counter(); \
          t.fmpy_campaign({trials}, {stop}, {h}, {:?}); print(time.perf_counter() - s)",
         fmpy_memory.display().to_string()
     );
-    let out = std::process::Command::new(&python)
-        .args(["-c", &code])
-        .current_dir(&root)
-        .env("COSIM_FMU_DIR", &fmus)
-        .output()
-        .map_err(|e| e.to_string())?;
-    if !out.status.success() {
-        return Err(format!("fmpy loop failed: {}", String::from_utf8_lossy(&out.stderr)));
+    let fmpy_loop = || {
+        let _ = std::fs::remove_file(&fmpy_memory);
+        let out = std::process::Command::new(&python)
+            .args(["-c", &code])
+            .current_dir(&root)
+            .env("COSIM_FMU_DIR", &fmus)
+            .output()
+            .map_err(|e| e.to_string())?;
+        if !out.status.success() {
+            return Err(format!("fmpy loop failed: {}", String::from_utf8_lossy(&out.stderr)));
+        }
+        String::from_utf8_lossy(&out.stdout).trim().parse::<f64>().map_err(|e| format!("fmpy timing: {e}"))
+    };
+    // Rounds over the four drivers; each keeps its fastest round (as for the plant).
+    let rounds = if quick { 1 } else { CAMPAIGN_ROUNDS };
+    let (mut fastest, mut slowest) = ([f64::INFINITY; 4], [0.0f64; 4]);
+    for _ in 0..rounds {
+        let seconds =
+            [cosim_run("examples/trials.lua")?, cosim_run("examples/paper.lua")?, plain_loop()?, fmpy_loop()?];
+        for (i, s) in seconds.into_iter().enumerate() {
+            fastest[i] = fastest[i].min(s);
+            slowest[i] = slowest[i].max(s);
+        }
     }
-    let fmpy_s: f64 = String::from_utf8_lossy(&out.stdout).trim().parse().map_err(|e| format!("fmpy timing: {e}"))?;
+    let [cosim_s, paper_s, plain_s, fmpy_s] = fastest;
+    let noise = (0..4).map(|i| slowest[i] / fastest[i]).fold(1.0, f64::max);
     let steps = (stop / h).round();
     let (paper_trial, cosim_trial, plain_trial, fmpy_trial) =
         (paper_s / (trials + 1) as f64, cosim_s / trials as f64, plain_s / trials as f64, fmpy_s / trials as f64);
@@ -211,5 +228,11 @@ fn campaign(quick: bool) -> Result<(), String> {
         "master overhead: (trials.lua - plain loop) / steps / connections = {:.0} ns per connection per step",
         (cosim_trial - plain_trial) / steps / connections * 1e9
     );
+    println!(
+        "Python's own time: (fmpy loop - plain loop) / steps = {:.2} us per step; the master's: {:.2} us",
+        (fmpy_trial - plain_trial) / steps * 1e6,
+        (cosim_trial - plain_trial) / steps * 1e6
+    );
+    println!("fastest of {rounds} rounds; slowest round over fastest, worst driver: {noise:.2}");
     Ok(())
 }

@@ -32,6 +32,7 @@ pub struct Controller {
     /// This trial's record, written at fmi2Terminate.
     record: Profile,
     start_time: f64,
+    stop_time: Option<f64>,
     /// Trial time t − startTime of the current communication point.
     trial_time: f64,
     /// The commands at the current inputs and time, computed when first read.
@@ -56,6 +57,9 @@ const UNITS: &[Unit] = &[
 ];
 
 const POSITIVE: Option<f64> = Some(1e-12);
+
+/// Samples reserved for a trial's record at most (56 MB): beyond, it grows as needed.
+const MAX_RESERVED_SAMPLES: f64 = 1e6;
 
 macro_rules! gain {
     ($name:literal, $desc:literal, $unit:expr, $start:expr, $i:literal, $field:ident) => {
@@ -322,6 +326,7 @@ impl Model for Controller {
             trials_in_memory: 0,
             record: Profile::default(),
             start_time: 0.0,
+            stop_time: None,
             trial_time: 0.0,
             commands: Cell::new(None),
             cursor: Cell::new(0),
@@ -331,6 +336,7 @@ impl Model for Controller {
 
     fn exit_initialization(&mut self, experiment: &Experiment, log: &Logger) -> Result<(), ModelError> {
         self.start_time = experiment.start_time;
+        self.stop_time = experiment.stop_time;
         self.trial_time = 0.0;
         self.commands.set(None);
         if !self.uses_memory() {
@@ -359,6 +365,12 @@ impl Model for Controller {
 
     fn do_step(&mut self, t: f64, h: f64, _log: &Logger) -> Result<(), ModelError> {
         if self.learning {
+            if self.record.is_empty() {
+                // The trial's samples at this step size (growing by doubling copied the
+                // record several times a trial); a hint only, bounded.
+                let expected = self.stop_time.map_or(0.0, |stop| ((stop - t) / h).ceil() + 1.0);
+                self.record.reserve(expected.clamp(0.0, MAX_RESERVED_SAMPLES) as usize);
+            }
             let c = [0, 1, 2].map(|i| self.command(i));
             self.record.push(t - self.start_time, c.map(|c| c.tau_ilc), c.map(|c| c.delta_hat));
         }

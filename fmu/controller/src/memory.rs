@@ -41,6 +41,12 @@ impl Profile {
         [self.times[k], tau[0][k], tau[1][k], tau[2][k], delta[0][k], delta[1][k], delta[2][k]]
     }
 
+    /// Room for `additional` more samples without reallocating.
+    pub fn reserve(&mut self, additional: usize) {
+        self.times.reserve(additional);
+        self.tau_ilc.iter_mut().chain(self.delta_hat.iter_mut()).for_each(|v| v.reserve(additional));
+    }
+
     pub fn push(&mut self, t: f64, tau_ilc: [f64; 3], delta_hat: [f64; 3]) {
         self.times.push(t);
         for i in 0..3 {
