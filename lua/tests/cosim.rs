@@ -43,6 +43,17 @@ impl Drop for Scratch {
 }
 
 const H: f64 = 2.5e-4;
+/// What CLOSED_LOOP records.
+const RECORDED: &[&str] = &[
+    "plant.theta1",
+    "plant.theta2",
+    "plant.theta3",
+    "plant.w_tip",
+    "ctrl.tau1",
+    "ctrl.tau2",
+    "ctrl.tau3",
+    "plant.tau_sat1",
+];
 const STOP: f64 = 0.25;
 
 const CLOSED_LOOP: &str = r#"
@@ -75,15 +86,17 @@ fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
 fn closed_loop_equals_a_plain_loop_of_the_same_calls_trial_by_trial() {
     let s = Scratch::new("equal");
     let out = s.run("loop.lua", CLOSED_LOOP).unwrap();
-    let reference = fmu_testkit::paper_loop(&s.plant, &s.ctrl, 2, STOP, H, &s.dir.join("plain-memory.csv"));
+    let recording = fmu_testkit::Recording { variables: RECORDED, decimation: 1 };
+    let reference = fmu_testkit::paper_loop(&s.plant, &s.ctrl, 2, STOP, H, &s.dir.join("plain-memory.csv"), &recording);
     for k in 0..2 {
         let (header, rows) = read_csv(&out.join(format!("trial{}.csv", k + 1)));
         assert_eq!(header[0], "time");
-        assert_eq!(rows.len(), reference[k].len());
+        assert_eq!(header[1..], *RECORDED);
+        assert_eq!(rows.len(), reference[k][0].len());
         let worst = rows
             .iter()
-            .zip(&reference[k])
-            .flat_map(|(a, b)| a.iter().zip(b).map(|(x, y)| (x - y).abs()))
+            .enumerate()
+            .flat_map(|(r, row)| row.iter().zip(&reference[k]).map(move |(x, column)| (x - column[r]).abs()))
             .fold(0.0, f64::max);
         println!("trial {}: largest difference {worst:e}", k + 1);
         assert!(worst <= 1e-12, "trial {} differs by {worst}", k + 1);

@@ -173,9 +173,21 @@ fn campaign(quick: bool) -> Result<(), String> {
     // paper.lua runs the PD baseline and then the AILC trials (trials + 1 in all) and
     // writes CSVs and figures; trials.lua runs the AILC trials alone, as the loops do.
     let memory = scratch.join("plain-memory.csv");
+    // What trials.lua records (examples/lib/manipulator.lua), so that the plain loop
+    // makes the FMI calls cosim makes and the difference is the master's own time.
+    let mut recorded: Vec<String> = (1..=3)
+        .flat_map(|i| {
+            [format!("plant.theta{i}"), format!("ctrl.e{i}"), format!("ctrl.tau{i}"), format!("plant.tau_sat{i}")]
+        })
+        .collect();
+    recorded.push("plant.w_tip".into());
+    recorded.extend((1..=10).map(|k| format!("plant.w_{k:02}")));
+    let recorded: Vec<&str> = recorded.iter().map(String::as_str).collect();
+    let recording = fmu_testkit::Recording { variables: &recorded, decimation: 4 };
     let plain_loop = || {
         let _ = std::fs::remove_file(&memory);
-        timed(|| Ok(fmu_testkit::paper_loop(&plant, &ctrl, trials, stop, h, &memory))).map(|(_, seconds)| seconds)
+        timed(|| Ok(fmu_testkit::paper_loop(&plant, &ctrl, trials, stop, h, &memory, &recording)))
+            .map(|(_, seconds)| seconds)
     };
     let python = crate::venv_python()?;
     let fmpy_memory = scratch.join("fmpy-memory.csv");

@@ -350,9 +350,16 @@ pub fn disturbance(i: usize, t: f64) -> f64 {
     ][i]
 }
 
-/// The paper's closed loop (as cosim runs it, without decimation) as a plain loop of
-/// FMI calls through the importer: per trial and step a row of time, plant θ1..3 and
-/// w_tip, controller τ1..3 and the plant's tau_sat1.
+/// What a plain loop records: "plant.<name>" and "ctrl.<name>" outputs (Real), in this
+/// order after the time, at the start and at every `decimation`-th communication point
+/// and the last.
+pub struct Recording<'a> {
+    pub variables: &'a [&'a str],
+    pub decimation: usize,
+}
+
+/// The paper's closed loop as cosim runs it (examples/lib/manipulator.lua), as a plain
+/// loop of FMI calls through the importer: per trial, the recorded columns, time first.
 pub fn paper_loop(
     plant_fmu: &Path,
     ctrl_fmu: &Path,
@@ -360,6 +367,7 @@ pub fn paper_loop(
     stop: f64,
     step: f64,
     memory: &Path,
+    recording: &Recording,
 ) -> Vec<Vec<Vec<f64>>> {
     let plant_fmu = fmi2_import::Fmu::open(plant_fmu).unwrap();
     let ctrl_fmu = fmi2_import::Fmu::open(ctrl_fmu).unwrap();
@@ -374,10 +382,18 @@ pub fn paper_loop(
     let ctrl_in: Vec<u32> =
         ["theta1", "theta2", "theta3", "dtheta1", "dtheta2", "dtheta3"].iter().map(|n| vr(cm, n)).collect();
     let tau_out: Vec<u32> = ["tau1", "tau2", "tau3"].iter().map(|n| vr(cm, n)).collect();
-    let tau_in: Vec<u32> = ["tau1", "tau2", "tau3"].iter().map(|n| vr(pm, n)).collect();
-    let d_in: Vec<u32> = ["d1", "d2", "d3"].iter().map(|n| vr(pm, n)).collect();
-    let rec_plant: Vec<u32> = ["theta1", "theta2", "theta3", "w_tip"].iter().map(|n| vr(pm, n)).collect();
-    let tau_sat = [vr(pm, "tau_sat1")];
+    // τ1..3 and d1..3 in one call, as cosim sets a unit's inputs.
+    let plant_in: Vec<u32> = ["tau1", "tau2", "tau3", "d1", "d2", "d3"].iter().map(|n| vr(pm, n)).collect();
+    // Recorded variables per unit, with the column each lands in.
+    let (mut rec_plant, mut rec_ctrl) = ((Vec::new(), Vec::new()), (Vec::new(), Vec::new()));
+    for (column, name) in recording.variables.iter().enumerate() {
+        match name.split_once('.') {
+            Some(("plant", n)) => (rec_plant.0.push(vr(pm, n)), rec_plant.1.push(column + 1)),
+            Some(("ctrl", n)) => (rec_ctrl.0.push(vr(cm, n)), rec_ctrl.1.push(column + 1)),
+            _ => panic!("recorded variables are plant.<name> or ctrl.<name>, not {name}"),
+        };
+    }
+    let steps = (stop / step).round() as usize;
     let mut results = Vec::new();
     for k in 0..trials {
         if k > 0 {
@@ -385,29 +401,26 @@ pub fn paper_loop(
             ctrl.reset().unwrap();
         }
         plant.set_boolean(&[vr(pm, "saturation")], &[false]).unwrap();
+        ctrl.set_boolean(&[vr(cm, "learning")], &[true]).unwrap();
         ctrl.set_string(&[vr(cm, "memory_file")], &[memory.to_str().unwrap()]).unwrap();
         for inst in [&mut plant, &mut ctrl] {
             inst.setup_experiment(None, 0.0, Some(stop)).unwrap();
             inst.enter_initialization_mode().unwrap();
         }
-        let mut y = vec![0.0; 6];
-        let mut tau = vec![0.0; 3];
-        let exchange = |t: f64,
-                        plant: &mut ImportedInstance,
-                        ctrl: &mut ImportedInstance,
-                        y: &mut Vec<f64>,
-                        tau: &mut Vec<f64>| {
-            plant.get_real(&measured, y).unwrap();
-            ctrl.set_real(&ctrl_in, y).unwrap();
-            ctrl.get_real(&tau_out, tau).unwrap();
-            plant.set_real(&tau_in, tau).unwrap();
-            plant.set_real(&d_in, &[disturbance(0, t), disturbance(1, t), disturbance(2, t)]).unwrap();
+        let (mut y, mut u) = ([0.0; 6], [0.0; 6]);
+        let mut exchange = |t: f64, plant: &mut ImportedInstance, ctrl: &mut ImportedInstance| {
+            plant.get_real(&measured, &mut y).unwrap();
+            ctrl.set_real(&ctrl_in, &y).unwrap();
+            ctrl.get_real(&tau_out, &mut u[..3]).unwrap();
+            u[3..].copy_from_slice(&[disturbance(0, t), disturbance(1, t), disturbance(2, t)]);
+            plant.set_real(&plant_in, &u).unwrap();
         };
-        exchange(0.0, &mut plant, &mut ctrl, &mut y, &mut tau);
+        exchange(0.0, &mut plant, &mut ctrl);
         ctrl.exit_initialization_mode().unwrap();
         plant.exit_initialization_mode().unwrap();
-        let mut rows = Vec::new();
-        let steps = (stop / step).round() as usize;
+        let rows = steps / recording.decimation.max(1) + 2;
+        let mut columns = vec![Vec::with_capacity(rows); recording.variables.len() + 1];
+        let mut buffer = vec![0.0; recording.variables.len()];
         for i in 0..=steps {
             let t = if i == steps { stop } else { i as f64 * step };
             if i > 0 {
@@ -416,20 +429,22 @@ pub fn paper_loop(
                 ctrl.do_step(t0, h).unwrap();
                 plant.do_step(t0, h).unwrap();
             }
-            exchange(t, &mut plant, &mut ctrl, &mut y, &mut tau);
-            let mut row = vec![t];
-            let mut p = vec![0.0; 4];
-            plant.get_real(&rec_plant, &mut p).unwrap();
-            row.extend(p);
-            row.extend(tau.iter());
-            let mut sat = [0.0];
-            plant.get_real(&tau_sat, &mut sat).unwrap();
-            row.push(sat[0]);
-            rows.push(row);
+            exchange(t, &mut plant, &mut ctrl);
+            if i % recording.decimation.max(1) != 0 && i != steps {
+                continue;
+            }
+            columns[0].push(t);
+            for (inst, (vrs, at)) in [(&mut plant, &rec_plant), (&mut ctrl, &rec_ctrl)] {
+                let values = &mut buffer[..vrs.len()];
+                inst.get_real(vrs, values).unwrap();
+                for (&column, &x) in at.iter().zip(values.iter()) {
+                    columns[column].push(x);
+                }
+            }
         }
         ctrl.terminate().unwrap();
         plant.terminate().unwrap();
-        results.push(rows);
+        results.push(columns);
     }
     results
 }
