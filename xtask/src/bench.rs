@@ -241,9 +241,15 @@ fn campaign(quick: bool) -> Result<(), String> {
         (cosim_trial - plain_trial) / steps / connections * 1e9
     );
     println!(
-        "Python's own time: (fmpy loop - plain loop) / steps = {:.2} us per step; the master's: {:.2} us",
+        "Python's own time: (fmpy loop - plain loop) / steps = {:.2} us per step; the master's: {:.2} us ({:.0}x less)",
         (fmpy_trial - plain_trial) / steps * 1e6,
-        (cosim_trial - plain_trial) / steps * 1e6
+        (cosim_trial - plain_trial) / steps * 1e6,
+        (fmpy_trial - plain_trial) / (cosim_trial - plain_trial)
+    );
+    println!(
+        "the FMUs alone (plain loop) take {:.2} us per step: a master that cost nothing would be {:.1}x faster than fmpy",
+        plain_trial / steps * 1e6,
+        fmpy_trial / plain_trial
     );
     println!("fastest of {rounds} rounds; slowest round over fastest, worst driver: {noise:.2}");
     Ok(())
