@@ -7,7 +7,8 @@
 //!   master's own time per communication step and connection.
 //! `--quick` runs 1 s for two resolutions so CI keeps the code working;
 //! `--max-step X` sets the integrator's largest sub-step instead of the default;
-//! `plant` or `campaign` runs only that part.
+//! - the export layer's cost per fmi2SetReal / fmi2GetReal call;
+//! `plant`, `fmi` or `campaign` runs only that part.
 
 use fmi2_export::types::Fmi2Status;
 use fmi2_export::xml::{guid, index_of};
@@ -78,13 +79,56 @@ pub fn run(args: &[String]) -> Result<(), String> {
     crate::run(&crate::cargo(), &["build", "--release", "-p", "rigid-flex-manipulator"])?;
     // `plant` or `campaign` alone runs only that part.
     let only = |part: &str| args.iter().any(|a| a == part);
-    let all = !only("plant") && !only("campaign");
+    let all = !only("plant") && !only("fmi") && !only("campaign");
     if all || only("plant") {
         plant_table(&library, quick, max_step)?;
+    }
+    if all || only("fmi") {
+        fmi_calls(quick)?;
     }
     if all || only("campaign") {
         campaign(quick)?;
     }
+    Ok(())
+}
+
+/// What the export layer costs per call and per value: the controller's fmi2SetReal of
+/// its six measurements (as a master sets them each step) and of one value, and
+/// fmi2GetReal of its three commands (computed once, then read back).
+fn fmi_calls(quick: bool) -> Result<(), String> {
+    use ailc_controller::Controller;
+    let library = crate::root().join("target/release/libailc_controller.so");
+    crate::run(&crate::cargo(), &["build", "--release", "-p", "ailc-controller"])?;
+    let fmu = Fmu::load(&library).map_err(|e| e.to_string())?;
+    let inst = Instance::new(&fmu, "bench", &guid::<Controller>()).ok_or("instantiation failed")?;
+    inst.initialize(0.0, None);
+    let vr = |n: &str| index_of::<Controller>(n) as u32;
+    let measured: Vec<u32> =
+        ["theta1", "theta2", "theta3", "dtheta1", "dtheta2", "dtheta3"].iter().map(|n| vr(n)).collect();
+    let commands: Vec<u32> = ["tau1", "tau2", "tau3"].iter().map(|n| vr(n)).collect();
+    let calls = if quick { 10_000 } else { 2_000_000 };
+    let per_call = |f: &mut dyn FnMut(usize)| {
+        (0..ROUNDS)
+            .map(|_| {
+                let start = Instant::now();
+                (0..calls).for_each(&mut *f);
+                start.elapsed().as_secs_f64() / calls as f64 * 1e9
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    let set6 = per_call(&mut |i| {
+        inst.set_real(&measured, &[i as f64 * 1e-9; 6]);
+    });
+    let set1 = per_call(&mut |i| {
+        inst.set_real(&measured[..1], &[i as f64 * 1e-9]);
+    });
+    let mut out = [0.0; 3];
+    let get3 = per_call(&mut |_| {
+        let _ = inst.get_real_into(&commands, &mut out);
+    });
+    println!();
+    println!("AILCController through its C ABI, ns per call (fastest of {ROUNDS} rounds of {calls} calls):");
+    println!("fmi2SetReal of 6 inputs {set6:.1}, of 1 input {set1:.1}; fmi2GetReal of 3 outputs {get3:.1}");
     Ok(())
 }
 

@@ -331,21 +331,30 @@ impl ScalarType for f64 {
             _ => None,
         }
     }
+    #[inline]
     fn accept<M>(kind: &Kind<M>, value: f64) -> Result<f64, String> {
         let Kind::Real { min, max, .. } = kind else { unreachable!("type checked before") };
-        if !value.is_finite() {
-            return Err(format!("{value} is not a finite number"));
+        if value.is_finite() && !min.is_some_and(|m| value < m) && !max.is_some_and(|m| value > m) {
+            return Ok(value);
         }
-        if min.is_some_and(|m| value < m) || max.is_some_and(|m| value > m) {
-            return Err(format!("{value} is outside [{}, {}]", bound(min), bound(max)));
-        }
-        Ok(value)
+        Err(rejected_real(value, min, max))
     }
     fn write<M>(kind: &Kind<M>, model: &mut M, value: f64) {
         if let Kind::Real { set: Some(set), .. } = kind {
             set(model, value)
         }
     }
+}
+
+// Rejections are built out of line so that the checks that pass, once per value of
+// every fmi2Set call, stay inlined and small.
+#[cold]
+#[inline(never)]
+fn rejected_real(value: f64, min: &Option<f64>, max: &Option<f64>) -> String {
+    if !value.is_finite() {
+        return format!("{value} is not a finite number");
+    }
+    format!("{value} is outside [{}, {}]", bound(min), bound(max))
 }
 
 fn bound<T: std::fmt::Display>(b: &Option<T>) -> String {
@@ -421,39 +430,55 @@ impl ScalarType for String {
     }
 }
 
+#[inline]
 fn lookup<M: Model, T: ScalarType>(vr: Fmi2ValueReference) -> Result<&'static Variable<M>, ModelError> {
-    let v =
-        M::variables().get(vr as usize).ok_or_else(|| ModelError::error(format!("unknown value reference {vr}")))?;
-    if v.type_name() != T::NAME {
-        return err(format!("value reference {vr} is '{}' of type {}, not {}", v.name, v.type_name(), T::NAME));
+    match M::variables().get(vr as usize) {
+        Some(v) if v.type_name() == T::NAME => Ok(v),
+        found => Err(bad_reference::<M, T>(vr, found)),
     }
-    Ok(v)
+}
+
+#[cold]
+#[inline(never)]
+fn bad_reference<M: Model, T: ScalarType>(vr: Fmi2ValueReference, found: Option<&Variable<M>>) -> ModelError {
+    ModelError::error(match found {
+        None => format!("unknown value reference {vr}"),
+        Some(v) => format!("value reference {vr} is '{}' of type {}, not {}", v.name, v.type_name(), T::NAME),
+    })
 }
 
 /// The standard's rules (FMI 2.0, 3.2.3 and 4.2.4) for which variables may be set now.
+#[inline]
 fn check_settable<M>(v: &Variable<M>, state: State) -> Result<(), String> {
-    if !v.is_settable() {
-        return Err(format!("'{}' has causality {} and cannot be set", v.name, v.causality.xml()));
-    }
-    let ok = match state {
-        State::Instantiated | State::InitializationMode => {
-            matches!(v.causality, Causality::Parameter | Causality::Input)
-        }
-        _ => {
-            v.causality == Causality::Input
-                || (v.causality == Causality::Parameter && v.variability == Variability::Tunable)
-        }
-    };
+    let ok = v.is_settable()
+        && match state {
+            State::Instantiated | State::InitializationMode => {
+                matches!(v.causality, Causality::Parameter | Causality::Input)
+            }
+            _ => {
+                v.causality == Causality::Input
+                    || (v.causality == Causality::Parameter && v.variability == Variability::Tunable)
+            }
+        };
     if ok {
         Ok(())
     } else {
-        Err(format!(
-            "'{}' is a {} {}; it can only be set before fmi2ExitInitializationMode",
-            v.name,
-            v.variability.xml(),
-            v.causality.xml()
-        ))
+        Err(not_settable(v))
     }
+}
+
+#[cold]
+#[inline(never)]
+fn not_settable<M>(v: &Variable<M>) -> String {
+    if !v.is_settable() {
+        return format!("'{}' has causality {} and cannot be set", v.name, v.causality.xml());
+    }
+    format!(
+        "'{}' is a {} {}; it can only be set before fmi2ExitInitializationMode",
+        v.name,
+        v.variability.xml(),
+        v.causality.xml()
+    )
 }
 
 /// # Safety
