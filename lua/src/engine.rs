@@ -112,8 +112,9 @@ struct UnitPlan {
     unit: usize,
     sources: Vec<Gather>,
     external: Vec<(usize, usize)>,
-    /// Integer and Boolean connections, set one by one.
+    /// Integer and Boolean connections and external inputs, set one by one.
     discrete: Vec<usize>,
+    discrete_external: Vec<usize>,
     set_vrs: Vec<u32>,
     values: Vec<f64>,
 }
@@ -280,12 +281,13 @@ impl System {
     pub fn input(&mut self, to: &str, signal: Signal) -> Result<()> {
         let t = self.resolve(to)?;
         let tv = self.variable(&t);
-        if tv.causality != Causality::Input || tv.ty != Type::Real {
-            return Err(Error::new(format!("'{to}' is not a Real input")));
+        if tv.causality != Causality::Input || tv.ty == Type::String {
+            return Err(Error::new(format!("'{to}' is not a Real, Integer or Boolean input")));
         }
         if self.connections.iter().any(|c| c.to == t) || self.inputs.iter().any(|i| i.to == t) {
             return Err(Error::new(format!("'{to}' already has a source")));
         }
+        let signal = if tv.ty == Type::Real { signal } else { signal.in_steps() };
         self.inputs.push(ExternalInput { to: t, signal });
         Ok(())
     }
@@ -440,6 +442,10 @@ impl System {
                 p.set_vrs.push(c.to.vr);
             }
             for (k, input) in self.inputs.iter().enumerate().filter(|(_, i)| i.to.unit == unit) {
+                if input.to.ty != Type::Real {
+                    p.discrete_external.push(k);
+                    continue;
+                }
                 p.external.push((k, p.set_vrs.len()));
                 p.set_vrs.push(input.to.vr);
             }
@@ -496,13 +502,7 @@ impl System {
                 }
             }
             for &(k, slot) in &p.external {
-                let input = &mut self.inputs[k];
-                let value =
-                    input.signal.at(t).map_err(|e| Error::new(format!("input {} at t = {t}: {e}", input.to.name)))?;
-                if !value.is_finite() {
-                    return Err(Error::new(format!("input {} at t = {t} is {value}", input.to.name)));
-                }
-                p.values[slot] = value;
+                p.values[slot] = self.input_value(k, t)?;
             }
             if !p.set_vrs.is_empty() {
                 let unit = p.unit;
@@ -511,13 +511,43 @@ impl System {
             for &k in &p.discrete {
                 let (from, to) = (self.connections[k].from.clone(), self.connections[k].to.clone());
                 let value = if self.jacobi { plan.snapshot[k] } else { self.read(&from)? };
-                match to.ty {
-                    Type::Boolean => self.instance(to.unit).set_boolean(&[to.vr], &[value != 0.0])?,
-                    _ => self.instance(to.unit).set_integer(&[to.vr], &[value as i32])?,
+                self.set_discrete(&to, value)?;
+            }
+            for &k in &p.discrete_external {
+                let (value, to) = (self.input_value(k, t)?, self.inputs[k].to.clone());
+                // A signal gives any number; an Integer or Boolean input takes only its own
+                // values, never a silently rounded one.
+                let in_range = match to.ty {
+                    Type::Boolean => value == 0.0 || value == 1.0,
+                    _ => value.fract() == 0.0 && value.abs() <= i32::MAX as f64,
+                };
+                if !in_range {
+                    let wanted =
+                        if to.ty == Type::Boolean { "a boolean (true, false, 1 or 0)" } else { "a whole number" };
+                    return Err(Error::new(format!("input {} at t = {t} is {value}, not {wanted}", to.name)));
                 }
+                self.set_discrete(&to, value)?;
             }
         }
         Ok(())
+    }
+
+    /// External input k at time t, which must be finite.
+    fn input_value(&mut self, k: usize, t: f64) -> Result<f64> {
+        let input = &mut self.inputs[k];
+        let value = input.signal.at(t).map_err(|e| Error::new(format!("input {} at t = {t}: {e}", input.to.name)))?;
+        if !value.is_finite() {
+            return Err(Error::new(format!("input {} at t = {t} is {value}", input.to.name)));
+        }
+        Ok(value)
+    }
+
+    /// Sets an Integer or Boolean input from a value carried as a number.
+    fn set_discrete(&mut self, to: &VarRef, value: f64) -> Result<()> {
+        match to.ty {
+            Type::Boolean => self.instance(to.unit).set_boolean(&[to.vr], &[value != 0.0]),
+            _ => self.instance(to.unit).set_integer(&[to.vr], &[value as i32]),
+        }
     }
 
     fn record_row(&mut self, plan: &mut Plan, trial: &mut Trial, t: f64) -> Result<()> {

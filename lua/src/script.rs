@@ -65,20 +65,34 @@ fn to_value(v: &LuaValue) -> mlua::Result<Value> {
 
 fn signal(v: LuaValue) -> mlua::Result<Signal> {
     match v {
-        LuaValue::Integer(i) => Ok(Signal::Constant(i as f64)),
-        LuaValue::Number(x) => Ok(Signal::Constant(x)),
+        LuaValue::Integer(_) | LuaValue::Number(_) | LuaValue::Boolean(_) => Ok(Signal::Constant(signal_value(&v)?)),
         LuaValue::Function(f) => Ok(Signal::Function(Box::new(move |t| {
-            f.call::<f64>(t).map_err(|e| fmi2_import::Error::new(e.to_string()))
+            let value = f.call::<LuaValue>(t).map_err(|e| fmi2_import::Error::new(e.to_string()))?;
+            signal_value(&value).map_err(|e| fmi2_import::Error::new(e.to_string()))
         }))),
         LuaValue::Table(t) => {
             let times: Vec<f64> = t.get::<Vec<f64>>("t")?;
-            let values: Vec<f64> = t.get::<Vec<f64>>("v")?;
+            let values: Vec<f64> =
+                t.get::<Vec<LuaValue>>("v")?.iter().map(signal_value).collect::<mlua::Result<_>>()?;
             Signal::table(times, values).map_err(lua_error)
         }
         LuaValue::UserData(u) if u.is::<LuaSignal>() => Ok(Signal::Expression(u.borrow::<LuaSignal>()?.0.clone())),
         other => Err(mlua::Error::RuntimeError(format!(
             "an input is a number, a function of time, a table {{t = {{...}}, v = {{...}}}} or a cosim signal \
              (cosim.sine{{...}} and the like), not a {}",
+            other.type_name()
+        ))),
+    }
+}
+
+/// A signal's value from Lua: a number, or a boolean (true is 1) for Boolean inputs.
+fn signal_value(v: &LuaValue) -> mlua::Result<f64> {
+    match v {
+        LuaValue::Integer(i) => Ok(*i as f64),
+        LuaValue::Number(x) => Ok(*x),
+        LuaValue::Boolean(b) => Ok(if *b { 1.0 } else { 0.0 }),
+        other => Err(mlua::Error::RuntimeError(format!(
+            "a signal's value is a number or a boolean, not a {}",
             other.type_name()
         ))),
     }

@@ -8,10 +8,12 @@ use fmi2_import::{Error, Result};
 /// A time signal for an input.
 pub enum Signal {
     Constant(f64),
-    /// Linear interpolation, held beyond the ends.
+    /// Linear interpolation, held beyond the ends; or, for Integer and Boolean inputs,
+    /// each value held until the next sample (`steps`).
     Table {
         t: Vec<f64>,
         v: Vec<f64>,
+        steps: bool,
     },
     Function(Box<dyn FnMut(f64) -> Result<f64>>),
     Expression(Expr),
@@ -29,13 +31,23 @@ impl Signal {
         if t.windows(2).any(|w| w[1] < w[0]) {
             return Err(Error::new("table times must not decrease"));
         }
-        Ok(Signal::Table { t, v })
+        Ok(Signal::Table { t, v, steps: false })
+    }
+
+    /// Tables hold each value until the next sample instead of interpolating (what a
+    /// discrete input needs); other signals are unchanged.
+    pub fn in_steps(self) -> Signal {
+        match self {
+            Signal::Table { t, v, .. } => Signal::Table { t, v, steps: true },
+            other => other,
+        }
     }
 
     pub fn at(&mut self, time: f64) -> Result<f64> {
         match self {
             Signal::Constant(c) => Ok(*c),
-            Signal::Table { t, v } => Ok(interpolate(t, v, time)),
+            Signal::Table { t, v, steps: false } => Ok(interpolate(t, v, time)),
+            Signal::Table { t, v, steps: true } => Ok(v[t.partition_point(|&s| s <= time).saturating_sub(1)]),
             Signal::Function(f) => f(time),
             Signal::Expression(e) => Ok(e.at(time)),
         }
@@ -171,6 +183,15 @@ mod tests {
         assert_eq!(Expr::Difference(two.clone(), three.clone()).at(0.0), -1.0);
         assert_eq!(Expr::Quotient(three, two.clone()).at(0.0), 1.5);
         assert_eq!(Expr::Negation(two).at(0.0), -2.0);
+    }
+
+    #[test]
+    fn tables_interpolate_or_hold_each_value_until_the_next_sample() {
+        let table = || Signal::table(vec![0.0, 1.0, 3.0], vec![2.0, 4.0, -1.0]).unwrap();
+        let (mut linear, mut steps) = (table(), table().in_steps());
+        let at = |s: &mut Signal, t: f64| s.at(t).unwrap();
+        assert_eq!([-1.0, 0.5, 2.0, 9.0].map(|t| at(&mut linear, t)), [2.0, 3.0, 1.5, -1.0]);
+        assert_eq!([-1.0, 0.5, 1.0, 2.0, 3.0, 9.0].map(|t| at(&mut steps, t)), [2.0, 2.0, 4.0, 4.0, -1.0, -1.0]);
     }
 
     #[test]

@@ -97,3 +97,35 @@ def test_integer_and_boolean_connections_carry_values_between_foreign_fmus():
     # a doubles 3 and negates true; b doubles and negates what it received.
     assert float(last["a.k2"]) == 6 and float(last["a.b2"]) == 0
     assert float(last["b.k2"]) == 12 and float(last["b.b2"]) == 1
+
+
+DISCRETE_INPUTS = """
+local sys = cosim.system{ stop = 0.05, step = 0.01 }
+sys:add("a", arg[1])
+sys:input("a.k", { t = { 0, 0.02, 0.035 }, v = { 1, 5, -7 } })
+sys:input("a.b", function(t) return t >= 0.025 end)
+sys:record("a.k", "a.b", "a.k2", "a.b2")
+sys:run():csv("discrete.csv")
+local bad = cosim.system{ stop = 0.05, step = 0.01 }
+bad:add("a", arg[1])
+bad:input("a.k", cosim.ramp{ height = 3, duration = 0.05 })
+local ok, err = pcall(function() bad:run() end)
+assert(not ok and tostring(err):find("not a whole number"), tostring(err))
+"""
+
+
+def test_integer_and_boolean_inputs_take_held_tables_and_functions_and_refuse_fractions():
+    with tempfile.TemporaryDirectory() as folder:
+        fmu = build(folder, "Relay")
+        script = os.path.join(folder, "discrete.lua")
+        with open(script, "w") as f:
+            f.write(DISCRETE_INPUTS)
+        subprocess.run([COSIM, "--output", os.path.join(folder, "out"), script, fmu], check=True, env=python_host_env())
+        with open(os.path.join(folder, "out", "discrete.csv")) as f:
+            rows = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
+    # The table holds each value until its next time (no interpolation between 1 and 5).
+    assert [r["a.k"] for r in rows] == [1, 1, 5, 5, -7, -7]
+    assert [r["a.b"] for r in rows] == [0, 0, 0, 1, 1, 1]
+    # Relay has no feedthrough: the outputs at t come from the inputs at t - h.
+    for before, row in zip(rows, rows[1:]):
+        assert row["a.k2"] == 2 * before["a.k"] and row["a.b2"] == 1 - before["a.b"]
