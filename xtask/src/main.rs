@@ -17,7 +17,7 @@ fn main() -> ExitCode {
             Some("test") => test(),
             Some("bench") => bench::run(&args[1..]),
             Some("paper") => paper(&args[1..]),
-            _ => Err("usage: cargo xtask <fmu | xml | test | paper [TRIALS] [T] | bench [--quick] [--max-step X] [plant | campaign]>"
+            _ => Err("usage: cargo xtask <fmu | xml | test | paper [TRIALS] [T] | bench [--quick] [--max-step X] [plant | fmi | campaign]>"
                 .to_string()),
         };
     match result {
