@@ -280,6 +280,7 @@ impl Instance {
     }
 
     pub fn get_boolean(&mut self, vr: &[ValueReference], out: &mut [bool]) -> Result<()> {
+        assert_eq!(vr.len(), out.len());
         let mut raw = vec![0; vr.len()];
         let f = self.binary.functions.fmi2GetBoolean;
         self.call("fmi2GetBoolean", || unsafe { f(self.component, vr.as_ptr(), vr.len(), raw.as_mut_ptr()) })?;
@@ -288,6 +289,7 @@ impl Instance {
     }
 
     pub fn set_boolean(&mut self, vr: &[ValueReference], values: &[bool]) -> Result<()> {
+        assert_eq!(vr.len(), values.len());
         let raw: Vec<c_int> = values.iter().map(|&b| b as c_int).collect();
         let f = self.binary.functions.fmi2SetBoolean;
         self.call("fmi2SetBoolean", || unsafe { f(self.component, vr.as_ptr(), vr.len(), raw.as_ptr()) }).map(drop)
@@ -312,6 +314,7 @@ impl Instance {
     }
 
     pub fn set_string(&mut self, vr: &[ValueReference], values: &[&str]) -> Result<()> {
+        assert_eq!(vr.len(), values.len());
         let owned: Vec<CString> = values
             .iter()
             .map(|s| CString::new(*s).map_err(|_| Error::new(format!("{}: a string value contains NUL", self.name))))
