@@ -355,31 +355,12 @@ impl System {
     }
 
     fn instance(&mut self, unit: usize) -> &mut Instance {
-        self.units[unit].instance.as_mut().expect("instantiated before use")
-    }
-
-    fn read_real(&mut self, v: &VarRef) -> Result<f64> {
-        let mut x = [0.0];
-        self.instance(v.unit).get_real(&[v.vr], &mut x)?;
-        Ok(x[0])
+        instance_of(&mut self.units, unit)
     }
 
     /// A recorded or inspected value of any type, as f64.
     pub fn read(&mut self, v: &VarRef) -> Result<f64> {
-        match v.ty {
-            Type::Real => self.read_real(v),
-            Type::Integer | Type::Enumeration => {
-                let mut x = [0];
-                self.instance(v.unit).get_integer(&[v.vr], &mut x)?;
-                Ok(x[0] as f64)
-            }
-            Type::Boolean => {
-                let mut x = [false];
-                self.instance(v.unit).get_boolean(&[v.vr], &mut x)?;
-                Ok(x[0] as i32 as f64)
-            }
-            Type::String => Err(Error::new(format!("'{}' is a String and cannot be recorded as a number", v.name))),
-        }
+        read_value(&mut self.units, v)
     }
 
     /// Instantiates (first trial) or resets each unit, applies the script's settings
@@ -475,8 +456,7 @@ impl System {
             // Every source value before any input is set.
             for p in &plan.units {
                 for &k in &p.discrete {
-                    let from = self.connections[k].from.clone();
-                    plan.snapshot[k] = self.read(&from)?;
+                    plan.snapshot[k] = read_value(&mut self.units, &self.connections[k].from)?;
                 }
                 for g in &p.sources {
                     plan.buffer.resize(g.vrs.len(), 0.0);
@@ -509,12 +489,13 @@ impl System {
                 self.instance(unit).set_real(&p.set_vrs, &p.values)?;
             }
             for &k in &p.discrete {
-                let (from, to) = (self.connections[k].from.clone(), self.connections[k].to.clone());
-                let value = if self.jacobi { plan.snapshot[k] } else { self.read(&from)? };
-                self.set_discrete(&to, value)?;
+                let c = &self.connections[k];
+                let value = if self.jacobi { plan.snapshot[k] } else { read_value(&mut self.units, &c.from)? };
+                set_discrete(&mut self.units, &c.to, value)?;
             }
             for &k in &p.discrete_external {
-                let (value, to) = (self.input_value(k, t)?, self.inputs[k].to.clone());
+                let value = self.input_value(k, t)?;
+                let to = &self.inputs[k].to;
                 // A signal gives any number; an Integer or Boolean input takes only its own
                 // values, never a silently rounded one.
                 let in_range = match to.ty {
@@ -526,7 +507,7 @@ impl System {
                         if to.ty == Type::Boolean { "a boolean (true, false, 1 or 0)" } else { "a whole number" };
                     return Err(Error::new(format!("input {} at t = {t} is {value}, not {wanted}", to.name)));
                 }
-                self.set_discrete(&to, value)?;
+                set_discrete(&mut self.units, to, value)?;
             }
         }
         Ok(())
@@ -542,14 +523,6 @@ impl System {
         Ok(value)
     }
 
-    /// Sets an Integer or Boolean input from a value carried as a number.
-    fn set_discrete(&mut self, to: &VarRef, value: f64) -> Result<()> {
-        match to.ty {
-            Type::Boolean => self.instance(to.unit).set_boolean(&[to.vr], &[value != 0.0]),
-            _ => self.instance(to.unit).set_integer(&[to.vr], &[value as i32]),
-        }
-    }
-
     fn record_row(&mut self, plan: &mut Plan, trial: &mut Trial, t: f64) -> Result<()> {
         trial.time.push(t);
         for g in &plan.recorded {
@@ -561,9 +534,7 @@ impl System {
         }
         for k in 0..self.recorded.len() {
             if self.recorded[k].ty != Type::Real {
-                let v = self.recorded[k].clone();
-                let x = self.read(&v)?;
-                trial.columns[k].push(x);
+                trial.columns[k].push(read_value(&mut self.units, &self.recorded[k])?);
             }
         }
         Ok(())
@@ -800,6 +771,46 @@ fn value_type(v: &Value) -> &'static str {
 }
 
 /// Converts a script value to the variable's type where that loses nothing.
+
+// Free functions over the units, so that a caller can keep the system's connections,
+// inputs or recorded variables borrowed (no copy of a variable per step).
+
+fn instance_of(units: &mut [Unit], unit: usize) -> &mut Instance {
+    units[unit].instance.as_mut().expect("instantiated before use")
+}
+
+/// A value of any type but String, as f64.
+fn read_value(units: &mut [Unit], v: &VarRef) -> Result<f64> {
+    let inst = instance_of(units, v.unit);
+    match v.ty {
+        Type::Real => {
+            let mut x = [0.0];
+            inst.get_real(&[v.vr], &mut x)?;
+            Ok(x[0])
+        }
+        Type::Integer | Type::Enumeration => {
+            let mut x = [0];
+            inst.get_integer(&[v.vr], &mut x)?;
+            Ok(x[0] as f64)
+        }
+        Type::Boolean => {
+            let mut x = [false];
+            inst.get_boolean(&[v.vr], &mut x)?;
+            Ok(x[0] as i32 as f64)
+        }
+        Type::String => Err(Error::new(format!("'{}' is a String and cannot be recorded as a number", v.name))),
+    }
+}
+
+/// Sets an Integer or Boolean input from a value carried as a number.
+fn set_discrete(units: &mut [Unit], to: &VarRef, value: f64) -> Result<()> {
+    let inst = instance_of(units, to.unit);
+    match to.ty {
+        Type::Boolean => inst.set_boolean(&[to.vr], &[value != 0.0]),
+        _ => inst.set_integer(&[to.vr], &[value as i32]),
+    }
+}
+
 fn coerce(v: &Value, ty: Type) -> Option<Value> {
     match (v, ty) {
         (Value::Real(x), Type::Real) => Some(Value::Real(*x)),
