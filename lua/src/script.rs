@@ -106,8 +106,7 @@ struct LuaSignal(Expr);
 /// A number or a signal as an operand of signal arithmetic.
 fn operand(v: LuaValue) -> mlua::Result<Box<Expr>> {
     match v {
-        LuaValue::Integer(i) => Ok(Box::new(Expr::Constant(i as f64))),
-        LuaValue::Number(x) => Ok(Box::new(Expr::Constant(x))),
+        LuaValue::Integer(_) | LuaValue::Number(_) => Ok(Box::new(Expr::Constant(signal_value(&v)?))),
         LuaValue::UserData(u) if u.is::<LuaSignal>() => Ok(Box::new(u.borrow::<LuaSignal>()?.0.clone())),
         other => Err(mlua::Error::RuntimeError(format!(
             "signal arithmetic takes numbers and signals, not a {}",
@@ -447,16 +446,16 @@ pub fn register(lua: &Lua, output: Output, args: &[String], script: Option<&Path
             for s in spec.get::<Table>("series")?.sequence_values::<Table>() {
                 let s = s?;
                 series.push(Series {
-                    name: s.get::<Option<String>>("name")?.unwrap_or_default(),
+                    name: text(&s, "name")?,
                     x: s.get("x")?,
                     y: s.get("y")?,
                     dashed: s.get::<Option<bool>>("dashed")?.unwrap_or(false),
                 });
             }
             let plot = LinePlot {
-                title: spec.get::<Option<String>>("title")?.unwrap_or_default(),
-                xlabel: spec.get::<Option<String>>("xlabel")?.unwrap_or_default(),
-                ylabel: spec.get::<Option<String>>("ylabel")?.unwrap_or_default(),
+                title: text(&spec, "title")?,
+                xlabel: text(&spec, "xlabel")?,
+                ylabel: text(&spec, "ylabel")?,
                 log_y: spec.get::<Option<bool>>("log")?.unwrap_or(false),
                 series,
             };
@@ -474,10 +473,10 @@ pub fn register(lua: &Lua, output: Output, args: &[String], script: Option<&Path
                 return Err(mlua::Error::RuntimeError("heatmap: z needs one row of #x values per y".into()));
             }
             let map = HeatMap {
-                title: spec.get::<Option<String>>("title")?.unwrap_or_default(),
-                xlabel: spec.get::<Option<String>>("xlabel")?.unwrap_or_default(),
-                ylabel: spec.get::<Option<String>>("ylabel")?.unwrap_or_default(),
-                colorbar_label: spec.get::<Option<String>>("label")?.unwrap_or_default(),
+                title: text(&spec, "title")?,
+                xlabel: text(&spec, "xlabel")?,
+                ylabel: text(&spec, "ylabel")?,
+                colorbar_label: text(&spec, "label")?,
                 x,
                 y,
                 z,
@@ -523,6 +522,11 @@ pub fn run_file(script: &Path, output: Output, args: &[String]) -> Result<(), St
     let lua = Lua::new();
     register(&lua, output, args, Some(script)).map_err(|e| e.to_string())?;
     lua.load(&code).set_name(format!("@{}", script.display())).exec().map_err(|e| e.to_string())
+}
+
+/// An optional text field of a figure's table, "" when absent.
+fn text(table: &Table, key: &str) -> mlua::Result<String> {
+    Ok(table.get::<Option<String>>(key)?.unwrap_or_default())
 }
 
 fn write_figure(output: &Output, file: &str, svg: &str) -> mlua::Result<String> {

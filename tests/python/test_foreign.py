@@ -43,15 +43,21 @@ def python_host_env():
     return dict(os.environ, LD_PRELOAD=libpython, PYTHONHOME=sysconfig.get_config_var("prefix"))
 
 
+def run_cosim(folder, script_text, fmu, written_csv):
+    """Runs a script on `fmu` (its arg[1]) in cosim and returns the rows of the CSV it wrote,
+    values as floats."""
+    script = os.path.join(folder, "script.lua")
+    with open(script, "w") as f:
+        f.write(script_text)
+    subprocess.run([COSIM, "--output", os.path.join(folder, "out"), script, fmu], check=True, env=python_host_env())
+    with open(os.path.join(folder, "out", written_csv)) as f:
+        return [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
+
+
 def test_a_pythonfmu_fmu_gives_the_same_outputs_in_cosim_and_fmpy():
     with tempfile.TemporaryDirectory() as folder:
         fmu = build_lag(folder)
-        script = os.path.join(folder, "lag.lua")
-        with open(script, "w") as f:
-            f.write(SCRIPT)
-        subprocess.run([COSIM, "--output", os.path.join(folder, "out"), script, fmu], check=True, env=python_host_env())
-        with open(os.path.join(folder, "out", "lag.csv")) as f:
-            ours = [(float(r["time"]), float(r["lag.y"])) for r in csv.DictReader(f)]
+        ours = [(r["time"], r["lag.y"]) for r in run_cosim(folder, SCRIPT, fmu, "lag.csv")]
         signals = np.array([(0.0, 0.0), (1.0, 1.0), (2.0, 1.0)], dtype=[("time", float), ("u", float)])
         theirs = simulate_fmu(fmu, stop_time=2.0, step_size=0.01, output_interval=0.01, input=signals,
                               start_values={"k": 3.0}, output=["y"])
@@ -86,17 +92,10 @@ sys:run():csv("relays.csv")
 
 def test_integer_and_boolean_connections_carry_values_between_foreign_fmus():
     with tempfile.TemporaryDirectory() as folder:
-        fmu = build(folder, "Relay")
-        script = os.path.join(folder, "relays.lua")
-        with open(script, "w") as f:
-            f.write(RELAYS)
-        subprocess.run([COSIM, "--output", os.path.join(folder, "out"), script, fmu], check=True, env=python_host_env())
-        with open(os.path.join(folder, "out", "relays.csv")) as f:
-            rows = list(csv.DictReader(f))
-    last = rows[-1]
+        last = run_cosim(folder, RELAYS, build(folder, "Relay"), "relays.csv")[-1]
     # a doubles 3 and negates true; b doubles and negates what it received.
-    assert float(last["a.k2"]) == 6 and float(last["a.b2"]) == 0
-    assert float(last["b.k2"]) == 12 and float(last["b.b2"]) == 1
+    assert last["a.k2"] == 6 and last["a.b2"] == 0
+    assert last["b.k2"] == 12 and last["b.b2"] == 1
 
 
 DISCRETE_INPUTS = """
@@ -116,13 +115,7 @@ assert(not ok and tostring(err):find("not a whole number"), tostring(err))
 
 def test_integer_and_boolean_inputs_take_held_tables_and_functions_and_refuse_fractions():
     with tempfile.TemporaryDirectory() as folder:
-        fmu = build(folder, "Relay")
-        script = os.path.join(folder, "discrete.lua")
-        with open(script, "w") as f:
-            f.write(DISCRETE_INPUTS)
-        subprocess.run([COSIM, "--output", os.path.join(folder, "out"), script, fmu], check=True, env=python_host_env())
-        with open(os.path.join(folder, "out", "discrete.csv")) as f:
-            rows = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
+        rows = run_cosim(folder, DISCRETE_INPUTS, build(folder, "Relay"), "discrete.csv")
     # The table holds each value until its next time (no interpolation between 1 and 5).
     assert [r["a.k"] for r in rows] == [1, 1, 5, 5, -7, -7]
     assert [r["a.b"] for r in rows] == [0, 0, 0, 1, 1, 1]
