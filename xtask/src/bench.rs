@@ -12,7 +12,7 @@
 
 use fmi2_export::types::Fmi2Status;
 use fmi2_export::xml::{guid, index_of};
-use fmu_testkit::{Fmu, Instance};
+use testkit::{Fmu, Instance};
 use rigid_flex_manipulator::Plant;
 use std::time::Instant;
 
@@ -227,10 +227,10 @@ fn campaign(quick: bool) -> Result<(), String> {
     recorded.push("plant.w_tip".into());
     recorded.extend((1..=10).map(|k| format!("plant.w_{k:02}")));
     let recorded: Vec<&str> = recorded.iter().map(String::as_str).collect();
-    let recording = fmu_testkit::Recording { variables: &recorded, decimation: 4 };
+    let recording = testkit::Recording { variables: &recorded, decimation: 4 };
     let plain_loop = || {
         let _ = std::fs::remove_file(&memory);
-        timed(|| Ok(fmu_testkit::paper_loop(&plant, &ctrl, trials, stop, h, &memory, &recording)))
+        timed(|| Ok(testkit::paper_loop(&plant, &ctrl, trials, stop, h, &memory, &recording)))
             .map(|(_, seconds)| seconds)
     };
     let python = crate::venv_python()?;

@@ -1,4 +1,4 @@
-//! Builds each FMU in release mode and packs it (with the testkit's packer):
+//! Builds each FMU in release mode and packs it (with fmu-pack):
 //! modelDescription.xml generated from the model's variable table, the cdylib as
 //! binaries/linux64/<modelIdentifier>.so, and documentation/index.html.
 
@@ -49,7 +49,14 @@ pub fn build_fmus() -> Result<Vec<PathBuf>, String> {
         let library = crate::root().join(format!("target/release/lib{}.so", f.package.replace('-', "_")));
         let binary = std::fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
         let path = out_dir.join(format!("{}.fmu", f.identifier));
-        fmu_testkit::write_fmu(&path, f.identifier, &(f.xml)(), &binary, &(f.documentation)())?;
+        let (model_description, documentation) = ((f.xml)(), (f.documentation)());
+        let contents = fmu_pack::Contents {
+            model_identifier: f.identifier,
+            model_description: &model_description,
+            binary: &binary,
+            documentation: &documentation,
+        };
+        fmu_pack::write_fmu(&path, &contents)?;
         eprintln!("xtask: wrote {}", path.display());
         written.push(path);
     }

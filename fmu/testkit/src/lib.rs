@@ -17,15 +17,8 @@ use std::sync::Arc;
 /// A status code from an FMU as the export layer's enum (the codes are the
 /// standard's, so an unknown one is a test failure).
 pub fn status(code: c_int) -> Fmi2Status {
-    match code {
-        0 => Fmi2Status::Ok,
-        1 => Fmi2Status::Warning,
-        2 => Fmi2Status::Discard,
-        3 => Fmi2Status::Error,
-        4 => Fmi2Status::Fatal,
-        5 => Fmi2Status::Pending,
-        other => panic!("the FMU returned status {other}, outside the standard's enumeration"),
-    }
+    Fmi2Status::from_code(code)
+        .unwrap_or_else(|| panic!("the FMU returned status {code}, outside the standard's enumeration"))
 }
 
 /// Loads a built library.
@@ -299,44 +292,19 @@ pub mod description {
     }
 }
 
-/// Packs an FMU archive: modelDescription.xml, binaries/linux64/<id>.so and
-/// documentation/index.html. Written aside and renamed, so a failed pack never
-/// leaves half a file.
-pub fn write_fmu(
-    path: &std::path::Path,
-    identifier: &str,
-    xml: &str,
-    binary: &[u8],
-    documentation: &str,
-) -> Result<(), String> {
-    use std::io::Write;
-    let partial = path.with_extension("fmu.partial");
-    let file = std::fs::File::create(&partial).map_err(|e| format!("{}: {e}", partial.display()))?;
-    let mut zip = zip::ZipWriter::new(file);
-    let options = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated)
-        .unix_permissions(0o644)
-        .last_modified_time(zip::DateTime::default());
-    let entries: [(String, &[u8]); 3] = [
-        ("modelDescription.xml".into(), xml.as_bytes()),
-        (format!("binaries/linux64/{identifier}.so"), binary),
-        ("documentation/index.html".into(), documentation.as_bytes()),
-    ];
-    for (name, bytes) in entries {
-        zip.start_file(name.as_str(), options).map_err(|e| format!("{name}: {e}"))?;
-        zip.write_all(bytes).map_err(|e| format!("{name}: {e}"))?;
-    }
-    zip.finish().map_err(|e| format!("{}: {e}", partial.display()))?;
-    std::fs::rename(&partial, path).map_err(|e| format!("{}: {e}", path.display()))
-}
-
 /// Packs one of our FMUs from the cdylib cargo built for this test run into `dir`.
 pub fn pack_built<M: fmi2_export::Model>(crate_name: &str, dir: &std::path::Path) -> PathBuf {
     let identifier = M::INFO.model_identifier;
     let binary = std::fs::read(built_library(crate_name)).expect("built library");
     let path = dir.join(format!("{identifier}.fmu"));
-    write_fmu(&path, identifier, &fmi2_export::xml::model_description::<M>(), &binary, "<p>test build</p>")
-        .expect("packs");
+    let model_description = fmi2_export::xml::model_description::<M>();
+    let contents = fmu_pack::Contents {
+        model_identifier: identifier,
+        model_description: &model_description,
+        binary: &binary,
+        documentation: "<p>test build</p>",
+    };
+    fmu_pack::write_fmu(&path, &contents).expect("packs");
     path
 }
 

@@ -1,0 +1,322 @@
+//! The controller through its exported C functions: the shared conformance checks,
+//! then trial memory — counting, round trips, and every way a file can be bad.
+
+use ailc_controller::memory;
+use ailc_controller::Controller;
+use fmi2_export::types::*;
+use fmi2_export::xml::{guid, index_of};
+use testkit::conformance::Subject;
+use testkit::status;
+use testkit::Instance;
+use std::ffi::CString;
+use std::path::{Path, PathBuf};
+
+fn vr(name: &str) -> u32 {
+    index_of::<Controller>(name) as u32
+}
+
+const H: f64 = 2.5e-4;
+
+/// Measurements that change every step.
+fn drive(i: usize, inst: &Instance) {
+    let t = i as f64 * H;
+    let inputs = [vr("theta1"), vr("theta2"), vr("theta3"), vr("dtheta1"), vr("dtheta2"), vr("dtheta3")];
+    let values = [0.1 * t, 0.3 * (2.0 * t).sin(), -0.05 * t, 0.1, 0.6 * (2.0 * t).cos(), -0.05 + 0.2 * (9.0 * t).sin()];
+    assert_eq!(inst.set_real(&inputs, &values), Fmi2Status::Ok);
+}
+
+fn outputs() -> Vec<u32> {
+    ["tau1", "tau2", "tau3", "tau_ilc1", "delta_hat2", "e3"].iter().map(|n| vr(n)).collect()
+}
+
+fn subject() -> Subject {
+    Subject {
+        crate_name: "ailc-controller",
+        guid: guid::<Controller>(),
+        outputs: outputs(),
+        drive,
+        fixed_parameter: (vr("kp1"), 100.0, -1.0),
+        step: H,
+    }
+}
+
+testkit::conformance_tests!(subject);
+
+fn set_string(inst: &Instance, name: &str, value: &str) -> Fmi2Status {
+    let value = CString::new(value).unwrap();
+    let ptr = value.as_ptr();
+    unsafe { status((inst.fmu.functions.fmi2SetString)(inst.c, &vr(name), 1, &ptr)) }
+}
+
+fn trial_number(inst: &Instance) -> i32 {
+    inst.get_integer(&[vr("trial")]).unwrap()[0]
+}
+
+/// A scratch folder per test.
+fn scratch(test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("ailc-{test}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// One trial of `steps` steps of size `h` with memory in `file`; returns the
+/// (tau_ilc1, delta_hat1) seen at each step, the trial number, and terminate's status.
+fn trial(inst: &Instance, file: &Path, steps: usize, h: f64) -> (Vec<[f64; 2]>, i32, Fmi2Status) {
+    assert_eq!(set_string(inst, "memory_file", file.to_str().unwrap()), Fmi2Status::Ok);
+    inst.initialize(0.0, None);
+    let number = trial_number(inst);
+    let mut seen = Vec::new();
+    for i in 0..steps {
+        let t = i as f64 * h;
+        inst.set_real(&[vr("theta1"), vr("dtheta1")], &[0.05 * (3.0 * t).sin(), 0.15 * (3.0 * t).cos()]);
+        let v = inst.get_real(&[vr("tau_ilc1"), vr("delta_hat1")]).unwrap();
+        seen.push([v[0], v[1]]);
+        assert_eq!(inst.do_step(t, h), Fmi2Status::Ok);
+    }
+    let status = inst.terminate();
+    (seen, number, status)
+}
+
+#[test]
+fn trials_count_across_runs_and_resets_and_learning_accumulates() {
+    let dir = scratch("count");
+    let file = dir.join("memory.csv");
+    let fmu = subject().fmu();
+    let inst = subject().instance(&fmu, "ailc");
+    let (first, n1, s1) = trial(&inst, &file, 400, H);
+    assert_eq!((n1, s1), (1, Fmi2Status::Ok));
+    // Trial 1 starts from zero memory: τ_1 = −kd ė, δ̂_1 = γ ė tanh ė.
+    let e_dot = 0.15f64;
+    assert!((first[0][0] + 60.0 * e_dot).abs() < 1e-12 && (first[0][1] - 10.0 * e_dot * e_dot.tanh()).abs() < 1e-12);
+    // The file holds exactly what the controller reported.
+    let stored = memory::read(&file).unwrap().unwrap();
+    assert_eq!(stored.trials, 1);
+    assert_eq!(stored.profile.len(), 400);
+    for (k, row) in first.iter().enumerate() {
+        assert_eq!([stored.profile.tau_ilc[0][k], stored.profile.delta_hat[0][k]], *row);
+    }
+    assert_eq!(inst.reset(), Fmi2Status::Ok);
+    let (second, n2, _) = trial(&inst, &file, 400, H);
+    assert_eq!(n2, 2);
+    // δ̂_2(t) = δ̂_1(t) + γ ė tanh ė at the same trial time, with the same inputs.
+    for k in 0..400 {
+        assert!((second[k][1] - 2.0 * first[k][1]).abs() < 1e-12, "observer accumulates over trials");
+    }
+    assert_eq!(inst.reset(), Fmi2Status::Ok);
+    let (_, n3, _) = trial(&inst, &file, 10, H);
+    assert_eq!(n3, 3);
+    // fmi2Reset clears memory_file: a run without it is trial 1 and writes nothing.
+    assert_eq!(inst.reset(), Fmi2Status::Ok);
+    inst.initialize(0.0, None);
+    assert_eq!(trial_number(&inst), 1);
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn pd_baseline_neither_reads_nor_writes_memory() {
+    let dir = scratch("pd");
+    let file = dir.join("memory.csv");
+    let fmu = subject().fmu();
+    let inst = subject().instance(&fmu, "pd");
+    assert_eq!(inst.set_boolean(&[vr("learning")], &[false]), Fmi2Status::Ok);
+    let (seen, n, status) = trial(&inst, &file, 50, H);
+    assert_eq!((n, status), (1, Fmi2Status::Ok));
+    assert!(seen.iter().all(|r| r == &[0.0, 0.0]));
+    assert!(!file.exists());
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn other_grids_are_read_by_linear_interpolation() {
+    let dir = scratch("grid");
+    let file = dir.join("memory.csv");
+    let fmu = subject().fmu();
+    let inst = subject().instance(&fmu, "grid");
+    trial(&inst, &file, 400, H);
+    let stored = memory::read(&file).unwrap().unwrap().profile;
+    inst.reset();
+    // Trial 2 on a coarser grid that falls between the stored samples.
+    let h2 = 3.7e-4;
+    let (seen, _, _) = trial(&inst, &file, 300, h2);
+    for (k, row) in seen.iter().enumerate() {
+        let t = k as f64 * h2;
+        let e_dot = 0.15 * (3.0 * t).cos();
+        let previous = if t > stored.times[399] {
+            0.0 // past the stored trial: zero memory
+        } else {
+            let j = stored.times.iter().position(|&s| s >= t).unwrap();
+            let (a, b) = (j.saturating_sub(1), j);
+            let w = if a == b { 0.0 } else { (t - stored.times[a]) / (stored.times[b] - stored.times[a]) };
+            stored.delta_hat[0][a] + w * (stored.delta_hat[0][b] - stored.delta_hat[0][a])
+        };
+        let expected = previous + 10.0 * e_dot * e_dot.tanh();
+        assert!((row[1] - expected).abs() < 1e-12, "t = {t}: {} vs {expected}", row[1]);
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn bad_memory_files_are_errors_naming_the_file() {
+    let dir = scratch("bad");
+    let file = dir.join("memory.csv");
+    let fmu = subject().fmu();
+    let inst = subject().instance(&fmu, "bad");
+    trial(&inst, &file, 100, H);
+    let good = std::fs::read_to_string(&file).unwrap();
+    let attempt = |text: &str, setup: &dyn Fn(&Instance)| {
+        std::fs::write(&file, text).unwrap();
+        inst.reset();
+        setup(&inst);
+        set_string(&inst, "memory_file", file.to_str().unwrap());
+        inst.setup(0.0, None);
+        inst.enter_init();
+        inst.callbacks.clear();
+        inst.exit_init()
+    };
+    let none = |_: &Instance| {};
+    let truncated = &good[..good.len() * 2 / 3];
+    assert_eq!(attempt(truncated, &none), Fmi2Status::Error);
+    assert!(inst.callbacks.logged(&[file.to_str().unwrap()]));
+    assert_eq!(attempt(&good.replace("# end\n", ""), &none), Fmi2Status::Error);
+    assert_eq!(attempt(&good.replacen(",", ",x", 20), &none), Fmi2Status::Error);
+    assert_eq!(attempt("something else\n", &none), Fmi2Status::Error);
+    assert!(inst.callbacks.logged(&["not an AILCController memory file"]));
+    assert_eq!(attempt(&good.replace("# format: 1", "# format: 7"), &none), Fmi2Status::Error);
+    // Other gains: an error unless the user opts in.
+    let other_gains = |i: &Instance| assert_eq!(i.set_real(&[vr("kp1")], &[100.0]), Fmi2Status::Ok);
+    assert_eq!(attempt(&good, &other_gains), Fmi2Status::Error);
+    assert!(inst.callbacks.logged(&["other gains", "allow_other_gains"]));
+    let opt_in = |i: &Instance| {
+        other_gains(i);
+        assert_eq!(i.set_boolean(&[vr("allow_other_gains")], &[true]), Fmi2Status::Ok);
+    };
+    assert_eq!(attempt(&good, &opt_in), Fmi2Status::Ok);
+    assert_eq!(trial_number(&inst), 2);
+    // A folder where the file should be cannot be read.
+    std::fs::remove_file(&file).unwrap();
+    std::fs::create_dir(&file).unwrap();
+    inst.reset();
+    set_string(&inst, "memory_file", file.to_str().unwrap());
+    inst.setup(0.0, None);
+    inst.enter_init();
+    assert_eq!(inst.exit_init(), Fmi2Status::Error);
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn a_failed_write_keeps_the_previous_file() {
+    let dir = scratch("write");
+    let file = dir.join("memory.csv");
+    let fmu = subject().fmu();
+    let inst = subject().instance(&fmu, "write");
+    trial(&inst, &file, 100, H);
+    let before = std::fs::read(&file).unwrap();
+    // The aside file cannot be created (a folder is in its place), so the write fails.
+    std::fs::create_dir(dir.join("memory.csv.partial")).unwrap();
+    inst.reset();
+    let (_, n, status) = trial(&inst, &file, 200, H);
+    assert_eq!((n, status), (2, Fmi2Status::Error));
+    assert!(inst.callbacks.logged(&["cannot be written", file.to_str().unwrap()]));
+    assert_eq!(std::fs::read(&file).unwrap(), before, "the previous trial's memory is intact");
+    // A memory path in a folder that does not exist: also an error, nothing written.
+    inst.reset();
+    let missing = dir.join("no/such/folder/memory.csv");
+    let (_, _, status) = trial(&inst, &missing, 10, H);
+    assert_eq!(status, Fmi2Status::Error);
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn a_memory_file_changed_between_trials_is_read_as_it_now_is() {
+    let dir = scratch("edited");
+    let file = dir.join("memory.csv");
+    let fmu = subject().fmu();
+    let inst = subject().instance(&fmu, "edited");
+    let (first, _, _) = trial(&inst, &file, 400, H);
+    // Another program doubles δ̂ in the file this instance just wrote (the instance
+    // keeps what it wrote to skip parsing an unchanged file).
+    let mut edited = memory::read(&file).unwrap().unwrap();
+    edited.profile.delta_hat[0].iter_mut().for_each(|d| *d *= 2.0);
+    std::fs::write(&file, memory::format(&edited)).unwrap();
+    inst.reset();
+    let (second, n, _) = trial(&inst, &file, 400, H);
+    assert_eq!(n, 2);
+    // δ̂_2 = 2 δ̂_1 (the edited file) + γ ė tanh ė = 3 δ̂_1.
+    for k in 0..400 {
+        assert!((second[k][1] - 3.0 * first[k][1]).abs() < 1e-12, "step {k}: the edit was not read");
+    }
+    // Trial 3 reads the unchanged file trial 2 wrote: δ̂_3 = δ̂_2 + γ ė tanh ė = 4 δ̂_1.
+    inst.reset();
+    let (third, n, _) = trial(&inst, &file, 400, H);
+    assert_eq!(n, 3);
+    for k in 0..400 {
+        assert!((third[k][1] - 4.0 * first[k][1]).abs() < 1e-12);
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn a_memory_that_could_not_be_read_back_is_not_written() {
+    let dir = scratch("unreadable");
+    let file = dir.join("memory.csv");
+    let gains = ailc_controller::law::JointGains { kp: 110.0, kd: 60.0, gamma: 10.0, tau_bar: 18.0 };
+    let memory_with = |profile| memory::Memory { trials: 1, gains: [gains; 3], profile };
+    let mut good = memory::Profile::default();
+    good.push(0.0, [1.0; 3], [0.5; 3]);
+    memory::write(&file, memory_with(good.clone())).unwrap();
+    let before = std::fs::read(&file).unwrap();
+    let mut non_finite = good.clone();
+    non_finite.push(1e-3, [f64::INFINITY, 0.0, 0.0], [0.0; 3]);
+    let error = memory::write(&file, memory_with(non_finite)).unwrap_err();
+    assert!(error.contains("sample 1") && error.contains("finite"), "{error}");
+    let mut repeated_time = good;
+    repeated_time.push(0.0, [0.0; 3], [0.0; 3]);
+    let error = memory::write(&file, memory_with(repeated_time)).unwrap_err();
+    assert!(error.contains("does not increase"), "{error}");
+    assert_eq!(std::fs::read(&file).unwrap(), before);
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn sampling_from_any_cursor_gives_the_same_values() {
+    let mut profile = memory::Profile::default();
+    for k in 0..500 {
+        let t = k as f64 * 1e-3 + 1e-4 * (k as f64 * 0.7).sin().abs();
+        profile.push(t, [t.sin(), t * t, -t], [t.cos(), 2.0 * t, 0.5]);
+    }
+    let cursor = std::cell::Cell::new(0);
+    // Forward by small and large strides, backwards, onto samples and past the end.
+    let times = (0..2000).map(|i| (i as f64 * 7.3e-4) % 0.61 - 0.01).chain([0.0, 0.25, 0.499, 1e-3, 0.6]);
+    for t in times {
+        let fresh = profile.sample(t, &std::cell::Cell::new(0));
+        assert_eq!(profile.sample(t, &cursor), fresh, "t = {t}");
+        assert_eq!(profile.sample(t, &std::cell::Cell::new(10_000)), fresh, "t = {t}");
+    }
+}
+
+#[test]
+fn memory_files_round_trip_exactly() {
+    let mut profile = memory::Profile::default();
+    for k in 0..1000 {
+        let t = k as f64 * 1e-4 + 1e-17 * k as f64;
+        profile.push(
+            t,
+            [(t * 7.0).sin() * 1e-300, 1.0 / 3.0 + t, -t.exp()],
+            [t * t, 0.1 + t, std::f64::consts::PI * t],
+        );
+    }
+    let gains = ailc_controller::law::JointGains { kp: 110.0, kd: 60.0, gamma: 10.0, tau_bar: 18.0 };
+    let m = memory::Memory { trials: 7, gains: [gains; 3], profile };
+    assert_eq!(memory::parse(&memory::format(&m)).unwrap(), m);
+}
+
+#[test]
+fn nan_measurements_are_rejected_by_name() {
+    let fmu = subject().fmu();
+    let inst = subject().instance(&fmu, "nan");
+    inst.initialize(0.0, None);
+    assert_eq!(inst.set_real(&[vr("dtheta2")], &[f64::NAN]), Fmi2Status::Error);
+    assert!(inst.callbacks.logged(&["'dtheta2'", "NaN"]));
+    assert_eq!(inst.set_real(&[vr("theta_d1")], &[f64::INFINITY]), Fmi2Status::Error);
+}

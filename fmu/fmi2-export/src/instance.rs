@@ -1,0 +1,188 @@
+//! One instance: everything an FMU instance owns, nothing global.
+
+use crate::types::*;
+use crate::variables::LogCategory;
+use crate::{Experiment, Model};
+use std::collections::HashSet;
+use std::ffi::CString;
+
+pub use fmi2::State;
+
+/// The standard's table of allowed states per function (FMI 2.0, section 4.2.4),
+/// as masks over [`State`].
+pub mod allowed {
+    use super::State::*;
+    const fn m(states: &[super::State]) -> u32 {
+        let mut mask = 0;
+        let mut i = 0;
+        while i < states.len() {
+            mask |= states[i] as u32;
+            i += 1;
+        }
+        mask
+    }
+    pub const SET_DEBUG_LOGGING: u32 = m(&[
+        Instantiated,
+        InitializationMode,
+        StepComplete,
+        StepInProgress,
+        StepFailed,
+        StepCanceled,
+        Terminated,
+        Error,
+    ]);
+    pub const FREE_INSTANCE: u32 =
+        m(&[Instantiated, InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error]);
+    pub const SETUP_EXPERIMENT: u32 = m(&[Instantiated]);
+    pub const ENTER_INITIALIZATION_MODE: u32 = m(&[Instantiated]);
+    pub const EXIT_INITIALIZATION_MODE: u32 = m(&[InitializationMode]);
+    pub const TERMINATE: u32 = m(&[StepComplete, StepFailed]);
+    pub const RESET: u32 = FREE_INSTANCE;
+    pub const GET_VALUE: u32 = m(&[InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error]);
+    pub const SET_VALUE: u32 = m(&[Instantiated, InitializationMode, StepComplete]);
+    pub const FMU_STATE: u32 = FREE_INSTANCE;
+    pub const DIRECTIONAL_DERIVATIVE: u32 = GET_VALUE;
+    pub const SET_REAL_INPUT_DERIVATIVES: u32 = m(&[Instantiated, InitializationMode, StepComplete]);
+    pub const GET_REAL_OUTPUT_DERIVATIVES: u32 = m(&[StepComplete, StepFailed, StepCanceled, Terminated, Error]);
+    pub const DO_STEP: u32 = m(&[StepComplete]);
+    pub const CANCEL_STEP: u32 = m(&[StepInProgress]);
+    pub const GET_STATUS: u32 = m(&[StepComplete, StepInProgress, StepFailed, Terminated]);
+}
+
+/// The host's logger with the instance name and the enabled categories, copied at
+/// instantiation so nothing points into the caller's memory.
+pub struct Logger {
+    callback: Fmi2CallbackLogger,
+    environment: Fmi2ComponentEnvironment,
+    instance_name: CString,
+    categories: &'static [LogCategory],
+    enabled: Vec<bool>,
+    /// Index of the per-call trace category, checked on every call.
+    calls: Option<usize>,
+}
+
+/// Makes a C string of any message: an interior NUL would truncate it, so it is shown.
+pub(crate) fn c_string(text: &str) -> CString {
+    CString::new(text.replace('\0', "\\0")).expect("NULs were replaced")
+}
+
+impl Logger {
+    pub(crate) fn new(
+        callback: Fmi2CallbackLogger,
+        environment: Fmi2ComponentEnvironment,
+        instance_name: CString,
+        categories: &'static [LogCategory],
+        logging_on: bool,
+    ) -> Logger {
+        let calls = categories.iter().position(|c| c.name == crate::variables::LOG_CALLS);
+        let mut logger = Logger { callback, environment, instance_name, categories, enabled: Vec::new(), calls };
+        logger.reset_categories(logging_on);
+        logger
+    }
+
+    /// Errors are reported even with logging off (a rejected call without a reason
+    /// helps nobody); fmi2SetDebugLogging can still switch them off explicitly.
+    pub(crate) fn reset_categories(&mut self, logging_on: bool) {
+        self.enabled = self.categories.iter().map(|c| logging_on || c.name == crate::variables::LOG_ERROR).collect();
+    }
+
+    pub(crate) fn category_index(&self, name: &str) -> Option<usize> {
+        self.categories.iter().position(|c| c.name == name)
+    }
+
+    pub(crate) fn set_enabled(&mut self, index: usize, on: bool) {
+        self.enabled[index] = on;
+    }
+
+    pub(crate) fn set_all(&mut self, on: bool) {
+        self.enabled.iter_mut().for_each(|e| *e = on);
+    }
+
+    pub fn is_enabled(&self, category: &str) -> bool {
+        self.category_index(category).is_some_and(|i| self.enabled[i])
+    }
+
+    /// Whether every FMI call is traced (cheap: checked on every call).
+    pub fn traces_calls(&self) -> bool {
+        self.calls.is_some_and(|i| self.enabled[i])
+    }
+
+    pub fn instance_name(&self) -> &str {
+        self.instance_name.to_str().unwrap_or("?")
+    }
+
+    /// Calls the host's logger with "%s" as the format, so a '%' in a message is
+    /// printed, not interpreted.
+    pub fn log(&self, status: Fmi2Status, category: &str, message: &str) {
+        if !self.is_enabled(category) {
+            return;
+        }
+        let category = c_string(category);
+        let message = c_string(message);
+        // SAFETY: the callback was non-NULL at instantiation and the host guarantees
+        // it stays callable for the instance's life; every pointer is a valid C string.
+        unsafe {
+            (self.callback)(
+                self.environment,
+                self.instance_name.as_ptr(),
+                status,
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                message.as_ptr(),
+            );
+        }
+    }
+
+    pub fn error(&self, message: &str) {
+        self.log(Fmi2Status::Error, crate::variables::LOG_ERROR, message);
+    }
+
+    pub fn warning(&self, message: &str) {
+        self.log(Fmi2Status::Warning, crate::variables::LOG_WARNING, message);
+    }
+}
+
+/// Marks memory that really is one of our instances (a cheap check against a foreign
+/// or freed pointer; it cannot make every bad pointer safe).
+pub(crate) const INSTANCE_MAGIC: u64 = 0x464d_4932_494e_5354; // "FMI2INST"
+
+pub struct Instance<M: Model> {
+    pub(crate) magic: u64,
+    pub(crate) logger: Logger,
+    pub(crate) logging_on_at_instantiation: bool,
+    pub(crate) guid: String,
+    pub(crate) state: State,
+    pub(crate) model: M,
+    pub(crate) experiment: Experiment,
+    pub(crate) time: f64,
+    /// Strings handed out by fmi2GetString stay valid until the next call.
+    pub(crate) returned_strings: Vec<CString>,
+    /// Addresses of the FMU states this instance allocated and has not freed.
+    pub(crate) live_states: HashSet<usize>,
+}
+
+impl<M: Model> Instance<M> {
+    pub(crate) fn new(logger: Logger, logging_on: bool, guid: String) -> Self {
+        Instance {
+            magic: INSTANCE_MAGIC,
+            logger,
+            logging_on_at_instantiation: logging_on,
+            guid,
+            state: State::Instantiated,
+            model: fresh_model::<M>(),
+            experiment: Experiment { start_time: 0.0, stop_time: None, tolerance: None },
+            time: 0.0,
+            returned_strings: Vec::new(),
+            live_states: HashSet::new(),
+        }
+    }
+}
+
+/// A model with every start value of its table applied.
+pub(crate) fn fresh_model<M: Model>() -> M {
+    let mut model = M::new();
+    for variable in M::variables() {
+        variable.apply_start(&mut model);
+    }
+    model
+}

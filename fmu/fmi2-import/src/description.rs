@@ -1,0 +1,566 @@
+//! modelDescription.xml as a typed model, read with quick-xml, and checked against
+//! the standard's rules (FMI 2.0, section 2.2). Every error names the file, the line
+//! and the rule.
+
+use crate::{Error, Result};
+use quick_xml::events::{BytesStart, Event};
+use std::collections::{HashMap, HashSet};
+use std::path::Path;
+
+pub use fmi2::{Causality, Initial, Type, Variability};
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+    String(String),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScalarVariable {
+    pub name: String,
+    pub value_reference: u32,
+    pub description: Option<String>,
+    pub causality: Causality,
+    pub variability: Variability,
+    /// The declared `initial`, or the standard's default for the combination.
+    pub initial: Option<Initial>,
+    pub ty: Type,
+    pub start: Option<Value>,
+    pub unit: Option<String>,
+    pub declared_type: Option<String>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub nominal: Option<f64>,
+    /// For a derivative: the 1-based index of the state it is the derivative of.
+    pub derivative: Option<usize>,
+    pub can_handle_multiple_set_per_time_instant: Option<bool>,
+    /// Line in modelDescription.xml.
+    pub line: usize,
+}
+
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct CoSimulation {
+    pub model_identifier: String,
+    pub needs_execution_tool: bool,
+    pub can_handle_variable_communication_step_size: bool,
+    pub can_interpolate_inputs: bool,
+    pub max_output_derivative_order: u32,
+    pub can_run_asynchronuously: bool,
+    pub can_be_instantiated_only_once_per_process: bool,
+    pub can_not_use_memory_management_functions: bool,
+    pub can_get_and_set_fmu_state: bool,
+    pub can_serialize_fmu_state: bool,
+    pub provides_directional_derivative: bool,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Unknown {
+    /// 1-based index into the variable list.
+    pub index: usize,
+    /// None: depends on all knowns; Some: exactly these (1-based indices).
+    pub dependencies: Option<Vec<usize>>,
+    pub line: usize,
+}
+
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DefaultExperiment {
+    pub start_time: Option<f64>,
+    pub stop_time: Option<f64>,
+    pub tolerance: Option<f64>,
+    pub step_size: Option<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ModelDescription {
+    pub fmi_version: String,
+    pub model_name: String,
+    pub guid: String,
+    pub description: Option<String>,
+    pub generation_tool: Option<String>,
+    pub number_of_event_indicators: Option<u32>,
+    pub co_simulation: Option<CoSimulation>,
+    pub model_exchange_identifier: Option<String>,
+    /// Unit name → base-unit exponents as written (kg, m, s, A, K, mol, cd, rad).
+    pub units: Vec<(String, Vec<(String, i32)>)>,
+    pub type_definitions: Vec<String>,
+    pub log_categories: Vec<String>,
+    pub default_experiment: Option<DefaultExperiment>,
+    pub variables: Vec<ScalarVariable>,
+    pub outputs: Vec<Unknown>,
+    pub derivatives: Vec<Unknown>,
+    pub initial_unknowns: Vec<Unknown>,
+}
+
+impl ModelDescription {
+    pub fn variable(&self, name: &str) -> Option<&ScalarVariable> {
+        self.variables.iter().find(|v| v.name == name)
+    }
+
+    pub fn read(path: &Path) -> Result<ModelDescription> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Error::new(format!("modelDescription.xml cannot be read: {e}")))?;
+        Self::parse(&text).map_err(|e| Error::new(format!("modelDescription.xml{}", e.message)))
+    }
+
+    /// Rules of the standard that many FMUs in use break without harm to a master
+    /// (fmpy runs them too), so they do not stop loading: `cosim check` reports them.
+    /// FMI 2.0 §2.2.8: InitialUnknowns lists exactly the outputs with initial approx or
+    /// calculated and the calculated parameters (Co-Simulation). §2.2.7: flat names hold
+    /// no CR, LF or TAB.
+    pub fn lint(&self) -> Vec<String> {
+        let mut problems = Vec::new();
+        let expected: HashSet<usize> = self
+            .variables
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| {
+                let (default, _) = initial_rule(v.causality, v.variability);
+                let initial = v.initial.or(default);
+                (v.causality == Causality::Output && matches!(initial, Some(Initial::Approx | Initial::Calculated)))
+                    || v.causality == Causality::CalculatedParameter
+            })
+            .map(|(i, _)| i + 1)
+            .collect();
+        let listed: HashSet<usize> = self.initial_unknowns.iter().map(|u| u.index).collect();
+        if self.derivatives.is_empty() && listed != expected {
+            let names = |set: &HashSet<usize>| {
+                let mut n: Vec<&str> =
+                    set.iter().filter_map(|i| self.variables.get(i - 1)).map(|v| v.name.as_str()).collect();
+                n.sort_unstable();
+                n.join(", ")
+            };
+            problems.push(format!(
+                "ModelStructure/InitialUnknowns must list {{{}}} but lists {{{}}} (2.2.8)",
+                names(&expected),
+                names(&listed)
+            ));
+        }
+        for v in &self.variables {
+            if v.name.contains(['\r', '\n', '\t']) {
+                problems.push(format!(":{}: variable name {:?} holds a CR, LF or TAB (2.2.7)", v.line, v.name));
+            }
+        }
+        problems
+    }
+
+    /// Parses and checks. Error messages start with ":<line>: " so callers can prefix
+    /// the file name.
+    pub fn parse(text: &str) -> Result<ModelDescription> {
+        let md = parse(text)?;
+        check(&md)?;
+        Ok(md)
+    }
+}
+
+fn at(line: usize, message: impl std::fmt::Display) -> Error {
+    Error::new(format!(":{line}: {message}"))
+}
+
+/// Attributes of one element as owned strings.
+struct Attributes {
+    element: String,
+    line: usize,
+    values: HashMap<String, String>,
+}
+
+impl Attributes {
+    fn read(e: &BytesStart, line: usize) -> Result<Attributes> {
+        let element = String::from_utf8_lossy(e.name().as_ref()).into_owned();
+        let mut values = HashMap::new();
+        for attribute in e.attributes() {
+            let attribute = attribute.map_err(|err| at(line, format!("malformed attribute in <{element}>: {err}")))?;
+            let key = String::from_utf8_lossy(attribute.key.as_ref()).into_owned();
+            let value = attribute
+                .unescape_value()
+                .map_err(|err| at(line, format!("malformed value of {key} in <{element}>: {err}")))?
+                .into_owned();
+            if values.insert(key.clone(), value).is_some() {
+                return Err(at(line, format!("<{element}> repeats attribute {key}")));
+            }
+        }
+        Ok(Attributes { element, line, values })
+    }
+
+    fn get(&self, key: &str) -> Option<&str> {
+        self.values.get(key).map(String::as_str)
+    }
+
+    fn required(&self, key: &str) -> Result<&str> {
+        self.get(key).ok_or_else(|| at(self.line, format!("<{}> lacks the required attribute {key}", self.element)))
+    }
+
+    fn number<T: std::str::FromStr>(&self, key: &str) -> Result<Option<T>> {
+        self.get(key)
+            .map(|v| {
+                v.trim().parse::<T>().map_err(|_| {
+                    at(
+                        self.line,
+                        format!(
+                            "{key}=\"{v}\" in <{}> is not a valid number (xs syntax, '.' decimal point)",
+                            self.element
+                        ),
+                    )
+                })
+            })
+            .transpose()
+    }
+
+    fn real(&self, key: &str) -> Result<Option<f64>> {
+        // xs:double allows INF, -INF and NaN, which Rust's parser spells differently.
+        match self.get(key).map(str::trim) {
+            Some("INF") => Ok(Some(f64::INFINITY)),
+            Some("-INF") => Ok(Some(f64::NEG_INFINITY)),
+            Some("NaN") => Ok(Some(f64::NAN)),
+            _ => self.number(key),
+        }
+    }
+
+    fn boolean(&self, key: &str) -> Result<Option<bool>> {
+        match self.get(key) {
+            None => Ok(None),
+            Some("true") | Some("1") => Ok(Some(true)),
+            Some("false") | Some("0") => Ok(Some(false)),
+            Some(other) => Err(at(self.line, format!("{key}=\"{other}\" in <{}> is not a boolean", self.element))),
+        }
+    }
+
+    fn flag(&self, key: &str) -> Result<bool> {
+        Ok(self.boolean(key)?.unwrap_or(false))
+    }
+}
+
+/// An enumeration attribute in the standard's spelling, or its default when absent.
+fn enumerated<T>(a: &Attributes, key: &str, parse: fn(&str) -> Option<T>) -> Result<Option<T>> {
+    a.get(key)
+        .map(|text| {
+            parse(text).ok_or_else(|| at(a.line, format!("{key}=\"{text}\" is not one of the standard's values")))
+        })
+        .transpose()
+}
+
+fn causality(a: &Attributes) -> Result<Causality> {
+    Ok(enumerated(a, "causality", Causality::from_xml)?.unwrap_or(Causality::Local))
+}
+
+fn variability(a: &Attributes) -> Result<Variability> {
+    Ok(enumerated(a, "variability", Variability::from_xml)?.unwrap_or(Variability::Continuous))
+}
+
+fn initial(a: &Attributes) -> Result<Option<Initial>> {
+    enumerated(a, "initial", Initial::from_xml)
+}
+
+fn dependencies(a: &Attributes) -> Result<Option<Vec<usize>>> {
+    a.get("dependencies")
+        .map(|d| {
+            d.split_whitespace()
+                .map(|i| {
+                    i.parse::<usize>().map_err(|_| at(a.line, format!("dependencies=\"{d}\" holds a non-index '{i}'")))
+                })
+                .collect()
+        })
+        .transpose()
+}
+
+fn parse(text: &str) -> Result<ModelDescription> {
+    let mut reader = quick_xml::Reader::from_str(text);
+    reader.config_mut().trim_text(true);
+    let mut md = ModelDescription::default();
+    let mut stack: Vec<String> = Vec::new();
+    let mut pending: Option<Attributes> = None; // the open ScalarVariable
+    let mut pending_unit: Option<(String, Vec<(String, i32)>)> = None;
+    let mut seen_root = false;
+    let (mut line, mut counted) = (1usize, 0usize);
+    loop {
+        let event_start = reader.buffer_position() as usize;
+        line += text.as_bytes()[counted..event_start.min(text.len())].iter().filter(|&&b| b == b'\n').count();
+        counted = event_start.min(text.len());
+        let event = reader.read_event().map_err(|e| at(line, format!("malformed XML: {e}")))?;
+        // Line of the element's '<' (skip leading whitespace of this event).
+        let here = line
+            + text.as_bytes()[counted..(reader.buffer_position() as usize).min(text.len())]
+                .iter()
+                .take_while(|b| b.is_ascii_whitespace())
+                .filter(|&&b| b == b'\n')
+                .count();
+        let (element, is_empty) = match &event {
+            Event::Start(e) => (Some(Attributes::read(e, here)?), false),
+            Event::Empty(e) => (Some(Attributes::read(e, here)?), true),
+            Event::End(_) => {
+                let closed = stack.pop().unwrap_or_default();
+                if closed == "ScalarVariable" {
+                    finish_variable(&mut md, pending.take(), None)?;
+                } else if closed == "Unit" {
+                    md.units.extend(pending_unit.take());
+                }
+                continue;
+            }
+            Event::Eof => break,
+            _ => continue,
+        };
+        let a = element.expect("start or empty");
+        let parent = stack.last().map(String::as_str).unwrap_or("");
+        match (parent, a.element.as_str()) {
+            ("", "fmiModelDescription") => {
+                seen_root = true;
+                md.fmi_version = a.required("fmiVersion")?.to_string();
+                md.model_name = a.required("modelName")?.to_string();
+                md.guid = a.required("guid")?.to_string();
+                md.description = a.get("description").map(str::to_string);
+                md.generation_tool = a.get("generationTool").map(str::to_string);
+                md.number_of_event_indicators = a.number("numberOfEventIndicators")?;
+            }
+            ("", other) => return Err(at(a.line, format!("the root element is <{other}>, not <fmiModelDescription>"))),
+            ("fmiModelDescription", "CoSimulation") => {
+                md.co_simulation = Some(CoSimulation {
+                    model_identifier: a.required("modelIdentifier")?.to_string(),
+                    needs_execution_tool: a.flag("needsExecutionTool")?,
+                    can_handle_variable_communication_step_size: a.flag("canHandleVariableCommunicationStepSize")?,
+                    can_interpolate_inputs: a.flag("canInterpolateInputs")?,
+                    max_output_derivative_order: a.number("maxOutputDerivativeOrder")?.unwrap_or(0),
+                    can_run_asynchronuously: a.flag("canRunAsynchronuously")?,
+                    can_be_instantiated_only_once_per_process: a.flag("canBeInstantiatedOnlyOncePerProcess")?,
+                    can_not_use_memory_management_functions: a.flag("canNotUseMemoryManagementFunctions")?,
+                    can_get_and_set_fmu_state: a.flag("canGetAndSetFMUstate")?,
+                    can_serialize_fmu_state: a.flag("canSerializeFMUstate")?,
+                    provides_directional_derivative: a.flag("providesDirectionalDerivative")?,
+                })
+            }
+            ("fmiModelDescription", "ModelExchange") => {
+                md.model_exchange_identifier = Some(a.required("modelIdentifier")?.to_string())
+            }
+            ("UnitDefinitions", "Unit") => {
+                let unit = (a.required("name")?.to_string(), Vec::new());
+                if is_empty {
+                    md.units.push(unit);
+                } else {
+                    pending_unit = Some(unit);
+                }
+            }
+            ("Unit", "BaseUnit") => {
+                if let Some((_, exponents)) = pending_unit.as_mut() {
+                    for key in ["kg", "m", "s", "A", "K", "mol", "cd", "rad"] {
+                        if let Some(e) = a.number::<i32>(key)? {
+                            exponents.push((key.to_string(), e));
+                        }
+                    }
+                }
+            }
+            ("TypeDefinitions", "SimpleType") => md.type_definitions.push(a.required("name")?.to_string()),
+            ("LogCategories", "Category") => md.log_categories.push(a.required("name")?.to_string()),
+            ("fmiModelDescription", "DefaultExperiment") => {
+                md.default_experiment = Some(DefaultExperiment {
+                    start_time: a.real("startTime")?,
+                    stop_time: a.real("stopTime")?,
+                    tolerance: a.real("tolerance")?,
+                    step_size: a.real("stepSize")?,
+                })
+            }
+            ("ModelVariables", "ScalarVariable") => {
+                if is_empty {
+                    return Err(at(a.line, "<ScalarVariable> needs exactly one type element (Real, Integer, ...)"));
+                }
+                pending = Some(a);
+                stack.push("ScalarVariable".into());
+                continue;
+            }
+            ("ScalarVariable", "Real" | "Integer" | "Boolean" | "String" | "Enumeration") => {
+                let variable =
+                    pending.take().ok_or_else(|| at(a.line, "a second type element in one <ScalarVariable>"))?;
+                finish_variable(&mut md, Some(variable), Some(a))?;
+                if !is_empty {
+                    stack.push("type".into());
+                }
+                continue;
+            }
+            ("Outputs" | "Derivatives" | "InitialUnknowns", "Unknown") => {
+                let unknown =
+                    Unknown { index: a.number("index")?.unwrap_or(0), dependencies: dependencies(&a)?, line: a.line };
+                match parent {
+                    "Outputs" => md.outputs.push(unknown),
+                    "Derivatives" => md.derivatives.push(unknown),
+                    _ => md.initial_unknowns.push(unknown),
+                }
+            }
+            _ => {}
+        }
+        if !is_empty {
+            stack.push(a.element);
+        }
+    }
+    if !seen_root {
+        return Err(at(1, "no <fmiModelDescription> element"));
+    }
+    if !stack.is_empty() {
+        return Err(at(line, format!("the document ends inside <{}>", stack.last().unwrap())));
+    }
+    Ok(md)
+}
+
+/// Completes a ScalarVariable from its attributes and its type element. A variable
+/// closed without a type element arrives with `type_element` None.
+fn finish_variable(
+    md: &mut ModelDescription,
+    variable: Option<Attributes>,
+    type_element: Option<Attributes>,
+) -> Result<()> {
+    let Some(v) = variable else { return Ok(()) };
+    let t = type_element.ok_or_else(|| at(v.line, "<ScalarVariable> has no type element (Real, Integer, ...)"))?;
+    let ty = match t.element.as_str() {
+        "Real" => Type::Real,
+        "Integer" => Type::Integer,
+        "Boolean" => Type::Boolean,
+        "String" => Type::String,
+        _ => Type::Enumeration,
+    };
+    let start = match (ty, t.get("start")) {
+        (_, None) => None,
+        (Type::Real, Some(_)) => t.real("start")?.map(Value::Real),
+        (Type::Integer | Type::Enumeration, Some(_)) => t.number::<i32>("start")?.map(Value::Integer),
+        (Type::Boolean, Some(_)) => t.boolean("start")?.map(Value::Boolean),
+        (Type::String, Some(s)) => Some(Value::String(s.to_string())),
+    };
+    md.variables.push(ScalarVariable {
+        name: v.required("name")?.to_string(),
+        value_reference: v
+            .number("valueReference")?
+            .ok_or_else(|| at(v.line, "<ScalarVariable> lacks valueReference"))?,
+        description: v.get("description").map(str::to_string),
+        causality: causality(&v)?,
+        variability: variability(&v)?,
+        initial: initial(&v)?,
+        ty,
+        start,
+        unit: t.get("unit").map(str::to_string),
+        declared_type: t.get("declaredType").map(str::to_string),
+        min: t.real("min")?,
+        max: t.real("max")?,
+        nominal: t.real("nominal")?,
+        derivative: t.number("derivative")?,
+        can_handle_multiple_set_per_time_instant: v.boolean("canHandleMultipleSetPerTimeInstant")?,
+        line: v.line,
+    });
+    Ok(())
+}
+
+/// The standard's default `initial` for a combination, and the values it allows
+/// (FMI 2.0, section 2.2.7, the table under "initial").
+fn initial_rule(c: Causality, v: Variability) -> (Option<Initial>, &'static [Initial]) {
+    use Causality::*;
+    use Initial::*;
+    use Variability::*;
+    match (v, c) {
+        (Constant, Output | Local) => (Some(Exact), &[Exact]),
+        (Fixed | Tunable, Parameter) => (Some(Exact), &[Exact]),
+        (Fixed | Tunable, CalculatedParameter | Local) => (Some(Calculated), &[Calculated, Approx]),
+        (Discrete | Continuous, Output | Local) => (Some(Calculated), &[Calculated, Exact, Approx]),
+        _ => (None, &[]),
+    }
+}
+
+/// Combinations the standard forbids (FMI 2.0, section 2.2.7, the table of
+/// causality against variability).
+fn combination_allowed(c: Causality, v: Variability) -> bool {
+    use Causality::*;
+    use Variability::*;
+    !matches!(
+        (v, c),
+        (Constant, Parameter | CalculatedParameter | Input | Independent)
+            | (Fixed | Tunable, Input | Output | Independent)
+            | (Discrete, Parameter | CalculatedParameter | Independent)
+            | (Continuous, Parameter | CalculatedParameter)
+    )
+}
+
+fn check(md: &ModelDescription) -> Result<()> {
+    if md.fmi_version != "2.0" {
+        return Err(at(1, format!("fmiVersion=\"{}\": this importer reads FMI 2.0", md.fmi_version)));
+    }
+    let mut names = HashSet::new();
+    for v in &md.variables {
+        let rule = |text: String| at(v.line, format!("variable '{}': {text}", v.name));
+        if !names.insert(v.name.as_str()) {
+            return Err(rule("the name is not unique (2.2.7)".into()));
+        }
+        if !combination_allowed(v.causality, v.variability) {
+            return Err(rule(format!(
+                "causality {:?} with variability {:?} is not allowed (2.2.7)",
+                v.causality, v.variability
+            )));
+        }
+        if v.variability == Variability::Continuous && v.ty != Type::Real {
+            return Err(rule(format!("only Real variables can be continuous, this is {}", v.ty.name())));
+        }
+        let (default, allowed) = initial_rule(v.causality, v.variability);
+        let initial = match v.initial {
+            Some(i) if !allowed.contains(&i) => {
+                return Err(rule(format!(
+                    "initial {:?} is not allowed for causality {:?}, variability {:?} (2.2.7)",
+                    i, v.causality, v.variability
+                )))
+            }
+            Some(i) => Some(i),
+            None => default,
+        };
+        let needs_start = matches!(initial, Some(Initial::Exact | Initial::Approx)) || v.causality == Causality::Input;
+        if needs_start && v.start.is_none() {
+            return Err(rule("a start value is required (initial exact or approx, or an input) (2.2.7)".into()));
+        }
+        if (initial == Some(Initial::Calculated) || v.causality == Causality::Independent) && v.start.is_some() {
+            return Err(rule(
+                "a start value is not allowed with initial=\"calculated\" or causality independent".into(),
+            ));
+        }
+        if let (Some(min), Some(max)) = (v.min, v.max) {
+            if min > max {
+                return Err(rule(format!("min {min} exceeds max {max}")));
+            }
+        }
+        if let (Some(Value::Real(s)), true) = (&v.start, v.min.is_some() || v.max.is_some()) {
+            if v.min.is_some_and(|m| *s < m) || v.max.is_some_and(|m| *s > m) {
+                return Err(rule(format!("start {s} lies outside [min, max]")));
+            }
+        }
+        if let Some(unit) = &v.unit {
+            if !md.units.iter().any(|(name, _)| name == unit) {
+                return Err(rule(format!("unit '{unit}' is not declared in UnitDefinitions")));
+            }
+        }
+        if let Some(t) = &v.declared_type {
+            if !md.type_definitions.contains(t) {
+                return Err(rule(format!("declaredType '{t}' is not defined in TypeDefinitions")));
+            }
+        }
+    }
+    let n = md.variables.len();
+    for (list, name) in
+        [(&md.outputs, "Outputs"), (&md.derivatives, "Derivatives"), (&md.initial_unknowns, "InitialUnknowns")]
+    {
+        for u in list {
+            if u.index == 0 || u.index > n {
+                return Err(at(u.line, format!("ModelStructure/{name}: index {} is not in 1..{n}", u.index)));
+            }
+            if let Some(d) = u.dependencies.as_ref().and_then(|d| d.iter().find(|&&i| i == 0 || i > n)) {
+                return Err(at(u.line, format!("ModelStructure/{name}: dependency {d} is not in 1..{n}")));
+            }
+        }
+    }
+    let listed: HashSet<usize> = md.outputs.iter().map(|u| u.index).collect();
+    for (i, v) in md.variables.iter().enumerate() {
+        if v.causality == Causality::Output && !listed.contains(&(i + 1)) {
+            return Err(at(v.line, format!("output '{}' is missing from ModelStructure/Outputs (2.2.8)", v.name)));
+        }
+    }
+    for u in &md.outputs {
+        let v = &md.variables[u.index - 1];
+        if v.causality != Causality::Output {
+            return Err(at(
+                u.line,
+                format!("ModelStructure/Outputs lists '{}', which is not an output (2.2.8)", v.name),
+            ));
+        }
+    }
+    Ok(())
+}

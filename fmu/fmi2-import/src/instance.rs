@@ -1,0 +1,388 @@
+//! A safe wrapper around one FMU instance: every call checks its status and turns a
+//! failure into an [`Error`] naming the instance, the function and what the FMU
+//! logged. The callbacks (logger, environment) live as long as the instance.
+
+use crate::binary::{Binary, CallbackFunctions, Functions, Component, Environment, FmuState, Status, ValueReference};
+use crate::{trace, Call, Error, Result};
+use std::ffi::{c_void, CStr, CString};
+use std::os::raw::{c_char, c_int};
+use std::ptr;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct LogRecord {
+    pub instance: String,
+    /// The status code the FMU logged with (any int: the logger is the FMU's to call).
+    pub status: c_int,
+    pub category: String,
+    pub message: String,
+}
+
+impl std::fmt::Display for LogRecord {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "[{}] {} {}: {}", self.instance, Status::describe(self.status), self.category, self.message)
+    }
+}
+
+/// Where an instance's log messages go: kept for error reports, and printed to
+/// stderr when `echo` is on.
+#[derive(Debug, Default)]
+pub struct Log {
+    records: Mutex<Vec<LogRecord>>,
+    /// records.len(), readable without the lock: every FMI call notes it to report what
+    /// the call logged, and a lock per call was a measurable share of a step.
+    count: AtomicUsize,
+    pub echo: bool,
+}
+
+impl Log {
+    pub fn messages(&self) -> Vec<LogRecord> {
+        self.records.lock().map(|r| r.clone()).unwrap_or_default()
+    }
+
+    pub fn clear(&self) {
+        if let Ok(mut r) = self.records.lock() {
+            r.clear();
+            self.count.store(0, Ordering::Release);
+        }
+    }
+
+    /// True when one logged message contains every needle.
+    pub fn contains(&self, needles: &[&str]) -> bool {
+        self.messages().iter().any(|r| needles.iter().all(|n| r.message.contains(n)))
+    }
+
+    /// The messages since `from`, for an error report.
+    fn since(&self, from: usize) -> Vec<String> {
+        let records = self.messages();
+        records.get(from..).unwrap_or_default().iter().map(|r| r.message.clone()).collect()
+    }
+
+    fn len(&self) -> usize {
+        self.count.load(Ordering::Acquire)
+    }
+}
+
+/// The C shim's view of the environment pointer (see c/logger.c).
+#[repr(C)]
+struct ShimEnvironment {
+    sink: unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char),
+    user: *const Log,
+}
+
+extern "C" {
+    // Declared with the standard's status type to fit fmi2CallbackLogger; the C
+    // definition takes an int, the same ABI, and Rust never calls it.
+    fn fmi2_import_logger(
+        environment: Environment,
+        instance: *const c_char,
+        status: Status,
+        category: *const c_char,
+        format: *const c_char,
+        ...
+    );
+}
+
+unsafe extern "C" fn sink(
+    user: *mut c_void,
+    instance: *const c_char,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    let text =
+        |p: *const c_char| if p.is_null() { String::new() } else { CStr::from_ptr(p).to_string_lossy().into_owned() };
+    let log = &*(user as *const Log);
+    let record = LogRecord {
+        instance: text(instance),
+        status,
+        category: text(category),
+        message: text(message),
+    };
+    if log.echo {
+        eprintln!("{record}");
+    }
+    if let Ok(mut records) = log.records.lock() {
+        records.push(record);
+        log.count.store(records.len(), Ordering::Release);
+    }
+}
+
+/// Callbacks for fmi2Instantiate whose logger formats messages and records them in
+/// `log`. Keep it alive as long as the instance.
+pub struct Callbacks {
+    pub log: Arc<Log>,
+    environment: Box<ShimEnvironment>,
+    pub functions: Box<CallbackFunctions>,
+}
+
+impl Callbacks {
+    pub fn new(echo: bool) -> Callbacks {
+        let log = Arc::new(Log { echo, ..Log::default() });
+        let environment = Box::new(ShimEnvironment { sink, user: Arc::as_ptr(&log) });
+        let functions = Box::new(CallbackFunctions {
+            logger: Some(fmi2_import_logger),
+            allocate_memory: Some(libc_calloc),
+            free_memory: Some(libc_free),
+            step_finished: None,
+            component_environment: &*environment as *const ShimEnvironment as Environment,
+        });
+        Callbacks { log, environment, functions }
+    }
+
+    pub fn environment(&self) -> Environment {
+        &*self.environment as *const ShimEnvironment as Environment
+    }
+}
+
+unsafe extern "C" fn libc_calloc(n: usize, size: usize) -> *mut c_void {
+    libc::calloc(n, size)
+}
+
+unsafe extern "C" fn libc_free(p: *mut c_void) {
+    libc::free(p)
+}
+
+/// One instantiated FMU.
+pub struct Instance {
+    pub binary: Arc<Binary>,
+    pub component: Component,
+    pub name: String,
+    pub callbacks: Callbacks,
+}
+
+// An FMI instance may be used from one thread at a time; `&mut self` enforces that.
+unsafe impl Send for Instance {}
+
+impl Instance {
+    pub fn instantiate(
+        binary: Arc<Binary>,
+        name: &str,
+        guid: &str,
+        resource_uri: Option<&str>,
+        logging_on: bool,
+        echo: bool,
+    ) -> Result<Instance> {
+        let callbacks = Callbacks::new(echo);
+        let c_name = CString::new(name).map_err(|_| Error::new("instance names cannot contain NUL"))?;
+        let c_guid = CString::new(guid).map_err(|_| Error::new("a GUID cannot contain NUL"))?;
+        let c_uri = resource_uri.map(|u| CString::new(u).unwrap_or_default());
+        trace::calling("fmi2Instantiate");
+        let component = unsafe {
+            (binary.functions.fmi2Instantiate)(
+                c_name.as_ptr(),
+                1, // fmi2CoSimulation
+                c_guid.as_ptr(),
+                c_uri.as_ref().map_or(ptr::null(), |u| u.as_ptr()),
+                &*callbacks.functions,
+                0,
+                logging_on as c_int,
+            )
+        };
+        if component.is_null() {
+            return Err(Error::new(format!(
+                "{name}: fmi2Instantiate returned NULL{}",
+                match callbacks.log.since(0) {
+                    m if m.is_empty() => String::new(),
+                    m => format!(": {}", m.join("; ")),
+                }
+            )));
+        }
+        Ok(Instance { binary, component, name: name.to_string(), callbacks })
+    }
+
+    pub fn log(&self) -> &Log {
+        &self.callbacks.log
+    }
+
+    /// Checks a status: OK and Warning pass, anything else is an error with the
+    /// messages the call logged.
+    fn check(&self, function: &'static str, mark: usize, code: c_int) -> Result<Status> {
+        match Status::from_code(code) {
+            Some(s @ (Status::Ok | Status::Warning)) => Ok(s),
+            status => Err(Error {
+                message: format!("{function} returned {}", Status::describe(code)),
+                call: Some(Call {
+                    instance: self.name.clone(),
+                    function,
+                    status,
+                    code,
+                    logged: self.log().since(mark),
+                }),
+                time: None,
+                location: None,
+            }),
+        }
+    }
+
+    /// Makes one FMI call: the tracer hears its name first, then the status is
+    /// checked against what the call logged.
+    fn call(&self, function: &'static str, f: impl FnOnce() -> c_int) -> Result<Status> {
+        trace::calling(function);
+        let mark = self.log().len();
+        let code = f();
+        self.check(function, mark, code)
+    }
+
+    /// A call whose status the caller judges itself (a probe of what an FMU refuses):
+    /// traced like every other, its raw code returned.
+    pub fn call_raw(&self, function: &'static str, f: impl FnOnce(&Functions, Component) -> c_int) -> c_int {
+        trace::calling(function);
+        f(&self.binary.functions, self.component)
+    }
+
+    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<()> {
+        let f = self.binary.functions.fmi2SetupExperiment;
+        self.call("fmi2SetupExperiment", || unsafe {
+            f(
+                self.component,
+                tolerance.is_some() as c_int,
+                tolerance.unwrap_or(0.0),
+                start,
+                stop.is_some() as c_int,
+                stop.unwrap_or(0.0),
+            )
+        })
+        .map(drop)
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Result<()> {
+        let f = self.binary.functions.fmi2EnterInitializationMode;
+        self.call("fmi2EnterInitializationMode", || unsafe { f(self.component) }).map(drop)
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Result<()> {
+        let f = self.binary.functions.fmi2ExitInitializationMode;
+        self.call("fmi2ExitInitializationMode", || unsafe { f(self.component) }).map(drop)
+    }
+
+    pub fn terminate(&mut self) -> Result<()> {
+        let f = self.binary.functions.fmi2Terminate;
+        self.call("fmi2Terminate", || unsafe { f(self.component) }).map(drop)
+    }
+
+    pub fn reset(&mut self) -> Result<()> {
+        let f = self.binary.functions.fmi2Reset;
+        self.call("fmi2Reset", || unsafe { f(self.component) }).map(drop)
+    }
+
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<Status> {
+        let f = self.binary.functions.fmi2DoStep;
+        self.call("fmi2DoStep", || unsafe { f(self.component, t, h, 1) })
+    }
+
+    pub fn get_real(&mut self, vr: &[ValueReference], out: &mut [f64]) -> Result<()> {
+        assert_eq!(vr.len(), out.len());
+        let f = self.binary.functions.fmi2GetReal;
+        self.call("fmi2GetReal", || unsafe { f(self.component, vr.as_ptr(), vr.len(), out.as_mut_ptr()) }).map(drop)
+    }
+
+    pub fn set_real(&mut self, vr: &[ValueReference], values: &[f64]) -> Result<()> {
+        assert_eq!(vr.len(), values.len());
+        let f = self.binary.functions.fmi2SetReal;
+        self.call("fmi2SetReal", || unsafe { f(self.component, vr.as_ptr(), vr.len(), values.as_ptr()) }).map(drop)
+    }
+
+    pub fn get_integer(&mut self, vr: &[ValueReference], out: &mut [i32]) -> Result<()> {
+        assert_eq!(vr.len(), out.len());
+        let f = self.binary.functions.fmi2GetInteger;
+        self.call("fmi2GetInteger", || unsafe { f(self.component, vr.as_ptr(), vr.len(), out.as_mut_ptr()) }).map(drop)
+    }
+
+    pub fn set_integer(&mut self, vr: &[ValueReference], values: &[i32]) -> Result<()> {
+        assert_eq!(vr.len(), values.len());
+        let f = self.binary.functions.fmi2SetInteger;
+        self.call("fmi2SetInteger", || unsafe { f(self.component, vr.as_ptr(), vr.len(), values.as_ptr()) }).map(drop)
+    }
+
+    pub fn get_boolean(&mut self, vr: &[ValueReference], out: &mut [bool]) -> Result<()> {
+        assert_eq!(vr.len(), out.len());
+        let mut raw = vec![0; vr.len()];
+        let f = self.binary.functions.fmi2GetBoolean;
+        self.call("fmi2GetBoolean", || unsafe { f(self.component, vr.as_ptr(), vr.len(), raw.as_mut_ptr()) })?;
+        out.iter_mut().zip(raw).for_each(|(o, r)| *o = r != 0);
+        Ok(())
+    }
+
+    pub fn set_boolean(&mut self, vr: &[ValueReference], values: &[bool]) -> Result<()> {
+        assert_eq!(vr.len(), values.len());
+        let raw: Vec<c_int> = values.iter().map(|&b| b as c_int).collect();
+        let f = self.binary.functions.fmi2SetBoolean;
+        self.call("fmi2SetBoolean", || unsafe { f(self.component, vr.as_ptr(), vr.len(), raw.as_ptr()) }).map(drop)
+    }
+
+    pub fn get_string(&mut self, vr: &[ValueReference]) -> Result<Vec<String>> {
+        let mut raw = vec![ptr::null(); vr.len()];
+        let f = self.binary.functions.fmi2GetString;
+        self.call("fmi2GetString", || unsafe { f(self.component, vr.as_ptr(), vr.len(), raw.as_mut_ptr()) })?;
+        Ok(raw
+            .into_iter()
+            .map(
+                |p| {
+                    if p.is_null() {
+                        String::new()
+                    } else {
+                        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+                    }
+                },
+            )
+            .collect())
+    }
+
+    pub fn set_string(&mut self, vr: &[ValueReference], values: &[&str]) -> Result<()> {
+        assert_eq!(vr.len(), values.len());
+        let owned: Vec<CString> = values
+            .iter()
+            .map(|s| CString::new(*s).map_err(|_| Error::new(format!("{}: a string value contains NUL", self.name))))
+            .collect::<Result<_>>()?;
+        let raw: Vec<*const c_char> = owned.iter().map(|s| s.as_ptr()).collect();
+        let f = self.binary.functions.fmi2SetString;
+        self.call("fmi2SetString", || unsafe { f(self.component, vr.as_ptr(), vr.len(), raw.as_ptr()) }).map(drop)
+    }
+
+    pub fn get_state(&mut self) -> Result<FmuState> {
+        let mut state: FmuState = ptr::null_mut();
+        let f = self.binary.functions.fmi2GetFMUstate;
+        self.call("fmi2GetFMUstate", || unsafe { f(self.component, &mut state) })?;
+        Ok(state)
+    }
+
+    pub fn set_state(&mut self, state: FmuState) -> Result<()> {
+        let f = self.binary.functions.fmi2SetFMUstate;
+        self.call("fmi2SetFMUstate", || unsafe { f(self.component, state) }).map(drop)
+    }
+
+    pub fn free_state(&mut self, mut state: FmuState) -> Result<()> {
+        let f = self.binary.functions.fmi2FreeFMUstate;
+        self.call("fmi2FreeFMUstate", || unsafe { f(self.component, &mut state) }).map(drop)
+    }
+
+    pub fn serialize_state(&mut self, state: FmuState) -> Result<Vec<u8>> {
+        let mut size = 0usize;
+        let f = self.binary.functions.fmi2SerializedFMUstateSize;
+        self.call("fmi2SerializedFMUstateSize", || unsafe { f(self.component, state, &mut size) })?;
+        let mut bytes = vec![0u8; size];
+        let f = self.binary.functions.fmi2SerializeFMUstate;
+        self.call("fmi2SerializeFMUstate", || unsafe {
+            f(self.component, state, bytes.as_mut_ptr() as *mut c_char, size)
+        })?;
+        Ok(bytes)
+    }
+
+    pub fn deserialize_state(&mut self, bytes: &[u8]) -> Result<FmuState> {
+        let mut state: FmuState = ptr::null_mut();
+        let f = self.binary.functions.fmi2DeSerializeFMUstate;
+        self.call("fmi2DeSerializeFMUstate", || unsafe {
+            f(self.component, bytes.as_ptr() as *const c_char, bytes.len(), &mut state)
+        })?;
+        Ok(state)
+    }
+}
+
+impl Drop for Instance {
+    fn drop(&mut self) {
+        trace::calling("fmi2FreeInstance");
+        unsafe { (self.binary.functions.fmi2FreeInstance)(self.component) };
+    }
+}

@@ -1,0 +1,119 @@
+//! Importing FMI 2.0 Co-Simulation FMUs, any vendor's: open the archive safely
+//! ([`archive`]), read modelDescription.xml into a typed model and check the
+//! standard's rules ([`description`]), bind the binary with dlopen ([`binary`]) and
+//! call it through a wrapper that turns status codes into errors ([`instance`]).
+
+pub mod archive;
+pub mod binary;
+pub mod description;
+pub mod instance;
+pub mod trace;
+
+use std::fmt;
+
+/// An error as a value with its context: what went wrong, and where known the FMI
+/// call that failed (instance, function, status, what the FMU logged), the
+/// simulation time and the script's file:line. [`Display`](fmt::Display) renders
+/// the message a user reads; a master reacts to the fields (a Discard, a Pending).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Error {
+    /// What went wrong, without the context below.
+    pub message: String,
+    pub call: Option<Call>,
+    /// The communication point the error arose at.
+    pub time: Option<f64>,
+    /// The script's `file:line` that made the failing request.
+    pub location: Option<String>,
+}
+
+/// An FMI call that did not return fmi2OK or fmi2Warning.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Call {
+    pub instance: String,
+    pub function: &'static str,
+    /// None: a code outside the standard's enumeration (in `code`).
+    pub status: Option<fmi2::Fmi2Status>,
+    pub code: std::os::raw::c_int,
+    /// The messages the FMU logged during the call.
+    pub logged: Vec<String>,
+}
+
+impl Error {
+    pub fn new(message: impl Into<String>) -> Error {
+        Error { message: message.into(), call: None, time: None, location: None }
+    }
+
+    /// The status of the failed FMI call, if the error is one.
+    pub fn status(&self) -> Option<fmi2::Fmi2Status> {
+        self.call.as_ref().and_then(|c| c.status)
+    }
+
+    /// The same error, noted as arising at communication point `t` (the first time
+    /// noted is kept: it is the innermost).
+    pub fn at(mut self, t: f64) -> Error {
+        self.time.get_or_insert(t);
+        self
+    }
+
+    /// The same error, noted as requested from the script at `location`.
+    pub fn from_script(mut self, location: impl Into<String>) -> Error {
+        self.location.get_or_insert(location.into());
+        self
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some(location) = &self.location {
+            write!(f, "{location}: ")?;
+        }
+        if let Some(call) = &self.call {
+            write!(f, "{}: ", call.instance)?;
+        }
+        f.write_str(&self.message)?;
+        if let Some(call) = self.call.as_ref().filter(|c| !c.logged.is_empty()) {
+            write!(f, ": {}", call.logged.join("; "))?;
+        }
+        if let Some(t) = self.time {
+            write!(f, " (at t = {t})")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for Error {}
+
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// An FMU ready to instantiate: extracted, described, its binary loaded.
+pub struct Fmu {
+    // Fields drop in order: the library is closed before its folder is removed.
+    pub binary: std::sync::Arc<binary::Binary>,
+    pub description: description::ModelDescription,
+    pub archive: archive::Extracted,
+}
+
+impl Fmu {
+    /// Opens an .fmu: extracts it into a private folder (removed when the `Fmu` is
+    /// dropped), parses and checks its modelDescription.xml, loads its linux64 binary.
+    pub fn open(path: &std::path::Path) -> Result<Fmu> {
+        let archive = archive::extract(path)?;
+        let xml_path = archive.root().join("modelDescription.xml");
+        let description = description::ModelDescription::read(&xml_path)
+            .map_err(|e| Error::new(format!("{}: {}", path.display(), e.message)))?;
+        let cs = description
+            .co_simulation
+            .as_ref()
+            .ok_or_else(|| Error::new(format!("{}: the FMU does not implement Co-Simulation", path.display())))?;
+        let library = archive.root().join(format!("binaries/linux64/{}.so", cs.model_identifier));
+        if !library.is_file() {
+            return Err(Error::new(format!(
+                "{}: binaries/linux64/{}.so is missing (the FMU has no binary for this platform)",
+                path.display(),
+                cs.model_identifier
+            )));
+        }
+        let binary = std::sync::Arc::new(binary::Binary::load(&library)?);
+        Ok(Fmu { binary, description, archive })
+    }
+}

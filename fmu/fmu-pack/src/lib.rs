@@ -1,0 +1,40 @@
+//! Packs an FMU archive as FMI 2.0 §2.3 lays it out. The release build (xtask) and
+//! the tests that pack freshly built libraries both use it, so what the tests load
+//! is packed exactly as what ships.
+
+use std::io::Write;
+use std::path::Path;
+
+/// What goes into one archive.
+pub struct Contents<'a> {
+    pub model_identifier: &'a str,
+    pub model_description: &'a str,
+    /// The linux64 shared library, stored as binaries/linux64/<modelIdentifier>.so.
+    pub binary: &'a [u8],
+    /// documentation/index.html.
+    pub documentation: &'a str,
+}
+
+/// Writes the archive aside and renames it into place, so a failed pack never
+/// leaves half a file. Entries carry a fixed date, so the same contents give the
+/// same bytes.
+pub fn write_fmu(path: &Path, contents: &Contents) -> Result<(), String> {
+    let partial = path.with_extension("fmu.partial");
+    let file = std::fs::File::create(&partial).map_err(|e| format!("{}: {e}", partial.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .unix_permissions(0o644)
+        .last_modified_time(zip::DateTime::default());
+    let entries: [(String, &[u8]); 3] = [
+        ("modelDescription.xml".into(), contents.model_description.as_bytes()),
+        (format!("binaries/linux64/{}.so", contents.model_identifier), contents.binary),
+        ("documentation/index.html".into(), contents.documentation.as_bytes()),
+    ];
+    for (name, bytes) in entries {
+        zip.start_file(name.as_str(), options).map_err(|e| format!("{name}: {e}"))?;
+        zip.write_all(bytes).map_err(|e| format!("{name}: {e}"))?;
+    }
+    zip.finish().map_err(|e| format!("{}: {e}", partial.display()))?;
+    std::fs::rename(&partial, path).map_err(|e| format!("{}: {e}", path.display()))
+}

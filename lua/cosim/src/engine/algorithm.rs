@@ -1,0 +1,322 @@
+//! The stepping algorithm: the evaluation order from the connections and the FMUs'
+//! ModelStructure, the batched calls that carry values along the connections at a
+//! communication point (Gauss–Seidel, or Jacobi with one step of delay), and the
+//! communication points themselves. Free functions and plain data over units and
+//! connections, so execution, observers and manipulators do not import each other.
+
+use super::manipulator::Changes;
+use super::unit::{read_number, set_discrete, Unit, VarRef};
+use fmi2_import::description::{Causality, ModelDescription, Type};
+use fmi2_import::{Error, Result};
+
+/// An output connected to an input.
+pub struct Connection {
+    pub from: VarRef,
+    pub to: VarRef,
+}
+
+/// The communication step: one size, or a function of the communication point t.
+pub enum StepSize {
+    Fixed(f64),
+    Variable(Box<dyn FnMut(f64) -> Result<f64>>),
+}
+
+/// A communication point of a trial: how many steps were taken to reach it, and when.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Point {
+    pub steps_taken: usize,
+    pub time: f64,
+}
+
+/// The grid of a trial: communication points from `start` to `stop`.
+pub struct Grid {
+    pub start: f64,
+    pub stop: f64,
+    pub step: StepSize,
+}
+
+impl Grid {
+    /// The point after `now` and the largest overshoot of a requested time that still
+    /// counts as reaching it; None at stop. Fixed steps: start + i·h (no accumulated
+    /// drift), the last exactly stop. Variable steps: t + h(t), clipped to stop.
+    pub fn next(&mut self, now: Point) -> Result<Option<(f64, f64)>> {
+        if now.time >= self.stop {
+            return Ok(None);
+        }
+        let (next, h) = match &mut self.step {
+            StepSize::Fixed(h) => {
+                let steps = ((self.stop - self.start) / *h).round() as usize;
+                let next =
+                    if now.steps_taken + 1 >= steps { self.stop } else { self.start + (now.steps_taken + 1) as f64 * *h };
+                (next, *h)
+            }
+            StepSize::Variable(step) => {
+                let h = step(now.time)?;
+                if !(h.is_finite() && h > 0.0) {
+                    return Err(Error::new(format!("the step function gave h = {h} at t = {}", now.time)));
+                }
+                // Do not leave a sliver before stop.
+                let next = if now.time + h >= self.stop - 1e-9 * h { self.stop } else { now.time + h };
+                (next, h)
+            }
+        };
+        Ok(Some((next, 1e-9 * h)))
+    }
+}
+
+/// Whether output `v` of its unit depends directly on one of the unit's inputs
+/// (ModelStructure/Outputs; a missing `dependencies` attribute means it may).
+pub fn feeds_through(md: &ModelDescription, v: &VarRef) -> bool {
+    let Some(u) = md.outputs.iter().find(|u| u.index == v.index + 1) else { return true };
+    match &u.dependencies {
+        None => md.variables.iter().any(|w| w.causality == Causality::Input),
+        Some(deps) => deps.iter().any(|&d| md.variables[d - 1].causality == Causality::Input),
+    }
+}
+
+/// Units in an order where every unit comes after the units whose feedthrough
+/// outputs it reads; an algebraic loop is an error naming its connections. Jacobi
+/// stepping reads every output before any input is set, so any order serves.
+pub fn evaluation_order(units: &[Box<dyn Unit>], connections: &[Connection], jacobi: bool) -> Result<Vec<usize>> {
+    let n = units.len();
+    let edges: Vec<&Connection> = if jacobi {
+        Vec::new()
+    } else {
+        connections.iter().filter(|c| feeds_through(units[c.from.unit].description(), &c.from)).collect()
+    };
+    let mut indegree = vec![0usize; n];
+    for c in &edges {
+        indegree[c.to.unit] += 1;
+    }
+    let mut ready: Vec<usize> = (0..n).filter(|&u| indegree[u] == 0).rev().collect();
+    let mut order = Vec::with_capacity(n);
+    while let Some(u) = ready.pop() {
+        order.push(u);
+        for c in edges.iter().filter(|c| c.from.unit == u) {
+            indegree[c.to.unit] -= 1;
+            if indegree[c.to.unit] == 0 {
+                ready.push(c.to.unit);
+            }
+        }
+    }
+    if order.len() < n {
+        let looped: Vec<String> = edges
+            .iter()
+            .filter(|c| indegree[c.from.unit] > 0 && indegree[c.to.unit] > 0)
+            .map(|c| format!("{} -> {}", c.from.name, c.to.name))
+            .collect();
+        return Err(Error::new(format!(
+            "algebraic loop through direct feedthrough: {}; break it, or use Jacobi stepping",
+            looped.join(", ")
+        )));
+    }
+    Ok(order)
+}
+
+/// Values gathered from one source unit with one call: its value references, and
+/// where each value goes (a slot of the consumer's input batch, or a column).
+#[derive(Default)]
+pub struct Gather {
+    pub unit: usize,
+    pub vrs: Vec<u32>,
+    pub slots: Vec<usize>,
+    /// For Jacobi stepping: the connection each value belongs to.
+    connections: Vec<usize>,
+}
+
+impl Gather {
+    /// Groups Real variables by unit, one gather per unit, in first-seen order; each
+    /// variable's slot is its position in `variables`.
+    pub fn by_unit<'a>(variables: impl Iterator<Item = (usize, &'a VarRef)>) -> Vec<Gather> {
+        let mut gathers: Vec<Gather> = Vec::new();
+        for (slot, v) in variables {
+            let group = match gathers.iter().position(|g| g.unit == v.unit) {
+                Some(g) => g,
+                None => {
+                    gathers.push(Gather { unit: v.unit, ..Gather::default() });
+                    gathers.len() - 1
+                }
+            };
+            gathers[group].vrs.push(v.vr);
+            gathers[group].slots.push(slot);
+        }
+        gathers
+    }
+}
+
+/// A manipulator's target, by manipulator and position in its targets.
+#[derive(Clone, Copy)]
+struct Target {
+    manipulator: usize,
+    index: usize,
+}
+
+/// One unit's inputs at a communication point: gathered from its sources and the
+/// manipulators' changes, then set with one call.
+#[derive(Default)]
+struct UnitPlan {
+    unit: usize,
+    sources: Vec<Gather>,
+    /// Manipulated Real inputs and their slots in the batch.
+    manipulated: Vec<(Target, usize)>,
+    /// Integer and Boolean connections and manipulated inputs, set one by one.
+    discrete: Vec<usize>,
+    discrete_manipulated: Vec<(Target, VarRef)>,
+    set_vrs: Vec<u32>,
+    values: Vec<f64>,
+}
+
+/// The batched calls of one communication point, worked out once per trial.
+pub struct Plan {
+    units: Vec<UnitPlan>,
+    jacobi: bool,
+    buffer: Vec<f64>,
+    snapshot: Vec<f64>,
+    /// For the slow path, when a manipulator leaves some of its Real targets alone.
+    partial_vrs: Vec<u32>,
+    partial_values: Vec<f64>,
+}
+
+impl Plan {
+    /// `targets[m]`: the variables manipulator m may change.
+    pub fn new(order: &[usize], connections: &[Connection], targets: &[&[VarRef]], jacobi: bool) -> Plan {
+        let mut units = Vec::new();
+        for &unit in order {
+            let mut p = UnitPlan { unit, ..UnitPlan::default() };
+            for (k, c) in connections.iter().enumerate().filter(|(_, c)| c.to.unit == unit) {
+                if c.from.ty != Type::Real {
+                    p.discrete.push(k);
+                    continue;
+                }
+                let group = match p.sources.iter().position(|g| g.unit == c.from.unit) {
+                    Some(g) => g,
+                    None => {
+                        p.sources.push(Gather { unit: c.from.unit, ..Gather::default() });
+                        p.sources.len() - 1
+                    }
+                };
+                let g = &mut p.sources[group];
+                g.vrs.push(c.from.vr);
+                g.slots.push(p.set_vrs.len());
+                g.connections.push(k);
+                p.set_vrs.push(c.to.vr);
+            }
+            for (manipulator, variables) in targets.iter().enumerate() {
+                for (index, v) in variables.iter().enumerate().filter(|(_, v)| v.unit == unit) {
+                    let target = Target { manipulator, index };
+                    if v.ty == Type::Real {
+                        p.manipulated.push((target, p.set_vrs.len()));
+                        p.set_vrs.push(v.vr);
+                    } else {
+                        p.discrete_manipulated.push((target, v.clone()));
+                    }
+                }
+            }
+            p.values = vec![0.0; p.set_vrs.len()];
+            units.push(p);
+        }
+        Plan {
+            units,
+            jacobi,
+            buffer: Vec::new(),
+            snapshot: vec![0.0; connections.len()],
+            partial_vrs: Vec::new(),
+            partial_values: Vec::new(),
+        }
+    }
+
+    /// Sets every unit's inputs for time t, unit by unit in the plan's order, so a
+    /// unit's feedthrough outputs are read only after its own inputs are set. One
+    /// fmi2GetReal per source unit and one fmi2SetReal per unit.
+    pub fn propagate(
+        &mut self,
+        units: &mut [Box<dyn Unit>],
+        connections: &[Connection],
+        changes: &[Changes],
+        t: f64,
+    ) -> Result<()> {
+        if self.jacobi {
+            // Every source value before any input is set.
+            for p in &self.units {
+                for &k in &p.discrete {
+                    self.snapshot[k] = read_number(&mut *units[connections[k].from.unit], &connections[k].from)?;
+                }
+                for g in &p.sources {
+                    self.buffer.resize(g.vrs.len(), 0.0);
+                    units[g.unit].get_real(&g.vrs, &mut self.buffer)?;
+                    for (&k, &x) in g.connections.iter().zip(&self.buffer) {
+                        self.snapshot[k] = x;
+                    }
+                }
+            }
+        }
+        for p in &mut self.units {
+            for g in &p.sources {
+                if self.jacobi {
+                    for (&slot, &k) in g.slots.iter().zip(&g.connections) {
+                        p.values[slot] = self.snapshot[k];
+                    }
+                } else {
+                    self.buffer.resize(g.vrs.len(), 0.0);
+                    units[g.unit].get_real(&g.vrs, &mut self.buffer)?;
+                    for (&slot, &x) in g.slots.iter().zip(&self.buffer) {
+                        p.values[slot] = x;
+                    }
+                }
+            }
+            let mut all_changed = true;
+            for &(target, slot) in &p.manipulated {
+                match changes[target.manipulator].get(target.index) {
+                    Some(x) => p.values[slot] = x,
+                    None => all_changed = false,
+                }
+            }
+            let unit = &mut *units[p.unit];
+            if all_changed {
+                if !p.set_vrs.is_empty() {
+                    unit.set_real(&p.set_vrs, &p.values)?;
+                }
+            } else {
+                // Only what a manipulator changed: an input it leaves alone keeps its value.
+                let untouched: Vec<usize> = p
+                    .manipulated
+                    .iter()
+                    .filter(|(target, _)| changes[target.manipulator].get(target.index).is_none())
+                    .map(|&(_, slot)| slot)
+                    .collect();
+                self.partial_vrs.clear();
+                self.partial_values.clear();
+                for (slot, (&vr, &x)) in p.set_vrs.iter().zip(&p.values).enumerate() {
+                    if !untouched.contains(&slot) {
+                        self.partial_vrs.push(vr);
+                        self.partial_values.push(x);
+                    }
+                }
+                if !self.partial_vrs.is_empty() {
+                    unit.set_real(&self.partial_vrs, &self.partial_values)?;
+                }
+            }
+            for &k in &p.discrete {
+                let c = &connections[k];
+                let value = if self.jacobi { self.snapshot[k] } else { read_number(&mut *units[c.from.unit], &c.from)? };
+                set_discrete(&mut *units[c.to.unit], &c.to, value)?;
+            }
+            for (target, to) in &p.discrete_manipulated {
+                let Some(value) = changes[target.manipulator].get(target.index) else { continue };
+                // A signal gives any number; an Integer or Boolean input takes only its own
+                // values, never a silently rounded one.
+                let in_range = match to.ty {
+                    Type::Boolean => value == 0.0 || value == 1.0,
+                    _ => value.fract() == 0.0 && value.abs() <= i32::MAX as f64,
+                };
+                if !in_range {
+                    let wanted =
+                        if to.ty == Type::Boolean { "a boolean (true, false, 1 or 0)" } else { "a whole number" };
+                    return Err(Error::new(format!("input {} at t = {t} is {value}, not {wanted}", to.name)));
+                }
+                set_discrete(&mut *units[to.unit], to, value)?;
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,209 @@
+//! The trial lifecycle: instantiate or reset every unit, apply the script's
+//! settings, initialize, step, terminate; save and restore states within a trial.
+//! Each communication point is three moves, as in libcosim's `execution::step`:
+//! the manipulators change values, the algorithm sets every input, the observers
+//! look.
+
+use super::algorithm::{evaluation_order, Plan, Point, StepSize};
+use super::manipulator::{Changes, Manipulator};
+use super::observer::Observer;
+use super::trial::Trial;
+use super::unit::{self, StateHandle, VarRef};
+use super::System;
+use fmi2_import::{Error, Result};
+use std::sync::Arc;
+
+/// A trial in progress.
+pub(super) struct Running {
+    plan: Plan,
+    order: Vec<usize>,
+    changes: Vec<Changes>,
+    now: Point,
+}
+
+/// Every unit's saved state, with the point it was taken at.
+pub(super) struct Saved {
+    states: Vec<StateHandle>,
+    at: Point,
+}
+
+impl System {
+    fn manipulators(&mut self) -> impl Iterator<Item = &mut (dyn Manipulator + 'static)> + '_ {
+        std::iter::once(&mut self.inputs as &mut (dyn Manipulator + 'static)).chain(self.manipulators.iter_mut().map(|m| &mut **m))
+    }
+
+    fn observers(&mut self) -> impl Iterator<Item = &mut (dyn Observer + 'static)> + '_ {
+        std::iter::once(&mut self.recorder as &mut (dyn Observer + 'static)).chain(self.observers.iter_mut().map(|o| &mut **o))
+    }
+
+    /// The variables each manipulator may change, in the order of [`Self::manipulators`].
+    fn targets(&self) -> Vec<&[VarRef]> {
+        std::iter::once(self.inputs.targets()).chain(self.manipulators.iter().map(|m| m.targets())).collect()
+    }
+
+    /// Runs one trial from start to stop and keeps its results. Every instance is
+    /// terminated at the end (so an FMU that persists at terminate, like a learning
+    /// controller, writes); after an error the instances are reset instead, and the
+    /// failed trial writes nothing.
+    pub fn run_trial(&mut self) -> Result<Arc<Trial>> {
+        self.initialize()?;
+        self.step_until(self.grid.stop)?;
+        self.finish()
+    }
+
+    /// Starts a trial: instantiates or resets every unit, applies the script's values,
+    /// initializes, and tells the observers (the recorder takes the first row).
+    pub fn initialize(&mut self) -> Result<()> {
+        if self.running.is_some() {
+            return Err(Error::new("a trial is running already: finish it first"));
+        }
+        if matches!(self.grid.step, StepSize::Variable(_)) {
+            let fixed_only = self.units.iter().find(|u| {
+                !u.description().co_simulation.as_ref().is_some_and(|cs| cs.can_handle_variable_communication_step_size)
+            });
+            if let Some(u) = fixed_only {
+                return Err(Error::new(format!(
+                    "'{}' cannot handle variable communication steps (canHandleVariableCommunicationStepSize is false)",
+                    u.name()
+                )));
+            }
+        }
+        let order = evaluation_order(&self.units, &self.connections, self.jacobi)?;
+        let targets = self.targets();
+        let plan = Plan::new(&order, &self.connections, &targets, self.jacobi);
+        let changes = targets.iter().map(|t| Changes::new(t.len())).collect();
+        let start = Point { steps_taken: 0, time: self.grid.start };
+        let mut run = Running { plan, order, changes, now: start };
+        let outcome = (|| -> Result<()> {
+            self.prepare()?;
+            self.set_inputs(&mut run, start.time)?;
+            for &u in &run.order {
+                self.units[u].exit_initialization()?;
+            }
+            self.set_inputs(&mut run, start.time)?;
+            let units = &mut self.units;
+            self.recorder.trial_started(units, start)?;
+            for o in &mut self.observers {
+                o.trial_started(units, start)?;
+            }
+            Ok(())
+        })();
+        match outcome {
+            Ok(()) => {
+                self.running = Some(run);
+                Ok(())
+            }
+            Err(e) => Err(self.abort(e.at(start.time))),
+        }
+    }
+
+    /// Instantiates (first trial) or resets each unit, applies the script's settings
+    /// and enters initialization.
+    fn prepare(&mut self) -> Result<()> {
+        for (k, u) in self.units.iter_mut().enumerate() {
+            u.prepare()?;
+            for (v, value) in self.settings.iter().filter(|(v, _)| v.unit == k) {
+                unit::set_value(&mut **u, v, value)?;
+            }
+        }
+        let (start, stop) = (self.grid.start, self.grid.stop);
+        self.units.iter_mut().try_for_each(|u| u.setup(start, stop))
+    }
+
+    /// The values at communication point t: the manipulators' changes, then every
+    /// input along the connections.
+    fn set_inputs(&mut self, run: &mut Running, t: f64) -> Result<()> {
+        for (m, changes) in self.manipulators().zip(&mut run.changes) {
+            changes.clear();
+            m.apply(t, changes)?;
+        }
+        run.plan.propagate(&mut self.units, &self.connections, &run.changes, t)
+    }
+
+    /// Time of the running trial, if one runs.
+    pub fn time(&self) -> Option<f64> {
+        self.running.as_ref().map(|r| r.now.time)
+    }
+
+    /// Steps the running trial up to time `t` (at most to stop).
+    pub fn step_until(&mut self, t: f64) -> Result<()> {
+        let mut run = self.running.take().ok_or_else(|| Error::new("no trial is running: initialize first"))?;
+        let outcome = (|| -> Result<()> {
+            while let Some((next, tolerance)) = self.grid.next(run.now)? {
+                if next > t + tolerance {
+                    break;
+                }
+                let now = run.now.time;
+                for &u in &run.order {
+                    self.units[u].do_step(now, next - now).map_err(|e| e.at(now))?;
+                }
+                self.set_inputs(&mut run, next).map_err(|e| e.at(next))?;
+                run.now = Point { steps_taken: run.now.steps_taken + 1, time: next };
+                let last = next >= self.grid.stop;
+                let units = &mut self.units;
+                self.recorder.observe(units, run.now, last)?;
+                for o in &mut self.observers {
+                    o.observe(units, run.now, last)?;
+                }
+            }
+            Ok(())
+        })();
+        match outcome {
+            Ok(()) => {
+                self.running = Some(run);
+                Ok(())
+            }
+            Err(e) => Err(self.abort(e)),
+        }
+    }
+
+    /// Ends the running trial (wherever it stands): terminates every instance and keeps
+    /// the results.
+    pub fn finish(&mut self) -> Result<Arc<Trial>> {
+        let run = self.running.take().ok_or_else(|| Error::new("no trial is running"))?;
+        for k in 0..self.units.len() {
+            if let Err(e) = self.units[k].terminate() {
+                return Err(self.abort(e.at(run.now.time)));
+            }
+        }
+        self.observers().for_each(|o| o.trial_ended());
+        let trial = Arc::new(self.recorder.take());
+        self.trials.push(Arc::clone(&trial));
+        Ok(trial)
+    }
+
+    /// After an error: resets every instance so the system can run again, and drops
+    /// the trial in progress.
+    fn abort(&mut self, e: Error) -> Error {
+        self.running = None;
+        for u in &mut self.units {
+            let _ = u.reset();
+        }
+        self.observers().for_each(|o| o.trial_ended());
+        e
+    }
+
+    /// Saves every unit's state and the trial's point; returns a handle.
+    pub fn save_state(&mut self) -> Result<usize> {
+        let at = self.running.as_ref().ok_or_else(|| Error::new("save_state needs a running trial"))?.now;
+        let states = self.units.iter_mut().map(|u| u.save_state()).collect::<Result<Vec<_>>>()?;
+        self.saved.push(Saved { states, at });
+        Ok(self.saved.len() - 1)
+    }
+
+    /// Returns the running trial to a saved state: every unit's state, the point, and
+    /// what the observers hold (the recorded rows up to then).
+    pub fn restore_state(&mut self, handle: usize) -> Result<()> {
+        let saved = self.saved.get(handle).ok_or_else(|| Error::new(format!("no saved state {handle}")))?;
+        if self.running.is_none() {
+            return Err(Error::new("restore_state needs a running trial"));
+        }
+        for (u, &state) in self.units.iter_mut().zip(&saved.states) {
+            u.restore_state(state)?;
+        }
+        let at = saved.at;
+        self.running.as_mut().expect("checked above").now = at;
+        self.observers().for_each(|o| o.restored(at));
+        Ok(())
+    }
+}

@@ -1,0 +1,132 @@
+//! Observers are told of every communication point of a trial (and of its start,
+//! a return to a saved point and its end). The trial [`Recorder`] and the terminal
+//! [`Progress`] bar are two; a streaming or Parquet recorder would be a third,
+//! without touching the stepping loop.
+
+use super::algorithm::{Gather, Point};
+use super::trial::Trial;
+use super::unit::{read_number, Unit, VarRef};
+use fmi2_import::Result;
+
+pub trait Observer {
+    /// After initialization: the values at the start point are set.
+    fn trial_started(&mut self, _units: &mut [Box<dyn Unit>], _at: Point) -> Result<()> {
+        Ok(())
+    }
+    /// After the values at a communication point were set; `last` at stop.
+    fn observe(&mut self, units: &mut [Box<dyn Unit>], at: Point, last: bool) -> Result<()>;
+    /// The trial went back to a saved point.
+    fn restored(&mut self, _at: Point) {}
+    /// The trial ended (finished or aborted).
+    fn trial_ended(&mut self) {}
+}
+
+/// Records the chosen variables at every `decimation`-th point (and at stop) into a
+/// [`Trial`]; Real variables of one unit are read with one call.
+pub struct Recorder {
+    pub variables: Vec<VarRef>,
+    pub decimation: usize,
+    gathers: Vec<Gather>,
+    buffer: Vec<f64>,
+    trial: Trial,
+}
+
+impl Recorder {
+    pub fn new() -> Recorder {
+        Recorder { variables: Vec::new(), decimation: 1, gathers: Vec::new(), buffer: Vec::new(), trial: Trial::default() }
+    }
+
+    pub fn record(&mut self, v: VarRef) {
+        if !self.variables.contains(&v) {
+            self.variables.push(v);
+        }
+    }
+
+    /// The trial recorded since the last start.
+    pub fn take(&mut self) -> Trial {
+        std::mem::take(&mut self.trial)
+    }
+
+    fn row(&mut self, units: &mut [Box<dyn Unit>], t: f64) -> Result<()> {
+        self.trial.time.push(t);
+        for g in &self.gathers {
+            self.buffer.resize(g.vrs.len(), 0.0);
+            units[g.unit].get_real(&g.vrs, &mut self.buffer)?;
+            for (&k, &x) in g.slots.iter().zip(&self.buffer) {
+                self.trial.columns[k].push(x);
+            }
+        }
+        for (v, column) in self.variables.iter().zip(&mut self.trial.columns) {
+            if v.ty != fmi2_import::description::Type::Real {
+                column.push(read_number(&mut *units[v.unit], v)?);
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Default for Recorder {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Observer for Recorder {
+    fn trial_started(&mut self, units: &mut [Box<dyn Unit>], at: Point) -> Result<()> {
+        let real = self.variables.iter().enumerate().filter(|(_, v)| v.ty == fmi2_import::description::Type::Real);
+        self.gathers = Gather::by_unit(real);
+        self.trial = Trial {
+            names: self.variables.iter().map(|v| v.name.clone()).collect(),
+            time: Vec::new(),
+            columns: vec![Vec::new(); self.variables.len()],
+        };
+        self.row(units, at.time)
+    }
+
+    fn observe(&mut self, units: &mut [Box<dyn Unit>], at: Point, last: bool) -> Result<()> {
+        if at.steps_taken % self.decimation == 0 || last {
+            self.row(units, at.time)?;
+        }
+        Ok(())
+    }
+
+    fn restored(&mut self, at: Point) {
+        let rows = self.trial.time.partition_point(|&t| t <= at.time);
+        self.trial.time.truncate(rows);
+        self.trial.columns.iter_mut().for_each(|c| c.truncate(rows));
+    }
+}
+
+/// A one-line progress bar on the terminal, by simulated time (so variable steps
+/// report truthfully too), redrawn at each percent and cleared at the end.
+pub struct Progress {
+    start: f64,
+    stop: f64,
+    shown: Option<usize>,
+}
+
+impl Progress {
+    pub fn new(start: f64, stop: f64) -> Progress {
+        Progress { start, stop, shown: None }
+    }
+}
+
+impl Observer for Progress {
+    fn observe(&mut self, _units: &mut [Box<dyn Unit>], at: Point, last: bool) -> Result<()> {
+        if last {
+            eprint!("\r{}\r", " ".repeat(34));
+            return Ok(());
+        }
+        let percent = ((((at.time - self.start) / (self.stop - self.start)) * 100.0) as usize).min(100);
+        if self.shown != Some(percent) {
+            self.shown = Some(percent);
+            let filled = percent / 4;
+            eprint!("\r[{}{}] {percent:3}%", "#".repeat(filled), " ".repeat(25 - filled));
+        }
+        Ok(())
+    }
+
+    fn trial_ended(&mut self) {
+        self.shown = None;
+    }
+}

@@ -1,0 +1,219 @@
+//! What the engine drives: a [`Unit`] is one simulator with a modelDescription, stepped
+//! through the FMI 2.0 Co-Simulation calls. [`FmuUnit`] is an imported FMU's instance;
+//! the tests' in-process mock is another, so ordering, Jacobi delay, observers and
+//! manipulators are tested without building FMUs.
+
+use fmi2_import::description::{ModelDescription, Type, Value};
+use fmi2_import::instance::Instance;
+use fmi2_import::{Error, Fmu, Result};
+
+/// A saved state of one unit: an index into the unit's own list of states.
+pub type StateHandle = usize;
+
+/// One simulator, as the engine sees it. Calls come in the standard's order:
+/// `prepare` (instantiate or reset), settings, `setup`, inputs,
+/// `exit_initialization`, then `do_step` and value access, then `terminate`.
+pub trait Unit {
+    fn name(&self) -> &str;
+    fn description(&self) -> &ModelDescription;
+    /// Whether the unit has an instance, i.e. a trial has started once.
+    fn is_instantiated(&self) -> bool;
+    /// The first time: instantiate; afterwards: fmi2Reset.
+    fn prepare(&mut self) -> Result<()>;
+    /// fmi2SetupExperiment and fmi2EnterInitializationMode.
+    fn setup(&mut self, start: f64, stop: f64) -> Result<()>;
+    fn exit_initialization(&mut self) -> Result<()>;
+    fn do_step(&mut self, t: f64, h: f64) -> Result<()>;
+    fn terminate(&mut self) -> Result<()>;
+    /// fmi2Reset after an error, so the system can run again.
+    fn reset(&mut self) -> Result<()>;
+    fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<()>;
+    fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result<()>;
+    fn get_integer(&mut self, vr: &[u32], out: &mut [i32]) -> Result<()>;
+    fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> Result<()>;
+    fn get_boolean(&mut self, vr: &[u32], out: &mut [bool]) -> Result<()>;
+    fn set_boolean(&mut self, vr: &[u32], values: &[bool]) -> Result<()>;
+    fn set_string(&mut self, vr: &[u32], values: &[&str]) -> Result<()>;
+    fn save_state(&mut self) -> Result<StateHandle>;
+    /// Returns to a saved state; the state stays saved (it may be restored again).
+    fn restore_state(&mut self, state: StateHandle) -> Result<()>;
+}
+
+/// A variable of one unit, resolved.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VarRef {
+    pub unit: usize,
+    /// 0-based position in the unit's variable list.
+    pub index: usize,
+    pub vr: u32,
+    pub ty: Type,
+    /// "instance.variable", as the script names it.
+    pub name: String,
+}
+
+/// A value of any type but String, as f64 (Booleans as 0 and 1).
+pub fn read_number(unit: &mut dyn Unit, v: &VarRef) -> Result<f64> {
+    match v.ty {
+        Type::Real => {
+            let mut x = [0.0];
+            unit.get_real(&[v.vr], &mut x)?;
+            Ok(x[0])
+        }
+        Type::Integer | Type::Enumeration => {
+            let mut x = [0];
+            unit.get_integer(&[v.vr], &mut x)?;
+            Ok(x[0] as f64)
+        }
+        Type::Boolean => {
+            let mut x = [false];
+            unit.get_boolean(&[v.vr], &mut x)?;
+            Ok(x[0] as i32 as f64)
+        }
+        Type::String => Err(Error::new(format!("'{}' is a String and cannot be recorded as a number", v.name))),
+    }
+}
+
+/// Sets an Integer or Boolean input from a value carried as a number.
+pub fn set_discrete(unit: &mut dyn Unit, to: &VarRef, value: f64) -> Result<()> {
+    match to.ty {
+        Type::Boolean => unit.set_boolean(&[to.vr], &[value != 0.0]),
+        _ => unit.set_integer(&[to.vr], &[value as i32]),
+    }
+}
+
+/// Sets a parameter or start value of any type.
+pub fn set_value(unit: &mut dyn Unit, v: &VarRef, value: &Value) -> Result<()> {
+    match value {
+        Value::Real(x) => unit.set_real(&[v.vr], &[*x]),
+        Value::Integer(x) => unit.set_integer(&[v.vr], &[*x]),
+        Value::Boolean(x) => unit.set_boolean(&[v.vr], &[*x]),
+        Value::String(x) => unit.set_string(&[v.vr], &[x.as_str()]),
+    }
+}
+
+/// An imported FMU and, once a trial has started, its instance.
+pub struct FmuUnit {
+    // Fields drop in order: the instance goes before its FMU's folder.
+    instance: Option<Instance>,
+    states: Vec<fmi2_import::binary::FmuState>,
+    fmu: Fmu,
+    name: String,
+    /// Print what the FMU logs to stderr.
+    pub echo_log: bool,
+}
+
+impl FmuUnit {
+    pub fn open(name: &str, path: &std::path::Path) -> Result<FmuUnit> {
+        Ok(FmuUnit { instance: None, states: Vec::new(), fmu: Fmu::open(path)?, name: name.to_string(), echo_log: true })
+    }
+
+    fn instance(&mut self) -> &mut Instance {
+        self.instance.as_mut().expect("the engine prepares a unit before any other call")
+    }
+}
+
+impl Unit for FmuUnit {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn description(&self) -> &ModelDescription {
+        &self.fmu.description
+    }
+
+    fn is_instantiated(&self) -> bool {
+        self.instance.is_some()
+    }
+
+    fn prepare(&mut self) -> Result<()> {
+        match &mut self.instance {
+            Some(instance) => instance.reset(),
+            None => {
+                // As fmpy does: FMUs that read their resources need the folder's URI.
+                let resources = format!("file://{}/resources", self.fmu.archive.root().display());
+                let instance = Instance::instantiate(
+                    self.fmu.binary.clone(),
+                    &self.name,
+                    &self.fmu.description.guid,
+                    Some(&resources),
+                    false,
+                    self.echo_log,
+                )?;
+                self.instance = Some(instance);
+                Ok(())
+            }
+        }
+    }
+
+    fn setup(&mut self, start: f64, stop: f64) -> Result<()> {
+        let instance = self.instance();
+        instance.setup_experiment(None, start, Some(stop))?;
+        instance.enter_initialization_mode()
+    }
+
+    fn exit_initialization(&mut self) -> Result<()> {
+        self.instance().exit_initialization_mode()
+    }
+
+    fn do_step(&mut self, t: f64, h: f64) -> Result<()> {
+        self.instance().do_step(t, h).map(drop)
+    }
+
+    fn terminate(&mut self) -> Result<()> {
+        self.instance().terminate()
+    }
+
+    fn reset(&mut self) -> Result<()> {
+        self.instance.as_mut().map_or(Ok(()), Instance::reset)
+    }
+
+    fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<()> {
+        self.instance().get_real(vr, out)
+    }
+
+    fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result<()> {
+        self.instance().set_real(vr, values)
+    }
+
+    fn get_integer(&mut self, vr: &[u32], out: &mut [i32]) -> Result<()> {
+        self.instance().get_integer(vr, out)
+    }
+
+    fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> Result<()> {
+        self.instance().set_integer(vr, values)
+    }
+
+    fn get_boolean(&mut self, vr: &[u32], out: &mut [bool]) -> Result<()> {
+        self.instance().get_boolean(vr, out)
+    }
+
+    fn set_boolean(&mut self, vr: &[u32], values: &[bool]) -> Result<()> {
+        self.instance().set_boolean(vr, values)
+    }
+
+    fn set_string(&mut self, vr: &[u32], values: &[&str]) -> Result<()> {
+        self.instance().set_string(vr, values)
+    }
+
+    fn save_state(&mut self) -> Result<StateHandle> {
+        let state = self.instance().get_state()?;
+        self.states.push(state);
+        Ok(self.states.len() - 1)
+    }
+
+    fn restore_state(&mut self, state: StateHandle) -> Result<()> {
+        let saved = *self.states.get(state).ok_or_else(|| Error::new(format!("{}: no saved state {state}", self.name)))?;
+        self.instance().set_state(saved)
+    }
+}
+
+impl Drop for FmuUnit {
+    /// FMU states belong to their instance: freed before it goes.
+    fn drop(&mut self) {
+        if let Some(instance) = self.instance.as_mut() {
+            for state in self.states.drain(..) {
+                let _ = instance.free_state(state);
+            }
+        }
+    }
+}

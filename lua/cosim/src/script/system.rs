@@ -1,0 +1,152 @@
+//! `cosim.system{...}` and the methods of the system it returns: building it (add,
+//! set, connect, input, record), running trials whole or in pieces, states, and
+//! reading results.
+
+use super::files::Output;
+use super::signals::signal;
+use super::trial::LuaTrial;
+use super::{lua_error, runtime, Context};
+use crate::engine::algorithm::StepSize;
+use crate::engine::observer::Progress;
+use crate::engine::{System, Trial};
+use fmi2_import::description::Value;
+use mlua::{Lua, MultiValue, Table, UserData, UserDataMethods, Value as LuaValue};
+use std::io::IsTerminal;
+use std::path::Path;
+use std::sync::Arc;
+
+struct LuaSystem {
+    system: System,
+    output: Output,
+}
+
+impl LuaSystem {
+    fn trial(&self, trial: Arc<Trial>, number: usize) -> LuaTrial {
+        LuaTrial { trial, number, output: self.output.clone() }
+    }
+}
+
+/// The function `cosim.system`.
+pub fn constructor(lua: &Lua, context: &Context) -> mlua::Result<mlua::Function> {
+    let (output, worker) = (context.output.clone(), context.worker);
+    lua.create_function(move |lua, options: Option<Table>| {
+        let options = match options {
+            Some(table) => table,
+            None => lua.create_table()?,
+        };
+        let number = |key: &str, default: f64| -> mlua::Result<f64> { Ok(options.get::<Option<f64>>(key)?.unwrap_or(default)) };
+        // `step` is a number, or a function of t for variable communication steps.
+        let step = match options.get::<LuaValue>("step")? {
+            LuaValue::Function(f) => {
+                StepSize::Variable(Box::new(move |t| f.call::<f64>(t).map_err(|e| fmi2_import::Error::new(e.to_string()))))
+            }
+            _ => StepSize::Fixed(number("step", 1e-3)?),
+        };
+        let (start, stop) = (number("start", 0.0)?, number("stop", 1.0)?);
+        let mut system = System::new(start, stop, step).map_err(|e| lua_error(lua, e))?;
+        system.jacobi = options.get::<Option<bool>>("jacobi")?.unwrap_or(false);
+        system.recorder.decimation = options.get::<Option<usize>>("decimation")?.unwrap_or(1).max(1);
+        if std::io::stderr().is_terminal() && !worker {
+            system.observers.push(Box::new(Progress::new(start, stop)));
+        }
+        Ok(LuaSystem { system, output: output.clone() })
+    })
+}
+
+fn to_value(v: &LuaValue) -> mlua::Result<Value> {
+    Ok(match v {
+        LuaValue::Boolean(b) => Value::Boolean(*b),
+        LuaValue::Integer(i) => {
+            Value::Integer(i32::try_from(*i).map_err(|_| runtime(format!("{i} does not fit an FMI Integer")))?)
+        }
+        LuaValue::Number(x) => Value::Real(*x),
+        LuaValue::String(s) => Value::String(s.to_str()?.to_string()),
+        other => return Err(runtime(format!("cannot set a {} as an FMI value", other.type_name()))),
+    })
+}
+
+/// Names from either varargs ("a", "b") or one table ({"a", "b"}).
+fn names(args: MultiValue) -> mlua::Result<Vec<String>> {
+    let mut out = Vec::new();
+    for a in args {
+        match a {
+            LuaValue::String(s) => out.push(s.to_str()?.to_string()),
+            LuaValue::Table(t) => {
+                for s in t.sequence_values::<String>() {
+                    out.push(s?);
+                }
+            }
+            other => return Err(runtime(format!("expected variable names, got a {}", other.type_name()))),
+        }
+    }
+    Ok(out)
+}
+
+impl UserData for LuaSystem {
+    fn add_methods<M: UserDataMethods<Self>>(methods: &mut M) {
+        building(methods);
+        running(methods);
+        results(methods);
+    }
+}
+
+/// add, set, connect, input, record.
+fn building<M: UserDataMethods<LuaSystem>>(methods: &mut M) {
+    methods.add_method_mut("add", |lua, this, (name, path): (String, String)| {
+        this.system.add_fmu(&name, Path::new(&path)).map(drop).map_err(|e| lua_error(lua, e))
+    });
+    methods.add_method_mut("set", |lua, this, (target, value): (LuaValue, Option<LuaValue>)| {
+        let mut set = |name: &str, v: &LuaValue| this.system.set(name, to_value(v)?).map_err(|e| lua_error(lua, e));
+        match (target, value) {
+            (LuaValue::String(name), Some(v)) => set(&name.to_str()?, &v),
+            (LuaValue::Table(t), None) => {
+                t.pairs::<String, LuaValue>().try_for_each(|pair| pair.and_then(|(name, v)| set(&name, &v)))
+            }
+            _ => Err(runtime("set(\"instance.variable\", value) or set{[\"instance.variable\"] = value, ...}")),
+        }
+    });
+    methods.add_method_mut("connect", |lua, this, (from, to): (String, String)| {
+        this.system.connect(&from, &to).map_err(|e| lua_error(lua, e))
+    });
+    methods.add_method_mut("input", |lua, this, (to, source): (String, LuaValue)| {
+        let source = signal(lua, source)?;
+        this.system.input(&to, source).map_err(|e| lua_error(lua, e))
+    });
+    methods.add_method_mut("record", |lua, this, args: MultiValue| {
+        names(args)?.iter().try_for_each(|n| this.system.record(n).map_err(|e| lua_error(lua, e)))
+    });
+}
+
+/// run, initialize, step_until, time, finish, save_state, restore_state.
+fn running<M: UserDataMethods<LuaSystem>>(methods: &mut M) {
+    methods.add_method_mut("run", |lua, this, ()| {
+        let trial = this.system.run_trial().map_err(|e| lua_error(lua, e))?;
+        Ok(this.trial(trial, this.system.trials.len()))
+    });
+    methods.add_method_mut("initialize", |lua, this, ()| this.system.initialize().map_err(|e| lua_error(lua, e)));
+    methods.add_method_mut("step_until", |lua, this, t: f64| this.system.step_until(t).map_err(|e| lua_error(lua, e)));
+    methods.add_method("time", |_, this, ()| Ok(this.system.time()));
+    methods.add_method_mut("finish", |lua, this, ()| {
+        let trial = this.system.finish().map_err(|e| lua_error(lua, e))?;
+        Ok(this.trial(trial, this.system.trials.len()))
+    });
+    methods.add_method_mut("save_state", |lua, this, ()| this.system.save_state().map_err(|e| lua_error(lua, e)));
+    methods.add_method_mut("restore_state", |lua, this, handle: usize| {
+        this.system.restore_state(handle).map_err(|e| lua_error(lua, e))
+    });
+}
+
+/// trial, trials, get.
+fn results<M: UserDataMethods<LuaSystem>>(methods: &mut M) {
+    methods.add_method("trial", |_, this, k: usize| {
+        let trial = this.system.trials.get(k.wrapping_sub(1)).ok_or_else(|| {
+            runtime(format!("trial {k} does not exist ({} run so far)", this.system.trials.len()))
+        })?;
+        Ok(this.trial(Arc::clone(trial), k))
+    });
+    methods.add_method("trials", |_, this, ()| Ok(this.system.trials.len()));
+    methods.add_method_mut("get", |lua, this, name: String| {
+        let v = this.system.resolve(&name).map_err(|e| lua_error(lua, e))?;
+        this.system.read(&v).map_err(|e| lua_error(lua, e))
+    });
+}

@@ -1,0 +1,36 @@
+//! A finished trial in Lua: its number, columns, summaries and CSV. The trial is
+//! shared with the system, not copied.
+
+use super::files::Output;
+use super::runtime;
+use crate::engine::{summarize, Trial};
+use mlua::{UserData, UserDataMethods};
+use std::sync::Arc;
+
+pub struct LuaTrial {
+    pub trial: Arc<Trial>,
+    pub number: usize,
+    pub output: Output,
+}
+
+impl LuaTrial {
+    fn column(&self, name: &str) -> mlua::Result<&[f64]> {
+        self.trial.column(name).ok_or_else(|| runtime(format!("'{name}' was not recorded")))
+    }
+}
+
+impl UserData for LuaTrial {
+    fn add_methods<M: UserDataMethods<Self>>(methods: &mut M) {
+        methods.add_method("number", |_, this, ()| Ok(this.number));
+        methods.add_method("column", |lua, this, name: String| lua.create_sequence_from(this.column(&name)?.iter().copied()));
+        methods.add_method("summary", |lua, this, name: String| {
+            let s = summarize(this.column(&name)?);
+            let t = lua.create_table()?;
+            t.set("max_abs", s.max_abs)?;
+            t.set("rms", s.rms)?;
+            t.set("final", s.final_value)?;
+            Ok(t)
+        });
+        methods.add_method("csv", |_, this, path: String| this.output.write(&path, &this.trial.to_csv()));
+    }
+}

@@ -1,0 +1,137 @@
+//! `cosim check` against our two FMUs (they pass everything) and against a small C
+//! FMU with one deliberate fault at a time, each caught by the check meant for it.
+
+use ailc_controller::Controller;
+use testkit::pack_built;
+use rigid_flex_manipulator::Plant;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const FAULTY_XML: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="Faulty" guid="{faulty-0000-0000-0000-000000000001}">
+  <CoSimulation modelIdentifier="Faulty" canHandleVariableCommunicationStepSize="true"/>
+  <LogCategories><Category name="logAll"/></LogCategories>
+  <DefaultExperiment startTime="0" stopTime="1" stepSize="0.01"/>
+  <ModelVariables>
+    <ScalarVariable name="y" valueReference="0" causality="output"><Real/></ScalarVariable>
+    <ScalarVariable name="u" valueReference="1" causality="input"><Real start="0"/></ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs><Unknown index="1" dependencies=""/></Outputs>
+    <InitialUnknowns><Unknown index="1"/></InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
+"#;
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("check-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Compiles the faulty C FMU with the system's C compiler and packs it.
+fn faulty_fmu(dir: &Path) -> PathBuf {
+    let source = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/faulty/faulty.c");
+    let library = dir.join("Faulty.so");
+    let status =
+        Command::new("cc").args(["-shared", "-fPIC", "-O1", "-o"]).arg(&library).arg(&source).status().unwrap();
+    assert!(status.success(), "cc failed");
+    let path = dir.join("Faulty.fmu");
+    let binary = std::fs::read(&library).unwrap();
+    let contents = fmu_pack::Contents {
+        model_identifier: "Faulty",
+        model_description: FAULTY_XML,
+        binary: &binary,
+        documentation: "<p>faulty</p>",
+    };
+    fmu_pack::write_fmu(&path, &contents).unwrap();
+    path
+}
+
+/// (id, outcome) pairs of `cosim check --json` on an FMU, with an optional fault.
+fn check(fmu: &Path, fault: &str) -> (Vec<(String, String)>, bool) {
+    let out = Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .args(["check", "--json"])
+        .arg(fmu)
+        .env("FAULTY_FMU", fault)
+        .env("COSIM_CHECK_TIMEOUT", "3")
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    let mut findings = Vec::new();
+    for item in text.split("{\"id\":").skip(1) {
+        let id = item.split('"').nth(1).unwrap().to_string();
+        let outcome = item.split("\"outcome\":\"").nth(1).unwrap().split('"').next().unwrap().to_string();
+        findings.push((id, outcome));
+    }
+    (findings, out.status.success())
+}
+
+fn outcome<'a>(findings: &'a [(String, String)], id: &str) -> &'a str {
+    findings
+        .iter()
+        .find(|(i, _)| i == id)
+        .map(|(_, o)| o.as_str())
+        .unwrap_or_else(|| panic!("no finding {id}: {findings:?}"))
+}
+
+#[test]
+fn our_fmus_pass_every_check() {
+    let dir = scratch("ours");
+    for fmu in [pack_built::<Plant>("rigid-flex-manipulator", &dir), pack_built::<Controller>("ailc-controller", &dir)]
+    {
+        let (findings, ok) = check(&fmu, "none");
+        assert!(ok && findings.len() >= 20, "{}: {findings:?}", fmu.display());
+        assert!(findings.iter().all(|(_, o)| o == "PASS"), "{}: {findings:?}", fmu.display());
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn each_deliberate_fault_is_caught_by_its_check() {
+    let dir = scratch("faulty");
+    let fmu = faulty_fmu(&dir);
+    let (clean, ok) = check(&fmu, "none");
+    assert!(ok, "the fault-free variant passes: {clean:?}");
+    assert_eq!(outcome(&clean, "fmu_state"), "SKIP");
+    for (fault, caught_by) in [
+        ("crash_in_do_step", "normal_run"),
+        ("hang_in_do_step", "normal_run"),
+        ("leak", "no_leak"),
+        ("broken_reset", "reset"),
+        ("global_state", "independent_instances"),
+        ("accepts_illegal_calls", "calling_sequence"),
+        ("accepts_wrong_guid", "wrong_guid"),
+    ] {
+        let (findings, ok) = check(&fmu, fault);
+        assert!(!ok, "{fault}: exit code must be non-zero");
+        assert_eq!(outcome(&findings, caught_by), "FAIL", "{fault} not caught by {caught_by}: {findings:?}");
+        assert_eq!(outcome(&clean, caught_by), "PASS", "{caught_by} passes without the fault");
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn text_output_ends_with_the_counts_and_junit_is_written() {
+    let dir = scratch("formats");
+    let fmu = faulty_fmu(&dir);
+    let junit = dir.join("report.xml");
+    let out = Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .args(["check", "--junit"])
+        .arg(&junit)
+        .arg(&fmu)
+        .env("FAULTY_FMU", "crash_in_do_step")
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    let last = text.lines().last().unwrap();
+    assert!(last.ends_with("skipped") && last.contains("failed"), "{last}");
+    assert!(
+        text.contains("FAIL normal_run: the FMU killed by signal 11 (SIGSEGV); last FMI call: fmi2DoStep"),
+        "{text}"
+    );
+    let report = std::fs::read_to_string(&junit).unwrap();
+    assert!(report.contains("<testsuite") && report.contains("<failure"));
+    let _ = std::fs::remove_dir_all(dir);
+}

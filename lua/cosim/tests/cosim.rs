@@ -1,0 +1,368 @@
+//! The master end to end: our two FMUs in closed loop against a plain loop of the
+//! same FMI calls, evaluation order, algebraic loops, broken scripts, FMU errors
+//! mid-run and hostile archives.
+
+use ailc_controller::Controller;
+use cosim::script::{run_file, Output};
+use testkit::pack_built;
+use rigid_flex_manipulator::Plant;
+use std::path::{Path, PathBuf};
+
+struct Scratch {
+    dir: PathBuf,
+    plant: PathBuf,
+    ctrl: PathBuf,
+}
+
+impl Scratch {
+    fn new(test: &str) -> Scratch {
+        let dir = std::env::temp_dir().join(format!("cosim-{test}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let plant = pack_built::<Plant>("rigid-flex-manipulator", &dir);
+        let ctrl = pack_built::<Controller>("ailc-controller", &dir);
+        Scratch { dir, plant, ctrl }
+    }
+
+    /// Runs a script (text) with `PLANT` and `CTRL` replaced by the FMU paths.
+    fn run(&self, name: &str, script: &str) -> Result<PathBuf, String> {
+        let path = self.dir.join(name);
+        let text = script
+            .replace("PLANT", &self.plant.display().to_string())
+            .replace("CTRL", &self.ctrl.display().to_string());
+        std::fs::write(&path, text).unwrap();
+        let out = self.dir.join("out");
+        run_file(&path, Output { dir: out.clone() }, &[]).map(|_| out)
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+const H: f64 = 2.5e-4;
+/// What CLOSED_LOOP records.
+const RECORDED: &[&str] = &[
+    "plant.theta1",
+    "plant.theta2",
+    "plant.theta3",
+    "plant.w_tip",
+    "ctrl.tau1",
+    "ctrl.tau2",
+    "ctrl.tau3",
+    "plant.tau_sat1",
+];
+const STOP: f64 = 0.25;
+
+const CLOSED_LOOP: &str = r#"
+local sys = cosim.system{ start = 0, stop = 0.25, step = 2.5e-4 }
+sys:add("plant", "PLANT")
+sys:add("ctrl", "CTRL")
+sys:set{ ["plant.saturation"] = false, ["ctrl.memory_file"] = cosim.output .. "/memory.csv" }
+for i = 1, 3 do
+  sys:connect("plant.theta" .. i, "ctrl.theta" .. i)
+  sys:connect("plant.dtheta" .. i, "ctrl.dtheta" .. i)
+  sys:connect("ctrl.tau" .. i, "plant.tau" .. i)
+end
+local pi = math.pi
+sys:input("plant.d1", function(t) return 0.24 * (0.3 * math.sin(pi * t)) + math.cos(5 * pi * t) end)
+sys:input("plant.d2", function(t) return 0.32 * (0.5 * math.sin(pi * t)) + math.cos(2 * pi * t) end)
+sys:input("plant.d3", function(t) return 0.28 * (0.3 * math.sin(pi * t)) + math.cos(4 * pi * t) end)
+sys:record{"plant.theta1", "plant.theta2", "plant.theta3", "plant.w_tip", "ctrl.tau1", "ctrl.tau2", "ctrl.tau3", "plant.tau_sat1"}
+for k = 1, 2 do sys:run():csv("trial" .. k .. ".csv") end
+"#;
+
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(str::to_string).collect();
+    let rows = lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    (header, rows)
+}
+
+#[test]
+fn closed_loop_equals_a_plain_loop_of_the_same_calls_trial_by_trial() {
+    let s = Scratch::new("equal");
+    let out = s.run("loop.lua", CLOSED_LOOP).unwrap();
+    let recording = testkit::Recording { variables: RECORDED, decimation: 1 };
+    let reference = testkit::paper_loop(&s.plant, &s.ctrl, 2, STOP, H, &s.dir.join("plain-memory.csv"), &recording);
+    for k in 0..2 {
+        let (header, rows) = read_csv(&out.join(format!("trial{}.csv", k + 1)));
+        assert_eq!(header[0], "time");
+        assert_eq!(header[1..], *RECORDED);
+        assert_eq!(rows.len(), reference[k][0].len());
+        let worst = rows
+            .iter()
+            .enumerate()
+            .flat_map(|(r, row)| row.iter().zip(&reference[k]).map(move |(x, column)| (x - column[r]).abs()))
+            .fold(0.0, f64::max);
+        println!("trial {}: largest difference {worst:e}", k + 1);
+        assert!(worst <= 1e-12, "trial {} differs by {worst}", k + 1);
+        // Same-instant rows: the plant's saturated torque input is the controller's command at t.
+        assert!(rows.iter().all(|r| r[8] == r[5]));
+    }
+    assert_ne!(reference[0], reference[1], "the second trial learned");
+}
+
+#[test]
+fn signal_expressions_drive_inputs_exactly_as_the_lua_functions_they_spell() {
+    let s = Scratch::new("signals");
+    let functions = s.run("functions.lua", CLOSED_LOOP).unwrap();
+    let by_function: Vec<String> =
+        (1..=2).map(|k| std::fs::read_to_string(functions.join(format!("trial{k}.csv"))).unwrap()).collect();
+    let mut script = CLOSED_LOOP.to_string();
+    for (gain, amplitude, cosine) in [("0.24", "0.3", "5"), ("0.32", "0.5", "2"), ("0.28", "0.3", "4")] {
+        let function =
+            format!("function(t) return {gain} * ({amplitude} * math.sin(pi * t)) + math.cos({cosine} * pi * t) end");
+        assert!(script.contains(&function));
+        let frequency = cosine.parse::<f64>().unwrap() / 2.0;
+        let signal = format!(
+            "{gain} * cosim.sine{{ amplitude = {amplitude}, frequency = 0.5 }} + cosim.cosine{{ frequency = {frequency} }}"
+        );
+        script = script.replace(&function, &signal);
+    }
+    std::fs::remove_file(functions.join("memory.csv")).unwrap(); // both runs start from trial 1
+    let signals = s.run("signals.lua", &script).unwrap();
+    for (k, expected) in by_function.iter().enumerate() {
+        let got = std::fs::read_to_string(signals.join(format!("trial{}.csv", k + 1))).unwrap();
+        assert!(got == *expected, "trial {} differs", k + 1);
+    }
+}
+
+#[test]
+fn jacobi_stepping_delays_feedthrough_by_one_step() {
+    let s = Scratch::new("jacobi");
+    let out = s.run("jacobi.lua", &CLOSED_LOOP.replace("step = 2.5e-4 }", "step = 2.5e-4, jacobi = true }")).unwrap();
+    let (_, rows) = read_csv(&out.join("trial1.csv"));
+    // Plant input tau1 at row i is the controller's command from before its inputs at t_i.
+    let delayed = rows.windows(2).skip(1).all(|w| w[1][8] != w[1][5]);
+    assert!(delayed, "with Jacobi the command reaches the plant one step late");
+}
+
+#[test]
+fn an_algebraic_loop_is_reported_with_its_variables() {
+    let s = Scratch::new("loop");
+    let e = s
+        .run(
+            "alg.lua",
+            r#"
+local sys = cosim.system{ stop = 0.01, step = 1e-3 }
+sys:add("a", "PLANT")
+sys:add("b", "PLANT")
+sys:connect("a.tau_sat1", "b.tau1")
+sys:connect("b.tau_sat1", "a.tau1")
+sys:run()
+"#,
+        )
+        .unwrap_err();
+    assert!(
+        e.contains("algebraic loop") && e.contains("a.tau_sat1 -> b.tau1") && e.contains("b.tau_sat1 -> a.tau1"),
+        "{e}"
+    );
+}
+
+#[test]
+fn broken_scripts_say_file_and_line() {
+    let s = Scratch::new("broken");
+    let e = s.run("syntax.lua", "local x = 1\nlocal y = = 2\n").unwrap_err();
+    assert!(e.contains("syntax.lua:2:"), "{e}");
+    let e = s.run("unknown.lua", "local sys = cosim.system{ stop = 1, step = 0.1 }\nsys:add('p', 'PLANT')\nsys:connect('p.theta1', 'p.nothing')\n").unwrap_err();
+    assert!(e.contains("has no variable 'nothing'") && e.contains("unknown.lua:3"), "{e}");
+    let e = s.run("causality.lua", "local sys = cosim.system{ stop = 1, step = 0.1 }\nsys:add('p', 'PLANT')\nsys:connect('p.theta1', 'p.theta2')\n").unwrap_err();
+    assert!(e.contains("not an input"), "{e}");
+    let e = s
+        .run(
+            "type.lua",
+            "local sys = cosim.system{ stop = 1, step = 0.1 }\nsys:add('p', 'PLANT')\nsys:set('p.n_modes', 'four')\n",
+        )
+        .unwrap_err();
+    assert!(e.contains("'p.n_modes' is Integer, not a string"), "{e}");
+    let e = s
+        .run("input.lua", "local sys = cosim.system{ stop = 0.01, step = 1e-3 }\nsys:add('p', 'PLANT')\nsys:input('p.d1', function(t) error('bad signal') end)\nsys:run()\n")
+        .unwrap_err();
+    assert!(e.contains("bad signal") && e.contains("input.lua:3"), "{e}");
+}
+
+#[test]
+fn fmu_errors_mid_run_name_the_instance_and_function_and_results_so_far_stay() {
+    let s = Scratch::new("midrun");
+    let script = r#"
+local sys = cosim.system{ stop = 0.01, step = 1e-3 }
+sys:add("ctrl", "CTRL")
+sys:record("ctrl.tau1")
+sys:run():csv("first.csv")
+sys:set("ctrl.memory_file", "/nonexistent-folder/memory.csv")
+sys:run()
+"#;
+    let e = s.run("midrun.lua", script).unwrap_err();
+    assert!(
+        e.contains("ctrl: fmi2Terminate returned fmi2Error") && e.contains("/nonexistent-folder/memory.csv"),
+        "{e}"
+    );
+    assert!(s.dir.join("out/first.csv").is_file(), "results written before the error stay");
+    let e = s.run("nan.lua", "local sys = cosim.system{ stop = 0.01, step = 1e-3 }\nsys:add('p', 'PLANT')\nsys:input('p.d1', function(t) return 0/0 end)\nsys:run()\n").unwrap_err();
+    assert!(e.contains("input p.d1 at t = 0 is NaN"), "{e}");
+}
+
+#[test]
+fn hostile_archives_fail_cleanly_and_writes_stay_in_the_output_folder() {
+    let s = Scratch::new("hostile");
+    let evil = s.dir.join("evil.fmu");
+    {
+        use std::io::Write;
+        let mut zip = zip::ZipWriter::new(std::fs::File::create(&evil).unwrap());
+        zip.start_file("../escaped.txt", zip::write::SimpleFileOptions::default()).unwrap();
+        zip.write_all(b"x").unwrap();
+        zip.finish().unwrap();
+    }
+    let e =
+        s.run("evil.lua", &format!("local sys = cosim.system{{}}\nsys:add('e', '{}')\n", evil.display())).unwrap_err();
+    assert!(e.contains("'../escaped.txt'") && e.contains("outside"), "{e}");
+    assert!(!std::env::temp_dir().join("escaped.txt").exists());
+    let e = s.run("escape.lua", "local sys = cosim.system{ stop = 0.01, step = 1e-3 }\nsys:add('c', 'CTRL')\nsys:run():csv('../outside.csv')\n").unwrap_err();
+    assert!(e.contains("below the output folder"), "{e}");
+    assert!(!s.dir.join("outside.csv").exists());
+}
+
+#[test]
+fn the_cli_exits_non_zero_on_errors() {
+    let s = Scratch::new("cli");
+    let script = s.dir.join("fail.lua");
+    std::fs::write(&script, "print('hello')\nerror('stop here')\n").unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .arg("--output")
+        .arg(s.dir.join("o"))
+        .arg(&script)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("fail.lua:2: stop here"), "{stderr}");
+    assert_eq!(String::from_utf8_lossy(&out.stdout), "hello\n");
+}
+
+#[test]
+fn trials_in_pieces_and_saved_states_repeat_the_run() {
+    let s = Scratch::new("pieces");
+    let script = CLOSED_LOOP.replace(
+        "for k = 1, 2 do sys:run():csv(\"trial\" .. k .. \".csv\") end",
+        r#"
+sys:run():csv("whole.csv")
+sys:set("ctrl.memory_file", cosim.output .. "/memory2.csv")
+sys:initialize()
+sys:step_until(0.1)
+assert(math.abs(sys:time() - 0.1) < 1e-12, "time " .. sys:time())
+local saved = sys:save_state()
+sys:step_until(0.2)
+local first = sys:get("plant.theta2")
+sys:restore_state(saved)
+assert(math.abs(sys:time() - 0.1) < 1e-12)
+sys:step_until(0.2)
+assert(sys:get("plant.theta2") == first, "restored run differs")
+sys:step_until(1.0)
+sys:finish():csv("pieces.csv")
+"#,
+    );
+    let out = s.run("pieces.lua", &script).unwrap();
+    let (_, whole) = read_csv(&out.join("whole.csv"));
+    let (_, pieces) = read_csv(&out.join("pieces.csv"));
+    assert_eq!(whole, pieces, "a trial run in pieces, with a state restored midway, equals the whole run");
+}
+
+#[test]
+fn parallel_workers_give_the_results_of_sequential_runs_in_job_order() {
+    let s = Scratch::new("parallel");
+    let script = r#"
+local function final_angle(torque)
+  local sys = cosim.system{ stop = 0.05, step = 1e-3 }
+  sys:add("plant", "PLANT")
+  sys:set("plant.saturation", false)
+  sys:input("plant.tau1", torque)
+  sys:record("plant.theta1")
+  return sys:run():summary("plant.theta1").final
+end
+if cosim.job then return { torque = cosim.job.torque, angle = final_angle(cosim.job.torque) } end
+local jobs = {}
+for k = 1, 5 do jobs[k] = { torque = 0.5 * k } end
+local results = cosim.parallel{ jobs = jobs, workers = 2 }
+assert(#results == 5, "five results")
+for k = 1, 5 do
+  assert(results[k].torque == 0.5 * k, "job order")
+  assert(results[k].angle == final_angle(0.5 * k), "worker result differs from a sequential run")
+end
+"#;
+    s.run("parallel.lua", script).unwrap();
+    let e = s
+        .run("bad.lua", "if cosim.job then error('worker failed') end\ncosim.parallel{ jobs = { {} } }\n")
+        .unwrap_err();
+    assert!(e.contains("parallel job 1") && e.contains("worker failed"), "{e}");
+}
+
+#[test]
+fn variable_communication_steps_follow_the_step_function() {
+    let s = Scratch::new("variable");
+    let script = r#"
+local function final(step)
+  local sys = cosim.system{ stop = 0.2, step = step }
+  sys:add("plant", "PLANT")
+  sys:set("plant.saturation", false)
+  -- Sub-steps of 0.25 ms on either grid, so only the grid differs.
+  sys:set("plant.max_step", 2.5e-4)
+  sys:input("plant.tau1", 0.5)
+  sys:record("plant.theta1")
+  return sys:run()
+end
+local variable = final(function(t) if t < 0.1 - 1e-9 then return 2.5e-4 else return 1e-3 end end)
+local time = variable:column("time")
+assert(#time == 401 + 100, "points: " .. #time)
+assert(math.abs(time[402] - time[401] - 1e-3) < 1e-12 and math.abs(time[2] - 2.5e-4) < 1e-15)
+assert(time[#time] == 0.2, "ends exactly at stop")
+-- With a constant input the communication grid must not change the motion.
+local fixed = final(2.5e-4)
+local a, b = variable:summary("plant.theta1").final, fixed:summary("plant.theta1").final
+assert(math.abs(a - b) < 1e-9 * math.abs(b), string.format("%.17g vs %.17g", a, b))
+"#;
+    s.run("variable.lua", script).unwrap();
+    // An FMU that declares it cannot take variable steps is refused before it runs.
+    let xml = fmi2_export::xml::model_description::<Plant>()
+        .replace("canHandleVariableCommunicationStepSize=\"true\"", "canHandleVariableCommunicationStepSize=\"false\"");
+    let binary = std::fs::read(testkit::built_library("rigid-flex-manipulator")).unwrap();
+    let fixed_only = s.dir.join("FixedOnly.fmu");
+    let contents = fmu_pack::Contents {
+        model_identifier: "RigidFlexManipulator3D",
+        model_description: &xml,
+        binary: &binary,
+        documentation: "",
+    };
+    fmu_pack::write_fmu(&fixed_only, &contents).unwrap();
+    let e = s
+        .run("refused.lua", &format!("local sys = cosim.system{{ stop = 0.01, step = function(t) return 1e-3 end }}\nsys:add('p', '{}')\nsys:run()\n", fixed_only.display()))
+        .unwrap_err();
+    assert!(e.contains("'p' cannot handle variable communication steps"), "{e}");
+}
+
+#[test]
+fn csv_signals_drive_inputs_by_interpolation() {
+    let s = Scratch::new("csv");
+    std::fs::write(s.dir.join("torque.csv"), "time,tau,other\n0,0,9\n0.1,1,9\n0.2,1,9\n").unwrap();
+    let script = format!(
+        r#"
+local signal = cosim.csv("{}", "tau")
+assert(#signal.t == 3 and signal.v[2] == 1)
+local sys = cosim.system{{ stop = 0.2, step = 0.05 }}
+sys:add("plant", "PLANT")
+sys:set("plant.saturation", false)
+sys:input("plant.tau1", signal)
+sys:record("plant.tau_sat1")
+local column = sys:run():column("plant.tau_sat1")
+assert(column[1] == 0 and math.abs(column[2] - 0.5) < 1e-15 and column[3] == 1, table.concat(column, " "))
+local ok, err = pcall(cosim.csv, "{}", "missing")
+assert(not ok and tostring(err):find("no column 'missing'"), tostring(err))
+"#,
+        s.dir.join("torque.csv").display(),
+        s.dir.join("torque.csv").display()
+    );
+    s.run("csv.lua", &script).unwrap();
+}
