@@ -12,9 +12,9 @@
 
 use fmi2_export::types::Fmi2Status;
 use fmi2_export::xml::{guid, index_of};
-use testkit::{Fmu, Instance};
 use rigid_flex_manipulator::Plant;
 use std::time::Instant;
+use testkit::{Fmu, Instance};
 
 fn vr(name: &str) -> u32 {
     index_of::<Plant>(name) as u32

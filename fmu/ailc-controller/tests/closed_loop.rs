@@ -5,11 +5,11 @@
 use ailc_controller::{memory, Controller};
 use fmi2_export::types::Fmi2Status;
 use fmi2_export::xml::{guid, index_of};
-use testkit::status;
-use testkit::{built_library, Fmu, Instance};
 use rigid_flex_manipulator::Plant;
 use std::ffi::CString;
 use std::path::Path;
+use testkit::status;
+use testkit::{built_library, Fmu, Instance};
 
 const H: f64 = 2.5e-4;
 const T: f64 = 4.0;

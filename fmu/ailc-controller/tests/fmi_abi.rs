@@ -5,11 +5,11 @@ use ailc_controller::memory;
 use ailc_controller::Controller;
 use fmi2_export::types::*;
 use fmi2_export::xml::{guid, index_of};
+use std::ffi::CString;
+use std::path::{Path, PathBuf};
 use testkit::conformance::Subject;
 use testkit::status;
 use testkit::Instance;
-use std::ffi::CString;
-use std::path::{Path, PathBuf};
 
 fn vr(name: &str) -> u32 {
     index_of::<Controller>(name) as u32

@@ -15,8 +15,8 @@ pub use fmi2 as types;
 pub mod variables;
 pub mod xml;
 
-pub use instance::Logger;
 pub use fmi2::Fmi2Status;
+pub use instance::Logger;
 pub use variables::{Causality, Dependencies, Kind, LogCategory, Unit, Variability, Variable};
 
 use serde::{de::DeserializeOwned, Serialize};

@@ -199,6 +199,13 @@ impl Binary {
         ))
     }
 
+    /// A call outside any instance's checks (the platform queries, or a probe of what
+    /// an FMU refuses): traced like every other call, its result returned as is.
+    pub fn call<R>(&self, function: &'static str, f: impl FnOnce(&Functions) -> R) -> R {
+        crate::trace::calling(function);
+        f(&self.functions)
+    }
+
     /// Which of the standard's functions a library lacks (for reports).
     pub fn missing_functions(path: &Path) -> Result<Vec<&'static str>> {
         let c_path = CString::new(path.as_os_str().as_encoded_bytes())

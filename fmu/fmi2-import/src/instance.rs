@@ -2,7 +2,7 @@
 //! failure into an [`Error`] naming the instance, the function and what the FMU
 //! logged. The callbacks (logger, environment) live as long as the instance.
 
-use crate::binary::{Binary, CallbackFunctions, Functions, Component, Environment, FmuState, Status, ValueReference};
+use crate::binary::{Binary, CallbackFunctions, Component, Environment, FmuState, Functions, Status, ValueReference};
 use crate::{trace, Call, Error, Result};
 use std::ffi::{c_void, CStr, CString};
 use std::os::raw::{c_char, c_int};
@@ -94,12 +94,7 @@ unsafe extern "C" fn sink(
     let text =
         |p: *const c_char| if p.is_null() { String::new() } else { CStr::from_ptr(p).to_string_lossy().into_owned() };
     let log = &*(user as *const Log);
-    let record = LogRecord {
-        instance: text(instance),
-        status,
-        category: text(category),
-        message: text(message),
-    };
+    let record = LogRecord { instance: text(instance), status, category: text(category), message: text(message) };
     if log.echo {
         eprintln!("{record}");
     }
@@ -228,8 +223,7 @@ impl Instance {
     /// A call whose status the caller judges itself (a probe of what an FMU refuses):
     /// traced like every other, its raw code returned.
     pub fn call_raw(&self, function: &'static str, f: impl FnOnce(&Functions, Component) -> c_int) -> c_int {
-        trace::calling(function);
-        f(&self.binary.functions, self.component)
+        self.binary.call(function, |functions| f(functions, self.component))
     }
 
     pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<()> {

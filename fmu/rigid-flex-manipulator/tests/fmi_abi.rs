@@ -5,12 +5,12 @@
 
 use fmi2_export::types::*;
 use fmi2_export::xml::{guid, index_of};
-use testkit::conformance::Subject;
-use testkit::status;
-use testkit::{built_library, Fmu, Instance};
 use rigid_flex_manipulator::Plant;
 use std::ffi::CString;
 use std::ptr;
+use testkit::conformance::Subject;
+use testkit::status;
+use testkit::{built_library, Fmu, Instance};
 
 fn fmu() -> Fmu {
     Fmu::load(&built_library("rigid-flex-manipulator")).expect("plant library loads")

@@ -2,8 +2,8 @@
 //! of the public interface (`shared/docs/interface.md`).
 
 use fmi2_export::variables::Causality;
-use testkit::description::*;
 use rigid_flex_manipulator::Plant;
+use testkit::description::*;
 
 const SHIPPED: &str = include_str!("../../../modelDescription/RigidFlexManipulator3D.xml");
 

@@ -1,48 +1,92 @@
-//! `cosim [--output DIR] SCRIPT.lua [ARGS...]`: runs a Lua co-simulation script.
-//! `cosim check [--json] [--junit FILE] [--no-policy] FMU...`: checks FMUs.
+//! The `cosim` command line (clap): a Lua script by default, or one verb.
 
+use clap::{Args, Parser, Subcommand};
+use cosim::check::{self, report, Options, Outcome};
 use cosim::script::{run_file, Output};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-const USAGE: &str =
-    "usage: cosim [--output DIR] SCRIPT.lua [ARGS...]\n       cosim check [--json] [--junit FILE] [--no-policy] FMU...";
+const EXIT_CODES: &str = "Exit codes: 0 the script ran to its end; 1 it failed (its error is printed with \
+file and line); 2 the command line is wrong.";
+const CHECK_EXIT_CODES: &str =
+    "Exit codes: 0 every check passed or was skipped; 1 a check failed; 2 the command line is wrong.";
+
+/// A Lua-scripted FMI 2.0 co-simulation master for any Co-Simulation FMU.
+#[derive(Parser)]
+#[command(
+    name = "cosim",
+    version,
+    override_usage = "cosim [--output DIR] SCRIPT.lua [ARGS]...\n       cosim check [--json] [--junit FILE] [--no-policy] FMU...",
+    after_help = EXIT_CODES,
+    args_conflicts_with_subcommands = true,
+    subcommand_negates_reqs = true
+)]
+struct Cli {
+    #[command(subcommand)]
+    verb: Option<Verb>,
+    #[command(flatten)]
+    script: ScriptArgs,
+}
+
+#[derive(Subcommand)]
+enum Verb {
+    /// Check FMUs for compliance with FMI 2.0 Co-Simulation (each runtime scenario in
+    /// its own process)
+    #[command(after_help = CHECK_EXIT_CODES)]
+    Check(CheckArgs),
+    /// A scenario child of `check` (internal)
+    #[command(name = "__check-scenario", hide = true)]
+    CheckScenario { scenario: String, fmu: PathBuf },
+    /// Restores a serialized state in a fresh process for `check` (internal)
+    #[command(name = "__check-restore", hide = true)]
+    CheckRestore { fmu: PathBuf, state: PathBuf },
+}
+
+/// `cosim [--output DIR] SCRIPT.lua [ARGS]...`: runs a Lua script.
+#[derive(Args)]
+struct ScriptArgs {
+    /// Folder for the script's results (cosim.output) [default: out/<script name>]
+    #[arg(long, value_name = "DIR")]
+    output: Option<PathBuf>,
+    /// The Lua script to run
+    #[arg(value_name = "SCRIPT.lua", required = true)]
+    script: Option<PathBuf>,
+    /// The script's arguments, in `arg` and `cosim.args`
+    #[arg(trailing_var_arg = true, allow_hyphen_values = true, value_name = "ARGS")]
+    args: Vec<String>,
+}
+
+#[derive(Args)]
+struct CheckArgs {
+    /// Print the findings as JSON
+    #[arg(long)]
+    json: bool,
+    /// Also write the findings as JUnit XML to FILE
+    #[arg(long, value_name = "FILE")]
+    junit: Option<PathBuf>,
+    /// Skip the checks that are policy beyond the standard
+    #[arg(long)]
+    no_policy: bool,
+    /// The FMUs to check
+    #[arg(required = true, value_name = "FMU")]
+    fmus: Vec<PathBuf>,
+}
 
 fn main() -> ExitCode {
-    let mut args: Vec<String> = std::env::args().skip(1).collect();
-    match args.first().map(String::as_str) {
-        Some("check") => return check(&args[1..]),
-        Some("__check-restore") if args.len() == 3 => {
-            let (fmu, state) = (std::path::Path::new(&args[1]), std::path::Path::new(&args[2]));
-            return ExitCode::from(cosim::check::restore_child(fmu, state) as u8);
-        }
-        Some("__check-scenario") if args.len() == 3 => {
-            return ExitCode::from(cosim::check::child(&args[1], std::path::Path::new(&args[2])) as u8)
-        }
-        _ => {}
+    let cli = Cli::parse();
+    match cli.verb {
+        Some(Verb::Check(args)) => check_fmus(&args),
+        Some(Verb::CheckScenario { scenario, fmu }) => ExitCode::from(check::child(&scenario, &fmu) as u8),
+        Some(Verb::CheckRestore { fmu, state }) => ExitCode::from(check::restore_child(&fmu, &state) as u8),
+        None => run_script(cli.script),
     }
-    let mut output: Option<PathBuf> = None;
-    while let Some(first) = args.first() {
-        match first.as_str() {
-            "--output" if args.len() > 1 => {
-                output = Some(PathBuf::from(&args[1]));
-                args.drain(..2);
-            }
-            "-h" | "--help" => {
-                println!("{USAGE}");
-                return ExitCode::SUCCESS;
-            }
-            _ => break,
-        }
-    }
-    let Some(script) = args.first().cloned() else {
-        eprintln!("{USAGE}");
-        return ExitCode::from(2);
-    };
-    let script = PathBuf::from(script);
+}
+
+fn run_script(args: ScriptArgs) -> ExitCode {
+    let script = args.script.expect("clap requires the script");
     let stem = script.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "script".into());
-    let output = Output { dir: output.unwrap_or_else(|| PathBuf::from("out").join(stem)) };
-    match run_file(&script, output, &args[1..]) {
+    let output = Output { dir: args.output.unwrap_or_else(|| PathBuf::from("out").join(stem)) };
+    match run_file(&script, output, &args.args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => {
             eprintln!("cosim: {message}");
@@ -51,40 +95,23 @@ fn main() -> ExitCode {
     }
 }
 
-fn check(args: &[String]) -> ExitCode {
-    let (mut as_json, mut junit, mut policy, mut fmus) = (false, None, true, Vec::new());
-    let mut i = 0;
-    while i < args.len() {
-        match args[i].as_str() {
-            "--json" => as_json = true,
-            "--no-policy" => policy = false,
-            "--junit" if i + 1 < args.len() => {
-                junit = Some(PathBuf::from(&args[i + 1]));
-                i += 1;
-            }
-            other => fmus.push(PathBuf::from(other)),
-        }
-        i += 1;
-    }
-    if fmus.is_empty() {
-        eprintln!("{USAGE}");
-        return ExitCode::from(2);
-    }
+fn check_fmus(args: &CheckArgs) -> ExitCode {
+    let options = Options { policy: !args.no_policy };
     let mut failed = false;
     let mut suites = Vec::new();
-    for fmu in &fmus {
-        let findings = cosim::check::check(fmu, &cosim::check::Options { policy });
-        failed |= findings.iter().any(|f| f.outcome == cosim::check::Outcome::Fail);
-        if as_json {
-            print!("{}", cosim::check::json(fmu, &findings));
+    for fmu in &args.fmus {
+        let findings = check::check(fmu, &options);
+        failed |= findings.iter().any(|f| f.outcome == Outcome::Fail);
+        if args.json {
+            print!("{}", report::json(fmu, &findings));
         } else {
             println!("{}", fmu.display());
-            print!("{}", cosim::check::text(&findings));
+            print!("{}", report::text(&findings));
         }
-        suites.push(cosim::check::junit(fmu, &findings));
+        suites.push(report::junit(fmu, &findings));
     }
-    if let Some(path) = junit {
-        if let Err(e) = std::fs::write(&path, suites.join("")) {
+    if let Some(path) = &args.junit {
+        if let Err(e) = std::fs::write(path, suites.join("")) {
             eprintln!("cosim: {}: {e}", path.display());
             return ExitCode::FAILURE;
         }

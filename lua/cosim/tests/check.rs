@@ -2,10 +2,10 @@
 //! FMU with one deliberate fault at a time, each caught by the check meant for it.
 
 use ailc_controller::Controller;
-use testkit::pack_built;
 use rigid_flex_manipulator::Plant;
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use testkit::pack_built;
 
 const FAULTY_XML: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="Faulty" guid="{faulty-0000-0000-0000-000000000001}">

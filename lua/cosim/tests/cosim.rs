@@ -4,9 +4,9 @@
 
 use ailc_controller::Controller;
 use cosim::script::{run_file, Output};
-use testkit::pack_built;
 use rigid_flex_manipulator::Plant;
 use std::path::{Path, PathBuf};
+use testkit::pack_built;
 
 struct Scratch {
     dir: PathBuf,

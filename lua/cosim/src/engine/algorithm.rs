@@ -46,8 +46,11 @@ impl Grid {
         let (next, h) = match &mut self.step {
             StepSize::Fixed(h) => {
                 let steps = ((self.stop - self.start) / *h).round() as usize;
-                let next =
-                    if now.steps_taken + 1 >= steps { self.stop } else { self.start + (now.steps_taken + 1) as f64 * *h };
+                let next = if now.steps_taken + 1 >= steps {
+                    self.stop
+                } else {
+                    self.start + (now.steps_taken + 1) as f64 * *h
+                };
                 (next, *h)
             }
             StepSize::Variable(step) => {
@@ -298,7 +301,8 @@ impl Plan {
             }
             for &k in &p.discrete {
                 let c = &connections[k];
-                let value = if self.jacobi { self.snapshot[k] } else { read_number(&mut *units[c.from.unit], &c.from)? };
+                let value =
+                    if self.jacobi { self.snapshot[k] } else { read_number(&mut *units[c.from.unit], &c.from)? };
                 set_discrete(&mut *units[c.to.unit], &c.to, value)?;
             }
             for (target, to) in &p.discrete_manipulated {

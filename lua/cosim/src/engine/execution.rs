@@ -29,11 +29,13 @@ pub(super) struct Saved {
 
 impl System {
     fn manipulators(&mut self) -> impl Iterator<Item = &mut (dyn Manipulator + 'static)> + '_ {
-        std::iter::once(&mut self.inputs as &mut (dyn Manipulator + 'static)).chain(self.manipulators.iter_mut().map(|m| &mut **m))
+        std::iter::once(&mut self.inputs as &mut (dyn Manipulator + 'static))
+            .chain(self.manipulators.iter_mut().map(|m| &mut **m))
     }
 
     fn observers(&mut self) -> impl Iterator<Item = &mut (dyn Observer + 'static)> + '_ {
-        std::iter::once(&mut self.recorder as &mut (dyn Observer + 'static)).chain(self.observers.iter_mut().map(|o| &mut **o))
+        std::iter::once(&mut self.recorder as &mut (dyn Observer + 'static))
+            .chain(self.observers.iter_mut().map(|o| &mut **o))
     }
 
     /// The variables each manipulator may change, in the order of [`Self::manipulators`].

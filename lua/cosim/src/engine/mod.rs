@@ -67,7 +67,9 @@ impl System {
                 StepSize::Fixed(h) => h.to_string(),
                 StepSize::Variable(_) => "a function".into(),
             };
-            return Err(Error::new(format!("need start < stop and step > 0, got start {start}, stop {stop}, step {h}")));
+            return Err(Error::new(format!(
+                "need start < stop and step > 0, got start {start}, stop {stop}, step {h}"
+            )));
         }
         Ok(System {
             grid: Grid { start, stop, step },

@@ -33,7 +33,13 @@ pub struct Recorder {
 
 impl Recorder {
     pub fn new() -> Recorder {
-        Recorder { variables: Vec::new(), decimation: 1, gathers: Vec::new(), buffer: Vec::new(), trial: Trial::default() }
+        Recorder {
+            variables: Vec::new(),
+            decimation: 1,
+            gathers: Vec::new(),
+            buffer: Vec::new(),
+            trial: Trial::default(),
+        }
     }
 
     pub fn record(&mut self, v: VarRef) {

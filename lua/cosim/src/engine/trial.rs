@@ -56,4 +56,3 @@ pub fn summarize(values: &[f64]) -> Summary {
         final_value: values.last().copied().unwrap_or(f64::NAN),
     }
 }
-

@@ -104,7 +104,13 @@ pub struct FmuUnit {
 
 impl FmuUnit {
     pub fn open(name: &str, path: &std::path::Path) -> Result<FmuUnit> {
-        Ok(FmuUnit { instance: None, states: Vec::new(), fmu: Fmu::open(path)?, name: name.to_string(), echo_log: true })
+        Ok(FmuUnit {
+            instance: None,
+            states: Vec::new(),
+            fmu: Fmu::open(path)?,
+            name: name.to_string(),
+            echo_log: true,
+        })
     }
 
     fn instance(&mut self) -> &mut Instance {
@@ -202,7 +208,8 @@ impl Unit for FmuUnit {
     }
 
     fn restore_state(&mut self, state: StateHandle) -> Result<()> {
-        let saved = *self.states.get(state).ok_or_else(|| Error::new(format!("{}: no saved state {state}", self.name)))?;
+        let saved =
+            *self.states.get(state).ok_or_else(|| Error::new(format!("{}: no saved state {state}", self.name)))?;
         self.instance().set_state(saved)
     }
 }

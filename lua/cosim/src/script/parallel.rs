@@ -24,9 +24,7 @@ fn to_record(t: &Table) -> mlua::Result<Record> {
         let key = match k {
             LuaValue::String(s) => s.to_str()?.to_string(),
             LuaValue::Integer(i) => i.to_string(),
-            other => {
-                return Err(runtime(format!("keys must be strings or integers, not {}", other.type_name())))
-            }
+            other => return Err(runtime(format!("keys must be strings or integers, not {}", other.type_name()))),
         };
         let value = match v {
             LuaValue::Integer(i) => Scalar::Number(i as f64),

@@ -34,12 +34,13 @@ pub fn constructor(lua: &Lua, context: &Context) -> mlua::Result<mlua::Function>
             Some(table) => table,
             None => lua.create_table()?,
         };
-        let number = |key: &str, default: f64| -> mlua::Result<f64> { Ok(options.get::<Option<f64>>(key)?.unwrap_or(default)) };
+        let number =
+            |key: &str, default: f64| -> mlua::Result<f64> { Ok(options.get::<Option<f64>>(key)?.unwrap_or(default)) };
         // `step` is a number, or a function of t for variable communication steps.
         let step = match options.get::<LuaValue>("step")? {
-            LuaValue::Function(f) => {
-                StepSize::Variable(Box::new(move |t| f.call::<f64>(t).map_err(|e| fmi2_import::Error::new(e.to_string()))))
-            }
+            LuaValue::Function(f) => StepSize::Variable(Box::new(move |t| {
+                f.call::<f64>(t).map_err(|e| fmi2_import::Error::new(e.to_string()))
+            })),
             _ => StepSize::Fixed(number("step", 1e-3)?),
         };
         let (start, stop) = (number("start", 0.0)?, number("stop", 1.0)?);
@@ -139,9 +140,10 @@ fn running<M: UserDataMethods<LuaSystem>>(methods: &mut M) {
 /// trial, trials, get.
 fn results<M: UserDataMethods<LuaSystem>>(methods: &mut M) {
     methods.add_method("trial", |_, this, k: usize| {
-        let trial = this.system.trials.get(k.wrapping_sub(1)).ok_or_else(|| {
-            runtime(format!("trial {k} does not exist ({} run so far)", this.system.trials.len()))
-        })?;
+        let trial =
+            this.system.trials.get(k.wrapping_sub(1)).ok_or_else(|| {
+                runtime(format!("trial {k} does not exist ({} run so far)", this.system.trials.len()))
+            })?;
         Ok(this.trial(Arc::clone(trial), k))
     });
     methods.add_method("trials", |_, this, ()| Ok(this.system.trials.len()));

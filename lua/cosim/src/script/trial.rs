@@ -22,7 +22,9 @@ impl LuaTrial {
 impl UserData for LuaTrial {
     fn add_methods<M: UserDataMethods<Self>>(methods: &mut M) {
         methods.add_method("number", |_, this, ()| Ok(this.number));
-        methods.add_method("column", |lua, this, name: String| lua.create_sequence_from(this.column(&name)?.iter().copied()));
+        methods.add_method("column", |lua, this, name: String| {
+            lua.create_sequence_from(this.column(&name)?.iter().copied())
+        });
         methods.add_method("summary", |lua, this, name: String| {
             let s = summarize(this.column(&name)?);
             let t = lua.create_table()?;

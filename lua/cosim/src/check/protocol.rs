@@ -1,0 +1,158 @@
+//! The parent and child sides of a scenario run. The child (`cosim __check-scenario
+//! NAME FMU`) prints `CALL function` before each FMI call (the importer's own names,
+//! through its trace listener) and `RESULT outcome id detail` per check, or `ERROR
+//! section detail`; the parent reads the lines, enforces the time limit, and turns
+//! a crash, abort, hang or exit into a failure naming the signal and the last call.
+
+use super::scenarios::{Scenario, Subject};
+use super::{Finding, Outcome};
+use std::io::{BufRead, BufReader, Write};
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// How long a scenario may take before it counts as hung: 60 s, or the seconds in
+/// the environment variable COSIM_CHECK_TIMEOUT.
+fn scenario_timeout() -> Duration {
+    let seconds = std::env::var("COSIM_CHECK_TIMEOUT").ok().and_then(|s| s.parse::<f64>().ok()).filter(|s| *s > 0.0);
+    Duration::from_secs_f64(seconds.unwrap_or(60.0))
+}
+
+fn line(fields: &[&str]) {
+    let cleaned: Vec<String> = fields.iter().map(|f| f.replace(['\t', '\n'], " ")).collect();
+    println!("{}", cleaned.join("\t"));
+    let _ = std::io::stdout().flush();
+}
+
+/// Child side: reports check `id` of the running scenario.
+pub fn report(id: &str, outcome: Outcome, detail: &str) {
+    line(&["RESULT", outcome.name(), id, detail]);
+}
+
+/// Child side: reports a check that passes when `ok`.
+pub fn verdict(id: &str, ok: bool, detail: &str) {
+    report(id, if ok { Outcome::Pass } else { Outcome::Fail }, detail);
+}
+
+fn error(section: &str, detail: &str) {
+    line(&["ERROR", section, detail]);
+}
+
+fn announce_call(function: &'static str) {
+    line(&["CALL", function]);
+}
+
+/// The entry point of `cosim __check-scenario NAME FMU`.
+pub fn child(name: &str, path: &Path) -> i32 {
+    let Some(scenario) = super::scenarios::scenario(name) else {
+        error("scenario", &format!("unknown scenario {name}"));
+        return 0;
+    };
+    fmi2_import::trace::listen(announce_call);
+    match Subject::open(path) {
+        Ok(subject) => {
+            if let Err(e) = (scenario.run)(&subject) {
+                error("scenario", &e.to_string());
+            }
+        }
+        Err(e) => error("loading", &e.to_string()),
+    }
+    0
+}
+
+/// Parent side: runs one scenario in a child process and collects its findings.
+pub fn run_scenario(path: &Path, scenario: &Scenario) -> Vec<Finding> {
+    let exe = std::env::current_exe().expect("own executable");
+    let mut child = match Command::new(exe)
+        .args(["__check-scenario", scenario.name])
+        .arg(path)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+    {
+        Ok(c) => c,
+        Err(e) => {
+            return vec![failure(scenario, "process isolation", &format!("cannot start the scenario process: {e}"))]
+        }
+    };
+    let stdout = child.stdout.take().unwrap();
+    let (sender, receiver) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        for line in BufReader::new(stdout).lines().map_while(Result::ok) {
+            if sender.send(line).is_err() {
+                break;
+            }
+        }
+    });
+    let started = Instant::now();
+    let timeout = scenario_timeout();
+    let (mut findings, mut last_call) = (Vec::new(), String::from("(none)"));
+    loop {
+        match receiver.recv_timeout(Duration::from_millis(50)) {
+            Ok(line) => {
+                let parts: Vec<&str> = line.splitn(4, '\t').collect();
+                match parts.as_slice() {
+                    ["CALL", name] => last_call = name.to_string(),
+                    ["RESULT", outcome, id, detail] => {
+                        findings.push(match scenario.checks.iter().find(|c| c.id == *id) {
+                            Some(check) => check.finding(Outcome::parse(outcome).unwrap_or(Outcome::Fail), *detail),
+                            None => failure(scenario, "scenario", &format!("reported an unknown check '{id}'")),
+                        });
+                    }
+                    ["ERROR", section, detail] => findings.push(failure(scenario, section, detail)),
+                    _ => {}
+                }
+            }
+            Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+                if started.elapsed() > timeout {
+                    let _ = child.kill();
+                    let _ = child.wait();
+                    let detail = format!("hung for {} s; last FMI call: {last_call}", timeout.as_secs_f64());
+                    findings.push(failure(scenario, "process isolation", &detail));
+                    return findings;
+                }
+            }
+            Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => break,
+        }
+    }
+    use std::os::unix::process::ExitStatusExt;
+    match child.wait() {
+        Ok(s) if s.success() => {}
+        Ok(s) => {
+            let how = match s.signal() {
+                Some(sig) => format!("killed by signal {sig} ({})", signal_name(sig)),
+                None => format!("exited with code {}", s.code().unwrap_or(-1)),
+            };
+            findings.push(failure(
+                scenario,
+                "process isolation",
+                &format!("the FMU {how}; last FMI call: {last_call}"),
+            ));
+        }
+        Err(e) => findings.push(failure(scenario, "process isolation", &format!("cannot wait for the scenario: {e}"))),
+    }
+    findings
+}
+
+fn signal_name(sig: i32) -> &'static str {
+    match sig {
+        libc::SIGSEGV => "SIGSEGV",
+        libc::SIGABRT => "SIGABRT",
+        libc::SIGBUS => "SIGBUS",
+        libc::SIGFPE => "SIGFPE",
+        libc::SIGILL => "SIGILL",
+        libc::SIGKILL => "SIGKILL",
+        _ => "signal",
+    }
+}
+
+/// A failure of the scenario as a whole (it could not run, or its process died).
+fn failure(scenario: &Scenario, section: &str, detail: &str) -> Finding {
+    Finding {
+        id: scenario.name.into(),
+        section: section.into(),
+        outcome: Outcome::Fail,
+        policy: false,
+        detail: detail.into(),
+    }
+}
