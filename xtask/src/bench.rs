@@ -7,6 +7,8 @@
 //!   master's own time per communication step and connection.
 //! `--quick` runs 1 s for two resolutions so CI keeps the code working;
 //! `--max-step X` sets the integrator's largest sub-step instead of the default;
+//!   COSIM_BASELINE=path/to/another/cosim times that build on trials.lua in the same
+//!   rounds (a master before and after a change, compared within one run);
 //! - the export layer's cost per fmi2SetReal / fmi2GetReal call;
 //! `plant`, `fmi` or `campaign` runs only that part.
 
@@ -201,9 +203,13 @@ fn campaign(quick: bool) -> Result<(), String> {
     let scratch = root.join("target/bench");
     std::fs::create_dir_all(&scratch).map_err(|e| e.to_string())?;
     let (trials_s, stop_s) = (trials.to_string(), stop.to_string());
-    let cosim_run = |script: &str| {
+    let cosim = root.join("target/release/cosim");
+    // Another cosim build (say, before a change) timed in the same rounds, so the two
+    // masters' own times are compared within one run.
+    let baseline = std::env::var_os("COSIM_BASELINE").map(std::path::PathBuf::from);
+    let cosim_run = |binary: &std::path::Path, script: &str| {
         timed(|| {
-            let status = std::process::Command::new(root.join("target/release/cosim"))
+            let status = std::process::Command::new(binary)
                 .args(["--output", scratch.join("cosim").to_str().unwrap(), script, &trials_s, &stop_s])
                 .current_dir(&root)
                 .env("COSIM_FMU_DIR", &fmus)
@@ -255,16 +261,25 @@ fn campaign(quick: bool) -> Result<(), String> {
     };
     // Rounds over the four drivers; each keeps its fastest round (as for the plant).
     let rounds = if quick { 1 } else { CAMPAIGN_ROUNDS };
-    let (mut fastest, mut slowest) = ([f64::INFINITY; 4], [0.0f64; 4]);
+    let (mut fastest, mut slowest) = ([f64::INFINITY; 5], [0.0f64; 5]);
     for _ in 0..rounds {
-        let seconds =
-            [cosim_run("examples/trials.lua")?, cosim_run("examples/paper.lua")?, plain_loop()?, fmpy_loop()?];
+        let baseline_s = match &baseline {
+            Some(binary) => cosim_run(binary, "examples/trials.lua")?,
+            None => f64::NAN,
+        };
+        let seconds = [
+            cosim_run(&cosim, "examples/trials.lua")?,
+            cosim_run(&cosim, "examples/paper.lua")?,
+            plain_loop()?,
+            fmpy_loop()?,
+            baseline_s,
+        ];
         for (i, s) in seconds.into_iter().enumerate() {
             fastest[i] = fastest[i].min(s);
             slowest[i] = slowest[i].max(s);
         }
     }
-    let [cosim_s, paper_s, plain_s, fmpy_s] = fastest;
+    let [cosim_s, paper_s, plain_s, fmpy_s, baseline_s] = fastest;
     let noise = (0..4).map(|i| slowest[i] / fastest[i]).fold(1.0, f64::max);
     let steps = (stop / h).round();
     let (paper_trial, cosim_trial, plain_trial, fmpy_trial) =
@@ -280,10 +295,22 @@ fn campaign(quick: bool) -> Result<(), String> {
     println!("{:<34} {:>12.3} {:>13.2}x", "cosim examples/paper.lua (+files)", paper_trial, paper_trial / cosim_trial);
     println!("{:<34} {:>12.3} {:>13.2}x", "plain Rust loop, same FMI calls", plain_trial, plain_trial / cosim_trial);
     println!("{:<34} {:>12.3} {:>13.1}x", "Python fmpy loop, same FMI calls", fmpy_trial, fmpy_trial / cosim_trial);
+    let per_connection = |trial: f64| (trial - plain_trial) / steps / connections * 1e9;
     println!(
         "master overhead: (trials.lua - plain loop) / steps / connections = {:.0} ns per connection per step",
-        (cosim_trial - plain_trial) / steps / connections * 1e9
+        per_connection(cosim_trial)
     );
+    if let Some(binary) = &baseline {
+        let baseline_trial = baseline_s / trials as f64;
+        println!(
+            "baseline {} on trials.lua: {baseline_trial:.3} s per trial ({:.3}x this build), {:.0} ns per connection per step \
+             (slowest round over fastest {:.2})",
+            binary.display(),
+            baseline_trial / cosim_trial,
+            per_connection(baseline_trial),
+            slowest[4] / fastest[4]
+        );
+    }
     println!(
         "Python's own time: (fmpy loop - plain loop) / steps = {:.2} us per step; the master's: {:.2} us ({:.0}x less)",
         (fmpy_trial - plain_trial) / steps * 1e6,

@@ -310,6 +310,8 @@ impl Model for Controller {
         VARIABLES
     }
 
+    /// Placeholders for what the table sets: the export layer applies every start
+    /// value of the table (the one place they live) before any use.
     fn new() -> Self {
         let gains = JointGains { kp: 0.0, kd: 0.0, gamma: 0.0, tau_bar: 1.0 };
         Controller {

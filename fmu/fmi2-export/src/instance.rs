@@ -178,8 +178,9 @@ impl<M: Model> Instance<M> {
     }
 }
 
-/// A model with every start value of its table applied.
-pub(crate) fn fresh_model<M: Model>() -> M {
+/// A model with every start value of its table applied: what fmi2Instantiate and
+/// fmi2Reset begin from, and the one source of a model's defaults.
+pub fn fresh_model<M: Model>() -> M {
     let mut model = M::new();
     for variable in M::variables() {
         variable.apply_start(&mut model);

@@ -16,7 +16,7 @@ pub mod variables;
 pub mod xml;
 
 pub use fmi2::Fmi2Status;
-pub use instance::Logger;
+pub use instance::{fresh_model, Logger};
 pub use variables::{Causality, Dependencies, Kind, LogCategory, Unit, Variability, Variable};
 
 use serde::{de::DeserializeOwned, Serialize};

@@ -11,6 +11,12 @@ use std::borrow::Cow;
 /// Default largest integrator sub-step, s (the parameter `max_step`).
 pub const DEFAULT_MAX_STEP: f64 = 1e-3;
 
+/// The model's parameters at the variable table's start values (the paper's Table 1
+/// and the model's defaults), for tests and tools that use the physics directly.
+pub fn default_params() -> Params {
+    fmi2_export::fresh_model::<Plant>().params
+}
+
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Plant {
     params: Params,
@@ -294,15 +300,30 @@ impl Model for Plant {
         VARIABLES
     }
 
+    /// Placeholders only: the export layer applies every start value of the table
+    /// (the one place they live) before any use.
     fn new() -> Self {
+        let unset = f64::NAN;
         Plant {
-            params: Params::default(),
-            saturation: true,
-            tau0_bar: 6.0,
-            theta0: [0.0; 3],
-            max_step: DEFAULT_MAX_STEP,
-            tau: [0.0; 3],
-            d: [0.0; 3],
+            params: Params {
+                j1: unset,
+                j2: unset,
+                j3: unset,
+                l1: unset,
+                l2: unset,
+                m: unset,
+                rho: unset,
+                ei: unset,
+                g: unset,
+                zeta: unset,
+                n_modes: 0,
+            },
+            saturation: false,
+            tau0_bar: unset,
+            theta0: [unset; 3],
+            max_step: unset,
+            tau: [unset; 3],
+            d: [unset; 3],
             sim: None,
         }
     }

@@ -2,6 +2,7 @@
 //! beam frequencies against analytic values, convergence in n_modes, rigid limit.
 
 use nalgebra::{DMatrix, SymmetricEigen};
+use rigid_flex_manipulator::fmu::default_params;
 use rigid_flex_manipulator::physics::arm::{Arm, Coordinates, Params};
 use rigid_flex_manipulator::physics::modes::Mode;
 use rigid_flex_manipulator::physics::plant::Simulation;
@@ -111,7 +112,7 @@ fn kinetic_energy_by_quadrature(arm: &Arm, q: &[f64], qd: &[f64]) -> f64 {
 
 #[test]
 fn mass_matrix_matches_the_kinetic_energy_of_model_md() {
-    let arm = Arm::new(Params { n_modes: 3, ..Params::default() });
+    let arm = Arm::new(Params { n_modes: 3, ..default_params() });
     let q = [0.4, -0.7, 1.1, 0.01, -0.004, 0.002];
     let qd = [0.9, -1.3, 0.7, 0.3, -0.2, 0.5];
     let analytic = arm.kinetic_energy(&Coordinates { q: &q, qd: &qd });
@@ -170,7 +171,7 @@ fn the_stable_step_comes_from_the_fastest_vibration_at_any_elbow_angle() {
     // RK4's stability interval on the imaginary axis over the margin the plant keeps.
     let margin = 2.0 * 2f64.sqrt() / 2.5;
     for (n_modes, j2, ei) in [(1, 0.02, 9.0), (4, 0.02, 9.0), (4, 0.001, 90.0), (12, 0.02, 9.0)] {
-        let arm = Arm::new(Params { n_modes, j2, ei, ..Params::default() });
+        let arm = Arm::new(Params { n_modes, j2, ei, ..default_params() });
         let estimate = arm.fastest_vibration();
         let exact = (0..=36)
             .map(|i| {
@@ -190,7 +191,7 @@ fn long_steps_stay_stable_with_many_stiff_damped_modes() {
     // 12 modes (fastest ≈ 24 000 rad/s) damped at ζ = 2: the sub-step must follow
     // the damped modes' eigenvalues, and 0.05 s steps agree with 1 ms steps under
     // a constant torque (the integrator sees the same held input either way).
-    let params = Params { n_modes: 12, zeta: 2.0, ..Params::default() };
+    let params = Params { n_modes: 12, zeta: 2.0, ..default_params() };
     let force = [0.8, -0.5, 0.3];
     let mut coarse = Simulation::new(params.clone(), [0.1, 0.2, 0.0], 0.05);
     let mut fine = Simulation::new(params, [0.1, 0.2, 0.0], 0.05);
@@ -204,7 +205,7 @@ fn long_steps_stay_stable_with_many_stiff_damped_modes() {
 
 #[test]
 fn clamped_free_frequencies_with_joints_held() {
-    let p = Params { n_modes: 5, ..Params::default() };
+    let p = Params { n_modes: 5, ..default_params() };
     let arm = Arm::new(p.clone());
     let w = small_vibration_frequencies(&arm, &[0, 1, 2]);
     for (n, beta_l) in [1.8751, 4.6941, 7.8548].iter().enumerate() {
@@ -254,7 +255,7 @@ fn hub_beam_frequencies(j: f64, p: &Params, count: usize) -> Vec<f64> {
 
 #[test]
 fn hub_beam_frequencies_converge_to_the_exact_values() {
-    let p = Params::default();
+    let p = default_params();
     let exact = hub_beam_frequencies(p.j2, &p, 3);
     println!("exact hub-beam frequencies: {exact:.4?} rad/s");
     // The values the issue quotes for Table 1, to the digits it gives.
@@ -281,14 +282,14 @@ fn hub_beam_frequencies_converge_to_the_exact_values() {
 
 #[test]
 fn energy_is_conserved_after_a_torque_pulse() {
-    let drift = energy_drift(Params::default(), [0.0; 3], DEFAULT_MAX_STEP, pulse);
+    let drift = energy_drift(default_params(), [0.0; 3], DEFAULT_MAX_STEP, pulse);
     println!("torque pulse, default settings: |dE|/E = {drift:.3e}");
     assert!(drift <= 1e-6, "energy drift {drift:e}");
 }
 
 #[test]
 fn energy_is_conserved_falling_under_gravity() {
-    let params = Params { g: 9.81, ..Params::default() };
+    let params = Params { g: 9.81, ..default_params() };
     let drift = energy_drift(params, [0.3, 0.5, 0.0], DEFAULT_MAX_STEP, |_| [0.0, 0.0, 0.0]);
     println!("gravity swing, default settings: |dE|/E = {drift:.3e}");
     assert!(drift <= 1e-6, "energy drift {drift:e}");
@@ -296,7 +297,7 @@ fn energy_is_conserved_falling_under_gravity() {
 
 #[test]
 fn power_balance_with_torques_disturbances_and_damping() {
-    let params = Params { g: 9.81, zeta: 0.02, ..Params::default() };
+    let params = Params { g: 9.81, zeta: 0.02, ..default_params() };
     let mut sim = Simulation::new(params, [0.2, 0.3, 0.0], 1e-5);
     let force = |t: f64| [2.0 * (3.0 * t).sin() + 0.5, -1.5 * (2.0 * t).cos(), 0.8 * (5.0 * t).sin()];
     let h = 1e-4;
@@ -330,7 +331,7 @@ fn power_balance_with_torques_disturbances_and_damping() {
 fn energy_drift_falls_as_the_sub_step_shrinks() {
     let mut previous = f64::INFINITY;
     for max_step in [DEFAULT_STEP, 1e-4, 5e-5, 2.5e-5] {
-        let drift = energy_drift(Params::default(), [0.0; 3], max_step, pulse);
+        let drift = energy_drift(default_params(), [0.0; 3], max_step, pulse);
         println!("max_step {max_step:e} s: |dE|/E = {drift:.3e}");
         assert!(drift < previous, "drift must fall with the sub-step");
         previous = drift;
@@ -340,7 +341,7 @@ fn energy_drift_falls_as_the_sub_step_shrinks() {
 
 /// Tip deflection and angles over 3 s under a fixed smooth torque profile.
 fn response(n_modes: usize, max_step: f64) -> Vec<[f64; 4]> {
-    let mut sim = Simulation::new(Params { n_modes, ..Params::default() }, [0.0; 3], max_step);
+    let mut sim = Simulation::new(Params { n_modes, ..default_params() }, [0.0; 3], max_step);
     let mut out = Vec::new();
     let profile = |t: f64| [1.5 * (4.0 * t).sin(), -1.0 * (6.0 * t).sin(), 0.8 * (3.0 * t).sin()];
     run(&mut sim, 3.0, 1e-3, profile, |_, s| {
@@ -462,7 +463,7 @@ impl RigidArm {
 
 #[test]
 fn stiff_beam_approaches_an_independent_rigid_model() {
-    let base = Params { g: 9.81, n_modes: 2, ..Params::default() };
+    let base = Params { g: 9.81, n_modes: 2, ..default_params() };
     let profile = |t: f64| [1.0 + 0.5 * (2.0 * t).sin(), 0.3 * (3.0 * t).cos(), 0.4 * t.sin()];
     let (duration, h) = (1.0, 1e-3);
     let rigid = RigidArm { p: base.clone() }.simulate(profile, duration, h);

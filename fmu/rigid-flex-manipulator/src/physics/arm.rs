@@ -15,7 +15,8 @@ use serde::{Deserialize, Serialize};
 /// Largest supported beam resolution.
 pub const MAX_MODES: usize = 12;
 
-/// Table 1 of the paper plus the model's options. SI units throughout.
+/// Table 1 of the paper plus the model's options. SI units throughout. The values
+/// of Table 1 live in one place, the FMU's variable table (`fmu::default_params`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Params {
     /// Joint inertias, kg m².
@@ -36,24 +37,6 @@ pub struct Params {
     /// Modal damping ratio.
     pub zeta: f64,
     pub n_modes: usize,
-}
-
-impl Default for Params {
-    fn default() -> Self {
-        Params {
-            j1: 0.15,
-            j2: 0.02,
-            j3: 0.20,
-            l1: 0.1,
-            l2: 0.6,
-            m: 2.0,
-            rho: 0.2,
-            ei: 9.0,
-            g: 0.0,
-            zeta: 0.0,
-            n_modes: 4,
-        }
-    }
 }
 
 /// The model with its modal integrals precomputed.
