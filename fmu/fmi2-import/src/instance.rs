@@ -196,18 +196,10 @@ impl Instance {
     fn check(&self, function: &'static str, mark: usize, code: c_int) -> Result<Status> {
         match Status::from_code(code) {
             Some(s @ (Status::Ok | Status::Warning)) => Ok(s),
-            status => Err(Error {
-                message: format!("{function} returned {}", Status::describe(code)),
-                call: Some(Call {
-                    instance: self.name.clone(),
-                    function,
-                    status,
-                    code,
-                    logged: self.log().since(mark),
-                }),
-                time: None,
-                location: None,
-            }),
+            status => Err(Error::of_call(
+                format!("{function} returned {}", Status::describe(code)),
+                Call { instance: self.name.clone(), function, status, code, logged: self.log().since(mark) },
+            )),
         }
     }
 

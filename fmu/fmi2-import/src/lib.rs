@@ -15,8 +15,13 @@ use std::fmt;
 /// call that failed (instance, function, status, what the FMU logged), the
 /// simulation time and the script's file:line. [`Display`](fmt::Display) renders
 /// the message a user reads; a master reacts to the fields (a Discard, a Pending).
+/// Boxed, so a `Result` stays one word on the hot path of every FMI call; the fields
+/// read through it as `e.message`, `e.call`.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Error {
+pub struct Error(Box<Details>);
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Details {
     /// What went wrong, without the context below.
     pub message: String,
     pub call: Option<Call>,
@@ -38,9 +43,21 @@ pub struct Call {
     pub logged: Vec<String>,
 }
 
+impl std::ops::Deref for Error {
+    type Target = Details;
+    fn deref(&self) -> &Details {
+        &self.0
+    }
+}
+
 impl Error {
     pub fn new(message: impl Into<String>) -> Error {
-        Error { message: message.into(), call: None, time: None, location: None }
+        Error(Box::new(Details { message: message.into(), call: None, time: None, location: None }))
+    }
+
+    /// A failed FMI call.
+    pub fn of_call(message: impl Into<String>, call: Call) -> Error {
+        Error(Box::new(Details { message: message.into(), call: Some(call), time: None, location: None }))
     }
 
     /// The status of the failed FMI call, if the error is one.
@@ -51,13 +68,13 @@ impl Error {
     /// The same error, noted as arising at communication point `t` (the first time
     /// noted is kept: it is the innermost).
     pub fn at(mut self, t: f64) -> Error {
-        self.time.get_or_insert(t);
+        self.0.time.get_or_insert(t);
         self
     }
 
     /// The same error, noted as requested from the script at `location`.
     pub fn from_script(mut self, location: impl Into<String>) -> Error {
-        self.location.get_or_insert(location.into());
+        self.0.location.get_or_insert(location.into());
         self
     }
 }

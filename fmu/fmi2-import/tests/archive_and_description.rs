@@ -53,7 +53,7 @@ const MINIMAL: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
 "#;
 
 fn error_of(path: &Path) -> String {
-    archive::extract(path).map(|_| ()).unwrap_err().message
+    archive::extract(path).map(|_| ()).unwrap_err().to_string()
 }
 
 #[test]
@@ -95,7 +95,7 @@ fn the_extracted_folder_goes_away_and_a_missing_binary_is_named() {
     assert!(root.join("documentation/index.html").is_file());
     drop(extracted);
     assert!(!root.exists(), "the temporary folder is removed");
-    let e = fmi2_import::Fmu::open(&fmu).map(|_| ()).unwrap_err().message;
+    let e = fmi2_import::Fmu::open(&fmu).map(|_| ()).unwrap_err().to_string();
     assert!(e.contains("binaries/linux64/M.so is missing"), "{e}");
     let _ = std::fs::remove_dir_all(dir);
 }
@@ -143,7 +143,7 @@ fn broken_descriptions_name_the_line_and_the_rule() {
     for (from, to, expected) in cases {
         assert!(MINIMAL.contains(from), "{from}");
         let broken = MINIMAL.replacen(from, to, 1);
-        let e = ModelDescription::parse(&broken).unwrap_err().message;
+        let e = ModelDescription::parse(&broken).unwrap_err().to_string();
         assert!(e.contains(expected), "replacing {from:?} by {to:?}: '{e}' lacks '{expected}'");
         assert!(e.starts_with(':'), "errors carry a line: {e}");
     }

@@ -417,7 +417,7 @@ fn fmu_state(s: &Subject) -> Checked {
             (Outcome::Pass, "a fresh instance in another process repeats the trajectory".to_string())
         }
         Ok(rows) => (Outcome::Fail, format!("the other process gave {}", rows.chars().take(200).collect::<String>())),
-        Err(e) => (Outcome::Fail, e.message),
+        Err(e) => (Outcome::Fail, e.to_string()),
     };
     report("serialized_state_process", outcome, &detail);
     inst.free_state(state)?;

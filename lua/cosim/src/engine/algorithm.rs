@@ -32,10 +32,24 @@ pub struct Point {
 pub struct Grid {
     pub start: f64,
     pub stop: f64,
-    pub step: StepSize,
+    step: StepSize,
+    /// With a fixed step: the number of steps to stop, worked out once.
+    fixed_steps: usize,
 }
 
 impl Grid {
+    pub fn new(start: f64, stop: f64, step: StepSize) -> Grid {
+        let fixed_steps = match step {
+            StepSize::Fixed(h) => ((stop - start) / h).round() as usize,
+            StepSize::Variable(_) => 0,
+        };
+        Grid { start, stop, step, fixed_steps }
+    }
+
+    pub fn is_variable(&self) -> bool {
+        matches!(self.step, StepSize::Variable(_))
+    }
+
     /// The point after `now` and the largest overshoot of a requested time that still
     /// counts as reaching it; None at stop. Fixed steps: start + i·h (no accumulated
     /// drift), the last exactly stop. Variable steps: t + h(t), clipped to stop.
@@ -45,8 +59,7 @@ impl Grid {
         }
         let (next, h) = match &mut self.step {
             StepSize::Fixed(h) => {
-                let steps = ((self.stop - self.start) / *h).round() as usize;
-                let next = if now.steps_taken + 1 >= steps {
+                let next = if now.steps_taken + 1 >= self.fixed_steps {
                     self.stop
                 } else {
                     self.start + (now.steps_taken + 1) as f64 * *h

@@ -4,7 +4,7 @@
 //! the manipulators change values, the algorithm sets every input, the observers
 //! look.
 
-use super::algorithm::{evaluation_order, Plan, Point, StepSize};
+use super::algorithm::{evaluation_order, Plan, Point};
 use super::manipulator::{Changes, Manipulator};
 use super::observer::Observer;
 use super::trial::Trial;
@@ -59,7 +59,7 @@ impl System {
         if self.running.is_some() {
             return Err(Error::new("a trial is running already: finish it first"));
         }
-        if matches!(self.grid.step, StepSize::Variable(_)) {
+        if self.grid.is_variable() {
             let fixed_only = self.units.iter().find(|u| {
                 !u.description().co_simulation.as_ref().is_some_and(|cs| cs.can_handle_variable_communication_step_size)
             });

@@ -72,7 +72,7 @@ impl System {
             )));
         }
         Ok(System {
-            grid: Grid { start, stop, step },
+            grid: Grid::new(start, stop, step),
             jacobi: false,
             units: Vec::new(),
             settings: Vec::new(),
