@@ -8,7 +8,7 @@ use std::ffi::{c_void, CStr, CString};
 use std::os::raw::{c_char, c_int};
 use std::ptr;
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, Weak};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct LogRecord {
@@ -62,13 +62,16 @@ impl Log {
     fn len(&self) -> usize {
         self.count.load(Ordering::Acquire)
     }
-}
 
-/// The C shim's view of the environment pointer (see c/logger.c).
-#[repr(C)]
-struct ShimEnvironment {
-    sink: unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char),
-    user: *const Log,
+    fn push(&self, record: LogRecord) {
+        if self.echo {
+            eprintln!("{record}");
+        }
+        if let Ok(mut records) = self.records.lock() {
+            records.push(record);
+            self.count.store(records.len(), Ordering::Release);
+        }
+    }
 }
 
 extern "C" {
@@ -82,10 +85,25 @@ extern "C" {
         format: *const c_char,
         ...
     );
+    fn fmi2_import_set_sink(
+        sink: unsafe extern "C" fn(Environment, *const c_char, c_int, *const c_char, *const c_char),
+    );
 }
 
+/// The logs of the live instances, by the token passed as their componentEnvironment
+/// and by instance name. The token is compared, never dereferenced: an FMU may hand
+/// back any pointer (some pass `(void*)1`); a message whose token is unknown goes to
+/// the log of the instance it names, or else to stderr.
+struct Registered {
+    token: usize,
+    name: String,
+    log: Weak<Log>,
+}
+
+static REGISTRY: Mutex<Vec<Registered>> = Mutex::new(Vec::new());
+
 unsafe extern "C" fn sink(
-    user: *mut c_void,
+    environment: Environment,
     instance: *const c_char,
     status: c_int,
     category: *const c_char,
@@ -93,14 +111,14 @@ unsafe extern "C" fn sink(
 ) {
     let text =
         |p: *const c_char| if p.is_null() { String::new() } else { CStr::from_ptr(p).to_string_lossy().into_owned() };
-    let log = &*(user as *const Log);
     let record = LogRecord { instance: text(instance), status, category: text(category), message: text(message) };
-    if log.echo {
-        eprintln!("{record}");
-    }
-    if let Ok(mut records) = log.records.lock() {
-        records.push(record);
-        log.count.store(records.len(), Ordering::Release);
+    let log = REGISTRY.lock().ok().and_then(|registry| {
+        let by_token = registry.iter().find(|r| r.token == environment as usize);
+        by_token.or_else(|| registry.iter().find(|r| r.name == record.instance)).and_then(|r| r.log.upgrade())
+    });
+    match log {
+        Some(log) => log.push(record),
+        None => eprintln!("{record} (logged with an environment pointer this master did not pass)"),
     }
 }
 
@@ -108,26 +126,41 @@ unsafe extern "C" fn sink(
 /// `log`. Keep it alive as long as the instance.
 pub struct Callbacks {
     pub log: Arc<Log>,
-    environment: Box<ShimEnvironment>,
     pub functions: Box<CallbackFunctions>,
 }
 
 impl Callbacks {
-    pub fn new(echo: bool) -> Callbacks {
+    /// Callbacks for the instance `name`.
+    pub fn new(name: &str, echo: bool) -> Callbacks {
+        static SINK: std::sync::Once = std::sync::Once::new();
+        // SAFETY: `sink` has the signature the shim calls.
+        SINK.call_once(|| unsafe { fmi2_import_set_sink(sink) });
         let log = Arc::new(Log { echo, ..Log::default() });
-        let environment = Box::new(ShimEnvironment { sink, user: Arc::as_ptr(&log) });
+        let token = Arc::as_ptr(&log) as usize;
+        if let Ok(mut registry) = REGISTRY.lock() {
+            registry.push(Registered { token, name: name.to_string(), log: Arc::downgrade(&log) });
+        }
         let functions = Box::new(CallbackFunctions {
             logger: Some(fmi2_import_logger),
             allocate_memory: Some(libc_calloc),
             free_memory: Some(libc_free),
             step_finished: None,
-            component_environment: &*environment as *const ShimEnvironment as Environment,
+            component_environment: token as Environment,
         });
-        Callbacks { log, environment, functions }
+        Callbacks { log, functions }
     }
 
     pub fn environment(&self) -> Environment {
-        &*self.environment as *const ShimEnvironment as Environment
+        self.functions.component_environment
+    }
+}
+
+impl Drop for Callbacks {
+    fn drop(&mut self) {
+        let token = Arc::as_ptr(&self.log) as usize;
+        if let Ok(mut registry) = REGISTRY.lock() {
+            registry.retain(|r| r.token != token);
+        }
     }
 }
 
@@ -159,7 +192,7 @@ impl Instance {
         logging_on: bool,
         echo: bool,
     ) -> Result<Instance> {
-        let callbacks = Callbacks::new(echo);
+        let callbacks = Callbacks::new(name, echo);
         let c_name = CString::new(name).map_err(|_| Error::new("instance names cannot contain NUL"))?;
         let c_guid = CString::new(guid).map_err(|_| Error::new("a GUID cannot contain NUL"))?;
         let c_uri = resource_uri.map(|u| CString::new(u).unwrap_or_default());

@@ -49,7 +49,7 @@ impl Default for Callbacks {
 
 impl Callbacks {
     pub fn new() -> Callbacks {
-        Callbacks(fmi2_import::instance::Callbacks::new(false))
+        Callbacks(fmi2_import::instance::Callbacks::new("", false))
     }
 
     pub fn functions(&self) -> &CallbackFunctions {

@@ -602,7 +602,7 @@ fn invalid_arguments(s: &Subject) -> Checked {
 
 fn instantiation(s: &Subject) -> Checked {
     let binary = &s.fmu.binary;
-    let callbacks = Callbacks::new(false);
+    let callbacks = Callbacks::new("probe", false);
     let name = CString::new("probe").unwrap();
     let instantiate = |kind: i32, guid: &str, functions: *const CallbackFunctions| {
         let guid = CString::new(guid).unwrap();

@@ -1,7 +1,8 @@
 /* A deliberately faulty FMI 2.0 Co-Simulation FMU for the checker's tests: a
  * first-order lag y' = u - y whose fault is chosen by the environment variable
  * FAULTY_FMU (none, crash_in_do_step, leak, broken_reset, global_state,
- * accepts_illegal_calls, accepts_wrong_guid, hang_in_do_step). */
+ * accepts_illegal_calls, accepts_wrong_guid, hang_in_do_step, foreign_environment:
+ * logs each step with a componentEnvironment it was not given, as some exporters do). */
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,6 +24,8 @@ typedef struct {
     double y, u, time;
     int state; /* 0 instantiated, 1 init, 2 step complete, 3 terminated */
     char *leak;
+    const callbacks *cb;
+    char name[64];
 } instance;
 
 static instance shared; /* used by the global_state fault */
@@ -47,11 +50,13 @@ fmi2Status fmi2SetDebugLogging(fmi2Component c, int on, size_t n, const char *co
 
 fmi2Component fmi2Instantiate(const char *name, int type, const char *guid, const char *res, const callbacks *cb,
                               int visible, int logging) {
-    (void)name; (void)res; (void)cb; (void)visible; (void)logging;
+    (void)res; (void)visible; (void)logging;
     if (type != 1) return NULL;
     if (!fault("accepts_wrong_guid") && (guid == NULL || strcmp(guid, GUID) != 0)) return NULL;
     instance *s = calloc(1, sizeof(instance));
     if (fault("global_state")) memset(&shared, 0, sizeof shared);
+    s->cb = cb;
+    strncpy(s->name, name ? name : "", sizeof s->name - 1);
     return s;
 }
 
@@ -147,6 +152,8 @@ fmi2Status fmi2DoStep(fmi2Component c, double t, double h, int no_prior) {
     if (!fault("accepts_illegal_calls") && (h <= 0 || t < s->time - 1e-9 || t > s->time + 1e-9)) return ERROR;
     s->y += h * (s->u - s->y);
     s->time = t + h;
+    if (fault("foreign_environment") && s->cb && s->cb->logger)
+        s->cb->logger((void *)1, s->name, OK, "logAll", "stepped to %g", s->time);
     return OK;
 }
 fmi2Status fmi2CancelStep(fmi2Component c) { (void)c; return ERROR; }

@@ -1,0 +1,48 @@
+//! What the master's integration tests share: a scratch folder, and the small C FMU
+//! with deliberate faults (tests/faulty/faulty.c) compiled and packed.
+#![allow(dead_code)] // each test binary uses its own part
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+pub const FAULTY_XML: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="Faulty" guid="{faulty-0000-0000-0000-000000000001}">
+  <CoSimulation modelIdentifier="Faulty" canHandleVariableCommunicationStepSize="true"/>
+  <LogCategories><Category name="logAll"/></LogCategories>
+  <DefaultExperiment startTime="0" stopTime="1" stepSize="0.01"/>
+  <ModelVariables>
+    <ScalarVariable name="y" valueReference="0" causality="output"><Real/></ScalarVariable>
+    <ScalarVariable name="u" valueReference="1" causality="input"><Real start="0"/></ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs><Unknown index="1" dependencies=""/></Outputs>
+    <InitialUnknowns><Unknown index="1"/></InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
+"#;
+
+pub fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("check-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Compiles the faulty C FMU with the system's C compiler and packs it.
+pub fn faulty_fmu(dir: &Path) -> PathBuf {
+    let source = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/faulty/faulty.c");
+    let library = dir.join("Faulty.so");
+    let status =
+        Command::new("cc").args(["-shared", "-fPIC", "-O1", "-o"]).arg(&library).arg(&source).status().unwrap();
+    assert!(status.success(), "cc failed");
+    let path = dir.join("Faulty.fmu");
+    let binary = std::fs::read(&library).unwrap();
+    let contents = fmu_pack::Contents {
+        model_identifier: "Faulty",
+        model_description: FAULTY_XML,
+        binary: &binary,
+        documentation: "<p>faulty</p>",
+    };
+    fmu_pack::write_fmu(&path, &contents).unwrap();
+    path
+}
