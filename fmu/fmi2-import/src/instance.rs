@@ -2,7 +2,9 @@
 //! failure into an [`Error`] naming the instance, the function and what the FMU
 //! logged. The callbacks (logger, environment) live as long as the instance.
 
-use crate::binary::{Binary, CallbackFunctions, Component, Environment, FmuState, Functions, Status, ValueReference};
+use crate::binary::{
+    Binary, Boolean, CallbackFunctions, Component, Environment, FmuState, Functions, Status, ValueReference,
+};
 use crate::{trace, Call, Error, Result};
 use std::ffi::{c_void, CStr, CString};
 use std::os::raw::{c_char, c_int};
@@ -289,6 +291,15 @@ impl Instance {
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<Status> {
         let f = self.binary.functions.fmi2DoStep;
         self.call("fmi2DoStep", || unsafe { f(self.component, t, h, 1) })
+    }
+
+    /// fmi2GetBooleanStatus(fmi2Terminated): whether the FMU asks to end the run
+    /// (after a doStep that returned fmi2Discard).
+    pub fn terminate_requested(&mut self) -> Result<bool> {
+        let f = self.binary.functions.fmi2GetBooleanStatus;
+        let mut value: Boolean = 0;
+        self.call("fmi2GetBooleanStatus", || unsafe { f(self.component, fmi2::FMI2_TERMINATED, &mut value) })?;
+        Ok(value != 0)
     }
 
     pub fn get_real(&mut self, vr: &[ValueReference], out: &mut [f64]) -> Result<()> {

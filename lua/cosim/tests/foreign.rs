@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{faulty_fmu, scratch};
+use common::{faulty_fmu, faulty_fmu_described, scratch, FAULTY_XML};
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -41,5 +41,150 @@ fn a_logger_called_with_a_foreign_environment_pointer_reaches_the_instance_s_log
     assert!(!stderr.contains("did not pass"), "{stderr}");
     let csv = std::fs::read_to_string(dir.join("out/lag.csv")).unwrap();
     assert_eq!(csv.lines().count(), 12, "{csv}");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+fn csv_rows(path: &Path) -> Vec<Vec<f64>> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    text.lines().skip(1).map(|l| l.split(',').map(|c| c.parse().unwrap()).collect()).collect()
+}
+
+#[test]
+fn an_fmu_that_asks_to_stop_ends_the_trial_there_with_its_rows_and_the_reason() {
+    let dir = scratch("asks-to-stop");
+    let fmu = faulty_fmu(&dir);
+    // Whole and in pieces: both keep the rows up to t = 0.05 and say why they end.
+    let script = r#"
+local sys = cosim.system{ stop = 0.1, step = 0.01 }
+sys:add("lag", arg[1])
+sys:input("lag.u", 1)
+sys:record("lag.y")
+local t = sys:run()
+t:csv("whole.csv")
+print("whole: " .. t:ended_early())
+sys:initialize()
+sys:step_until(0.03)
+sys:step_until(0.08)
+print("time " .. sys:time())
+sys:step_until(0.1)
+local p = sys:finish()
+p:csv("pieces.csv")
+print("pieces: " .. p:ended_early())
+"#;
+    let out = cosim(&dir, &fmu, "asks_to_stop", script);
+    let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "{stderr}");
+    assert!(stdout.contains("whole: lag asked to end the run at t = 0.05"), "{stdout}");
+    assert!(stdout.contains("time 0.05") && stdout.contains("pieces: lag asked to end"), "{stdout}");
+    for file in ["whole.csv", "pieces.csv"] {
+        let rows = csv_rows(&dir.join("out").join(file));
+        let times: Vec<f64> = rows.iter().map(|r| r[0]).collect();
+        assert_eq!(times.len(), 6, "{file}: rows to t = 0.05: {times:?}");
+        assert!((times[5] - 0.05).abs() < 1e-12, "{times:?}");
+        // y' = 1 - y by explicit Euler steps of 0.01.
+        let expected = 1.0 - 0.99f64.powi(5);
+        assert!((rows[5][1] - expected).abs() < 1e-12, "{file}: {:?}", rows[5]);
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn a_discard_without_a_terminate_request_is_an_error_naming_the_time() {
+    let dir = scratch("discards");
+    let fmu = faulty_fmu(&dir);
+    let out = cosim(&dir, &fmu, "discards", LAG);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("lag: fmi2DoStep returned fmi2Discard") && stderr.contains("(at t = 0.05)"), "{stderr}");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+/// Records y of the lag under FAULTY_FMU `fault` with `system` as cosim.system's options.
+fn recorded(dir: &Path, fmu: &Path, fault: &str, system: &str, input: &str) -> Vec<Vec<f64>> {
+    let script = format!(
+        "local sys = cosim.system{{ {system} }}\nsys:add('lag', arg[1])\nsys:input('lag.u', {input})\n\
+         sys:record('lag.y', 'lag.u')\nsys:run():csv('y.csv')\n"
+    );
+    let out = cosim(dir, fmu, fault, &script);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    csv_rows(&dir.join("out/y.csv"))
+}
+
+#[test]
+fn no_step_is_longer_than_h_and_the_last_is_shorter_only_where_the_fmu_allows_it() {
+    let dir = scratch("last-step");
+    let varying = faulty_fmu(&dir);
+    let fixed_xml = FAULTY_XML
+        .replace("canHandleVariableCommunicationStepSize=\"true\"", "canHandleVariableCommunicationStepSize=\"false\"");
+    let fixed = faulty_fmu_described(&dir, "Fixed", &fixed_xml);
+    let system = "stop = 0.105, step = 0.01";
+    let times = |rows: Vec<Vec<f64>>| rows.iter().map(|r| r[0]).collect::<Vec<f64>>();
+    let t = times(recorded(&dir, &varying, "none", system, "1"));
+    assert_eq!(t.len(), 12, "{t:?}");
+    assert!((t[10] - 0.1).abs() < 1e-12 && t[11] == 0.105, "a shorter last step to stop: {t:?}");
+    assert!(t.windows(2).all(|w| w[1] - w[0] <= 0.01 + 1e-12), "{t:?}");
+    let out = cosim(
+        &dir,
+        &fixed,
+        "none",
+        &format!(
+        "local sys = cosim.system{{ {system} }}\nsys:add('lag', arg[1])\nsys:record('lag.y')\nsys:run():csv('y.csv')\n"
+    ),
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(stderr.contains("warning") && stderr.contains("ends at t = 0.1"), "{stderr}");
+    let t = times(csv_rows(&dir.join("out/y.csv")));
+    assert_eq!(t.len(), 11, "{t:?}");
+    assert!((t[10] - 0.1).abs() < 1e-12, "ends at the last whole step: {t:?}");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn discrete_real_inputs_hold_table_values_and_continuous_ones_interpolate() {
+    let dir = scratch("discrete-real");
+    let continuous = faulty_fmu(&dir);
+    let discrete_xml = FAULTY_XML.replace(
+        "causality=\"input\"><Real start=\"0\"/>",
+        "causality=\"input\" variability=\"discrete\"><Real start=\"0\"/>",
+    );
+    assert_ne!(discrete_xml, FAULTY_XML);
+    let discrete = faulty_fmu_described(&dir, "Discrete", &discrete_xml);
+    let table = "{ t = {0, 0.1}, v = {0, 1} }";
+    let u_at_half = |rows: Vec<Vec<f64>>| rows[5][2];
+    assert!((u_at_half(recorded(&dir, &continuous, "none", "stop = 0.1, step = 0.01", table)) - 0.5).abs() < 1e-12);
+    assert_eq!(u_at_half(recorded(&dir, &discrete, "none", "stop = 0.1, step = 0.01", table)), 0.0);
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn the_default_experiment_tolerance_is_passed_unless_the_script_gives_another_or_none() {
+    let dir = scratch("tolerance");
+    let with_tolerance = FAULTY_XML.replace("stepSize=\"0.01\"", "stepSize=\"0.01\" tolerance=\"0.0001\"");
+    assert_ne!(with_tolerance, FAULTY_XML);
+    let fmu = faulty_fmu_described(&dir, "Tolerant", &with_tolerance);
+    let y0 = |system: &str| recorded(&dir, &fmu, "reports_tolerance", system, "0")[0][1];
+    assert_eq!(y0("stop = 0.1, step = 0.01"), 1e-4);
+    assert_eq!(y0("stop = 0.1, step = 0.01, tolerance = 1e-7"), 1e-7);
+    assert_eq!(y0("stop = 0.1, step = 0.01, tolerance = false"), -1.0);
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn outputs_without_input_dependencies_are_read_before_the_inputs_are_set() {
+    // y declares no dependency but reads y + u: recorded (and passed on) as it stood
+    // before the point's input was set, as fmpy reads it.
+    let dir = scratch("read-order");
+    let fmu = faulty_fmu(&dir);
+    let rows =
+        recorded(&dir, &fmu, "output_moves_with_input", "stop = 0.05, step = 0.01", "{ t = {0, 1}, v = {0, 100} }");
+    let mut state = 0.0;
+    for k in 1..rows.len() {
+        // The lag's state after the step from t_(k-1), driven by u(t_(k-1)).
+        let u_before = rows[k - 1][2];
+        state += 0.01 * (u_before - state);
+        assert!((rows[k][1] - (state + u_before)).abs() < 1e-12, "row {k}: {:?}", rows[k]);
+        assert!((rows[k][2] - k as f64).abs() < 1e-12, "u(t_k) = 100 t_k is recorded after it is set");
+    }
     let _ = std::fs::remove_dir_all(dir);
 }

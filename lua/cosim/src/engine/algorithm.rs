@@ -28,39 +28,74 @@ pub struct Point {
     pub time: f64,
 }
 
-/// The grid of a trial: communication points from `start` to `stop`.
+/// The grid of a trial: communication points from `start` to `stop`, no step longer
+/// than h.
 pub struct Grid {
     pub start: f64,
     pub stop: f64,
     step: StepSize,
-    /// With a fixed step: the number of steps to stop, worked out once.
+    /// With a fixed step, worked out for each trial: the number of steps, and the
+    /// last point (stop, or the last whole step before it).
     fixed_steps: usize,
+    end: f64,
 }
 
 impl Grid {
     pub fn new(start: f64, stop: f64, step: StepSize) -> Grid {
-        let fixed_steps = match step {
-            StepSize::Fixed(h) => ((stop - start) / h).round() as usize,
-            StepSize::Variable(_) => 0,
-        };
-        Grid { start, stop, step, fixed_steps }
+        Grid { start, stop, step, fixed_steps: 0, end: stop }
     }
 
     pub fn is_variable(&self) -> bool {
         matches!(self.step, StepSize::Variable(_))
     }
 
+    /// Where the trial ends: stop, or with a fixed step that does not divide the span
+    /// and units that cannot take a shorter last step, the last whole step before it.
+    pub fn end(&self) -> f64 {
+        self.end
+    }
+
+    /// Before a trial: when stop − start is not a whole number of fixed steps, the
+    /// last step is shorter if every unit can vary its step (`can_vary`), and
+    /// otherwise the trial ends at the last whole step, with the returned warning.
+    pub fn prepare(&mut self, can_vary: bool) -> Option<String> {
+        let StepSize::Fixed(h) = self.step else {
+            self.end = self.stop;
+            return None;
+        };
+        let exact = (self.stop - self.start) / h;
+        let whole = exact.round();
+        if (exact - whole).abs() <= 1e-9 * whole.max(1.0) {
+            (self.fixed_steps, self.end) = (whole as usize, self.stop);
+            return None;
+        }
+        let full = exact.floor();
+        if can_vary {
+            (self.fixed_steps, self.end) = (full as usize + 1, self.stop);
+            None
+        } else {
+            (self.fixed_steps, self.end) = (full as usize, self.start + full * h);
+            Some(format!(
+                "stop - start = {} is not a whole number of steps of {h} s and not every FMU can take a shorter \
+                 last step (canHandleVariableCommunicationStepSize); the trial ends at t = {}",
+                self.stop - self.start,
+                self.end
+            ))
+        }
+    }
+
     /// The point after `now` and the largest overshoot of a requested time that still
-    /// counts as reaching it; None at stop. Fixed steps: start + i·h (no accumulated
-    /// drift), the last exactly stop. Variable steps: t + h(t), clipped to stop.
+    /// counts as reaching it; None at the end. Fixed steps: start + i·h (no
+    /// accumulated drift), the last exactly the end. Variable steps: t + h(t), clipped
+    /// to stop.
     pub fn next(&mut self, now: Point) -> Result<Option<(f64, f64)>> {
-        if now.time >= self.stop {
+        if now.time >= self.end || (!self.is_variable() && now.steps_taken >= self.fixed_steps) {
             return Ok(None);
         }
         let (next, h) = match &mut self.step {
             StepSize::Fixed(h) => {
                 let next = if now.steps_taken + 1 >= self.fixed_steps {
-                    self.stop
+                    self.end
                 } else {
                     self.start + (now.steps_taken + 1) as f64 * *h
                 };
@@ -136,28 +171,47 @@ pub struct Gather {
     pub unit: usize,
     pub vrs: Vec<u32>,
     pub slots: Vec<usize>,
-    /// For Jacobi stepping: the connection each value belongs to.
+    /// The connection each value belongs to.
     connections: Vec<usize>,
+    /// Read before any input at the point is set: outputs that do not depend on
+    /// inputs (and, with Jacobi stepping, every output).
+    early: bool,
 }
 
 impl Gather {
-    /// Groups Real variables by unit, one gather per unit, in first-seen order; each
-    /// variable's slot is its position in `variables`.
-    pub fn by_unit<'a>(variables: impl Iterator<Item = (usize, &'a VarRef)>) -> Vec<Gather> {
+    /// Groups Real variables by unit and timing (`early`), one gather each, in
+    /// first-seen order; each variable's slot is its position in `variables`.
+    pub fn by_unit<'a>(variables: impl Iterator<Item = (usize, &'a VarRef, bool)>) -> Vec<Gather> {
         let mut gathers: Vec<Gather> = Vec::new();
-        for (slot, v) in variables {
-            let group = match gathers.iter().position(|g| g.unit == v.unit) {
-                Some(g) => g,
-                None => {
-                    gathers.push(Gather { unit: v.unit, ..Gather::default() });
-                    gathers.len() - 1
-                }
-            };
-            gathers[group].vrs.push(v.vr);
-            gathers[group].slots.push(slot);
+        for (slot, v, early) in variables {
+            let g = group(&mut gathers, v.unit, early);
+            g.vrs.push(v.vr);
+            g.slots.push(slot);
         }
         gathers
     }
+
+    pub fn early(&self) -> bool {
+        self.early
+    }
+}
+
+/// Whether a variable's value at a point is fixed before the point's inputs are set:
+/// an output that depends on no input.
+pub fn independent_of_inputs(md: &ModelDescription, v: &VarRef) -> bool {
+    md.variables[v.index].causality == Causality::Output && !feeds_through(md, v)
+}
+
+/// The gather of `unit` with the given timing, added if there is none yet.
+fn group(gathers: &mut Vec<Gather>, unit: usize, early: bool) -> &mut Gather {
+    let k = match gathers.iter().position(|g| g.unit == unit && g.early == early) {
+        Some(k) => k,
+        None => {
+            gathers.push(Gather { unit, early, ..Gather::default() });
+            gathers.len() - 1
+        }
+    };
+    &mut gathers[k]
 }
 
 /// A manipulator's target, by manipulator and position in its targets.
@@ -175,8 +229,9 @@ struct UnitPlan {
     sources: Vec<Gather>,
     /// Manipulated Real inputs and their slots in the batch.
     manipulated: Vec<(Target, usize)>,
-    /// Integer and Boolean connections and manipulated inputs, set one by one.
-    discrete: Vec<usize>,
+    /// Integer and Boolean connections (with their timing, as for a gather) and
+    /// manipulated inputs, set one by one.
+    discrete: Vec<(usize, bool)>,
     discrete_manipulated: Vec<(Target, VarRef)>,
     set_vrs: Vec<u32>,
     values: Vec<f64>,
@@ -185,7 +240,6 @@ struct UnitPlan {
 /// The batched calls of one communication point, worked out once per trial.
 pub struct Plan {
     units: Vec<UnitPlan>,
-    jacobi: bool,
     buffer: Vec<f64>,
     snapshot: Vec<f64>,
     /// For the slow path, when a manipulator leaves some of its Real targets alone.
@@ -194,24 +248,28 @@ pub struct Plan {
 }
 
 impl Plan {
-    /// `targets[m]`: the variables manipulator m may change.
-    pub fn new(order: &[usize], connections: &[Connection], targets: &[&[VarRef]], jacobi: bool) -> Plan {
-        let mut units = Vec::new();
+    /// `targets[m]`: the variables manipulator m may change. Outputs that do not
+    /// depend on inputs (ModelStructure) are read before any input at a point is set,
+    /// feedthrough outputs after their own unit's inputs: a compliant FMU gives the
+    /// same values either way, and one whose outputs move when inputs are set gives
+    /// what fmpy reads. Jacobi stepping reads every output first.
+    pub fn new(
+        order: &[usize],
+        units: &[Box<dyn Unit>],
+        connections: &[Connection],
+        targets: &[&[VarRef]],
+        jacobi: bool,
+    ) -> Plan {
+        let mut plans = Vec::new();
         for &unit in order {
             let mut p = UnitPlan { unit, ..UnitPlan::default() };
             for (k, c) in connections.iter().enumerate().filter(|(_, c)| c.to.unit == unit) {
+                let early = jacobi || !feeds_through(units[c.from.unit].description(), &c.from);
                 if c.from.ty != Type::Real {
-                    p.discrete.push(k);
+                    p.discrete.push((k, early));
                     continue;
                 }
-                let group = match p.sources.iter().position(|g| g.unit == c.from.unit) {
-                    Some(g) => g,
-                    None => {
-                        p.sources.push(Gather { unit: c.from.unit, ..Gather::default() });
-                        p.sources.len() - 1
-                    }
-                };
-                let g = &mut p.sources[group];
+                let g = group(&mut p.sources, c.from.unit, early);
                 g.vrs.push(c.from.vr);
                 g.slots.push(p.set_vrs.len());
                 g.connections.push(k);
@@ -229,11 +287,10 @@ impl Plan {
                 }
             }
             p.values = vec![0.0; p.set_vrs.len()];
-            units.push(p);
+            plans.push(p);
         }
         Plan {
-            units,
-            jacobi,
+            units: plans,
             buffer: Vec::new(),
             snapshot: vec![0.0; connections.len()],
             partial_vrs: Vec::new(),
@@ -251,24 +308,22 @@ impl Plan {
         changes: &[Changes],
         t: f64,
     ) -> Result<()> {
-        if self.jacobi {
-            // Every source value before any input is set.
-            for p in &self.units {
-                for &k in &p.discrete {
-                    self.snapshot[k] = read_number(&mut *units[connections[k].from.unit], &connections[k].from)?;
-                }
-                for g in &p.sources {
-                    self.buffer.resize(g.vrs.len(), 0.0);
-                    units[g.unit].get_real(&g.vrs, &mut self.buffer)?;
-                    for (&k, &x) in g.connections.iter().zip(&self.buffer) {
-                        self.snapshot[k] = x;
-                    }
+        // What does not depend on any input, before any input is set.
+        for p in &self.units {
+            for &(k, _) in p.discrete.iter().filter(|(_, early)| *early) {
+                self.snapshot[k] = read_number(&mut *units[connections[k].from.unit], &connections[k].from)?;
+            }
+            for g in p.sources.iter().filter(|g| g.early) {
+                self.buffer.resize(g.vrs.len(), 0.0);
+                units[g.unit].get_real(&g.vrs, &mut self.buffer)?;
+                for (&k, &x) in g.connections.iter().zip(&self.buffer) {
+                    self.snapshot[k] = x;
                 }
             }
         }
         for p in &mut self.units {
             for g in &p.sources {
-                if self.jacobi {
+                if g.early {
                     for (&slot, &k) in g.slots.iter().zip(&g.connections) {
                         p.values[slot] = self.snapshot[k];
                     }
@@ -312,10 +367,9 @@ impl Plan {
                     unit.set_real(&self.partial_vrs, &self.partial_values)?;
                 }
             }
-            for &k in &p.discrete {
+            for &(k, early) in &p.discrete {
                 let c = &connections[k];
-                let value =
-                    if self.jacobi { self.snapshot[k] } else { read_number(&mut *units[c.from.unit], &c.from)? };
+                let value = if early { self.snapshot[k] } else { read_number(&mut *units[c.from.unit], &c.from)? };
                 set_discrete(&mut *units[c.to.unit], &c.to, value)?;
             }
             for (target, to) in &p.discrete_manipulated {

@@ -8,7 +8,7 @@ use super::algorithm::{evaluation_order, Plan, Point};
 use super::manipulator::{Changes, Manipulator};
 use super::observer::Observer;
 use super::trial::Trial;
-use super::unit::{self, StateHandle, VarRef};
+use super::unit::{self, StateHandle, StepEnd, VarRef};
 use super::System;
 use fmi2_import::{Error, Result};
 use std::sync::Arc;
@@ -19,6 +19,8 @@ pub(super) struct Running {
     order: Vec<usize>,
     changes: Vec<Changes>,
     now: Point,
+    /// Set when a unit asked to end the trial: why.
+    ended_early: Option<String>,
 }
 
 /// Every unit's saved state, with the point it was taken at.
@@ -71,11 +73,19 @@ impl System {
             }
         }
         let order = evaluation_order(&self.units, &self.connections, self.jacobi)?;
+        let can_vary = self.units.iter().all(|u| {
+            u.description().co_simulation.as_ref().is_some_and(|cs| cs.can_handle_variable_communication_step_size)
+        });
+        if let Some(warning) = self.grid.prepare(can_vary) {
+            if self.warned.insert(warning.clone()) {
+                eprintln!("cosim: warning: {warning}");
+            }
+        }
         let targets = self.targets();
-        let plan = Plan::new(&order, &self.connections, &targets, self.jacobi);
+        let plan = Plan::new(&order, &self.units, &self.connections, &targets, self.jacobi);
         let changes = targets.iter().map(|t| Changes::new(t.len())).collect();
         let start = Point { steps_taken: 0, time: self.grid.start };
-        let mut run = Running { plan, order, changes, now: start };
+        let mut run = Running { plan, order, changes, now: start, ended_early: None };
         let outcome = (|| -> Result<()> {
             self.prepare()?;
             self.set_inputs(&mut run, start.time)?;
@@ -108,8 +118,8 @@ impl System {
                 unit::set_value(&mut **u, v, value)?;
             }
         }
-        let (start, stop) = (self.grid.start, self.grid.stop);
-        self.units.iter_mut().try_for_each(|u| u.setup(start, stop))
+        let (start, stop, tolerance) = (self.grid.start, self.grid.stop, self.tolerance);
+        self.units.iter_mut().try_for_each(|u| u.setup(start, stop, tolerance))
     }
 
     /// The values at communication point t: the manipulators' changes, then every
@@ -127,25 +137,44 @@ impl System {
         self.running.as_ref().map(|r| r.now.time)
     }
 
-    /// Steps the running trial up to time `t` (at most to stop).
+    /// Steps the running trial up to time `t` (at most to its end). When a unit asks
+    /// to stop, the trial stays at the last point every unit reached, and stepping
+    /// further does nothing; `finish` ends it with the reason.
     pub fn step_until(&mut self, t: f64) -> Result<()> {
+        if t.is_nan() {
+            return Err(Error::new("step_until needs a time, got NaN"));
+        }
         let mut run = self.running.take().ok_or_else(|| Error::new("no trial is running: initialize first"))?;
         let outcome = (|| -> Result<()> {
-            while let Some((next, tolerance)) = self.grid.next(run.now)? {
+            while run.ended_early.is_none() {
+                let Some((next, tolerance)) = self.grid.next(run.now)? else { break };
                 if next > t + tolerance {
                     break;
                 }
                 let now = run.now.time;
                 for &u in &run.order {
-                    self.units[u].do_step(now, next - now).map_err(|e| e.at(now))?;
+                    if self.units[u].do_step(now, next - now).map_err(|e| e.at(now))? == StepEnd::TerminationRequested {
+                        run.ended_early = Some(format!(
+                            "{} asked to end the run at t = {now} (fmi2DoStep returned fmi2Discard with \
+                             fmi2Terminated true)",
+                            self.units[u].name()
+                        ));
+                        return Ok(());
+                    }
+                }
+                let at = Point { steps_taken: run.now.steps_taken + 1, time: next };
+                let last = next >= self.grid.end();
+                let units = &mut self.units;
+                self.recorder.before_inputs(units, at, last)?;
+                for o in &mut self.observers {
+                    o.before_inputs(units, at, last)?;
                 }
                 self.set_inputs(&mut run, next).map_err(|e| e.at(next))?;
-                run.now = Point { steps_taken: run.now.steps_taken + 1, time: next };
-                let last = next >= self.grid.stop;
+                run.now = at;
                 let units = &mut self.units;
-                self.recorder.observe(units, run.now, last)?;
+                self.recorder.observe(units, at, last)?;
                 for o in &mut self.observers {
-                    o.observe(units, run.now, last)?;
+                    o.observe(units, at, last)?;
                 }
             }
             Ok(())
@@ -169,7 +198,7 @@ impl System {
             }
         }
         self.observers().for_each(|o| o.trial_ended());
-        let trial = Arc::new(self.recorder.take());
+        let trial = Arc::new(Trial { ended_early: run.ended_early, ..self.recorder.take() });
         self.trials.push(Arc::clone(&trial));
         Ok(trial)
     }

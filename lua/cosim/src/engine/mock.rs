@@ -2,7 +2,7 @@
 //! variables only, value reference = position, behaviour given as a function that
 //! recomputes the outputs from the inputs (feedthrough) and, on a step, from the time.
 
-use super::unit::{StateHandle, Unit};
+use super::unit::{StateHandle, StepEnd, Tolerance, Unit};
 use fmi2_import::description::ModelDescription;
 use fmi2_import::{Error, Result};
 
@@ -96,15 +96,15 @@ impl Unit for Mock {
         (self.behaviour)(&mut self.values, None);
         Ok(())
     }
-    fn setup(&mut self, _start: f64, _stop: f64) -> Result<()> {
+    fn setup(&mut self, _start: f64, _stop: f64, _tolerance: Tolerance) -> Result<()> {
         Ok(())
     }
     fn exit_initialization(&mut self) -> Result<()> {
         Ok(())
     }
-    fn do_step(&mut self, t: f64, h: f64) -> Result<()> {
+    fn do_step(&mut self, t: f64, h: f64) -> Result<StepEnd> {
         (self.behaviour)(&mut self.values, Some((t, h)));
-        Ok(())
+        Ok(StepEnd::Completed)
     }
     fn terminate(&mut self) -> Result<()> {
         Ok(())

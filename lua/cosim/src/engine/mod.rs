@@ -31,9 +31,10 @@ use fmi2_import::{Error, Result};
 use manipulator::{ExternalInputs, Manipulator};
 use observer::{Observer, Recorder};
 use signal::Signal;
+use std::collections::HashSet;
 use std::sync::Arc;
 pub use trial::{summarize, Summary, Trial};
-use unit::{FmuUnit, Unit, VarRef};
+use unit::{FmuUnit, Tolerance, Unit, VarRef};
 
 pub struct System {
     pub grid: Grid,
@@ -52,6 +53,10 @@ pub struct System {
     pub observers: Vec<Box<dyn Observer>>,
     /// Finished trials, shared with whoever reads them.
     pub trials: Vec<Arc<Trial>>,
+    /// What fmi2SetupExperiment passes as tolerance.
+    pub tolerance: Tolerance,
+    /// Warnings printed so far, each once.
+    warned: HashSet<String>,
     running: Option<execution::Running>,
     saved: Vec<execution::Saved>,
 }
@@ -82,6 +87,8 @@ impl System {
             recorder: Recorder::new(),
             observers: Vec::new(),
             trials: Vec::new(),
+            tolerance: Tolerance::FromModel,
+            warned: HashSet::new(),
             running: None,
             saved: Vec::new(),
         })
@@ -193,7 +200,8 @@ impl System {
         if tv.causality != Causality::Input || tv.ty == Type::String {
             return Err(Error::new(format!("'{to}' is not a Real, Integer or Boolean input")));
         }
-        let discrete = tv.ty != Type::Real;
+        // Integer, Boolean and discrete Real inputs hold each table value (as fmpy does).
+        let discrete = tv.ty != Type::Real || tv.variability == Variability::Discrete;
         self.check_no_source(&t, to)?;
         self.inputs.add(t, if discrete { signal.in_steps() } else { signal });
         Ok(())

@@ -3,9 +3,10 @@
 //! [`Progress`] bar are two; a streaming or Parquet recorder would be a third,
 //! without touching the stepping loop.
 
-use super::algorithm::{Gather, Point};
+use super::algorithm::{independent_of_inputs, Gather, Point};
 use super::trial::Trial;
 use super::unit::{read_number, Unit, VarRef};
+use fmi2_import::description::Type;
 use fmi2_import::Result;
 
 pub trait Observer {
@@ -13,7 +14,12 @@ pub trait Observer {
     fn trial_started(&mut self, _units: &mut [Box<dyn Unit>], _at: Point) -> Result<()> {
         Ok(())
     }
-    /// After the values at a communication point were set; `last` at stop.
+    /// At a communication point after the step to it, before its inputs are set;
+    /// `last` at the trial's end.
+    fn before_inputs(&mut self, _units: &mut [Box<dyn Unit>], _at: Point, _last: bool) -> Result<()> {
+        Ok(())
+    }
+    /// After the values at a communication point were set; `last` at the trial's end.
     fn observe(&mut self, units: &mut [Box<dyn Unit>], at: Point, last: bool) -> Result<()>;
     /// The trial went back to a saved point.
     fn restored(&mut self, _at: Point) {}
@@ -21,12 +27,18 @@ pub trait Observer {
     fn trial_ended(&mut self) {}
 }
 
-/// Records the chosen variables at every `decimation`-th point (and at stop) into a
-/// [`Trial`]; Real variables of one unit are read with one call.
+/// Records the chosen variables at every `decimation`-th point (and at the end) into
+/// a [`Trial`]; Real variables of one unit are read with one call per timing. Outputs
+/// that depend on no input are read before the point's inputs are set, the rest
+/// after (the first row: everything after the initial inputs), so an FMU whose
+/// outputs move when inputs are set is recorded as fmpy records it, and a compliant
+/// one gives the same row either way.
 pub struct Recorder {
     pub variables: Vec<VarRef>,
     pub decimation: usize,
     gathers: Vec<Gather>,
+    /// Non-Real variables, with whether they are read early.
+    discrete: Vec<(usize, bool)>,
     buffer: Vec<f64>,
     trial: Trial,
 }
@@ -37,6 +49,7 @@ impl Recorder {
             variables: Vec::new(),
             decimation: 1,
             gathers: Vec::new(),
+            discrete: Vec::new(),
             buffer: Vec::new(),
             trial: Trial::default(),
         }
@@ -53,19 +66,22 @@ impl Recorder {
         std::mem::take(&mut self.trial)
     }
 
-    fn row(&mut self, units: &mut [Box<dyn Unit>], t: f64) -> Result<()> {
-        self.trial.time.push(t);
-        for g in &self.gathers {
+    fn recorded(&self, at: Point, last: bool) -> bool {
+        at.steps_taken % self.decimation == 0 || last
+    }
+
+    /// Reads the variables of one timing (None: all) into the last row.
+    fn read(&mut self, units: &mut [Box<dyn Unit>], early: Option<bool>) -> Result<()> {
+        for g in self.gathers.iter().filter(|g| early.map_or(true, |e| g.early() == e)) {
             self.buffer.resize(g.vrs.len(), 0.0);
             units[g.unit].get_real(&g.vrs, &mut self.buffer)?;
             for (&k, &x) in g.slots.iter().zip(&self.buffer) {
                 self.trial.columns[k].push(x);
             }
         }
-        for (v, column) in self.variables.iter().zip(&mut self.trial.columns) {
-            if v.ty != fmi2_import::description::Type::Real {
-                column.push(read_number(&mut *units[v.unit], v)?);
-            }
+        for &(k, _) in self.discrete.iter().filter(|(_, e)| early.map_or(true, |wanted| *e == wanted)) {
+            let v = &self.variables[k];
+            self.trial.columns[k].push(read_number(&mut *units[v.unit], v)?);
         }
         Ok(())
     }
@@ -79,19 +95,31 @@ impl Default for Recorder {
 
 impl Observer for Recorder {
     fn trial_started(&mut self, units: &mut [Box<dyn Unit>], at: Point) -> Result<()> {
-        let real = self.variables.iter().enumerate().filter(|(_, v)| v.ty == fmi2_import::description::Type::Real);
-        self.gathers = Gather::by_unit(real);
+        let early = |v: &VarRef| independent_of_inputs(units[v.unit].description(), v);
+        let real = self.variables.iter().enumerate().filter(|(_, v)| v.ty == Type::Real);
+        self.gathers = Gather::by_unit(real.map(|(k, v)| (k, v, early(v))));
+        self.discrete =
+            self.variables.iter().enumerate().filter(|(_, v)| v.ty != Type::Real).map(|(k, v)| (k, early(v))).collect();
         self.trial = Trial {
             names: self.variables.iter().map(|v| v.name.clone()).collect(),
-            time: Vec::new(),
+            time: vec![at.time],
             columns: vec![Vec::new(); self.variables.len()],
+            ended_early: None,
         };
-        self.row(units, at.time)
+        self.read(units, None)
+    }
+
+    fn before_inputs(&mut self, units: &mut [Box<dyn Unit>], at: Point, last: bool) -> Result<()> {
+        if self.recorded(at, last) {
+            self.trial.time.push(at.time);
+            self.read(units, Some(true))?;
+        }
+        Ok(())
     }
 
     fn observe(&mut self, units: &mut [Box<dyn Unit>], at: Point, last: bool) -> Result<()> {
-        if at.steps_taken % self.decimation == 0 || last {
-            self.row(units, at.time)?;
+        if self.recorded(at, last) {
+            self.read(units, Some(false))?;
         }
         Ok(())
     }

@@ -7,6 +7,8 @@ pub struct Trial {
     pub names: Vec<String>,
     pub time: Vec<f64>,
     pub columns: Vec<Vec<f64>>,
+    /// Why the trial ended before its stop time, if it did (an FMU asked to stop).
+    pub ended_early: Option<String>,
 }
 
 impl Trial {

@@ -10,6 +10,25 @@ use fmi2_import::{Error, Fmu, Result};
 /// A saved state of one unit: an index into the unit's own list of states.
 pub type StateHandle = usize;
 
+/// How a communication step ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StepEnd {
+    Completed,
+    /// The unit asks to end the run where it stands (fmi2DoStep returned fmi2Discard
+    /// and fmi2GetBooleanStatus(fmi2Terminated) is true); the step did not happen.
+    TerminationRequested,
+}
+
+/// The tolerance fmi2SetupExperiment passes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Tolerance {
+    /// The unit's DefaultExperiment tolerance, if it declares one (as fmpy does).
+    FromModel,
+    Given(f64),
+    /// No tolerance (toleranceDefined = false).
+    Off,
+}
+
 /// One simulator, as the engine sees it. Calls come in the standard's order:
 /// `prepare` (instantiate or reset), settings, `setup`, inputs,
 /// `exit_initialization`, then `do_step` and value access, then `terminate`.
@@ -21,9 +40,9 @@ pub trait Unit {
     /// The first time: instantiate; afterwards: fmi2Reset.
     fn prepare(&mut self) -> Result<()>;
     /// fmi2SetupExperiment and fmi2EnterInitializationMode.
-    fn setup(&mut self, start: f64, stop: f64) -> Result<()>;
+    fn setup(&mut self, start: f64, stop: f64, tolerance: Tolerance) -> Result<()>;
     fn exit_initialization(&mut self) -> Result<()>;
-    fn do_step(&mut self, t: f64, h: f64) -> Result<()>;
+    fn do_step(&mut self, t: f64, h: f64) -> Result<StepEnd>;
     fn terminate(&mut self) -> Result<()>;
     /// fmi2Reset after an error, so the system can run again.
     fn reset(&mut self) -> Result<()>;
@@ -151,9 +170,14 @@ impl Unit for FmuUnit {
         }
     }
 
-    fn setup(&mut self, start: f64, stop: f64) -> Result<()> {
+    fn setup(&mut self, start: f64, stop: f64, tolerance: Tolerance) -> Result<()> {
+        let tolerance = match tolerance {
+            Tolerance::FromModel => self.fmu.description.default_experiment.as_ref().and_then(|d| d.tolerance),
+            Tolerance::Given(x) => Some(x),
+            Tolerance::Off => None,
+        };
         let instance = self.instance();
-        instance.setup_experiment(None, start, Some(stop))?;
+        instance.setup_experiment(tolerance, start, Some(stop))?;
         instance.enter_initialization_mode()
     }
 
@@ -161,8 +185,19 @@ impl Unit for FmuUnit {
         self.instance().exit_initialization_mode()
     }
 
-    fn do_step(&mut self, t: f64, h: f64) -> Result<()> {
-        self.instance().do_step(t, h).map(drop)
+    fn do_step(&mut self, t: f64, h: f64) -> Result<StepEnd> {
+        let instance = self.instance();
+        match instance.do_step(t, h) {
+            Ok(_) => Ok(StepEnd::Completed),
+            Err(e) if e.status() == Some(fmi2_import::binary::Status::Discard) => {
+                match instance.terminate_requested() {
+                    Ok(true) => Ok(StepEnd::TerminationRequested),
+                    // A Discard without a terminate request (or without an answer) stays an error.
+                    _ => Err(e),
+                }
+            }
+            Err(e) => Err(e),
+        }
     }
 
     fn terminate(&mut self) -> Result<()> {

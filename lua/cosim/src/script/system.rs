@@ -8,6 +8,7 @@ use super::trial::LuaTrial;
 use super::{lua_error, runtime, Context};
 use crate::engine::algorithm::StepSize;
 use crate::engine::observer::Progress;
+use crate::engine::unit::Tolerance;
 use crate::engine::{System, Trial};
 use fmi2_import::description::Value;
 use mlua::{Lua, MultiValue, Table, UserData, UserDataMethods, Value as LuaValue};
@@ -46,6 +47,18 @@ pub fn constructor(lua: &Lua, context: &Context) -> mlua::Result<mlua::Function>
         let (start, stop) = (number("start", 0.0)?, number("stop", 1.0)?);
         let mut system = System::new(start, stop, step).map_err(|e| lua_error(lua, e))?;
         system.jacobi = options.get::<Option<bool>>("jacobi")?.unwrap_or(false);
+        system.tolerance = match options.get::<LuaValue>("tolerance")? {
+            LuaValue::Nil => Tolerance::FromModel,
+            LuaValue::Boolean(false) => Tolerance::Off,
+            LuaValue::Integer(x) if x > 0 => Tolerance::Given(x as f64),
+            LuaValue::Number(x) if x.is_finite() && x > 0.0 => Tolerance::Given(x),
+            other => {
+                return Err(runtime(format!(
+                    "tolerance is a positive number, or false for none (default: each FMU's DefaultExperiment), not {}",
+                    other.to_string().unwrap_or_else(|_| other.type_name().to_string())
+                )))
+            }
+        };
         system.recorder.decimation = options.get::<Option<usize>>("decimation")?.unwrap_or(1).max(1);
         if std::io::stderr().is_terminal() && !worker {
             system.observers.push(Box::new(Progress::new(start, stop)));

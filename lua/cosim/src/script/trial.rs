@@ -22,6 +22,8 @@ impl LuaTrial {
 impl UserData for LuaTrial {
     fn add_methods<M: UserDataMethods<Self>>(methods: &mut M) {
         methods.add_method("number", |_, this, ()| Ok(this.number));
+        // Why the trial ended before its stop time (an FMU asked to stop), or nil.
+        methods.add_method("ended_early", |_, this, ()| Ok(this.trial.ended_early.clone()));
         methods.add_method("column", |lua, this, name: String| {
             lua.create_sequence_from(this.column(&name)?.iter().copied())
         });

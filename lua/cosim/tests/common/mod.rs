@@ -30,16 +30,21 @@ pub fn scratch(name: &str) -> PathBuf {
 
 /// Compiles the faulty C FMU with the system's C compiler and packs it.
 pub fn faulty_fmu(dir: &Path) -> PathBuf {
+    faulty_fmu_described(dir, "Faulty", FAULTY_XML)
+}
+
+/// The faulty C FMU packed with another modelDescription (same variables), as `name`.fmu.
+pub fn faulty_fmu_described(dir: &Path, name: &str, xml: &str) -> PathBuf {
     let source = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/faulty/faulty.c");
     let library = dir.join("Faulty.so");
     let status =
         Command::new("cc").args(["-shared", "-fPIC", "-O1", "-o"]).arg(&library).arg(&source).status().unwrap();
     assert!(status.success(), "cc failed");
-    let path = dir.join("Faulty.fmu");
+    let path = dir.join(format!("{name}.fmu"));
     let binary = std::fs::read(&library).unwrap();
     let contents = fmu_pack::Contents {
         model_identifier: "Faulty",
-        model_description: FAULTY_XML,
+        model_description: xml,
         binary: &binary,
         documentation: "<p>faulty</p>",
     };

@@ -2,7 +2,11 @@
  * first-order lag y' = u - y whose fault is chosen by the environment variable
  * FAULTY_FMU (none, crash_in_do_step, leak, broken_reset, global_state,
  * accepts_illegal_calls, accepts_wrong_guid, hang_in_do_step, foreign_environment:
- * logs each step with a componentEnvironment it was not given, as some exporters do). */
+ * logs each step with a componentEnvironment it was not given, as some exporters do;
+ * asks_to_stop: from t = 0.05 doStep returns fmi2Discard with fmi2Terminated true, as
+ * the Reference FMU Stair does; discards: the same without the terminate request;
+ * output_moves_with_input: y reads y + u although y declares no dependency;
+ * reports_tolerance: y is the tolerance fmi2SetupExperiment gave, or -1 for none). */
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
@@ -26,6 +30,8 @@ typedef struct {
     char *leak;
     const callbacks *cb;
     char name[64];
+    double tolerance;
+    int stopped;
 } instance;
 
 static instance shared; /* used by the global_state fault */
@@ -68,10 +74,11 @@ void fmi2FreeInstance(fmi2Component c) {
 }
 
 fmi2Status fmi2SetupExperiment(fmi2Component c, int td, double tol, double start, int sd, double stop) {
-    (void)td; (void)tol; (void)sd; (void)stop;
+    (void)sd; (void)stop;
     instance *s = self(c);
     if (!allowed(s, 1 << 0)) return ERROR;
     s->time = start;
+    s->tolerance = td ? tol : -1;
     return OK;
 }
 fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
@@ -102,13 +109,17 @@ fmi2Status fmi2Reset(fmi2Component c) {
     if (!fault("broken_reset")) s->y = 0; /* the broken reset keeps y */
     s->u = 0;
     s->time = 0;
+    s->stopped = 0;
     return OK;
 }
 static fmi2Status get_set(fmi2Component c, const fmi2ValueReference vr[], size_t n, double v[], int set) {
     instance *s = self(c);
     if (!allowed(s, set ? 0x7 : 0xE)) return ERROR;
     for (size_t i = 0; i < n; i++) {
-        if (vr[i] == 0) { if (set) return ERROR; v[i] = s->y; }
+        if (vr[i] == 0) {
+            if (set) return ERROR;
+            v[i] = fault("reports_tolerance") ? s->tolerance : fault("output_moves_with_input") ? s->y + s->u : s->y;
+        }
         else if (vr[i] == 1) {
             if (set && v[i] != v[i]) return ERROR; /* NaN */
             if (set) s->u = v[i]; else v[i] = s->u;
@@ -150,6 +161,10 @@ fmi2Status fmi2DoStep(fmi2Component c, double t, double h, int no_prior) {
     if (fault("crash_in_do_step")) raise(SIGSEGV);
     if (fault("hang_in_do_step")) for (;;) pause();
     if (!fault("accepts_illegal_calls") && (h <= 0 || t < s->time - 1e-9 || t > s->time + 1e-9)) return ERROR;
+    if ((fault("asks_to_stop") || fault("discards")) && t >= 0.05 - 1e-9) {
+        s->stopped = fault("asks_to_stop");
+        return 2; /* fmi2Discard */
+    }
     s->y += h * (s->u - s->y);
     s->time = t + h;
     if (fault("foreign_environment") && s->cb && s->cb->logger)
@@ -160,5 +175,9 @@ fmi2Status fmi2CancelStep(fmi2Component c) { (void)c; return ERROR; }
 fmi2Status fmi2GetStatus(fmi2Component c, int k, int *v) { (void)c; (void)k; (void)v; return 2; }
 fmi2Status fmi2GetRealStatus(fmi2Component c, int k, double *v) { (void)c; (void)k; (void)v; return 2; }
 fmi2Status fmi2GetIntegerStatus(fmi2Component c, int k, int *v) { (void)c; (void)k; (void)v; return 2; }
-fmi2Status fmi2GetBooleanStatus(fmi2Component c, int k, int *v) { (void)c; (void)k; (void)v; return 2; }
+fmi2Status fmi2GetBooleanStatus(fmi2Component c, int k, int *v) {
+    if (k != 3 /* fmi2Terminated */) return 2;
+    *v = self(c)->stopped;
+    return OK;
+}
 fmi2Status fmi2GetStringStatus(fmi2Component c, int k, const char **v) { (void)c; (void)k; (void)v; return 2; }
