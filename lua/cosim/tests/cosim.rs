@@ -366,3 +366,59 @@ assert(not ok and tostring(err):find("no column 'missing'"), tostring(err))
     );
     s.run("csv.lua", &script).unwrap();
 }
+
+#[test]
+fn hostile_scripts_and_inputs_get_clear_errors() {
+    let s = Scratch::new("hostile-scripts");
+    let plant = "local sys = cosim.system{ stop = 0.01, step = 1e-3 }\nsys:add('p', 'PLANT')\n";
+    let nan_table = format!("{plant}sys:input('p.d1', {{ t = {{0, 0/0}}, v = {{0, 1}} }})\nsys:run()\n");
+    let e = s.run("nan_table.lua", &nan_table).unwrap_err();
+    assert!(e.contains("nan_table.lua:3:") && e.contains("table times must be finite numbers, not NaN"), "{e}");
+    std::fs::write(s.dir.join("nan.csv"), "time,d\n0,0\nnan,1\n").unwrap();
+    let nan_csv = format!("{plant}sys:input('p.d1', cosim.csv('{}', 'd'))\n", s.dir.join("nan.csv").display());
+    let e = s.run("nan_csv.lua", &nan_csv).unwrap_err();
+    assert!(e.contains("table times must be finite numbers"), "{e}");
+    let e = s.run("nan_step.lua", &format!("{plant}sys:initialize()\nsys:step_until(0/0)\n")).unwrap_err();
+    assert!(e.contains("step_until needs a time, got NaN"), "{e}");
+    // Without the `if cosim.job` guard every worker would start workers of its own.
+    let e = s.run("unguarded.lua", "cosim.parallel{ jobs = { {}, {} }, workers = 1 }\n").unwrap_err();
+    assert!(e.contains("cosim.parallel was called from one of its workers"), "{e}");
+}
+
+#[test]
+fn job_keys_and_values_keep_their_lua_types_across_workers() {
+    let s = Scratch::new("job-types");
+    let script = r#"
+if cosim.job then
+  return { string_key = cosim.job["01"], integer = math.type(cosim.job.n), [7] = "seven" }
+end
+local r = cosim.parallel{ jobs = { { ["01"] = "kept", n = 3 } } }[1]
+assert(r.string_key == "kept", "the key '01' stays a string")
+assert(r.integer == "integer", "3 stays an integer, not " .. tostring(r.integer))
+assert(r[7] == "seven", "integer keys stay integers")
+"#;
+    s.run("types.lua", script).unwrap();
+}
+
+#[test]
+fn csv_inputs_accept_quoted_headers_and_booleans_and_strings_can_be_read() {
+    let s = Scratch::new("csv-quoted");
+    std::fs::write(s.dir.join("in.csv"), "\"time\",\"d\",\"on\"\n0,0,false\n1,2,true\n").unwrap();
+    let script = format!(
+        r#"
+local d = cosim.csv("{csv}", "d")
+assert(d.v[2] == 2, "quoted header found")
+local on = cosim.csv("{csv}", "on")
+assert(on.v[1] == 0 and on.v[2] == 1, "false and true read as 0 and 1")
+local sys = cosim.system{{ stop = 0.01, step = 1e-3 }}
+sys:add("ctrl", "CTRL")
+sys:set("ctrl.learning", false)
+sys:set("ctrl.memory_file", "kept.csv")
+sys:run()
+assert(sys:get("ctrl.memory_file") == "kept.csv", "a String reads back as text")
+assert(sys:get("ctrl.learning") == false, "a Boolean reads back as a boolean")
+"#,
+        csv = s.dir.join("in.csv").display()
+    );
+    s.run("quoted.lua", &script).unwrap();
+}

@@ -137,6 +137,9 @@ impl Unit for Mock {
     fn set_boolean(&mut self, _vr: &[u32], _values: &[bool]) -> Result<()> {
         Err(Error::new("the mock has Real variables only"))
     }
+    fn get_string(&mut self, _vr: &[u32]) -> Result<Vec<String>> {
+        Err(Error::new("the mock has Real variables only"))
+    }
     fn set_string(&mut self, _vr: &[u32], _values: &[&str]) -> Result<()> {
         Err(Error::new("the mock has Real variables only"))
     }

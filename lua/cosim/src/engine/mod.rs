@@ -213,13 +213,21 @@ impl System {
         Ok(())
     }
 
-    /// The current value of a variable of any type but String, as f64.
-    pub fn read(&mut self, v: &VarRef) -> Result<f64> {
+    /// The current value of a variable, in its own type.
+    pub fn read(&mut self, v: &VarRef) -> Result<Value> {
         let unit = &mut *self.units[v.unit];
         if !unit.is_instantiated() {
             return Err(Error::new(format!("'{}': the system has not run yet", v.name)));
         }
-        unit::read_number(unit, v)
+        if v.ty == Type::String {
+            return Ok(Value::String(unit.get_string(&[v.vr])?.remove(0)));
+        }
+        let number = unit::read_number(unit, v)?;
+        Ok(match v.ty {
+            Type::Integer | Type::Enumeration => Value::Integer(number as i32),
+            Type::Boolean => Value::Boolean(number != 0.0),
+            _ => Value::Real(number),
+        })
     }
 }
 

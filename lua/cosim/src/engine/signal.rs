@@ -28,6 +28,9 @@ impl Signal {
                 v.len()
             )));
         }
+        if let Some(bad) = t.iter().find(|x| !x.is_finite()) {
+            return Err(Error::new(format!("table times must be finite numbers, not {bad}")));
+        }
         if t.windows(2).any(|w| w[1] < w[0]) {
             return Err(Error::new("table times must not decrease"));
         }

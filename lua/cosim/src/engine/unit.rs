@@ -52,6 +52,7 @@ pub trait Unit {
     fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> Result<()>;
     fn get_boolean(&mut self, vr: &[u32], out: &mut [bool]) -> Result<()>;
     fn set_boolean(&mut self, vr: &[u32], values: &[bool]) -> Result<()>;
+    fn get_string(&mut self, vr: &[u32]) -> Result<Vec<String>>;
     fn set_string(&mut self, vr: &[u32], values: &[&str]) -> Result<()>;
     fn save_state(&mut self) -> Result<StateHandle>;
     /// Returns to a saved state; the state stays saved (it may be restored again).
@@ -230,6 +231,10 @@ impl Unit for FmuUnit {
 
     fn set_boolean(&mut self, vr: &[u32], values: &[bool]) -> Result<()> {
         self.instance().set_boolean(vr, values)
+    }
+
+    fn get_string(&mut self, vr: &[u32]) -> Result<Vec<String>> {
+        self.instance().get_string(vr)
     }
 
     fn set_string(&mut self, vr: &[u32], values: &[&str]) -> Result<()> {

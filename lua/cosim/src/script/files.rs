@@ -46,24 +46,35 @@ pub fn csv_function(lua: &Lua) -> mlua::Result<mlua::Function> {
     })
 }
 
+/// A cell without its surrounding blanks and quotes (the FMI cross-check files quote
+/// their headers: `"time","u"`).
+fn cell(text: &str) -> &str {
+    let text = text.trim();
+    text.strip_prefix('"').and_then(|t| t.strip_suffix('"')).unwrap_or(text)
+}
+
 /// A signal from a CSV file with a header: the first column is time, `column` names
-/// the values (the format cosim and fmpy write).
+/// the values (the format cosim and fmpy write); `true` and `false` are 1 and 0.
 fn read_csv_signal(path: &Path, column: &str) -> Result<(Vec<f64>, Vec<f64>), String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut lines = text.lines().enumerate();
     let (_, header) = lines.next().ok_or_else(|| format!("{}: empty file", path.display()))?;
-    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let names: Vec<&str> = header.split(',').map(cell).collect();
     let k = names
         .iter()
         .position(|n| *n == column)
         .ok_or_else(|| format!("{}: no column '{column}' (columns: {})", path.display(), names.join(", ")))?;
     let (mut t, mut v) = (Vec::new(), Vec::new());
     for (n, line) in lines.filter(|(_, l)| !l.trim().is_empty()) {
-        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let cells: Vec<&str> = line.split(',').map(cell).collect();
         let number = |i: usize| -> Result<f64, String> {
             cells
                 .get(i)
-                .and_then(|c| c.parse::<f64>().ok())
+                .and_then(|c| match *c {
+                    "true" => Some(1.0),
+                    "false" => Some(0.0),
+                    c => c.parse::<f64>().ok(),
+                })
                 .ok_or_else(|| format!("{}:{}: column {} is not a number", path.display(), n + 1, i + 1))
         };
         t.push(number(0)?);

@@ -7,35 +7,48 @@ use mlua::{Lua, Table, Value as LuaValue};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-/// A value that crosses between Lua states (jobs and results of `cosim.parallel`).
+/// A value that crosses between Lua states (jobs and results of `cosim.parallel`),
+/// keeping its Lua type.
 #[derive(Clone, Debug)]
 enum Scalar {
+    Integer(i64),
     Number(f64),
     Text(String),
     Flag(bool),
 }
 
-type Record = Vec<(String, Scalar)>;
+/// A key that crosses between Lua states: "01" stays a string, 1 an integer.
+#[derive(Clone, Debug)]
+enum Key {
+    Index(i64),
+    Name(String),
+}
+
+type Record = Vec<(Key, Scalar)>;
 
 fn to_record(t: &Table) -> mlua::Result<Record> {
     let mut out = Vec::new();
     for pair in t.pairs::<LuaValue, LuaValue>() {
         let (k, v) = pair?;
         let key = match k {
-            LuaValue::String(s) => s.to_str()?.to_string(),
-            LuaValue::Integer(i) => i.to_string(),
+            LuaValue::String(s) => Key::Name(s.to_str()?.to_string()),
+            LuaValue::Integer(i) => Key::Index(i),
             other => return Err(runtime(format!("keys must be strings or integers, not {}", other.type_name()))),
         };
         let value = match v {
-            LuaValue::Integer(i) => Scalar::Number(i as f64),
+            LuaValue::Integer(i) => Scalar::Integer(i),
             LuaValue::Number(x) => Scalar::Number(x),
             LuaValue::String(s) => Scalar::Text(s.to_str()?.to_string()),
             LuaValue::Boolean(b) => Scalar::Flag(b),
             other => {
+                let key = match &key {
+                    Key::Index(i) => i.to_string(),
+                    Key::Name(n) => n.clone(),
+                };
                 return Err(runtime(format!(
                     "'{key}': only numbers, strings and booleans cross workers, not {}",
                     other.type_name()
-                )))
+                )));
             }
         };
         out.push((key, value));
@@ -46,11 +59,12 @@ fn to_record(t: &Table) -> mlua::Result<Record> {
 fn from_record(lua: &Lua, r: &Record) -> mlua::Result<Table> {
     let t = lua.create_table()?;
     for (k, v) in r {
-        let key: LuaValue = match k.parse::<i64>() {
-            Ok(i) => LuaValue::Integer(i),
-            Err(_) => LuaValue::String(lua.create_string(k)?),
+        let key = match k {
+            Key::Index(i) => LuaValue::Integer(*i),
+            Key::Name(n) => LuaValue::String(lua.create_string(n)?),
         };
         match v {
+            Scalar::Integer(i) => t.set(key, *i)?,
             Scalar::Number(x) => t.set(key, *x)?,
             Scalar::Text(s) => t.set(key, s.as_str())?,
             Scalar::Flag(b) => t.set(key, *b)?,
@@ -61,8 +75,16 @@ fn from_record(lua: &Lua, r: &Record) -> mlua::Result<Table> {
 
 /// The function `cosim.parallel` for the script of `context`.
 pub fn function(lua: &Lua, context: &Context) -> mlua::Result<mlua::Function> {
+    let in_worker = context.worker;
     let worker = Context { worker: true, ..context.clone() };
     lua.create_function(move |lua, spec: Table| {
+        if in_worker {
+            // Each worker would start workers of its own, without end.
+            return Err(runtime(
+                "cosim.parallel was called from one of its workers: guard the script's sweep with \
+                 `if cosim.job then ... return ... end`",
+            ));
+        }
         let jobs: Vec<Record> = spec
             .get::<Table>("jobs")?
             .sequence_values::<Table>()

@@ -162,6 +162,11 @@ fn results<M: UserDataMethods<LuaSystem>>(methods: &mut M) {
     methods.add_method("trials", |_, this, ()| Ok(this.system.trials.len()));
     methods.add_method_mut("get", |lua, this, name: String| {
         let v = this.system.resolve(&name).map_err(|e| lua_error(lua, e))?;
-        this.system.read(&v).map_err(|e| lua_error(lua, e))
+        Ok(match this.system.read(&v).map_err(|e| lua_error(lua, e))? {
+            Value::Real(x) => LuaValue::Number(x),
+            Value::Integer(i) => LuaValue::Integer(i.into()),
+            Value::Boolean(b) => LuaValue::Boolean(b),
+            Value::String(text) => LuaValue::String(lua.create_string(&text)?),
+        })
     });
 }
