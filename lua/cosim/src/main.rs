@@ -2,6 +2,8 @@
 
 use clap::{Args, Parser, Subcommand};
 use cosim::check::{self, report, Options, Outcome};
+use cosim::engine::simulate::{self, Setting, Simulation};
+use cosim::engine::unit::Tolerance;
 use cosim::script::{run_file, Output};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -16,7 +18,7 @@ const CHECK_EXIT_CODES: &str =
 #[command(
     name = "cosim",
     version,
-    override_usage = "cosim [--output DIR] SCRIPT.lua [ARGS]...\n       cosim check [--json] [--junit FILE] [--no-policy] FMU...",
+    override_usage = "cosim [--output DIR] SCRIPT.lua [ARGS]...\n       cosim simulate [OPTIONS] FMU\n       cosim check [--json] [--junit FILE] [--no-policy] FMU...",
     after_help = EXIT_CODES,
     args_conflicts_with_subcommands = true,
     subcommand_negates_reqs = true
@@ -30,6 +32,10 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Verb {
+    /// Simulate one FMU from start to stop and write its outputs as CSV, with fmpy
+    /// simulate's defaults (DefaultExperiment start, stop and step; every output)
+    #[command(after_help = EXIT_CODES)]
+    Simulate(SimulateArgs),
     /// Check FMUs for compliance with FMI 2.0 Co-Simulation (each runtime scenario in
     /// its own process)
     #[command(after_help = CHECK_EXIT_CODES)]
@@ -57,6 +63,40 @@ struct ScriptArgs {
 }
 
 #[derive(Args)]
+struct SimulateArgs {
+    /// The FMU to simulate
+    fmu: PathBuf,
+    /// Start time, s [default: DefaultExperiment startTime, or 0]
+    #[arg(long)]
+    start: Option<f64>,
+    /// Stop time, s [default: DefaultExperiment stopTime, or start + 1]
+    #[arg(long)]
+    stop: Option<f64>,
+    /// Communication step, s [default: DefaultExperiment stepSize, doubled until at most
+    /// 1000 steps remain; without one, a round interval giving 500 to 1000 steps]
+    #[arg(long)]
+    step: Option<f64>,
+    /// Tolerance for fmi2SetupExperiment [default: DefaultExperiment tolerance]
+    #[arg(long, conflicts_with = "no_tolerance")]
+    tolerance: Option<f64>,
+    /// Pass no tolerance to fmi2SetupExperiment
+    #[arg(long)]
+    no_tolerance: bool,
+    /// CSV with time first; the columns that name inputs drive them
+    #[arg(long, value_name = "CSV")]
+    input: Option<PathBuf>,
+    /// Where to write the results [default: <FMU name>_out.csv]
+    #[arg(long, value_name = "CSV")]
+    output: Option<PathBuf>,
+    /// A parameter or start value, read in the variable's type (repeatable)
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    settings: Vec<String>,
+    /// A variable to record instead of every output (repeatable)
+    #[arg(long = "record", value_name = "NAME")]
+    record: Vec<String>,
+}
+
+#[derive(Args)]
 struct CheckArgs {
     /// Print the findings as JSON
     #[arg(long)]
@@ -75,6 +115,7 @@ struct CheckArgs {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.verb {
+        Some(Verb::Simulate(args)) => simulate(args),
         Some(Verb::Check(args)) => check_fmus(&args),
         Some(Verb::CheckScenario { scenario, fmu }) => ExitCode::from(check::child(&scenario, &fmu) as u8),
         Some(Verb::CheckRestore { fmu, state }) => ExitCode::from(check::restore_child(&fmu, &state) as u8),
@@ -90,6 +131,50 @@ fn run_script(args: ScriptArgs) -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => {
             eprintln!("cosim: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn simulate(args: SimulateArgs) -> ExitCode {
+    let mut settings = Vec::new();
+    for text in &args.settings {
+        let Some((name, value)) = text.split_once('=') else {
+            eprintln!("cosim: --set takes NAME=VALUE, not '{text}'");
+            return ExitCode::from(2);
+        };
+        settings.push((name.to_string(), Setting::Text(value.to_string())));
+    }
+    let tolerance = match (args.tolerance, args.no_tolerance) {
+        (Some(x), _) => Tolerance::Given(x),
+        (None, true) => Tolerance::Off,
+        (None, false) => Tolerance::FromModel,
+    };
+    let output = args.output.clone().unwrap_or_else(|| {
+        let stem = args.fmu.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "fmu".into());
+        PathBuf::from(format!("{stem}_out.csv"))
+    });
+    let simulation = Simulation {
+        fmu: args.fmu,
+        start: args.start,
+        stop: args.stop,
+        step: args.step,
+        tolerance,
+        inputs: args.input,
+        record: (!args.record.is_empty()).then_some(args.record),
+        settings,
+    };
+    let written = simulate::simulate(&simulation).and_then(|trial| {
+        if let Some(why) = &trial.ended_early {
+            eprintln!("cosim: the run ended early: {why}");
+        }
+        std::fs::write(&output, trial.to_csv())
+            .map_err(|e| fmi2_import::Error::new(format!("{}: {e}", output.display())))
+    });
+    match written {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("cosim: {e}");
             ExitCode::FAILURE
         }
     }

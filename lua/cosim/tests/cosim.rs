@@ -422,3 +422,29 @@ assert(sys:get("ctrl.learning") == false, "a Boolean reads back as a boolean")
     );
     s.run("quoted.lua", &script).unwrap();
 }
+
+#[test]
+fn one_call_simulates_one_fmu_and_a_system_lists_what_an_fmu_declares() {
+    let s = Scratch::new("simulate");
+    let script = r#"
+local t = cosim.simulate{ fmu = "PLANT", stop = 0.1, step = 0.01, set = { g = 9.81, theta2_0 = 0.5 }, output = "sim.csv" }
+assert(#t:column("time") == 11, "11 rows")
+assert(t:column("theta2")[11] ~= 0.5, "the arm moved under gravity")
+local sys = cosim.system{}
+sys:add("p", "PLANT")
+local found
+for _, v in ipairs(sys:variables("p")) do
+  if v.name == "J1" then found = v end
+end
+assert(found.causality == "parameter" and found.type == "Real" and found.start == 0.15, "J1 as declared")
+local e = sys:experiment("p")
+assert(e.start == 0 and e.stop == 10 and e.step == 0.00025, "the DefaultExperiment")
+"#;
+    let out = s.run("simulate.lua", script).unwrap();
+    let (names, rows) = read_csv(&out.join("sim.csv"));
+    assert_eq!(names[0], "time");
+    assert!(names.contains(&"theta2".to_string()) && names.iter().all(|n| !n.contains('.')), "{names:?}");
+    assert_eq!(rows.len(), 11);
+    let e = s.run("typo.lua", "cosim.simulate{ fmu = 'PLANT', stpo = 1 }\n").unwrap_err();
+    assert!(e.contains("unknown option stpo"), "{e}");
+}

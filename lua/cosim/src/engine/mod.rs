@@ -10,13 +10,16 @@
 //! - [`observer`]: told of every communication point (the trial recorder, progress);
 //! - [`manipulator`]: changes inputs before a point's values are set (external inputs);
 //! - [`unit`]: what the engine drives (an FMU instance, or the tests' mock);
-//! - [`signal`] and [`trial`]: input signals and recorded results.
+//! - [`signal`], [`table`] and [`trial`]: input signals, CSV tables and recorded results;
+//! - [`simulate`]: one FMU from start to stop in one call, as fmpy's simulate_fmu.
 
 pub mod algorithm;
 pub mod execution;
 pub mod manipulator;
 pub mod observer;
 pub mod signal;
+pub mod simulate;
+pub mod table;
 pub mod trial;
 pub mod unit;
 
@@ -26,7 +29,7 @@ mod mock;
 mod tests;
 
 use algorithm::{Connection, Grid, StepSize};
-use fmi2_import::description::{Causality, ScalarVariable, Type, Value, Variability};
+use fmi2_import::description::{Causality, ModelDescription, ScalarVariable, Type, Value, Variability};
 use fmi2_import::{Error, Result};
 use manipulator::{ExternalInputs, Manipulator};
 use observer::{Observer, Recorder};
@@ -134,6 +137,15 @@ impl System {
             .ok_or_else(|| Error::new(format!("'{qualified}': {} has no variable '{var}'", md.model_name)))?;
         let v = &md.variables[index];
         Ok(VarRef { unit, index, vr: v.value_reference, ty: v.ty, name: qualified.to_string() })
+    }
+
+    /// The modelDescription of the instance `name`.
+    pub fn description(&self, name: &str) -> Result<&ModelDescription> {
+        self.units
+            .iter()
+            .find(|u| u.name() == name)
+            .map(|u| u.description())
+            .ok_or_else(|| Error::new(format!("no instance named '{name}'")))
     }
 
     fn variable(&self, v: &VarRef) -> &ScalarVariable {

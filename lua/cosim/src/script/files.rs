@@ -1,7 +1,8 @@
 //! Files a script reads and writes: everything it writes goes below the output
 //! folder; `cosim.csv` reads an input signal from a CSV file.
 
-use super::runtime;
+use super::{lua_error, runtime};
+use crate::engine::table::Table;
 use mlua::Lua;
 use std::path::{Component, Path, PathBuf};
 
@@ -38,47 +39,10 @@ impl Output {
 /// `cosim.csv(file, column)`: a table {t = ..., v = ...} for `sys:input`.
 pub fn csv_function(lua: &Lua) -> mlua::Result<mlua::Function> {
     lua.create_function(|lua, (path, column): (String, String)| {
-        let (t, v) = read_csv_signal(Path::new(&path), &column).map_err(runtime)?;
+        let (t, v) = Table::read(Path::new(&path)).and_then(|t| t.column(&column)).map_err(|e| lua_error(lua, e))?;
         let table = lua.create_table()?;
         table.set("t", t)?;
         table.set("v", v)?;
         Ok(table)
     })
-}
-
-/// A cell without its surrounding blanks and quotes (the FMI cross-check files quote
-/// their headers: `"time","u"`).
-fn cell(text: &str) -> &str {
-    let text = text.trim();
-    text.strip_prefix('"').and_then(|t| t.strip_suffix('"')).unwrap_or(text)
-}
-
-/// A signal from a CSV file with a header: the first column is time, `column` names
-/// the values (the format cosim and fmpy write); `true` and `false` are 1 and 0.
-fn read_csv_signal(path: &Path, column: &str) -> Result<(Vec<f64>, Vec<f64>), String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut lines = text.lines().enumerate();
-    let (_, header) = lines.next().ok_or_else(|| format!("{}: empty file", path.display()))?;
-    let names: Vec<&str> = header.split(',').map(cell).collect();
-    let k = names
-        .iter()
-        .position(|n| *n == column)
-        .ok_or_else(|| format!("{}: no column '{column}' (columns: {})", path.display(), names.join(", ")))?;
-    let (mut t, mut v) = (Vec::new(), Vec::new());
-    for (n, line) in lines.filter(|(_, l)| !l.trim().is_empty()) {
-        let cells: Vec<&str> = line.split(',').map(cell).collect();
-        let number = |i: usize| -> Result<f64, String> {
-            cells
-                .get(i)
-                .and_then(|c| match *c {
-                    "true" => Some(1.0),
-                    "false" => Some(0.0),
-                    c => c.parse::<f64>().ok(),
-                })
-                .ok_or_else(|| format!("{}:{}: column {} is not a number", path.display(), n + 1, i + 1))
-        };
-        t.push(number(0)?);
-        v.push(number(k)?);
-    }
-    Ok((t, v))
 }

@@ -1,6 +1,7 @@
 //! The Lua API (lua/README.md): the `cosim` table and what its functions return.
 //! One file per method group: [`system`] (cosim.system and its methods), [`trial`]
-//! (what a trial offers), [`signals`] (cosim.sine and the other sources), [`parallel`]
+//! (what a trial offers), [`simulate`] (cosim.simulate), [`signals`] (cosim.sine and the
+//! other sources), [`parallel`]
 //! (cosim.parallel and its workers), [`figures`] (cosim.plot, cosim.heatmap),
 //! [`files`] (the output folder, cosim.csv).
 
@@ -8,6 +9,7 @@ mod figures;
 mod files;
 mod parallel;
 mod signals;
+mod simulate;
 mod system;
 mod trial;
 
@@ -55,6 +57,7 @@ pub fn register(lua: &Lua, context: &Context) -> mlua::Result<()> {
         cosim.set("parallel", parallel::function(lua, context)?)?;
     }
     cosim.set("system", system::constructor(lua, context)?)?;
+    cosim.set("simulate", simulate::function(lua, &context.output)?)?;
     figures::register(lua, &cosim, &context.output)?;
     signals::register(lua, &cosim)?;
     cosim.set("csv", files::csv_function(lua)?)?;

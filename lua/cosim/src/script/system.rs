@@ -47,18 +47,7 @@ pub fn constructor(lua: &Lua, context: &Context) -> mlua::Result<mlua::Function>
         let (start, stop) = (number("start", 0.0)?, number("stop", 1.0)?);
         let mut system = System::new(start, stop, step).map_err(|e| lua_error(lua, e))?;
         system.jacobi = options.get::<Option<bool>>("jacobi")?.unwrap_or(false);
-        system.tolerance = match options.get::<LuaValue>("tolerance")? {
-            LuaValue::Nil => Tolerance::FromModel,
-            LuaValue::Boolean(false) => Tolerance::Off,
-            LuaValue::Integer(x) if x > 0 => Tolerance::Given(x as f64),
-            LuaValue::Number(x) if x.is_finite() && x > 0.0 => Tolerance::Given(x),
-            other => {
-                return Err(runtime(format!(
-                    "tolerance is a positive number, or false for none (default: each FMU's DefaultExperiment), not {}",
-                    other.to_string().unwrap_or_else(|_| other.type_name().to_string())
-                )))
-            }
-        };
+        system.tolerance = tolerance(options.get("tolerance")?)?;
         system.recorder.decimation = options.get::<Option<usize>>("decimation")?.unwrap_or(1).max(1);
         if std::io::stderr().is_terminal() && !worker {
             system.observers.push(Box::new(Progress::new(start, stop)));
@@ -67,7 +56,22 @@ pub fn constructor(lua: &Lua, context: &Context) -> mlua::Result<mlua::Function>
     })
 }
 
-fn to_value(v: &LuaValue) -> mlua::Result<Value> {
+/// The `tolerance` option: absent (each FMU's DefaultExperiment), a positive number,
+/// or false for none.
+pub fn tolerance(value: LuaValue) -> mlua::Result<Tolerance> {
+    match value {
+        LuaValue::Nil => Ok(Tolerance::FromModel),
+        LuaValue::Boolean(false) => Ok(Tolerance::Off),
+        LuaValue::Integer(x) if x > 0 => Ok(Tolerance::Given(x as f64)),
+        LuaValue::Number(x) if x.is_finite() && x > 0.0 => Ok(Tolerance::Given(x)),
+        other => Err(runtime(format!(
+            "tolerance is a positive number, or false for none (default: each FMU's DefaultExperiment), not {}",
+            other.to_string().unwrap_or_else(|_| other.type_name().to_string())
+        ))),
+    }
+}
+
+pub fn to_value(v: &LuaValue) -> mlua::Result<Value> {
     Ok(match v {
         LuaValue::Boolean(b) => Value::Boolean(*b),
         LuaValue::Integer(i) => {
@@ -99,6 +103,7 @@ fn names(args: MultiValue) -> mlua::Result<Vec<String>> {
 impl UserData for LuaSystem {
     fn add_methods<M: UserDataMethods<Self>>(methods: &mut M) {
         building(methods);
+        describing(methods);
         running(methods);
         results(methods);
     }
@@ -128,6 +133,44 @@ fn building<M: UserDataMethods<LuaSystem>>(methods: &mut M) {
     });
     methods.add_method_mut("record", |lua, this, args: MultiValue| {
         names(args)?.iter().try_for_each(|n| this.system.record(n).map_err(|e| lua_error(lua, e)))
+    });
+}
+
+/// variables, experiment: what an instance's modelDescription says.
+fn describing<M: UserDataMethods<LuaSystem>>(methods: &mut M) {
+    methods.add_method("variables", |lua, this, instance: String| {
+        let md = this.system.description(&instance).map_err(|e| lua_error(lua, e))?;
+        let list = lua.create_table()?;
+        for (k, v) in md.variables.iter().enumerate() {
+            let entry = lua.create_table()?;
+            entry.set("name", v.name.as_str())?;
+            entry.set("causality", v.causality.xml())?;
+            entry.set("variability", v.variability.xml())?;
+            entry.set("type", v.ty.name())?;
+            entry.set("unit", v.unit.as_deref())?;
+            entry.set("description", v.description.as_deref())?;
+            entry.set("value_reference", v.value_reference)?;
+            let start = match &v.start {
+                None => LuaValue::Nil,
+                Some(Value::Real(x)) => LuaValue::Number(*x),
+                Some(Value::Integer(i)) => LuaValue::Integer((*i).into()),
+                Some(Value::Boolean(b)) => LuaValue::Boolean(*b),
+                Some(Value::String(text)) => LuaValue::String(lua.create_string(text)?),
+            };
+            entry.set("start", start)?;
+            list.set(k + 1, entry)?;
+        }
+        Ok(list)
+    });
+    methods.add_method("experiment", |lua, this, instance: String| {
+        let md = this.system.description(&instance).map_err(|e| lua_error(lua, e))?;
+        let experiment = md.default_experiment.clone().unwrap_or_default();
+        let t = lua.create_table()?;
+        t.set("start", experiment.start_time)?;
+        t.set("stop", experiment.stop_time)?;
+        t.set("step", experiment.step_size)?;
+        t.set("tolerance", experiment.tolerance)?;
+        Ok(t)
     });
 }
 

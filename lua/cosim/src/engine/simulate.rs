@@ -1,0 +1,110 @@
+//! One FMU from start to stop in one call, with fmpy's `simulate_fmu` defaults, so
+//! its results diff directly against fmpy's: start, stop and step from the
+//! DefaultExperiment (the step doubled until at most 1000 steps remain, or fmpy's
+//! automatic interval without one), inputs from a CSV whose columns name inputs,
+//! every output recorded, columns named without an instance prefix.
+
+use super::algorithm::StepSize;
+use super::signal::Signal;
+use super::table::Table;
+use super::trial::Trial;
+use super::unit::{FmuUnit, Tolerance, Unit};
+use super::System;
+use fmi2_import::description::{Causality, Type, Value};
+use fmi2_import::{Error, Result};
+use std::path::PathBuf;
+
+/// A value for a variable: typed already, or text read in the variable's type.
+pub enum Setting {
+    Value(Value),
+    Text(String),
+}
+
+pub struct Simulation {
+    pub fmu: PathBuf,
+    pub start: Option<f64>,
+    pub stop: Option<f64>,
+    pub step: Option<f64>,
+    pub tolerance: Tolerance,
+    /// A CSV file with time first; the columns that name inputs drive them.
+    pub inputs: Option<PathBuf>,
+    /// Variable names to record; None: every output.
+    pub record: Option<Vec<String>>,
+    pub settings: Vec<(String, Setting)>,
+}
+
+/// fmpy's `auto_interval`: a round interval that divides `span` into 500 to 1000 steps.
+fn auto_interval(span: f64) -> f64 {
+    let h = 10f64.powf(span.log10().round() - 3.0);
+    let samples = span / h;
+    match samples {
+        n if n >= 2500.0 => h * 5.0,
+        n if n >= 2000.0 => h * 4.0,
+        n if n >= 1000.0 => h * 2.0,
+        n if n <= 200.0 => h / 5.0,
+        n if n <= 250.0 => h / 4.0,
+        n if n <= 500.0 => h / 2.0,
+        _ => h,
+    }
+}
+
+fn parse_setting(name: &str, text: &str, ty: Type) -> Result<Value> {
+    let wrong = || Error::new(format!("'{name}' is {}; '{text}' is not one", ty.name()));
+    Ok(match ty {
+        Type::Real => Value::Real(text.parse().map_err(|_| wrong())?),
+        Type::Integer | Type::Enumeration => Value::Integer(text.parse().map_err(|_| wrong())?),
+        Type::Boolean => Value::Boolean(match text {
+            "true" | "1" => true,
+            "false" | "0" => false,
+            _ => return Err(wrong()),
+        }),
+        Type::String => Value::String(text.to_string()),
+    })
+}
+
+pub fn simulate(s: &Simulation) -> Result<Trial> {
+    let unit = FmuUnit::open("fmu", &s.fmu)?;
+    let md = unit.description();
+    let experiment = md.default_experiment.clone().unwrap_or_default();
+    let start = s.start.or(experiment.start_time).unwrap_or(0.0);
+    let stop = s.stop.or(experiment.stop_time).unwrap_or(start + 1.0);
+    let step = s.step.unwrap_or_else(|| match experiment.step_size {
+        Some(mut h) if h > 0.0 => {
+            while (stop - start) / h > 1000.0 {
+                h *= 2.0;
+            }
+            h
+        }
+        _ => auto_interval(stop - start),
+    });
+    let record: Vec<String> = match &s.record {
+        Some(names) => names.clone(),
+        None => md.variables.iter().filter(|v| v.causality == Causality::Output).map(|v| v.name.clone()).collect(),
+    };
+    let input_names: Vec<String> =
+        md.variables.iter().filter(|v| v.causality == Causality::Input).map(|v| v.name.clone()).collect();
+    let mut system = System::new(start, stop, StepSize::Fixed(step))?;
+    system.tolerance = s.tolerance;
+    system.add_unit(Box::new(unit))?;
+    for (name, setting) in &s.settings {
+        let value = match setting {
+            Setting::Value(v) => v.clone(),
+            Setting::Text(text) => parse_setting(name, text, system.resolve(&format!("fmu.{name}"))?.ty)?,
+        };
+        system.set(&format!("fmu.{name}"), value)?;
+    }
+    if let Some(path) = &s.inputs {
+        let table = Table::read(path)?;
+        for name in table.names.iter().skip(1).filter(|n| input_names.contains(n)) {
+            let (t, v) = table.column(name)?;
+            system.input(&format!("fmu.{name}"), Signal::table(t, v)?)?;
+        }
+    }
+    for name in &record {
+        system.record(&format!("fmu.{name}"))?;
+    }
+    let trial = system.run_trial()?;
+    let mut trial = Trial::clone(&trial);
+    trial.names = record;
+    Ok(trial)
+}
