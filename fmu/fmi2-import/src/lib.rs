@@ -133,4 +133,22 @@ impl Fmu {
         let binary = std::sync::Arc::new(binary::Binary::load(&library)?);
         Ok(Fmu { binary, description, archive })
     }
+
+    /// Loads the binary again as a fresh copy (its own static data), for FMUs whose
+    /// process-wide state a new instance does not clear. The library is copied to a
+    /// new file first: the dynamic loader hands back the copy already loaded for a
+    /// file it knows, and may never unload one. The old copy is closed once no
+    /// instance uses it.
+    pub fn load_fresh_copy(&mut self) -> Result<()> {
+        static COPIES: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let n = COPIES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let original = self.archive.root().join(format!(
+            "binaries/linux64/{}.so",
+            self.description.co_simulation.as_ref().map_or("", |cs| cs.model_identifier.as_str())
+        ));
+        let copy = original.with_file_name(format!("copy{n}-{}", original.file_name().unwrap().to_string_lossy()));
+        std::fs::copy(&original, &copy).map_err(|e| Error::new(format!("{}: {e}", copy.display())))?;
+        self.binary = std::sync::Arc::new(binary::Binary::load(&copy)?);
+        Ok(())
+    }
 }

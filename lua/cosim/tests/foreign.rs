@@ -188,3 +188,34 @@ fn outputs_without_input_dependencies_are_read_before_the_inputs_are_set() {
     }
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn an_fmu_that_refuses_reset_runs_every_trial_in_a_freshly_loaded_library() {
+    let dir = scratch("refuses-reset");
+    let fmu = faulty_fmu(&dir);
+    let script = r#"
+local sys = cosim.system{ stop = 0.05, step = 0.01 }
+sys:add("lag", arg[1])
+sys:input("lag.u", 1)
+sys:record("lag.y")
+for k = 1, 3 do sys:run():csv("trial" .. k .. ".csv") end
+"#;
+    // Refusing fmi2Reset alone, and also failing a second initialization in one loaded
+    // library (a new instance is then not enough).
+    for fault in ["refuses_reset", "refuses_reset,once_per_library"] {
+        let out = cosim(&dir, &fmu, fault, script);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{fault}: {stderr}");
+        assert_eq!(stderr.matches("cosim: warning:").count(), 1, "said once: {stderr}");
+        assert!(
+            stderr.contains("fmi2Reset called. This is not allowed") && stderr.contains("freshly loaded"),
+            "{stderr}"
+        );
+        let first = csv_rows(&dir.join("out/trial1.csv"));
+        assert_eq!(first.len(), 6);
+        for k in 2..=3 {
+            assert_eq!(csv_rows(&dir.join(format!("out/trial{k}.csv"))), first, "{fault}: trial {k} starts afresh");
+        }
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}

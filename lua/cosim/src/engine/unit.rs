@@ -115,9 +115,13 @@ pub fn set_value(unit: &mut dyn Unit, v: &VarRef, value: &Value) -> Result<()> {
 pub struct FmuUnit {
     // Fields drop in order: the instance goes before its FMU's folder.
     instance: Option<Instance>,
-    states: Vec<fmi2_import::binary::FmuState>,
+    /// Saved states by handle; None once freed with the instance they belonged to.
+    states: Vec<Option<fmi2_import::binary::FmuState>>,
     fmu: Fmu,
     name: String,
+    /// The FMU refused fmi2Reset: each trial gets a new instance in a freshly loaded
+    /// library instead.
+    no_reset: bool,
     /// Print what the FMU logs to stderr.
     pub echo_log: bool,
 }
@@ -129,6 +133,7 @@ impl FmuUnit {
             states: Vec::new(),
             fmu: Fmu::open(path)?,
             name: name.to_string(),
+            no_reset: false,
             echo_log: true,
         })
     }
@@ -152,23 +157,38 @@ impl Unit for FmuUnit {
     }
 
     fn prepare(&mut self) -> Result<()> {
-        match &mut self.instance {
-            Some(instance) => instance.reset(),
-            None => {
-                // As fmpy does: FMUs that read their resources need the folder's URI.
-                let resources = format!("file://{}/resources", self.fmu.archive.root().display());
-                let instance = Instance::instantiate(
-                    self.fmu.binary.clone(),
-                    &self.name,
-                    &self.fmu.description.guid,
-                    Some(&resources),
-                    false,
-                    self.echo_log,
-                )?;
-                self.instance = Some(instance);
-                Ok(())
+        if !self.no_reset {
+            if let Some(instance) = &mut self.instance {
+                match instance.reset() {
+                    Ok(()) => return Ok(()),
+                    Err(e) => {
+                        eprintln!(
+                            "cosim: warning: {e}; {} gets a new instance in a freshly loaded library for each trial",
+                            self.name
+                        );
+                        self.no_reset = true;
+                    }
+                }
             }
         }
+        if self.instance.is_some() {
+            self.free_instance();
+            // A new instance in the same library is not always enough: some FMUs keep
+            // process-wide state that only a fresh load clears.
+            self.fmu.load_fresh_copy()?;
+        }
+        // As fmpy does: FMUs that read their resources need the folder's URI.
+        let resources = format!("file://{}/resources", self.fmu.archive.root().display());
+        let instance = Instance::instantiate(
+            self.fmu.binary.clone(),
+            &self.name,
+            &self.fmu.description.guid,
+            Some(&resources),
+            false,
+            self.echo_log,
+        )?;
+        self.instance = Some(instance);
+        Ok(())
     }
 
     fn setup(&mut self, start: f64, stop: f64, tolerance: Tolerance) -> Result<()> {
@@ -243,24 +263,38 @@ impl Unit for FmuUnit {
 
     fn save_state(&mut self) -> Result<StateHandle> {
         let state = self.instance().get_state()?;
-        self.states.push(state);
+        self.states.push(Some(state));
         Ok(self.states.len() - 1)
     }
 
     fn restore_state(&mut self, state: StateHandle) -> Result<()> {
-        let saved =
-            *self.states.get(state).ok_or_else(|| Error::new(format!("{}: no saved state {state}", self.name)))?;
+        let saved = match self.states.get(state) {
+            Some(Some(saved)) => *saved,
+            Some(None) => {
+                return Err(Error::new(format!(
+                    "{}: saved state {state} belonged to an instance that was freed (the FMU refused fmi2Reset)",
+                    self.name
+                )))
+            }
+            None => return Err(Error::new(format!("{}: no saved state {state}", self.name))),
+        };
         self.instance().set_state(saved)
     }
 }
 
-impl Drop for FmuUnit {
-    /// FMU states belong to their instance: freed before it goes.
-    fn drop(&mut self) {
-        if let Some(instance) = self.instance.as_mut() {
-            for state in self.states.drain(..) {
+impl FmuUnit {
+    /// Frees the instance and the FMU states that belong to it.
+    fn free_instance(&mut self) {
+        if let Some(mut instance) = self.instance.take() {
+            for state in self.states.iter_mut().filter_map(Option::take) {
                 let _ = instance.free_state(state);
             }
         }
+    }
+}
+
+impl Drop for FmuUnit {
+    fn drop(&mut self) {
+        self.free_instance();
     }
 }

@@ -6,7 +6,10 @@
  * asks_to_stop: from t = 0.05 doStep returns fmi2Discard with fmi2Terminated true, as
  * the Reference FMU Stair does; discards: the same without the terminate request;
  * output_moves_with_input: y reads y + u although y declares no dependency;
- * reports_tolerance: y is the tolerance fmi2SetupExperiment gave, or -1 for none). */
+ * reports_tolerance: y is the tolerance fmi2SetupExperiment gave, or -1 for none;
+ * refuses_reset: fmi2Reset returns fmi2Error; once_per_library: a second
+ * initialization in the same loaded library fails, as a Hopsan FMU's does).
+ * Several faults may be given, separated by commas. */
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
@@ -38,8 +41,17 @@ static instance shared; /* used by the global_state fault */
 
 static int fault(const char *name) {
     const char *f = getenv("FAULTY_FMU");
-    return f != NULL && strcmp(f, name) == 0;
+    size_t n = strlen(name);
+    while (f != NULL && *f) {
+        const char *end = strchr(f, ',');
+        size_t len = end ? (size_t)(end - f) : strlen(f);
+        if (len == n && strncmp(f, name, n) == 0) return 1;
+        f = end ? end + 1 : NULL;
+    }
+    return 0;
 }
+
+static int initialized_in_this_library; /* for once_per_library */
 
 static instance *self(fmi2Component c) { return fault("global_state") ? &shared : (instance *)c; }
 
@@ -90,6 +102,10 @@ fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
 fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     instance *s = self(c);
     if (!allowed(s, 1 << 1)) return ERROR;
+    if (fault("once_per_library") && initialized_in_this_library++) {
+        if (s->cb && s->cb->logger) s->cb->logger(s->cb->env, s->name, ERROR, "logAll", "property index 0 is already defined");
+        return ERROR;
+    }
     s->state = 2;
     if (fault("leak")) {
         s->leak = malloc(1 << 16);
@@ -105,6 +121,10 @@ fmi2Status fmi2Terminate(fmi2Component c) {
 }
 fmi2Status fmi2Reset(fmi2Component c) {
     instance *s = self(c);
+    if (fault("refuses_reset")) {
+        if (s->cb && s->cb->logger) s->cb->logger(s->cb->env, s->name, ERROR, "logAll", "fmi2Reset called. This is not allowed");
+        return ERROR;
+    }
     s->state = 0;
     if (!fault("broken_reset")) s->y = 0; /* the broken reset keeps y */
     s->u = 0;
