@@ -602,6 +602,9 @@ pub unsafe fn do_step<M: Model>(
         if span <= 0.0 {
             return err(format!("step from {} to {end} is empty", inst.time));
         }
+        if let Err(why) = inst.model.check_step(span) {
+            return err(format!("communicationStepSize = {h}: {why}"));
+        }
         match inst.model.do_step(inst.time, span, &inst.logger) {
             Ok(()) => {
                 inst.time = end;

@@ -92,6 +92,12 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// state (a cache whose use cannot change any result) may be carried over here.
     fn carry_over_reset(&mut self, _previous: Self) {}
 
+    /// Whether the model takes a communication step of `h` (> 0) s; a refusal is an
+    /// argument error (fmi2Error, nothing changes), not a failed computation.
+    fn check_step(&self, _h: f64) -> Result<(), String> {
+        Ok(())
+    }
+
     /// Checks a model restored from serialized bytes for internal consistency.
     fn check_restored(&self) -> Result<(), String> {
         Ok(())

@@ -11,6 +11,10 @@ use std::borrow::Cow;
 /// Default largest integrator sub-step, s (the parameter `max_step`).
 pub const DEFAULT_MAX_STEP: f64 = 1e-3;
 
+/// The longest communication step the plant takes, s: beyond it one fmi2DoStep could
+/// be seconds of work that no master can cancel.
+pub const MAX_COMMUNICATION_STEP: f64 = 0.05;
+
 /// The model's parameters at the variable table's start values (the paper's Table 1
 /// and the model's defaults), for tests and tools that use the physics directly.
 pub fn default_params() -> Params {
@@ -337,6 +341,13 @@ impl Model for Plant {
         let force = [0, 1, 2].map(|i| self.tau_sat(i) + self.d[i]);
         let sim = self.sim.as_mut().ok_or_else(|| ModelError::error("not initialized"))?;
         sim.advance(force, h).map_err(|e| ModelError::error(e.to_string()))
+    }
+
+    fn check_step(&self, h: f64) -> Result<(), String> {
+        if h > MAX_COMMUNICATION_STEP * (1.0 + 1e-12) {
+            return Err(format!("the plant takes communication steps up to {MAX_COMMUNICATION_STEP} s"));
+        }
+        Ok(())
     }
 
     fn check_restored(&self) -> Result<(), String> {

@@ -149,3 +149,15 @@ fn debug_logging_follows_the_declared_categories() {
     unsafe { status((fmu.functions.fmi2SetDebugLogging)(inst.c, 1, 1, ptrs.as_ptr())) };
     assert!(inst.callbacks.logged(&["'100%s%n'"]));
 }
+
+#[test]
+fn steps_beyond_the_documented_range_are_refused_and_change_nothing() {
+    let fmu = fmu();
+    let inst = instance(&fmu, "long-step");
+    inst.initialize(0.0, None);
+    // A 1e4 s step was 2.8 s of work that no master could cancel.
+    assert_eq!(inst.do_step(0.0, 1e4), Fmi2Status::Error);
+    assert!(inst.callbacks.logged(&["communication steps up to 0.05 s"]));
+    assert_eq!(inst.do_step(0.0, 0.05), Fmi2Status::Ok, "the largest documented step, from the same point");
+    assert_eq!(inst.get_real(&[vr("theta1")]).unwrap(), vec![0.0]);
+}
