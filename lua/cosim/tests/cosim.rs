@@ -448,3 +448,21 @@ assert(e.start == 0 and e.stop == 10 and e.step == 0.00025, "the DefaultExperime
     let e = s.run("typo.lua", "cosim.simulate{ fmu = 'PLANT', stpo = 1 }\n").unwrap_err();
     assert!(e.contains("unknown option stpo"), "{e}");
 }
+
+#[test]
+fn a_symbolic_link_inside_the_output_folder_cannot_lead_results_out_of_it() {
+    let s = Scratch::new("symlink-out");
+    let outside = s.dir.join("elsewhere");
+    std::fs::create_dir_all(s.dir.join("out")).unwrap();
+    std::fs::create_dir_all(&outside).unwrap();
+    std::os::unix::fs::symlink(&outside, s.dir.join("out/link")).unwrap();
+    std::os::unix::fs::symlink(outside.join("file.svg"), s.dir.join("out/file.svg")).unwrap();
+    let plot = "cosim.plot{ file = 'FILE', series = { { name = 'a', x = {0, 1}, y = {0, 1} } } }\n";
+    for file in ["link/x.svg", "link/new/x.svg", "file.svg"] {
+        let e = s.run("link.lua", &plot.replace("FILE", file)).unwrap_err();
+        assert!(e.contains("leads out of the output folder through a symbolic link"), "{file}: {e}");
+    }
+    assert_eq!(std::fs::read_dir(&outside).unwrap().count(), 0, "nothing landed outside");
+    s.run("inside.lua", &plot.replace("FILE", "sub/ok.svg")).unwrap();
+    assert!(s.dir.join("out/sub/ok.svg").is_file());
+}

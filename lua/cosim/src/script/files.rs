@@ -13,7 +13,9 @@ pub struct Output {
 }
 
 impl Output {
-    /// A path below the output folder; absolute paths and `..` are refused.
+    /// A path below the output folder; absolute paths and `..` are refused, and so is
+    /// a path that a symbolic link inside the folder leads out of it (checked on the
+    /// real folders before any is created).
     pub fn path(&self, relative: &str) -> mlua::Result<PathBuf> {
         let p = Path::new(relative);
         if p.is_absolute() || p.components().any(|c| matches!(c, Component::ParentDir)) {
@@ -21,9 +23,21 @@ impl Output {
                 "'{relative}': results are written below the output folder; give a relative path without '..'"
             )));
         }
+        let outside = || runtime(format!("'{relative}' leads out of the output folder through a symbolic link"));
+        let real = |p: &Path| p.canonicalize().map_err(|e| runtime(format!("{}: {e}", p.display())));
+        std::fs::create_dir_all(&self.dir).map_err(|e| runtime(format!("{}: {e}", self.dir.display())))?;
+        let root = real(&self.dir)?;
         let full = self.dir.join(p);
+        let existing = full.ancestors().skip(1).find(|a| a.exists()).unwrap_or(&self.dir);
+        if !real(existing)?.starts_with(&root) {
+            return Err(outside());
+        }
         if let Some(parent) = full.parent() {
             std::fs::create_dir_all(parent).map_err(|e| runtime(format!("{}: {e}", parent.display())))?;
+        }
+        let is_link = std::fs::symlink_metadata(&full).is_ok_and(|m| m.file_type().is_symlink());
+        if is_link && !full.canonicalize().is_ok_and(|target| target.starts_with(&root)) {
+            return Err(outside());
         }
         Ok(full)
     }
