@@ -21,6 +21,13 @@ pub struct Extracted {
 }
 
 impl Extracted {
+    fn new(root: PathBuf) -> Extracted {
+        if let Ok(mut live) = LIVE.lock() {
+            live.push(root.clone());
+        }
+        Extracted { root }
+    }
+
     pub fn root(&self) -> &Path {
         &self.root
     }
@@ -29,6 +36,46 @@ impl Extracted {
 impl Drop for Extracted {
     fn drop(&mut self) {
         let _ = std::fs::remove_dir_all(&self.root);
+        if let Ok(mut live) = LIVE.lock() {
+            live.retain(|r| *r != self.root);
+        }
+    }
+}
+
+/// The extraction folders that exist now, for removal when the process is stopped.
+static LIVE: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+/// Removes every extraction folder when the process gets SIGINT or SIGTERM, then
+/// ends it by that signal. Call it first in `main`, before any thread starts: the
+/// signals are blocked in this thread (and so in every thread started after) and
+/// taken by one thread that waits for them.
+pub fn remove_folders_on_stop_signals() {
+    // SAFETY: plain libc calls on a local signal set.
+    unsafe {
+        let mut signals: libc::sigset_t = std::mem::zeroed();
+        libc::sigemptyset(&mut signals);
+        libc::sigaddset(&mut signals, libc::SIGINT);
+        libc::sigaddset(&mut signals, libc::SIGTERM);
+        if libc::pthread_sigmask(libc::SIG_BLOCK, &signals, std::ptr::null_mut()) != 0 {
+            return;
+        }
+        std::thread::spawn(move || {
+            let mut signal = 0;
+            if libc::sigwait(&signals, &mut signal) != 0 {
+                return;
+            }
+            let folders = LIVE.lock().map(|live| live.clone()).unwrap_or_default();
+            for folder in folders {
+                let _ = std::fs::remove_dir_all(folder);
+            }
+            // End the process by the same signal, as if it had not been caught.
+            libc::signal(signal, libc::SIG_DFL);
+            let mut only: libc::sigset_t = std::mem::zeroed();
+            libc::sigemptyset(&mut only);
+            libc::sigaddset(&mut only, signal);
+            libc::pthread_sigmask(libc::SIG_UNBLOCK, &only, std::ptr::null_mut());
+            libc::raise(signal);
+        });
     }
 }
 
@@ -53,7 +100,7 @@ pub fn extract(path: &Path) -> Result<Extracted> {
     let fail = |what: String| Error::new(format!("{}: {what}", path.display()));
     let file = std::fs::File::open(path).map_err(|e| fail(format!("cannot open: {e}")))?;
     let mut zip = zip::ZipArchive::new(file).map_err(|e| fail(format!("not a valid zip archive: {e}")))?;
-    let extracted = Extracted { root: private_folder()? };
+    let extracted = Extracted::new(private_folder()?);
     let mut total: u64 = 0;
     for i in 0..zip.len() {
         let mut entry = zip.by_index(i).map_err(|e| fail(format!("entry {i} cannot be read: {e}")))?;

@@ -113,6 +113,8 @@ struct CheckArgs {
 }
 
 fn main() -> ExitCode {
+    // Before any thread starts: Ctrl-C or a kill leaves no extracted FMU behind.
+    fmi2_import::archive::remove_folders_on_stop_signals();
     let cli = Cli::parse();
     match cli.verb {
         Some(Verb::Simulate(args)) => simulate(args),

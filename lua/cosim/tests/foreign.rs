@@ -219,3 +219,39 @@ for k = 1, 3 do sys:run():csv("trial" .. k .. ".csv") end
     }
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn sigint_and_sigterm_leave_no_extracted_fmu_behind() {
+    use std::io::{BufRead, BufReader};
+    use std::os::unix::process::ExitStatusExt;
+    let dir = scratch("stop-signals");
+    let fmu = faulty_fmu(&dir);
+    let script = dir.join("forever.lua");
+    std::fs::write(
+        &script,
+        "cosim.system{}:add('lag', arg[1])\nprint('ready')\nio.stdout:flush()\nwhile true do end\n",
+    )
+    .unwrap();
+    for signal in [libc::SIGINT, libc::SIGTERM] {
+        let temp = dir.join(format!("tmp{signal}"));
+        std::fs::create_dir_all(&temp).unwrap();
+        let mut child = Command::new(env!("CARGO_BIN_EXE_cosim"))
+            .arg("--output")
+            .arg(dir.join("out"))
+            .arg(&script)
+            .arg(&fmu)
+            .env("TMPDIR", &temp)
+            .stdout(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut line = String::new();
+        BufReader::new(child.stdout.take().unwrap()).read_line(&mut line).unwrap();
+        assert_eq!(line, "ready\n");
+        assert_eq!(std::fs::read_dir(&temp).unwrap().count(), 1, "the FMU is extracted");
+        unsafe { libc::kill(child.id() as i32, signal) };
+        let status = child.wait().unwrap();
+        assert_eq!(status.signal(), Some(signal), "ended by the signal it got");
+        assert_eq!(std::fs::read_dir(&temp).unwrap().count(), 0, "signal {signal}: the extraction folder is gone");
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
