@@ -1,18 +1,29 @@
 //! Extracting an .fmu (a zip archive) into a private temporary folder, refusing what
 //! a hostile or broken archive could do: entries that would land outside the folder
-//! (absolute paths, `..`, symbolic links), encrypted entries, and zip bombs.
+//! (absolute paths, `..`, symbolic links), entries named twice, encrypted entries, and
+//! zip bombs (a budget for the whole extraction).
 
 use crate::{Error, Result};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
-/// Largest uncompressed size of one entry and of the whole archive.
+/// Largest uncompressed size of one entry.
 const MAX_ENTRY_BYTES: u64 = 2 << 30;
-const MAX_TOTAL_BYTES: u64 = 4 << 30;
-/// Largest compression ratio accepted for entries above 1 MiB: real binaries and XML
-/// compress by 3–20×, bombs by 1000× and more.
-const MAX_RATIO: u64 = 200;
+/// The budget for the whole extraction: 64 MiB, or 100 times the archive's size if
+/// that is more, at most 4 GiB; the environment variable COSIM_MAX_FMU_BYTES sets
+/// another. Real FMUs expand 3 to 20 times (a repetitive modelDescription more, but it
+/// is small); a bomb expands a thousand times and more, in many entries or one.
+const BUDGET_FLOOR: u64 = 64 << 20;
+const BUDGET_RATIO: u64 = 100;
+const BUDGET_CEILING: u64 = 4 << 30;
+
+fn budget(archive_bytes: u64) -> u64 {
+    match std::env::var("COSIM_MAX_FMU_BYTES").ok().and_then(|v| v.parse::<u64>().ok()) {
+        Some(bytes) => bytes,
+        None => (archive_bytes.saturating_mul(BUDGET_RATIO)).clamp(BUDGET_FLOOR, BUDGET_CEILING),
+    }
+}
 
 /// An extracted archive; the folder is removed when this is dropped.
 #[derive(Debug)]
@@ -96,12 +107,41 @@ fn private_folder() -> Result<PathBuf> {
     Err(Error::new("cannot create a unique temporary folder"))
 }
 
+/// The number of entries the archive's end-of-central-directory record lists; None
+/// for a zip64 archive (which lists it elsewhere) or when the record is not found.
+fn listed_entries(file: &std::fs::File) -> Option<usize> {
+    use std::io::{Seek, SeekFrom};
+    let mut file = file;
+    let length = file.metadata().ok()?.len();
+    let tail = length.min(22 + 65_535);
+    file.seek(SeekFrom::Start(length - tail)).ok()?;
+    let mut bytes = Vec::new();
+    file.take(tail).read_to_end(&mut bytes).ok()?;
+    file.seek(SeekFrom::Start(0)).ok()?;
+    let record = (0..=bytes.len().checked_sub(22)?).rev().find(|&k| bytes[k..k + 4] == [0x50, 0x4b, 0x05, 0x06])?;
+    let total = u16::from_le_bytes([bytes[record + 10], bytes[record + 11]]);
+    (total != 0xFFFF).then_some(usize::from(total))
+}
+
 pub fn extract(path: &Path) -> Result<Extracted> {
     let fail = |what: String| Error::new(format!("{}: {what}", path.display()));
     let file = std::fs::File::open(path).map_err(|e| fail(format!("cannot open: {e}")))?;
+    let archive_bytes = file.metadata().map_err(|e| fail(format!("cannot open: {e}")))?.len();
+    let budget = budget(archive_bytes);
+    let listed = listed_entries(&file);
     let mut zip = zip::ZipArchive::new(file).map_err(|e| fail(format!("not a valid zip archive: {e}")))?;
+    // The zip reader keeps one entry per name (the last): which one a tool reads
+    // would depend on the tool.
+    if listed.is_some_and(|n| n != zip.len()) {
+        return Err(fail(format!(
+            "names an entry twice: its directory lists {} entries, {} of them distinct",
+            listed.unwrap_or(0),
+            zip.len()
+        )));
+    }
     let extracted = Extracted::new(private_folder()?);
     let mut total: u64 = 0;
+    let mut seen = std::collections::HashSet::new();
     for i in 0..zip.len() {
         let mut entry = zip.by_index(i).map_err(|e| fail(format!("entry {i} cannot be read: {e}")))?;
         let name = entry.name().to_string();
@@ -116,20 +156,23 @@ pub fn extract(path: &Path) -> Result<Extracted> {
             .enclosed_name()
             .filter(|_| !name.starts_with('/') && !name.contains('\\'))
             .ok_or_else(|| entry_error("would be extracted outside the FMU folder"))?;
+        // Names that differ only in spelling ("a/./b" and "a/b") land on one file.
+        if !seen.insert(relative.clone()) {
+            return Err(entry_error("lands on the same file as another entry"));
+        }
         let target = extracted.root.join(relative);
         if entry.is_dir() {
             std::fs::create_dir_all(&target).map_err(|e| entry_error(&format!("cannot be created: {e}")))?;
             continue;
         }
         let declared = entry.size();
-        if declared > MAX_ENTRY_BYTES || total + declared > MAX_TOTAL_BYTES {
+        if declared > MAX_ENTRY_BYTES {
             return Err(entry_error(&format!("is too large ({declared} bytes uncompressed)")));
         }
-        if declared > 1 << 20 && declared / entry.compressed_size().max(1) > MAX_RATIO {
+        if total + declared > budget {
             return Err(entry_error(&format!(
-                "expands {}× ({} to {declared} bytes): a zip bomb",
-                declared / entry.compressed_size().max(1),
-                entry.compressed_size()
+                "takes the extraction past {budget} bytes, the budget for a {archive_bytes}-byte archive \
+                 (a zip bomb? COSIM_MAX_FMU_BYTES sets another budget)"
             )));
         }
         if let Some(parent) = target.parent() {

@@ -207,14 +207,26 @@ impl Attributes {
             .transpose()
     }
 
+    /// An xs:double: digits, sign, point and exponent, or exactly INF, -INF, NaN.
+    /// Rust's parser also takes `inf`, `infinity` and `nan` in any case, which
+    /// xs:double does not, and reads an overflow such as 1e999 as infinity.
     fn real(&self, key: &str) -> Result<Option<f64>> {
-        // xs:double allows INF, -INF and NaN, which Rust's parser spells differently.
-        match self.get(key).map(str::trim) {
-            Some("INF") => Ok(Some(f64::INFINITY)),
-            Some("-INF") => Ok(Some(f64::NEG_INFINITY)),
-            Some("NaN") => Ok(Some(f64::NAN)),
-            _ => self.number(key),
+        let Some(text) = self.get(key).map(str::trim) else { return Ok(None) };
+        let refuse = |why: &str| at(self.line, format!("{key}=\"{text}\" in <{}> {why}", self.element));
+        match text {
+            "INF" => return Ok(Some(f64::INFINITY)),
+            "-INF" => return Ok(Some(f64::NEG_INFINITY)),
+            "NaN" => return Ok(Some(f64::NAN)),
+            _ => {}
         }
+        if !text.chars().all(|c| c.is_ascii_digit() || matches!(c, '+' | '-' | '.' | 'e' | 'E')) {
+            return Err(refuse("is not an xs:double (digits, sign, '.', exponent, or INF, -INF, NaN)"));
+        }
+        let value: f64 = self.number(key)?.expect("present");
+        if !value.is_finite() {
+            return Err(refuse("overflows a double"));
+        }
+        Ok(Some(value))
     }
 
     fn boolean(&self, key: &str) -> Result<Option<bool>> {
@@ -229,6 +241,19 @@ impl Attributes {
     fn flag(&self, key: &str) -> Result<bool> {
         Ok(self.boolean(key)?.unwrap_or(false))
     }
+}
+
+/// An attribute that must be a C identifier (modelIdentifier names the binary's file
+/// and its functions' prefix: anything else, `../` included, is refused).
+fn c_identifier(a: &Attributes, key: &str) -> Result<String> {
+    let text = a.required(key)?;
+    let mut chars = text.chars();
+    let valid = chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_');
+    if !valid {
+        return Err(at(a.line, format!("{key}=\"{text}\" is not a C identifier (FMI 2.0 §2.2.1)")));
+    }
+    Ok(text.to_string())
 }
 
 /// An enumeration attribute in the standard's spelling, or its default when absent.
@@ -303,6 +328,9 @@ fn parse(text: &str) -> Result<ModelDescription> {
         let a = element.expect("start or empty");
         let parent = stack.last().map(String::as_str).unwrap_or("");
         match (parent, a.element.as_str()) {
+            ("", "fmiModelDescription") if seen_root => {
+                return Err(at(a.line, "a second <fmiModelDescription> root element"));
+            }
             ("", "fmiModelDescription") => {
                 seen_root = true;
                 md.fmi_version = a.required("fmiVersion")?.to_string();
@@ -315,7 +343,7 @@ fn parse(text: &str) -> Result<ModelDescription> {
             ("", other) => return Err(at(a.line, format!("the root element is <{other}>, not <fmiModelDescription>"))),
             ("fmiModelDescription", "CoSimulation") => {
                 md.co_simulation = Some(CoSimulation {
-                    model_identifier: a.required("modelIdentifier")?.to_string(),
+                    model_identifier: c_identifier(&a, "modelIdentifier")?,
                     needs_execution_tool: a.flag("needsExecutionTool")?,
                     can_handle_variable_communication_step_size: a.flag("canHandleVariableCommunicationStepSize")?,
                     can_interpolate_inputs: a.flag("canInterpolateInputs")?,
@@ -329,7 +357,7 @@ fn parse(text: &str) -> Result<ModelDescription> {
                 })
             }
             ("fmiModelDescription", "ModelExchange") => {
-                md.model_exchange_identifier = Some(a.required("modelIdentifier")?.to_string())
+                md.model_exchange_identifier = Some(c_identifier(&a, "modelIdentifier")?)
             }
             ("UnitDefinitions", "Unit") => {
                 let unit = (a.required("name")?.to_string(), Vec::new());
@@ -481,6 +509,13 @@ fn check(md: &ModelDescription) -> Result<()> {
     let mut names = HashSet::new();
     for v in &md.variables {
         let rule = |text: String| at(v.line, format!("variable '{}': {text}", v.name));
+        if v.name.is_empty() {
+            return Err(rule("the name is empty (2.2.7)".into()));
+        }
+        let nan = |x: &Option<f64>| x.is_some_and(f64::is_nan);
+        if nan(&v.min) || nan(&v.max) || nan(&v.nominal) || matches!(v.start, Some(Value::Real(x)) if x.is_nan()) {
+            return Err(rule("a start, min, max or nominal of NaN bounds nothing".into()));
+        }
         if !names.insert(v.name.as_str()) {
             return Err(rule("the name is not unique (2.2.7)".into()));
         }

@@ -173,3 +173,76 @@ fn lint_reports_incomplete_initial_unknowns_without_refusing_the_fmu() {
         MINIMAL.replacen("</Outputs>", "</Outputs><InitialUnknowns><Unknown index=\"3\"/></InitialUnknowns>", 1);
     assert!(ModelDescription::parse(&complete).unwrap().lint().is_empty());
 }
+
+#[test]
+fn numbers_names_and_roots_outside_the_standard_are_refused_with_their_line() {
+    let cases: &[(&str, &str, &str)] = &[
+        ("start=\"1.5\"", "start=\"inf\"", "is not an xs:double"),
+        ("start=\"1.5\"", "start=\"Infinity\"", "is not an xs:double"),
+        ("start=\"1.5\"", "start=\"1e999\"", "overflows a double"),
+        ("min=\"0\"", "min=\"NaN\"", "of NaN bounds nothing"),
+        ("start=\"1.5\"", "start=\"NaN\"", "of NaN bounds nothing"),
+        ("name=\"k\"", "name=\"\"", "the name is empty"),
+        ("modelIdentifier=\"M\"", "modelIdentifier=\"\"", "is not a C identifier"),
+        ("modelIdentifier=\"M\"", "modelIdentifier=\"../../tmp/evil\"", "is not a C identifier"),
+        (
+            "</fmiModelDescription>",
+            "</fmiModelDescription>\n<fmiModelDescription fmiVersion=\"2.0\" modelName=\"X\" guid=\"{2}\"/>",
+            "a second <fmiModelDescription>",
+        ),
+    ];
+    for (from, to, expected) in cases {
+        assert!(MINIMAL.contains(from), "{from}");
+        let broken = MINIMAL.replacen(from, to, 1);
+        let e = ModelDescription::parse(&broken).unwrap_err().to_string();
+        assert!(e.contains(expected) && e.starts_with(':'), "replacing {from:?} by {to:?}: '{e}' lacks '{expected}'");
+    }
+    // What xs:double does allow stays allowed.
+    for text in ["INF", "1.5E+3", ".5", "+2"] {
+        let md = ModelDescription::parse(&MINIMAL.replacen("start=\"1.5\"", &format!("start=\"{text}\""), 1));
+        assert!(md.is_ok(), "{text}: {:?}", md.err());
+    }
+}
+
+#[test]
+fn duplicate_entries_and_expansions_past_the_budget_are_refused_and_repetitive_descriptions_pass() {
+    let dir = scratch("budget");
+    let fmu = dir.join("twice.fmu");
+    write_zip(
+        &fmu,
+        &[("modelDescription.xml", MINIMAL.as_bytes()), ("resources/a.txt", b"1"), ("resources/b.txt", b"2")],
+        &[],
+    );
+    // The same name twice: rename b to a in the local header and the central directory.
+    let mut bytes = std::fs::read(&fmu).unwrap();
+    let (from, to) = (b"resources/b.txt", b"resources/a.txt");
+    for k in 0..bytes.len() - from.len() {
+        if &bytes[k..k + from.len()] == from {
+            bytes[k..k + from.len()].copy_from_slice(to);
+        }
+    }
+    std::fs::write(&fmu, &bytes).unwrap();
+    assert!(
+        error_of(&fmu).contains("names an entry twice: its directory lists 3 entries, 2 of them distinct"),
+        "{}",
+        error_of(&fmu)
+    );
+    // Seventy 1 MiB entries of zeros in a ~70 kB archive: past the 64 MiB budget, although
+    // no single entry is large.
+    let zeros = vec![0u8; 1 << 20];
+    let names: Vec<String> = (0..70).map(|k| format!("resources/z{k}.bin")).collect();
+    let mut entries: Vec<(&str, &[u8])> = vec![("modelDescription.xml", MINIMAL.as_bytes())];
+    entries.extend(names.iter().map(|n| (n.as_str(), zeros.as_slice())));
+    write_zip(&fmu, &entries, &[]);
+    let e = error_of(&fmu);
+    assert!(e.contains("past 67108864 bytes") && e.contains("COSIM_MAX_FMU_BYTES"), "{e}");
+    // A repetitive 1.4 MB modelDescription compresses some 200-fold and is a real FMU's.
+    let variables: String = (0..12_000)
+        .map(|k| format!("    <ScalarVariable name=\"p{k}\" valueReference=\"{}\" causality=\"parameter\" variability=\"fixed\"><Real start=\"1\"/></ScalarVariable>\n", k + 10))
+        .collect();
+    let big = MINIMAL.replacen("  </ModelVariables>", &format!("{variables}  </ModelVariables>"), 1);
+    assert!(big.len() > 1_400_000);
+    write_zip(&fmu, &[("modelDescription.xml", big.as_bytes())], &[]);
+    assert!(archive::extract(&fmu).is_ok());
+    let _ = std::fs::remove_dir_all(dir);
+}
