@@ -302,6 +302,15 @@ impl Instance {
         Ok(value != 0)
     }
 
+    /// fmi2GetRealStatus(fmi2LastSuccessfulTime): how far the FMU got in a step it
+    /// did not complete.
+    pub fn last_successful_time(&mut self) -> Result<f64> {
+        let f = self.binary.functions.fmi2GetRealStatus;
+        let mut value = f64::NAN;
+        self.call("fmi2GetRealStatus", || unsafe { f(self.component, fmi2::FMI2_LAST_SUCCESSFUL_TIME, &mut value) })?;
+        Ok(value)
+    }
+
     pub fn get_real(&mut self, vr: &[ValueReference], out: &mut [f64]) -> Result<()> {
         assert_eq!(vr.len(), out.len());
         let f = self.binary.functions.fmi2GetReal;

@@ -89,6 +89,22 @@ print("pieces: " .. p:ended_early())
 }
 
 #[test]
+fn an_fmu_that_stops_after_a_step_gives_its_last_row_where_it_got_to() {
+    // As the Reference FMU Stair at t = 9 and as fmpy records it: a row at
+    // fmi2LastSuccessfulTime, the end of the step that asked to stop.
+    let dir = scratch("stops-after-step");
+    let fmu = faulty_fmu(&dir);
+    let out = cosim(&dir, &fmu, "stops_after_step", &format!("{LAG}print(sys:trial(1):ended_early())\n"));
+    let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "{stderr}");
+    assert!(stdout.contains("lag asked to end the run at t = 0.06"), "{stdout}");
+    let rows = csv_rows(&dir.join("out/lag.csv"));
+    assert_eq!(rows.len(), 7, "rows to t = 0.06: {rows:?}");
+    assert!((rows[6][0] - 0.06).abs() < 1e-12 && (rows[6][1] - (1.0 - 0.99f64.powi(6))).abs() < 1e-12, "{:?}", rows[6]);
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
 fn a_discard_without_a_terminate_request_is_an_error_naming_the_time() {
     let dir = scratch("discards");
     let fmu = faulty_fmu(&dir);

@@ -6,7 +6,7 @@
 
 use super::algorithm::{evaluation_order, Plan, Point};
 use super::manipulator::{Changes, Manipulator};
-use super::observer::Observer;
+use super::observer::{Observer, Recorder};
 use super::trial::Trial;
 use super::unit::{self, StateHandle, StepEnd, VarRef};
 use super::System;
@@ -21,6 +21,14 @@ pub(super) struct Running {
     now: Point,
     /// Set when a unit asked to end the trial: why.
     ended_early: Option<String>,
+}
+
+/// The recorder, then the other observers.
+fn observers<'a>(
+    recorder: &'a mut Recorder,
+    others: &'a mut [Box<dyn Observer>],
+) -> impl Iterator<Item = &'a mut (dyn Observer + 'static)> {
+    std::iter::once(recorder as &mut (dyn Observer + 'static)).chain(others.iter_mut().map(|o| &mut **o))
 }
 
 /// Every unit's saved state, with the point it was taken at.
@@ -93,10 +101,8 @@ impl System {
                 self.units[u].exit_initialization()?;
             }
             self.set_inputs(&mut run, start.time)?;
-            let units = &mut self.units;
-            self.recorder.trial_started(units, start)?;
-            for o in &mut self.observers {
-                o.trial_started(units, start)?;
+            for o in observers(&mut self.recorder, &mut self.observers) {
+                o.trial_started(&mut self.units, start)?;
             }
             Ok(())
         })();
@@ -132,6 +138,19 @@ impl System {
         run.plan.propagate(&mut self.units, &self.connections, &run.changes, t)
     }
 
+    /// Tells the recorder, then the other observers, of communication point `at`:
+    /// before its inputs are set, or after.
+    fn observe(&mut self, at: Point, last: bool, before_inputs: bool) -> Result<()> {
+        for o in observers(&mut self.recorder, &mut self.observers) {
+            if before_inputs {
+                o.before_inputs(&mut self.units, at, last)?;
+            } else {
+                o.observe(&mut self.units, at, last)?;
+            }
+        }
+        Ok(())
+    }
+
     /// Time of the running trial, if one runs.
     pub fn time(&self) -> Option<f64> {
         self.running.as_ref().map(|r| r.now.time)
@@ -153,29 +172,30 @@ impl System {
                 }
                 let now = run.now.time;
                 for &u in &run.order {
-                    if self.units[u].do_step(now, next - now).map_err(|e| e.at(now))? == StepEnd::TerminationRequested {
+                    if let StepEnd::TerminationRequested { reached } =
+                        self.units[u].do_step(now, next - now).map_err(|e| e.at(now))?
+                    {
+                        let end = reached.unwrap_or(now);
                         run.ended_early = Some(format!(
-                            "{} asked to end the run at t = {now} (fmi2DoStep returned fmi2Discard with \
+                            "{} asked to end the run at t = {end} (fmi2DoStep returned fmi2Discard with \
                              fmi2Terminated true)",
                             self.units[u].name()
                         ));
+                        if let Some(time) = reached {
+                            // As fmpy does: the outputs where the FMU got to, as the last row.
+                            run.now = Point { steps_taken: run.now.steps_taken + 1, time };
+                            self.observe(run.now, true, true)?;
+                            self.observe(run.now, true, false)?;
+                        }
                         return Ok(());
                     }
                 }
                 let at = Point { steps_taken: run.now.steps_taken + 1, time: next };
                 let last = next >= self.grid.end();
-                let units = &mut self.units;
-                self.recorder.before_inputs(units, at, last)?;
-                for o in &mut self.observers {
-                    o.before_inputs(units, at, last)?;
-                }
+                self.observe(at, last, true)?;
                 self.set_inputs(&mut run, next).map_err(|e| e.at(next))?;
                 run.now = at;
-                let units = &mut self.units;
-                self.recorder.observe(units, at, last)?;
-                for o in &mut self.observers {
-                    o.observe(units, at, last)?;
-                }
+                self.observe(at, last, false)?;
             }
             Ok(())
         })();

@@ -105,6 +105,7 @@ impl Observer for Recorder {
             time: vec![at.time],
             columns: vec![Vec::new(); self.variables.len()],
             ended_early: None,
+            whole: self.variables.iter().map(|v| v.ty != Type::Real).collect(),
         };
         self.read(units, None)
     }

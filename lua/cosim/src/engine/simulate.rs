@@ -2,7 +2,7 @@
 //! its results diff directly against fmpy's: start, stop and step from the
 //! DefaultExperiment (the step doubled until at most 1000 steps remain, or fmpy's
 //! automatic interval without one), inputs from a CSV whose columns name inputs,
-//! every output recorded, columns named without an instance prefix.
+//! every output but Strings recorded, columns named without an instance prefix.
 
 use super::algorithm::StepSize;
 use super::signal::Signal;
@@ -28,7 +28,7 @@ pub struct Simulation {
     pub tolerance: Tolerance,
     /// A CSV file with time first; the columns that name inputs drive them.
     pub inputs: Option<PathBuf>,
-    /// Variable names to record; None: every output.
+    /// Variable names to record; None: every output but Strings (as fmpy).
     pub record: Option<Vec<String>>,
     pub settings: Vec<(String, Setting)>,
 }
@@ -79,7 +79,12 @@ pub fn simulate(s: &Simulation) -> Result<Trial> {
     });
     let record: Vec<String> = match &s.record {
         Some(names) => names.clone(),
-        None => md.variables.iter().filter(|v| v.causality == Causality::Output).map(|v| v.name.clone()).collect(),
+        None => md
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Output && v.ty != Type::String)
+            .map(|v| v.name.clone())
+            .collect(),
     };
     let input_names: Vec<String> =
         md.variables.iter().filter(|v| v.causality == Causality::Input).map(|v| v.name.clone()).collect();

@@ -9,6 +9,9 @@ pub struct Trial {
     pub columns: Vec<Vec<f64>>,
     /// Why the trial ended before its stop time, if it did (an FMU asked to stop).
     pub ended_early: Option<String>,
+    /// Per column: whether it holds Integer, Enumeration or Boolean values, which the
+    /// CSV writes as whole numbers (as fmpy does).
+    pub whole: Vec<bool>,
 }
 
 impl Trial {
@@ -32,9 +35,13 @@ impl Trial {
         let mut number = zmij::Buffer::new();
         for (i, &t) in self.time.iter().enumerate() {
             out.push_str(number.format(t));
-            for c in &self.columns {
+            for (k, c) in self.columns.iter().enumerate() {
                 out.push(',');
-                out.push_str(number.format(c[i]));
+                if self.whole.get(k) == Some(&true) {
+                    out.push_str(&(c[i] as i64).to_string());
+                } else {
+                    out.push_str(number.format(c[i]));
+                }
             }
             out.push('\n');
         }

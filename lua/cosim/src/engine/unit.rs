@@ -11,12 +11,15 @@ use fmi2_import::{Error, Fmu, Result};
 pub type StateHandle = usize;
 
 /// How a communication step ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum StepEnd {
     Completed,
-    /// The unit asks to end the run where it stands (fmi2DoStep returned fmi2Discard
-    /// and fmi2GetBooleanStatus(fmi2Terminated) is true); the step did not happen.
-    TerminationRequested,
+    /// The unit asks to end the run (fmi2DoStep returned fmi2Discard and
+    /// fmi2GetBooleanStatus(fmi2Terminated) is true), having reached `reached` in the
+    /// step (fmi2LastSuccessfulTime), if it says and that is past the step's start.
+    TerminationRequested {
+        reached: Option<f64>,
+    },
 }
 
 /// The tolerance fmi2SetupExperiment passes.
@@ -212,7 +215,10 @@ impl Unit for FmuUnit {
             Ok(_) => Ok(StepEnd::Completed),
             Err(e) if e.status() == Some(fmi2_import::binary::Status::Discard) => {
                 match instance.terminate_requested() {
-                    Ok(true) => Ok(StepEnd::TerminationRequested),
+                    Ok(true) => {
+                        let reached = instance.last_successful_time().ok().filter(|&r| r > t && r <= t + h);
+                        Ok(StepEnd::TerminationRequested { reached })
+                    }
                     // A Discard without a terminate request (or without an answer) stays an error.
                     _ => Err(e),
                 }

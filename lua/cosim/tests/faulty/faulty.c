@@ -3,8 +3,10 @@
  * FAULTY_FMU (none, crash_in_do_step, leak, broken_reset, global_state,
  * accepts_illegal_calls, accepts_wrong_guid, hang_in_do_step, foreign_environment:
  * logs each step with a componentEnvironment it was not given, as some exporters do;
- * asks_to_stop: from t = 0.05 doStep returns fmi2Discard with fmi2Terminated true, as
- * the Reference FMU Stair does; discards: the same without the terminate request;
+ * asks_to_stop: from t = 0.05 doStep returns fmi2Discard with fmi2Terminated true
+ * before taking the step; stops_after_step: the step from t = 0.05 is taken, then
+ * refused the same way, fmi2LastSuccessfulTime its end (as the Reference FMU Stair
+ * does); discards: a Discard without the terminate request;
  * output_moves_with_input: y reads y + u although y declares no dependency;
  * reports_tolerance: y is the tolerance fmi2SetupExperiment gave, or -1 for none;
  * refuses_reset: fmi2Reset returns fmi2Error; once_per_library: a second
@@ -187,15 +189,25 @@ fmi2Status fmi2DoStep(fmi2Component c, double t, double h, int no_prior) {
     }
     s->y += h * (s->u - s->y);
     s->time = t + h;
+    if (fault("stops_after_step") && t >= 0.05 - 1e-9) {
+        s->stopped = 1;
+        return 2; /* fmi2Discard, having got to t + h */
+    }
     if (fault("foreign_environment") && s->cb && s->cb->logger)
         s->cb->logger((void *)1, s->name, OK, "logAll", "stepped to %g", s->time);
     return OK;
 }
 fmi2Status fmi2CancelStep(fmi2Component c) { (void)c; return ERROR; }
 fmi2Status fmi2GetStatus(fmi2Component c, int k, int *v) { (void)c; (void)k; (void)v; return 2; }
-fmi2Status fmi2GetRealStatus(fmi2Component c, int k, double *v) { (void)c; (void)k; (void)v; return 2; }
+fmi2Status fmi2GetRealStatus(fmi2Component c, int k, double *v) {
+    if (!allowed(self(c), 1 << 2)) return ERROR;
+    if (k != 2 /* fmi2LastSuccessfulTime */) return 2;
+    *v = self(c)->time;
+    return OK;
+}
 fmi2Status fmi2GetIntegerStatus(fmi2Component c, int k, int *v) { (void)c; (void)k; (void)v; return 2; }
 fmi2Status fmi2GetBooleanStatus(fmi2Component c, int k, int *v) {
+    if (!allowed(self(c), 1 << 2)) return ERROR;
     if (k != 3 /* fmi2Terminated */) return 2;
     *v = self(c)->stopped;
     return OK;
