@@ -99,9 +99,18 @@ impl ModelDescription {
     }
 
     pub fn read(path: &Path) -> Result<ModelDescription> {
+        Self::read_with(path, Validation::Strict).map(|(md, _)| md)
+    }
+
+    /// Reads and checks; with [`Validation::Lenient`] the harmless problems come back
+    /// as warnings (each "modelDescription.xml:<line>: ...").
+    pub fn read_with(path: &Path, validation: Validation) -> Result<(ModelDescription, Vec<String>)> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| Error::new(format!("modelDescription.xml cannot be read: {e}")))?;
-        Self::parse(&text).map_err(|e| Error::new(format!("modelDescription.xml{}", e.message)))
+        let named = |text: String| format!("modelDescription.xml{text}");
+        Self::parse_with(&text, validation)
+            .map(|(md, warnings)| (md, warnings.into_iter().map(named).collect()))
+            .map_err(|e| Error::new(named(e.message.clone())))
     }
 
     /// Rules of the standard that many FMUs in use break without harm to a master
@@ -148,9 +157,24 @@ impl ModelDescription {
     /// Parses and checks. Error messages start with ":<line>: " so callers can prefix
     /// the file name.
     pub fn parse(text: &str) -> Result<ModelDescription> {
+        Self::parse_with(text, Validation::Strict).map(|(md, _)| md)
+    }
+
+    /// Parses and checks; the first problem not waived by `validation` refuses it.
+    pub fn parse_with(text: &str, validation: Validation) -> Result<(ModelDescription, Vec<String>)> {
         let md = parse(text)?;
-        check(&md)?;
-        Ok(md)
+        let (waived, refused): (Vec<Problem>, Vec<Problem>) =
+            problems(&md).into_iter().partition(|p| p.harmless && validation == Validation::Lenient);
+        match refused.first() {
+            Some(p) => Err(Error::new(p.to_string())),
+            None => Ok((md, waived.iter().map(Problem::to_string).collect())),
+        }
+    }
+
+    /// Every rule of §2.2 the description breaks (after it parsed), for reports that
+    /// list them all.
+    pub fn problems(&self) -> Vec<Problem> {
+        problems(self)
     }
 }
 
@@ -502,70 +526,129 @@ fn combination_allowed(c: Causality, v: Variability) -> bool {
     )
 }
 
-fn check(md: &ModelDescription) -> Result<()> {
+/// A rule the description breaks. Harmless ones leave every value reference,
+/// index and bound the master relies on sound (a start value with
+/// initial="calculated", an Integer marked continuous, ...): fmpy runs such FMUs with
+/// validate=False, and so does this importer with [`Validation::Lenient`]. The others
+/// (indices out of range, NaN bounds, duplicate or empty names, another FMI version)
+/// are never waived.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Problem {
+    pub line: usize,
+    pub message: String,
+    pub harmless: bool,
+}
+
+impl Problem {
+    fn fatal(line: usize, message: String) -> Problem {
+        Problem { line, message, harmless: false }
+    }
+
+    fn harmless(line: usize, message: String) -> Problem {
+        Problem { line, message, harmless: true }
+    }
+}
+
+impl std::fmt::Display for Problem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, ":{}: {}", self.line, self.message)
+    }
+}
+
+/// How strictly a description is checked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Validation {
+    /// Any broken rule refuses the description.
+    Strict,
+    /// Harmless broken rules are returned as warnings.
+    Lenient,
+}
+
+/// Every rule of §2.2 the description breaks, in document order.
+fn problems(md: &ModelDescription) -> Vec<Problem> {
+    let mut found = Vec::new();
     if md.fmi_version != "2.0" {
-        return Err(at(1, format!("fmiVersion=\"{}\": this importer reads FMI 2.0", md.fmi_version)));
+        found.push(Problem::fatal(1, format!("fmiVersion=\"{}\": this importer reads FMI 2.0", md.fmi_version)));
+        return found;
     }
     let mut names = HashSet::new();
     for v in &md.variables {
-        let rule = |text: String| at(v.line, format!("variable '{}': {text}", v.name));
+        let line = v.line;
+        let text = |what: String| format!("variable '{}': {what}", v.name);
         if v.name.is_empty() {
-            return Err(rule("the name is empty (2.2.7)".into()));
+            found.push(Problem::fatal(line, text("the name is empty (2.2.7)".into())));
         }
         let nan = |x: &Option<f64>| x.is_some_and(f64::is_nan);
         if nan(&v.min) || nan(&v.max) || nan(&v.nominal) || matches!(v.start, Some(Value::Real(x)) if x.is_nan()) {
-            return Err(rule("a start, min, max or nominal of NaN bounds nothing".into()));
+            found.push(Problem::fatal(line, text("a start, min, max or nominal of NaN bounds nothing".into())));
         }
         if !names.insert(v.name.as_str()) {
-            return Err(rule("the name is not unique (2.2.7)".into()));
+            found.push(Problem::fatal(line, text("the name is not unique (2.2.7)".into())));
         }
         if !combination_allowed(v.causality, v.variability) {
-            return Err(rule(format!(
-                "causality {:?} with variability {:?} is not allowed (2.2.7)",
-                v.causality, v.variability
-            )));
+            found.push(Problem::harmless(
+                line,
+                text(format!(
+                    "causality {:?} with variability {:?} is not allowed (2.2.7)",
+                    v.causality, v.variability
+                )),
+            ));
         }
         if v.variability == Variability::Continuous && v.ty != Type::Real {
-            return Err(rule(format!("only Real variables can be continuous, this is {}", v.ty.name())));
+            found.push(Problem::harmless(
+                line,
+                text(format!("only Real variables can be continuous, this is {}", v.ty.name())),
+            ));
         }
         let (default, allowed) = initial_rule(v.causality, v.variability);
         let initial = match v.initial {
             Some(i) if !allowed.contains(&i) => {
-                return Err(rule(format!(
-                    "initial {:?} is not allowed for causality {:?}, variability {:?} (2.2.7)",
-                    i, v.causality, v.variability
-                )))
+                found.push(Problem::harmless(
+                    line,
+                    text(format!(
+                        "initial {:?} is not allowed for causality {:?}, variability {:?} (2.2.7)",
+                        i, v.causality, v.variability
+                    )),
+                ));
+                Some(i)
             }
             Some(i) => Some(i),
             None => default,
         };
         let needs_start = matches!(initial, Some(Initial::Exact | Initial::Approx)) || v.causality == Causality::Input;
         if needs_start && v.start.is_none() {
-            return Err(rule("a start value is required (initial exact or approx, or an input) (2.2.7)".into()));
+            found.push(Problem::harmless(
+                line,
+                text("a start value is required (initial exact or approx, or an input) (2.2.7)".into()),
+            ));
         }
         if (initial == Some(Initial::Calculated) || v.causality == Causality::Independent) && v.start.is_some() {
-            return Err(rule(
-                "a start value is not allowed with initial=\"calculated\" or causality independent".into(),
+            found.push(Problem::harmless(
+                line,
+                text("a start value is not allowed with initial=\"calculated\" or causality independent".into()),
             ));
         }
         if let (Some(min), Some(max)) = (v.min, v.max) {
             if min > max {
-                return Err(rule(format!("min {min} exceeds max {max}")));
+                found.push(Problem::harmless(line, text(format!("min {min} exceeds max {max}"))));
             }
         }
         if let (Some(Value::Real(s)), true) = (&v.start, v.min.is_some() || v.max.is_some()) {
             if v.min.is_some_and(|m| *s < m) || v.max.is_some_and(|m| *s > m) {
-                return Err(rule(format!("start {s} lies outside [min, max]")));
+                found.push(Problem::harmless(line, text(format!("start {s} lies outside [min, max]"))));
             }
         }
         if let Some(unit) = &v.unit {
             if !md.units.iter().any(|(name, _)| name == unit) {
-                return Err(rule(format!("unit '{unit}' is not declared in UnitDefinitions")));
+                found.push(Problem::harmless(line, text(format!("unit '{unit}' is not declared in UnitDefinitions"))));
             }
         }
         if let Some(t) = &v.declared_type {
             if !md.type_definitions.contains(t) {
-                return Err(rule(format!("declaredType '{t}' is not defined in TypeDefinitions")));
+                found.push(Problem::harmless(
+                    line,
+                    text(format!("declaredType '{t}' is not defined in TypeDefinitions")),
+                ));
             }
         }
     }
@@ -575,27 +658,27 @@ fn check(md: &ModelDescription) -> Result<()> {
     {
         for u in list {
             if u.index == 0 || u.index > n {
-                return Err(at(u.line, format!("ModelStructure/{name}: index {} is not in 1..{n}", u.index)));
+                found
+                    .push(Problem::fatal(u.line, format!("ModelStructure/{name}: index {} is not in 1..{n}", u.index)));
             }
             if let Some(d) = u.dependencies.as_ref().and_then(|d| d.iter().find(|&&i| i == 0 || i > n)) {
-                return Err(at(u.line, format!("ModelStructure/{name}: dependency {d} is not in 1..{n}")));
+                found.push(Problem::fatal(u.line, format!("ModelStructure/{name}: dependency {d} is not in 1..{n}")));
             }
         }
     }
     let listed: HashSet<usize> = md.outputs.iter().map(|u| u.index).collect();
     for (i, v) in md.variables.iter().enumerate() {
         if v.causality == Causality::Output && !listed.contains(&(i + 1)) {
-            return Err(at(v.line, format!("output '{}' is missing from ModelStructure/Outputs (2.2.8)", v.name)));
+            let what = format!("output '{}' is missing from ModelStructure/Outputs (2.2.8)", v.name);
+            found.push(Problem::harmless(v.line, what));
         }
     }
-    for u in &md.outputs {
+    for u in md.outputs.iter().filter(|u| (1..=n).contains(&u.index)) {
         let v = &md.variables[u.index - 1];
         if v.causality != Causality::Output {
-            return Err(at(
-                u.line,
-                format!("ModelStructure/Outputs lists '{}', which is not an output (2.2.8)", v.name),
-            ));
+            let what = format!("ModelStructure/Outputs lists '{}', which is not an output (2.2.8)", v.name);
+            found.push(Problem::harmless(u.line, what));
         }
     }
-    Ok(())
+    found
 }

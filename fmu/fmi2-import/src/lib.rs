@@ -114,10 +114,18 @@ impl Fmu {
     /// Opens an .fmu: extracts it into a private folder (removed when the `Fmu` is
     /// dropped), parses and checks its modelDescription.xml, loads its linux64 binary.
     pub fn open(path: &std::path::Path) -> Result<Fmu> {
+        Self::open_with(path, description::Validation::Strict).map(|(fmu, _)| fmu)
+    }
+
+    /// Opens an .fmu; with [`description::Validation::Lenient`] the modelDescription's
+    /// harmless problems come back as warnings instead of refusing the FMU (the archive
+    /// rules and the binary's location are never waived).
+    pub fn open_with(path: &std::path::Path, validation: description::Validation) -> Result<(Fmu, Vec<String>)> {
         let archive = archive::extract(path)?;
         let xml_path = archive.root().join("modelDescription.xml");
-        let description = description::ModelDescription::read(&xml_path)
+        let (description, warnings) = description::ModelDescription::read_with(&xml_path, validation)
             .map_err(|e| Error::new(format!("{}: {}", path.display(), e.message)))?;
+        let warnings = warnings.into_iter().map(|w| format!("{}: {w}", path.display())).collect();
         let cs = description
             .co_simulation
             .as_ref()
@@ -131,7 +139,7 @@ impl Fmu {
             )));
         }
         let binary = std::sync::Arc::new(binary::Binary::load(&library)?);
-        Ok(Fmu { binary, description, archive })
+        Ok((Fmu { binary, description, archive }, warnings))
     }
 
     /// Loads the binary again as a fresh copy (its own static data), for FMUs whose

@@ -5,6 +5,7 @@ use cosim::check::{self, report, Options, Outcome};
 use cosim::engine::simulate::{self, Setting, Simulation};
 use cosim::engine::unit::Tolerance;
 use cosim::script::{run_file, Output};
+use fmi2_import::description::Validation;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -94,6 +95,11 @@ struct SimulateArgs {
     /// A variable to record instead of every output (repeatable)
     #[arg(long = "record", value_name = "NAME")]
     record: Vec<String>,
+    /// Run an FMU whose modelDescription breaks harmless rules (a start value with
+    /// initial="calculated", an Integer marked continuous, ...), with a warning for each,
+    /// as fmpy's validate=False; the archive's and the binary's rules still hold
+    #[arg(long)]
+    no_validate: bool,
 }
 
 #[derive(Args)]
@@ -165,6 +171,7 @@ fn simulate(args: SimulateArgs) -> ExitCode {
         inputs: args.input,
         record: (!args.record.is_empty()).then_some(args.record),
         settings,
+        validation: if args.no_validate { Validation::Lenient } else { Validation::Strict },
     };
     let written = simulate::simulate(&simulation).and_then(|trial| {
         if let Some(why) = &trial.ended_early {

@@ -271,3 +271,48 @@ fn sigint_and_sigterm_leave_no_extracted_fmu_behind() {
     }
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn harmless_description_problems_are_waived_on_request_and_the_others_never() {
+    let dir = scratch("validate");
+    let harmless = FAULTY_XML.replace(
+        "name=\"y\" valueReference=\"0\" causality=\"output\"><Real/>",
+        "name=\"y\" valueReference=\"0\" causality=\"output\" initial=\"calculated\"><Real start=\"0\"/>",
+    );
+    assert_ne!(harmless, FAULTY_XML);
+    let fmu = faulty_fmu_described(&dir, "Harmless", &harmless);
+    let strict = cosim(&dir, &fmu, "none", LAG);
+    assert_eq!(strict.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&strict.stderr).contains("a start value is not allowed with initial=\"calculated\"")
+    );
+    let lenient = cosim(
+        &dir,
+        &fmu,
+        "none",
+        &LAG.replace("sys:add(\"lag\", arg[1])", "sys:add(\"lag\", arg[1], { validate = false })"),
+    );
+    let stderr = String::from_utf8_lossy(&lenient.stderr);
+    assert!(lenient.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("warning")
+            && stderr.contains("modelDescription.xml:7:")
+            && stderr.contains("validation relaxed"),
+        "{stderr}"
+    );
+    assert_eq!(csv_rows(&dir.join("out/lag.csv")).len(), 11);
+    // An index out of range is never waived: the master would read past the variables.
+    let broken =
+        harmless.replace("<Unknown index=\"1\" dependencies=\"\"/>", "<Unknown index=\"9\" dependencies=\"\"/>");
+    let fmu = faulty_fmu_described(&dir, "Broken", &broken);
+    let out = Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .args(["simulate", "--no-validate", "--output"])
+        .arg(dir.join("broken.csv"))
+        .arg(&fmu)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("index 9 is not in 1..2"), "{stderr}");
+    let _ = std::fs::remove_dir_all(dir);
+}

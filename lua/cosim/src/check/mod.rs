@@ -17,7 +17,7 @@ pub use scenarios::restore_child;
 
 use fmi2_import::archive;
 use fmi2_import::binary::Binary;
-use fmi2_import::description::ModelDescription;
+use fmi2_import::description::{ModelDescription, Validation};
 use std::path::Path;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -117,9 +117,15 @@ fn static_checks(path: &Path, findings: &mut Vec<Finding>) -> bool {
             return false;
         }
     };
-    let md = match ModelDescription::read(&extracted.root().join("modelDescription.xml")) {
-        Ok(md) => {
+    // Every problem is listed, as fmpy validate does; harmless ones leave the FMU
+    // runnable, so the later checks still run.
+    let md = match ModelDescription::read_with(&extracted.root().join("modelDescription.xml"), Validation::Lenient) {
+        Ok((md, problems)) if problems.is_empty() => {
             findings.push(MODEL_DESCRIPTION.finding(Outcome::Pass, format!("{} variables", md.variables.len())));
+            md
+        }
+        Ok((md, problems)) => {
+            findings.push(MODEL_DESCRIPTION.finding(Outcome::Fail, problems.join("; ")));
             md
         }
         Err(e) => {

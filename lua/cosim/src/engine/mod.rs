@@ -29,7 +29,7 @@ mod mock;
 mod tests;
 
 use algorithm::{Connection, Grid, StepSize};
-use fmi2_import::description::{Causality, ModelDescription, ScalarVariable, Type, Value, Variability};
+use fmi2_import::description::{Causality, ModelDescription, ScalarVariable, Type, Validation, Value, Variability};
 use fmi2_import::{Error, Result};
 use manipulator::{ExternalInputs, Manipulator};
 use observer::{Observer, Recorder};
@@ -97,10 +97,11 @@ impl System {
         })
     }
 
-    /// Opens an FMU as a unit named `name`.
-    pub fn add_fmu(&mut self, name: &str, path: &std::path::Path) -> Result<usize> {
+    /// Opens an FMU as a unit named `name` (the name checked first, so a bad one
+    /// does not extract the archive).
+    pub fn add_fmu(&mut self, name: &str, path: &std::path::Path, validation: Validation) -> Result<usize> {
         self.check_new_name(name)?;
-        self.add_unit(Box::new(FmuUnit::open(name, path)?))
+        self.add_unit(Box::new(FmuUnit::open(name, path, validation)?))
     }
 
     pub fn add_unit(&mut self, unit: Box<dyn Unit>) -> Result<usize> {

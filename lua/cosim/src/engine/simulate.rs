@@ -10,7 +10,7 @@ use super::table::Table;
 use super::trial::Trial;
 use super::unit::{FmuUnit, Tolerance, Unit};
 use super::System;
-use fmi2_import::description::{Causality, Type, Value};
+use fmi2_import::description::{Causality, Type, Validation, Value};
 use fmi2_import::{Error, Result};
 use std::path::PathBuf;
 
@@ -31,6 +31,7 @@ pub struct Simulation {
     /// Variable names to record; None: every output but Strings (as fmpy).
     pub record: Option<Vec<String>>,
     pub settings: Vec<(String, Setting)>,
+    pub validation: Validation,
 }
 
 /// fmpy's `auto_interval`: a round interval that divides `span` into 500 to 1000 steps.
@@ -63,7 +64,7 @@ fn parse_setting(name: &str, text: &str, ty: Type) -> Result<Value> {
 }
 
 pub fn simulate(s: &Simulation) -> Result<Trial> {
-    let unit = FmuUnit::open("fmu", &s.fmu)?;
+    let unit = FmuUnit::open("fmu", &s.fmu, s.validation)?;
     let md = unit.description();
     let experiment = md.default_experiment.clone().unwrap_or_default();
     let start = s.start.or(experiment.start_time).unwrap_or(0.0);

@@ -3,7 +3,7 @@
 //! the tests' in-process mock is another, so ordering, Jacobi delay, observers and
 //! manipulators are tested without building FMUs.
 
-use fmi2_import::description::{ModelDescription, Type, Value};
+use fmi2_import::description::{ModelDescription, Type, Validation, Value};
 use fmi2_import::instance::Instance;
 use fmi2_import::{Error, Fmu, Result};
 
@@ -130,15 +130,14 @@ pub struct FmuUnit {
 }
 
 impl FmuUnit {
-    pub fn open(name: &str, path: &std::path::Path) -> Result<FmuUnit> {
-        Ok(FmuUnit {
-            instance: None,
-            states: Vec::new(),
-            fmu: Fmu::open(path)?,
-            name: name.to_string(),
-            no_reset: false,
-            echo_log: true,
-        })
+    /// Opens an FMU; with `Validation::Lenient`, harmless modelDescription problems
+    /// are printed as warnings instead of refusing it (fmpy's validate=False).
+    pub fn open(name: &str, path: &std::path::Path, validation: Validation) -> Result<FmuUnit> {
+        let (fmu, warnings) = Fmu::open_with(path, validation)?;
+        for warning in warnings {
+            eprintln!("cosim: warning: {warning} (validation relaxed)");
+        }
+        Ok(FmuUnit { instance: None, states: Vec::new(), fmu, name: name.to_string(), no_reset: false, echo_log: true })
     }
 
     fn instance(&mut self) -> &mut Instance {

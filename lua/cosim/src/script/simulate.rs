@@ -2,7 +2,7 @@
 //! trial returned and, with `output`, written as CSV below the output folder.
 
 use super::files::Output;
-use super::system::{to_value, tolerance};
+use super::system::{to_value, tolerance, validation};
 use super::trial::LuaTrial;
 use super::{lua_error, runtime};
 use crate::engine::simulate::{simulate, Setting, Simulation};
@@ -10,7 +10,7 @@ use mlua::{Lua, Table, Value as LuaValue};
 use std::path::PathBuf;
 use std::sync::Arc;
 
-const KEYS: &[&str] = &["fmu", "start", "stop", "step", "tolerance", "inputs", "record", "set", "output"];
+const KEYS: &[&str] = &["fmu", "start", "stop", "step", "tolerance", "inputs", "record", "set", "output", "validate"];
 
 pub fn function(lua: &Lua, output: &Output) -> mlua::Result<mlua::Function> {
     let output = output.clone();
@@ -41,6 +41,7 @@ pub fn function(lua: &Lua, output: &Output) -> mlua::Result<mlua::Function> {
             inputs: spec.get::<Option<String>>("inputs")?.map(PathBuf::from),
             record: spec.get("record")?,
             settings,
+            validation: validation(Some(&spec))?,
         };
         let trial = simulate(&simulation).map_err(|e| lua_error(lua, e))?;
         let trial = LuaTrial { trial: Arc::new(trial), number: 1, output: output.clone() };

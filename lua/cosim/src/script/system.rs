@@ -10,7 +10,7 @@ use crate::engine::algorithm::StepSize;
 use crate::engine::observer::Progress;
 use crate::engine::unit::Tolerance;
 use crate::engine::{System, Trial};
-use fmi2_import::description::Value;
+use fmi2_import::description::{Validation, Value};
 use mlua::{Lua, MultiValue, Table, UserData, UserDataMethods, Value as LuaValue};
 use std::io::IsTerminal;
 use std::path::Path;
@@ -71,6 +71,14 @@ pub fn tolerance(value: LuaValue) -> mlua::Result<Tolerance> {
     }
 }
 
+/// The `validate` option: true (the default) refuses an FMU whose modelDescription
+/// breaks any rule; false waives the harmless ones with a warning (fmpy's
+/// validate=False).
+pub fn validation(options: Option<&Table>) -> mlua::Result<Validation> {
+    let validate = options.map(|o| o.get::<Option<bool>>("validate")).transpose()?.flatten().unwrap_or(true);
+    Ok(if validate { Validation::Strict } else { Validation::Lenient })
+}
+
 pub fn to_value(v: &LuaValue) -> mlua::Result<Value> {
     Ok(match v {
         LuaValue::Boolean(b) => Value::Boolean(*b),
@@ -111,8 +119,9 @@ impl UserData for LuaSystem {
 
 /// add, set, connect, input, record.
 fn building<M: UserDataMethods<LuaSystem>>(methods: &mut M) {
-    methods.add_method_mut("add", |lua, this, (name, path): (String, String)| {
-        this.system.add_fmu(&name, Path::new(&path)).map(drop).map_err(|e| lua_error(lua, e))
+    methods.add_method_mut("add", |lua, this, (name, path, options): (String, String, Option<Table>)| {
+        let validation = validation(options.as_ref())?;
+        this.system.add_fmu(&name, Path::new(&path), validation).map(drop).map_err(|e| lua_error(lua, e))
     });
     methods.add_method_mut("set", |lua, this, (target, value): (LuaValue, Option<LuaValue>)| {
         let mut set = |name: &str, v: &LuaValue| this.system.set(name, to_value(v)?).map_err(|e| lua_error(lua, e));
