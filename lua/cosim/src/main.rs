@@ -100,6 +100,10 @@ struct SimulateArgs {
     /// as fmpy's validate=False; the archive's and the binary's rules still hold
     #[arg(long)]
     no_validate: bool,
+    /// Do not add communication points where an input jumps (fmpy adds them for FMUs
+    /// that can vary their step, and so does cosim simulate by default)
+    #[arg(long)]
+    no_input_events: bool,
 }
 
 #[derive(Args)]
@@ -172,6 +176,7 @@ fn simulate(args: SimulateArgs) -> ExitCode {
         record: (!args.record.is_empty()).then_some(args.record),
         settings,
         validation: if args.no_validate { Validation::Lenient } else { Validation::Strict },
+        input_events: !args.no_input_events,
     };
     let written = simulate::simulate(&simulation).and_then(|trial| {
         if let Some(why) = &trial.ended_early {

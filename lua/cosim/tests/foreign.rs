@@ -316,3 +316,24 @@ fn harmless_description_problems_are_waived_on_request_and_the_others_never() {
     assert!(stderr.contains("index 9 is not in 1..2"), "{stderr}");
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn input_events_add_a_communication_point_where_a_table_jumps_when_asked() {
+    let dir = scratch("input-events");
+    let discrete_xml = FAULTY_XML.replace(
+        "causality=\"input\"><Real start=\"0\"/>",
+        "causality=\"input\" variability=\"discrete\"><Real start=\"0\"/>",
+    );
+    let fmu = faulty_fmu_described(&dir, "Discrete", &discrete_xml);
+    let table = "{ t = {0, 0.0137}, v = {0, 1} }";
+    let times = |events: &str| -> Vec<f64> {
+        recorded(&dir, &fmu, "none", &format!("stop = 0.03, step = 0.01, input_events = {events}"), table)
+            .iter()
+            .map(|r| r[0])
+            .collect()
+    };
+    assert_eq!(times("false"), vec![0.0, 0.01, 0.02, 0.03]);
+    let with_events = times("true");
+    assert_eq!(with_events, vec![0.0, 0.01, 0.0137, 0.02, 0.03], "the grid points stay where they were");
+    let _ = std::fs::remove_dir_all(dir);
+}

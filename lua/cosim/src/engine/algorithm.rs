@@ -21,11 +21,19 @@ pub enum StepSize {
     Variable(Box<dyn FnMut(f64) -> Result<f64>>),
 }
 
-/// A communication point of a trial: how many steps were taken to reach it, and when.
+/// A communication point of a trial: how many steps of the grid were taken to reach
+/// it (points added at input events do not count), and when.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Point {
     pub steps_taken: usize,
     pub time: f64,
+}
+
+/// The next communication point, with the overshoot of a requested time that still
+/// counts as reaching it.
+pub struct Next {
+    pub at: Point,
+    pub tolerance: f64,
 }
 
 /// The grid of a trial: communication points from `start` to `stop`, no step longer
@@ -84,11 +92,10 @@ impl Grid {
         }
     }
 
-    /// The point after `now` and the largest overshoot of a requested time that still
-    /// counts as reaching it; None at the end. Fixed steps: start + i·h (no
+    /// The point after `now`; None at the end. Fixed steps: start + i·h (no
     /// accumulated drift), the last exactly the end. Variable steps: t + h(t), clipped
-    /// to stop.
-    pub fn next(&mut self, now: Point) -> Result<Option<(f64, f64)>> {
+    /// to stop. An `event` before that point becomes a point of its own.
+    pub fn next(&mut self, now: Point, event: Option<f64>) -> Result<Option<Next>> {
         if now.time >= self.end || (!self.is_variable() && now.steps_taken >= self.fixed_steps) {
             return Ok(None);
         }
@@ -111,7 +118,11 @@ impl Grid {
                 (next, h)
             }
         };
-        Ok(Some((next, 1e-9 * h)))
+        let tolerance = 1e-9 * h;
+        Ok(Some(match event.filter(|&e| e > now.time + tolerance && e < next - tolerance) {
+            Some(e) => Next { at: Point { steps_taken: now.steps_taken, time: e }, tolerance },
+            None => Next { at: Point { steps_taken: now.steps_taken + 1, time: next }, tolerance },
+        }))
     }
 }
 

@@ -4,7 +4,7 @@
 //! the manipulators change values, the algorithm sets every input, the observers
 //! look.
 
-use super::algorithm::{evaluation_order, Plan, Point};
+use super::algorithm::{evaluation_order, Next, Plan, Point};
 use super::manipulator::{Changes, Manipulator};
 use super::observer::{Observer, Recorder};
 use super::trial::Trial;
@@ -21,6 +21,9 @@ pub(super) struct Running {
     now: Point,
     /// Set when a unit asked to end the trial: why.
     ended_early: Option<String>,
+    /// Communication points are added where an input table jumps (every unit can vary
+    /// its step and the script asked for it).
+    stop_at_input_events: bool,
 }
 
 /// The recorder, then the other observers.
@@ -93,7 +96,11 @@ impl System {
         let plan = Plan::new(&order, &self.units, &self.connections, &targets, self.jacobi);
         let changes = targets.iter().map(|t| Changes::new(t.len())).collect();
         let start = Point { steps_taken: 0, time: self.grid.start };
-        let mut run = Running { plan, order, changes, now: start, ended_early: None };
+        if self.input_events && !can_vary && self.warned.insert("input events".into()) {
+            eprintln!("cosim: warning: input_events needs FMUs that can vary their step; inputs change at grid points");
+        }
+        let stop_at_input_events = self.input_events && can_vary;
+        let mut run = Running { plan, order, changes, now: start, ended_early: None, stop_at_input_events };
         let outcome = (|| -> Result<()> {
             self.prepare()?;
             self.set_inputs(&mut run, start.time)?;
@@ -151,6 +158,14 @@ impl System {
         Ok(())
     }
 
+    /// The first jump of any manipulator's values after `after`.
+    fn next_input_event(&self, after: f64) -> Option<f64> {
+        std::iter::once(&self.inputs as &dyn Manipulator)
+            .chain(self.manipulators.iter().map(|m| &**m))
+            .filter_map(|m| m.next_event(after))
+            .reduce(f64::min)
+    }
+
     /// Time of the running trial, if one runs.
     pub fn time(&self) -> Option<f64> {
         self.running.as_ref().map(|r| r.now.time)
@@ -166,7 +181,9 @@ impl System {
         let mut run = self.running.take().ok_or_else(|| Error::new("no trial is running: initialize first"))?;
         let outcome = (|| -> Result<()> {
             while run.ended_early.is_none() {
-                let Some((next, tolerance)) = self.grid.next(run.now)? else { break };
+                let event = if run.stop_at_input_events { self.next_input_event(run.now.time) } else { None };
+                let Some(Next { at, tolerance }) = self.grid.next(run.now, event)? else { break };
+                let next = at.time;
                 if next > t + tolerance {
                     break;
                 }
@@ -183,14 +200,13 @@ impl System {
                         ));
                         if let Some(time) = reached {
                             // As fmpy does: the outputs where the FMU got to, as the last row.
-                            run.now = Point { steps_taken: run.now.steps_taken + 1, time };
+                            run.now = Point { time, ..at };
                             self.observe(run.now, true, true)?;
                             self.observe(run.now, true, false)?;
                         }
                         return Ok(());
                     }
                 }
-                let at = Point { steps_taken: run.now.steps_taken + 1, time: next };
                 let last = next >= self.grid.end();
                 self.observe(at, last, true)?;
                 self.set_inputs(&mut run, next).map_err(|e| e.at(next))?;

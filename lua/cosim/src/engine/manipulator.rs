@@ -15,6 +15,11 @@ pub trait Manipulator {
     /// At communication point t, before the inputs there are set: writes the values
     /// of the targets it changes (the others keep theirs).
     fn apply(&mut self, t: f64, changes: &mut Changes) -> Result<()>;
+    /// The first time after `after` where its values jump, for masters that put a
+    /// communication point there.
+    fn next_event(&self, _after: f64) -> Option<f64> {
+        None
+    }
 }
 
 /// The values a manipulator writes at one communication point, by target.
@@ -73,5 +78,9 @@ impl Manipulator for ExternalInputs {
             changes.set(k, value);
         }
         Ok(())
+    }
+
+    fn next_event(&self, after: f64) -> Option<f64> {
+        self.signals.iter().filter_map(|s| s.next_event(after)).reduce(f64::min)
     }
 }

@@ -58,6 +58,9 @@ pub struct System {
     pub trials: Vec<Arc<Trial>>,
     /// What fmi2SetupExperiment passes as tolerance.
     pub tolerance: Tolerance,
+    /// Add a communication point where an input table jumps, as fmpy does for FMUs
+    /// that can vary their step (off: the jump is seen at the next grid point).
+    pub input_events: bool,
     /// Warnings printed so far, each once.
     warned: HashSet<String>,
     running: Option<execution::Running>,
@@ -91,6 +94,7 @@ impl System {
             observers: Vec::new(),
             trials: Vec::new(),
             tolerance: Tolerance::FromModel,
+            input_events: false,
             warned: HashSet::new(),
             running: None,
             saved: Vec::new(),

@@ -46,6 +46,13 @@ impl Signal {
         }
     }
 
+    /// The first time after `after` where a table's value jumps: where two rows share
+    /// a time, or, for a held table, where the value changes (fmpy's input events).
+    pub fn next_event(&self, after: f64) -> Option<f64> {
+        let Signal::Table { t, v, steps } = self else { return None };
+        (1..t.len()).filter(|&i| t[i] > after).find(|&i| t[i] == t[i - 1] || (*steps && v[i] != v[i - 1])).map(|i| t[i])
+    }
+
     pub fn at(&mut self, time: f64) -> Result<f64> {
         match self {
             Signal::Constant(c) => Ok(*c),

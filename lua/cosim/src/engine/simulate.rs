@@ -32,6 +32,8 @@ pub struct Simulation {
     pub record: Option<Vec<String>>,
     pub settings: Vec<(String, Setting)>,
     pub validation: Validation,
+    /// A communication point where an input table jumps (fmpy's default).
+    pub input_events: bool,
 }
 
 /// fmpy's `auto_interval`: a round interval that divides `span` into 500 to 1000 steps.
@@ -91,6 +93,7 @@ pub fn simulate(s: &Simulation) -> Result<Trial> {
         md.variables.iter().filter(|v| v.causality == Causality::Input).map(|v| v.name.clone()).collect();
     let mut system = System::new(start, stop, StepSize::Fixed(step))?;
     system.tolerance = s.tolerance;
+    system.input_events = s.input_events;
     system.add_unit(Box::new(unit))?;
     for (name, setting) in &s.settings {
         let value = match setting {

@@ -10,7 +10,8 @@ use mlua::{Lua, Table, Value as LuaValue};
 use std::path::PathBuf;
 use std::sync::Arc;
 
-const KEYS: &[&str] = &["fmu", "start", "stop", "step", "tolerance", "inputs", "record", "set", "output", "validate"];
+const KEYS: &[&str] =
+    &["fmu", "start", "stop", "step", "tolerance", "inputs", "record", "set", "output", "validate", "input_events"];
 
 pub fn function(lua: &Lua, output: &Output) -> mlua::Result<mlua::Function> {
     let output = output.clone();
@@ -42,6 +43,7 @@ pub fn function(lua: &Lua, output: &Output) -> mlua::Result<mlua::Function> {
             record: spec.get("record")?,
             settings,
             validation: validation(Some(&spec))?,
+            input_events: spec.get::<Option<bool>>("input_events")?.unwrap_or(true),
         };
         let trial = simulate(&simulation).map_err(|e| lua_error(lua, e))?;
         let trial = LuaTrial { trial: Arc::new(trial), number: 1, output: output.clone() };

@@ -48,6 +48,7 @@ pub fn constructor(lua: &Lua, context: &Context) -> mlua::Result<mlua::Function>
         let mut system = System::new(start, stop, step).map_err(|e| lua_error(lua, e))?;
         system.jacobi = options.get::<Option<bool>>("jacobi")?.unwrap_or(false);
         system.tolerance = tolerance(options.get("tolerance")?)?;
+        system.input_events = options.get::<Option<bool>>("input_events")?.unwrap_or(false);
         system.recorder.decimation = options.get::<Option<usize>>("decimation")?.unwrap_or(1).max(1);
         if std::io::stderr().is_terminal() && !worker {
             system.observers.push(Box::new(Progress::new(start, stop)));
