@@ -11,8 +11,8 @@ use fmi2_export::variables::{Causality::*, Dependencies, Kind, Variability::*, S
 use fmi2_export::{DefaultExperiment, Experiment, Logger, Model, ModelError, ModelInfo, Unit, Variable};
 use serde::{Deserialize, Serialize};
 use std::cell::Cell;
-use std::path::Path;
-use std::sync::Arc;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex, PoisonError};
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Controller {
@@ -45,6 +45,11 @@ pub struct Controller {
     /// need not parse the file when it still holds those bytes.
     #[serde(skip)]
     written: Option<Arc<memory::Written>>,
+    /// The memory file's lock while a trial uses it (initialization to terminate).
+    /// FMU states taken meanwhile share it, so restoring one keeps the file; it is
+    /// taken out (released) at fmi2Terminate and fmi2Reset.
+    #[serde(skip)]
+    lock: Arc<Mutex<Option<memory::Lock>>>,
 }
 
 const UNITS: &[Unit] = &[
@@ -57,6 +62,10 @@ const UNITS: &[Unit] = &[
 ];
 
 const POSITIVE: Option<f64> = Some(1e-12);
+
+/// Trials a memory file may record: the next trial's number must fit the Integer
+/// output `trial`.
+const MAX_TRIALS_IN_MEMORY: u32 = i32::MAX as u32 - 1;
 
 /// Samples reserved for a trial's record at most (56 MB): beyond, it grows as needed.
 const MAX_RESERVED_SAMPLES: f64 = 1e6;
@@ -279,6 +288,18 @@ impl Controller {
         self.learning && !self.memory_file.is_empty()
     }
 
+    fn take_lock(&self) -> Option<memory::Lock> {
+        self.lock.lock().unwrap_or_else(PoisonError::into_inner).take()
+    }
+
+    /// The lock of the memory file at `path`: the one held, or taken now.
+    fn lock_for(&self, path: &Path) -> Result<memory::Lock, String> {
+        match self.take_lock() {
+            Some(lock) if lock.memory() == path => Ok(lock),
+            _ => memory::Lock::acquire(path),
+        }
+    }
+
     /// The memory recorded in this trial, Q-filtered if asked, as it will be stored.
     fn memory_to_store(&mut self) -> Memory {
         // The record is not read after fmi2Terminate (outputs use the previous trial).
@@ -333,6 +354,7 @@ impl Model for Controller {
             commands: Cell::new(None),
             cursor: Cell::new(0),
             written: None,
+            lock: Arc::default(),
         }
     }
 
@@ -344,10 +366,28 @@ impl Model for Controller {
         if !self.uses_memory() {
             return Ok(());
         }
-        let path = Path::new(&self.memory_file);
-        let Some(memory) = memory::read_or_reuse(path, self.written.as_deref()).map_err(ModelError::error)? else {
+        let path = PathBuf::from(&self.memory_file);
+        // Before anything is created beside it: the file must be a regular one (or none).
+        memory::check_file(&path).map_err(ModelError::error)?;
+        // Held until fmi2Terminate (released on any error here): this instance's file.
+        let lock = self.lock_for(&path).map_err(ModelError::error)?;
+        if let Some(warning) = lock.warning() {
+            log.warning(&warning);
+        }
+        lock.check_writable().map_err(ModelError::error)?;
+        let Some(memory) = memory::read_or_reuse(&path, self.written.as_deref()).map_err(ModelError::error)? else {
+            *self.lock.lock().unwrap_or_else(PoisonError::into_inner) = Some(lock);
             return Ok(()); // no file yet: trial 1, zero memory
         };
+        if memory.trials > MAX_TRIALS_IN_MEMORY {
+            return Err(ModelError::error(format!(
+                "memory file {} records {} trials: the next trial's number does not fit the Integer output \
+                 'trial' (at most {}); start from a new memory file",
+                path.display(),
+                memory.trials,
+                i32::MAX
+            )));
+        }
         if memory.gains != self.gains {
             let message = format!(
                 "memory file {} was recorded with other gains ({:?}) than these ({:?})",
@@ -362,6 +402,7 @@ impl Model for Controller {
         }
         self.trials_in_memory = memory.trials;
         self.previous = memory.profile;
+        *self.lock.lock().unwrap_or_else(PoisonError::into_inner) = Some(lock);
         Ok(())
     }
 
@@ -382,13 +423,36 @@ impl Model for Controller {
     }
 
     fn carry_over_reset(&mut self, previous: Self) {
+        drop(previous.take_lock());
         self.written = previous.written;
     }
 
     fn terminate(&mut self, _log: &Logger) -> Result<(), ModelError> {
+        // Released on return, whatever the outcome.
+        let held = self.take_lock();
         if self.uses_memory() {
+            let path = PathBuf::from(&self.memory_file);
             let stored = self.memory_to_store();
-            self.written = Some(memory::write(Path::new(&self.memory_file), stored).map_err(ModelError::error)?);
+            // Taken again if this model holds none (restored from serialized bytes).
+            let lock = match held {
+                Some(lock) if lock.memory() == path => lock,
+                other => {
+                    drop(other);
+                    memory::Lock::acquire(&path)
+                        .map_err(|e| ModelError::error(format!("{e}; this trial's memory is not stored")))?
+                }
+            };
+            self.written = Some(memory::write_locked(&lock, stored).map_err(ModelError::error)?);
+        }
+        Ok(())
+    }
+
+    fn check_restored(&self) -> Result<(), String> {
+        if self.trials_in_memory > MAX_TRIALS_IN_MEMORY {
+            return Err(format!(
+                "{} trials in memory: more than the Integer output 'trial' counts",
+                self.trials_in_memory
+            ));
         }
         Ok(())
     }

@@ -7,12 +7,18 @@
 //! exactly the values written. A file is written only if it can be read back, so a
 //! file that still holds the bytes an instance wrote holds the memory it wrote: the
 //! next trial's read then skips parsing (see [`Written`]).
+//!
+//! One instance at a time uses a file: [`Lock`] holds it from initialization to
+//! terminate. Reading checks the header before the rest, so a file far larger than its
+//! sample count is refused unread; writing goes aside to `<file>.partial`, created
+//! exclusively (a planted symbolic link is never followed), then renamed.
 
 use crate::law::JointGains;
 use std::cell::Cell;
 use std::fmt::Write as _;
-use std::io::Write as _;
-use std::path::Path;
+use std::fs::{self, File, OpenOptions};
+use std::io::{self, Read as _, Write as _};
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 const MAGIC: &str = "# AILCController trial memory";
@@ -132,28 +138,62 @@ pub fn format(memory: &Memory) -> String {
     out
 }
 
-pub fn parse(text: &str) -> Result<Memory, String> {
-    let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l));
-    let mut next = |what: &str| lines.next().ok_or_else(|| format!("ends before {what} (truncated?)"));
-    let (_, first) = next("the header")?;
-    if first != MAGIC {
-        return Err(format!("line 1 is not '{MAGIC}': not an AILCController memory file"));
+/// The lines of a memory file, numbered from 1.
+struct Lines<'a> {
+    lines: std::str::Lines<'a>,
+    number: usize,
+    /// Whether a line was asked for past the last one.
+    ran_out: bool,
+}
+
+impl<'a> Lines<'a> {
+    fn new(text: &'a str) -> Self {
+        Lines { lines: text.lines(), number: 0, ran_out: false }
     }
-    let mut field = |key: &str| -> Result<(usize, String), String> {
-        let (n, line) = next(key)?;
+
+    fn next(&mut self, what: &str) -> Result<(usize, &'a str), String> {
+        let Some(line) = self.lines.next() else {
+            self.ran_out = true;
+            return Err(format!("ends before {what} (truncated?)"));
+        };
+        self.number += 1;
+        Ok((self.number, line))
+    }
+
+    /// The value of a `# key: value` line.
+    fn field(&mut self, key: &str) -> Result<(usize, &'a str), String> {
+        let (n, line) = self.next(key)?;
         let value = line
             .strip_prefix(&format!("# {key}: "))
             .ok_or_else(|| format!("line {n}: expected '# {key}: ...', found '{line}'"))?;
-        Ok((n, value.to_string()))
-    };
-    let (n, version) = field("format")?;
+        Ok((n, value))
+    }
+}
+
+/// What the header says, up to and including the column names.
+struct Header {
+    trials: u32,
+    gains: [JointGains; 3],
+    samples: usize,
+}
+
+fn not_a_memory_file() -> String {
+    format!("line 1 is not '{MAGIC}': not an AILCController memory file")
+}
+
+fn header(lines: &mut Lines) -> Result<Header, String> {
+    let (_, first) = lines.next("the header")?;
+    if first != MAGIC {
+        return Err(not_a_memory_file());
+    }
+    let (n, version) = lines.field("format")?;
     if version.trim() != FORMAT_VERSION.to_string() {
         return Err(format!("line {n}: format version {version}, this controller reads {FORMAT_VERSION}"));
     }
-    let (n, trials) = field("trials")?;
+    let (n, trials) = lines.field("trials")?;
     let trials: u32 = trials.trim().parse().map_err(|_| format!("line {n}: bad trial count '{trials}'"))?;
     let mut triple = |key: &str| -> Result<[f64; 3], String> {
-        let (n, v) = field(key)?;
+        let (n, v) = lines.field(key)?;
         let values: Vec<f64> = v
             .split_whitespace()
             .map(str::parse)
@@ -162,15 +202,22 @@ pub fn parse(text: &str) -> Result<Memory, String> {
         values.try_into().map_err(|_| format!("line {n}: '{key}' needs three values"))
     };
     let (kp, kd, gamma, tau_bar) = (triple("kp")?, triple("kd")?, triple("gamma")?, triple("tau_bar")?);
-    let (n, samples) = field("samples")?;
+    let (n, samples) = lines.field("samples")?;
     let samples: usize = samples.trim().parse().map_err(|_| format!("line {n}: bad sample count '{samples}'"))?;
-    let (n, columns) = next("the column names")?;
+    let (n, columns) = lines.next("the column names")?;
     if columns != "time,tau_ilc1,tau_ilc2,tau_ilc3,delta_hat1,delta_hat2,delta_hat3" {
         return Err(format!("line {n}: unexpected columns '{columns}'"));
     }
+    let gains = [0, 1, 2].map(|i| JointGains { kp: kp[i], kd: kd[i], gamma: gamma[i], tau_bar: tau_bar[i] });
+    Ok(Header { trials, gains, samples })
+}
+
+pub fn parse(text: &str) -> Result<Memory, String> {
+    let mut lines = Lines::new(text);
+    let Header { trials, gains, samples } = header(&mut lines)?;
     let mut profile = Profile::default();
     for _ in 0..samples {
-        let (n, row) = next("all samples")?;
+        let (n, row) = lines.next("all samples")?;
         let mut v = [0.0; 7];
         let mut fields = row.split(',');
         for x in v.iter_mut() {
@@ -185,11 +232,10 @@ pub fn parse(text: &str) -> Result<Memory, String> {
         check_sample(profile.times.last().copied(), &v).map_err(|e| format!("line {n}: {e}"))?;
         profile.push(v[0], [v[1], v[2], v[3]], [v[4], v[5], v[6]]);
     }
-    let (n, end) = next("'# end'")?;
+    let (n, end) = lines.next("'# end'")?;
     if end != "# end" {
         return Err(format!("line {n}: expected '# end' after {samples} samples"));
     }
-    let gains = [0, 1, 2].map(|i| JointGains { kp: kp[i], kd: kd[i], gamma: gamma[i], tau_bar: tau_bar[i] });
     Ok(Memory { trials, gains, profile })
 }
 
@@ -213,6 +259,38 @@ pub struct Written {
     memory: Memory,
 }
 
+/// Bytes read for the header before its sample count bounds the file's size.
+const HEADER_BYTES: u64 = 64 * 1024;
+/// Bytes a sample line may take, generously: one written here takes at most
+/// 7 × 24 + 7 = 175.
+const SAMPLE_LINE_BYTES: u64 = 1024;
+
+/// `<path><suffix>`: the files kept beside a memory file.
+fn beside(path: &Path, suffix: &str) -> PathBuf {
+    let mut name = path.as_os_str().to_owned();
+    name.push(suffix);
+    PathBuf::from(name)
+}
+
+fn require_regular(path: &Path, metadata: &std::fs::Metadata) -> Result<(), String> {
+    if metadata.is_file() {
+        return Ok(());
+    }
+    let what = if metadata.is_dir() { "a folder" } else { "a device, pipe or socket" };
+    Err(format!("memory file {} is not a regular file ({what})", path.display()))
+}
+
+/// A memory file must be a regular file, or missing (trial 1). Checked before anything
+/// is opened or created beside it: a folder, a device that never ends (/dev/zero) or a
+/// pipe that waits for a writer is refused at once.
+pub fn check_file(path: &Path) -> Result<(), String> {
+    match fs::metadata(path) {
+        Ok(metadata) => require_regular(path, &metadata),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(()),
+        Err(e) => Err(format!("memory file {} cannot be read: {e}", path.display())),
+    }
+}
+
 /// Reads a memory file; a missing file is `None` (trial 1).
 pub fn read(path: &Path) -> Result<Option<Memory>, String> {
     read_or_reuse(path, None)
@@ -220,48 +298,281 @@ pub fn read(path: &Path) -> Result<Option<Memory>, String> {
 
 /// As [`read`], but when the file holds the bytes of `last_written`, that memory is
 /// returned without parsing.
+///
+/// The header is read first, from at most [`HEADER_BYTES`]; a file larger than its
+/// sample count allows ([`SAMPLE_LINE_BYTES`] per sample) is refused unread.
 pub fn read_or_reuse(path: &Path, last_written: Option<&Written>) -> Result<Option<Memory>, String> {
-    match std::fs::read(path) {
-        Ok(bytes) => {
-            if let Some(written) = last_written.filter(|w| w.text == bytes) {
-                return Ok(Some(written.memory.clone()));
-            }
-            std::str::from_utf8(&bytes)
-                .map_err(|e| format!("not text ({e})"))
-                .and_then(parse)
-                .map(Some)
-                .map_err(|e| format!("memory file {}: {e}", path.display()))
+    let cannot = |e: io::Error| format!("memory file {} cannot be read: {e}", path.display());
+    let bad = |e: String| format!("memory file {}: {e}", path.display());
+    check_file(path)?;
+    let mut file = match File::open(path) {
+        Ok(file) => file,
+        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(cannot(e)),
+    };
+    let metadata = file.metadata().map_err(cannot)?;
+    require_regular(path, &metadata)?;
+    let size = metadata.len();
+    let mut bytes = Vec::new();
+    (&mut file).take(HEADER_BYTES).read_to_end(&mut bytes).map_err(cannot)?;
+    let whole = (bytes.len() as u64) < HEADER_BYTES;
+    if !whole {
+        let rest = bytes.strip_prefix(MAGIC.as_bytes());
+        if !rest.is_some_and(|rest| rest.starts_with(b"\n") || rest.starts_with(b"\r\n")) {
+            return Err(bad(not_a_memory_file()));
         }
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
-        Err(e) => Err(format!("memory file {} cannot be read: {e}", path.display())),
+        // The header from the complete lines read so far.
+        let lines_end = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+        let text = std::str::from_utf8(&bytes[..lines_end]).map_err(|e| bad(format!("not text ({e})")))?;
+        let mut lines = Lines::new(text);
+        let samples = match header(&mut lines) {
+            Ok(header) => header.samples,
+            Err(_) if lines.ran_out => {
+                return Err(bad(format!("no complete header in its first {HEADER_BYTES} bytes")));
+            }
+            Err(e) => return Err(bad(e)),
+        };
+        let bound = HEADER_BYTES.saturating_add((samples as u64).saturating_mul(SAMPLE_LINE_BYTES));
+        if size > bound {
+            return Err(bad(format!(
+                "{size} bytes, more than a file of {samples} samples takes (at most {bound} bytes): not read"
+            )));
+        }
+        let rest = usize::try_from(size + 1).unwrap_or(usize::MAX).saturating_sub(bytes.len());
+        bytes.try_reserve_exact(rest).map_err(|e| bad(format!("{size} bytes do not fit in memory ({e})")))?;
+        (&mut file).take(bound + 1 - bytes.len() as u64).read_to_end(&mut bytes).map_err(cannot)?;
+        if bytes.len() as u64 > bound {
+            return Err(bad(format!("grew past {bound} bytes, more than {samples} samples take, while it was read")));
+        }
+    }
+    if let Some(written) = last_written.filter(|w| w.text == bytes) {
+        return Ok(Some(written.memory.clone()));
+    }
+    std::str::from_utf8(&bytes).map_err(|e| format!("not text ({e})")).and_then(parse).map(Some).map_err(bad)
+}
+
+/// Exclusive use of a memory file, from initialization to terminate: an advisory lock
+/// (flock) on `<file>.lock`, which exists only while it is held. Two instances, in one
+/// process or two, cannot both hold it: the second is told the file is in use. Dropping
+/// the lock removes `<file>.lock` and releases it.
+#[derive(Debug)]
+pub struct Lock {
+    memory: PathBuf,
+    path: PathBuf,
+    partial: PathBuf,
+    file: File,
+    /// Why the file system gave no lock, if it did not (then use is not exclusive).
+    unlocked: Option<String>,
+}
+
+/// Attempts at taking a lock whose file other holders keep removing.
+const LOCK_ATTEMPTS: usize = 100;
+
+impl Lock {
+    /// Takes the lock of the memory file `memory`, without waiting: an error names the
+    /// file when another instance or process holds it, or when its folder does not
+    /// exist or cannot be written.
+    pub fn acquire(memory: &Path) -> Result<Lock, String> {
+        let path = beside(memory, ".lock");
+        let shown = (memory.display(), path.display());
+        for _ in 0..LOCK_ATTEMPTS {
+            let file = match OpenOptions::new().write(true).create_new(true).open(&path) {
+                Ok(file) => file,
+                Err(e) if e.kind() == io::ErrorKind::AlreadyExists => match open_existing(&path) {
+                    Ok(Some(file)) => file,
+                    Ok(None) => continue, // removed meanwhile
+                    Err(e) => return Err(format!("memory file {}: its lock {} {e}", shown.0, shown.1)),
+                },
+                Err(e) => {
+                    return Err(format!(
+                        "memory file {} cannot be written: its lock {} cannot be created: {e}; the folder \
+                         must exist and be writable",
+                        shown.0, shown.1
+                    ))
+                }
+            };
+            let unlocked = match try_lock(&file) {
+                Ok(true) => None,
+                Ok(false) => {
+                    return Err(format!(
+                        "memory file {} is in use by another controller instance or process (it holds the lock \
+                         {}); instances that run at once need a memory file each",
+                        shown.0, shown.1
+                    ))
+                }
+                Err(e) => Some(e.to_string()),
+            };
+            // A holder that released the lock removed its file: if that was the one
+            // opened here, this lock guards nothing, and the next attempt makes a new one.
+            if same_file(&file, &path) {
+                let partial = beside(memory, ".partial");
+                return Ok(Lock { memory: memory.to_path_buf(), path, partial, file, unlocked });
+            }
+        }
+        Err(format!("memory file {}: its lock {} keeps being replaced", shown.0, shown.1))
+    }
+
+    /// The memory file this lock is for.
+    pub fn memory(&self) -> &Path {
+        &self.memory
+    }
+
+    /// A warning when the file system does not lock: use by two at once is then not
+    /// detected.
+    pub fn warning(&self) -> Option<String> {
+        self.unlocked.as_ref().map(|why| {
+            format!(
+                "memory file {}: its lock {} cannot be taken ({why}); another instance or process using this \
+                 file at the same time would not be detected",
+                self.memory.display(),
+                self.path.display()
+            )
+        })
+    }
+
+    /// Whether fmi2Terminate will be able to replace the memory file: the aside file
+    /// can be created in its folder (it is removed again).
+    pub fn check_writable(&self) -> Result<(), String> {
+        let failed = |e: io::Error| {
+            format!(
+                "memory file {} cannot be written at fmi2Terminate: {}: {e}",
+                self.memory.display(),
+                self.partial.display()
+            )
+        };
+        drop(self.create_aside().map_err(failed)?);
+        fs::remove_file(&self.partial).map_err(failed)
+    }
+
+    /// Creates `<file>.partial` afresh. One there already was left by a writer that did
+    /// not finish (no one else writes while the lock is held): a file or a symbolic link
+    /// is removed (the link itself, never what it points to); anything else is an
+    /// error. Creating with O_CREAT | O_EXCL never follows a symbolic link, so one
+    /// planted meanwhile makes this fail instead of writing through it.
+    fn create_aside(&self) -> io::Result<File> {
+        if let Ok(metadata) = fs::symlink_metadata(&self.partial) {
+            let kind = metadata.file_type();
+            if kind.is_file() || kind.is_symlink() {
+                match fs::remove_file(&self.partial) {
+                    Err(e) if e.kind() != io::ErrorKind::NotFound => return Err(e),
+                    _ => {}
+                }
+            }
+        }
+        OpenOptions::new().write(true).create_new(true).open(&self.partial)
     }
 }
 
-/// Replaces the file atomically: writes `<path>.partial`, syncs it, renames it over
-/// the old file. On any failure the old file is untouched. A memory that could not be
-/// read back (a non-finite value, times not increasing) is refused.
+impl Drop for Lock {
+    fn drop(&mut self) {
+        // Still held (the file is closed after this): no one else can have replaced it.
+        if same_file(&self.file, &self.path) {
+            let _ = fs::remove_file(&self.path);
+        }
+    }
+}
+
+/// Opens an existing lock file (without creating, truncating or writing it); `None` if
+/// it is gone. Anything but a regular file is refused.
+fn open_existing(path: &Path) -> Result<Option<File>, String> {
+    match fs::symlink_metadata(path) {
+        Ok(metadata) if metadata.file_type().is_file() => {}
+        Ok(_) => return Err("exists and is not a regular file".into()),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(format!("cannot be read ({e})")),
+    }
+    match File::open(path) {
+        Ok(file) => Ok(Some(file)),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(None),
+        Err(e) => Err(format!("cannot be opened ({e})")),
+    }
+}
+
+/// Whether `path` (itself, not a link's target) is the open `file`.
+#[cfg(unix)]
+fn same_file(file: &File, path: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    match (file.metadata(), fs::symlink_metadata(path)) {
+        (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
+        _ => false,
+    }
+}
+
+#[cfg(not(unix))]
+fn same_file(_: &File, path: &Path) -> bool {
+    fs::symlink_metadata(path).is_ok_and(|m| m.is_file())
+}
+
+/// An exclusive flock without waiting: false when another open file holds it.
+#[cfg(unix)]
+fn try_lock(file: &File) -> io::Result<bool> {
+    use std::os::raw::c_int;
+    use std::os::unix::io::AsRawFd;
+    extern "C" {
+        fn flock(fd: c_int, operation: c_int) -> c_int;
+    }
+    // The same values on Linux, macOS and the BSDs.
+    const LOCK_EX: c_int = 2;
+    const LOCK_NB: c_int = 4;
+    loop {
+        // SAFETY: flock only reads its arguments; the descriptor is open for the call.
+        if unsafe { flock(file.as_raw_fd(), LOCK_EX | LOCK_NB) } == 0 {
+            return Ok(true);
+        }
+        let e = io::Error::last_os_error();
+        match e.kind() {
+            io::ErrorKind::WouldBlock => return Ok(false),
+            io::ErrorKind::Interrupted => continue,
+            _ => return Err(e),
+        }
+    }
+}
+
+#[cfg(not(unix))]
+fn try_lock(_: &File) -> io::Result<bool> {
+    Err(io::Error::new(io::ErrorKind::Unsupported, "no advisory locks on this platform"))
+}
+
+/// Replaces the file atomically: takes its lock, then as [`write_locked`].
 pub fn write(path: &Path, memory: Memory) -> Result<Arc<Written>, String> {
-    let failed = |why: String| {
-        format!("memory file {} cannot be written: {why}; the previous file is unchanged", path.display())
-    };
+    write_locked(&Lock::acquire(path)?, memory)
+}
+
+/// Replaces the lock's memory file atomically: creates `<path>.partial` afresh (see
+/// [`Lock::create_aside`]), writes and syncs it, renames it over the old file. On any
+/// failure the old file is untouched by this writer. A memory that could not be read
+/// back (a non-finite value, times not increasing) is refused.
+pub fn write_locked(lock: &Lock, memory: Memory) -> Result<Arc<Written>, String> {
+    let path = lock.memory();
+    // Only while the lock is held does no one else replace the file either.
+    let kept =
+        if lock.unlocked.is_none() { "the previous file is unchanged" } else { "this instance did not replace it" };
+    let failed = |why: String| format!("memory file {} cannot be written: {why}; {kept}", path.display());
     let p = &memory.profile;
     for k in 0..p.len() {
         check_sample(k.checked_sub(1).map(|j| p.times[j]), &p.row(k))
             .map_err(|e| failed(format!("sample {k} at t = {}: {e}", p.times[k])))?;
     }
     let text = format(&memory).into_bytes();
-    let mut partial = path.as_os_str().to_owned();
-    partial.push(".partial");
-    let partial = std::path::PathBuf::from(partial);
-    let attempt = || -> std::io::Result<()> {
-        let mut file = std::fs::File::create(&partial)?;
+    let mut created = false;
+    let mut attempt = || -> io::Result<()> {
+        let mut file = lock.create_aside()?;
+        created = true;
         file.write_all(&text)?;
         file.sync_all()?;
-        std::fs::rename(&partial, path)
+        drop(file);
+        fs::rename(&lock.partial, path)
     };
-    attempt().map_err(|e| {
-        let _ = std::fs::remove_file(&partial);
-        failed(e.to_string())
-    })?;
+    if let Err(e) = attempt() {
+        if created {
+            let _ = fs::remove_file(&lock.partial);
+        }
+        return Err(failed(format!("{}: {e}", lock.partial.display())));
+    }
+    // The rename itself on disk, best effort: the file is replaced either way.
+    let folder = path.parent().filter(|f| !f.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    if let Ok(folder) = File::open(folder) {
+        let _ = folder.sync_all();
+    }
     Ok(Arc::new(Written { text, memory }))
 }

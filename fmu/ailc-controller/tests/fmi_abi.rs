@@ -63,8 +63,20 @@ fn scratch(test: &str) -> PathBuf {
 /// One trial of `steps` steps of size `h` with memory in `file`; returns the
 /// (tau_ilc1, delta_hat1) seen at each step, the trial number, and terminate's status.
 fn trial(inst: &Instance, file: &Path, steps: usize, h: f64) -> (Vec<[f64; 2]>, i32, Fmi2Status) {
+    trial_with(inst, file, steps, h, &|| {})
+}
+
+/// As [`trial`], with `meanwhile` run between initialization and the first step.
+fn trial_with(
+    inst: &Instance,
+    file: &Path,
+    steps: usize,
+    h: f64,
+    meanwhile: &dyn Fn(),
+) -> (Vec<[f64; 2]>, i32, Fmi2Status) {
     assert_eq!(set_string(inst, "memory_file", file.to_str().unwrap()), Fmi2Status::Ok);
     inst.initialize(0.0, None);
+    meanwhile();
     let number = trial_number(inst);
     let mut seen = Vec::new();
     for i in 0..steps {
@@ -212,18 +224,201 @@ fn a_failed_write_keeps_the_previous_file() {
     let inst = subject().instance(&fmu, "write");
     trial(&inst, &file, 100, H);
     let before = std::fs::read(&file).unwrap();
-    // The aside file cannot be created (a folder is in its place), so the write fails.
-    std::fs::create_dir(dir.join("memory.csv.partial")).unwrap();
+    // The aside file cannot be created (a folder appears in its place during the
+    // trial), so the write fails.
     inst.reset();
-    let (_, n, status) = trial(&inst, &file, 200, H);
+    let plant_folder = || std::fs::create_dir(dir.join("memory.csv.partial")).unwrap();
+    let (_, n, status) = trial_with(&inst, &file, 200, H, &plant_folder);
     assert_eq!((n, status), (2, Fmi2Status::Error));
-    assert!(inst.callbacks.logged(&["cannot be written", file.to_str().unwrap()]));
+    assert!(inst.callbacks.logged(&["cannot be written", file.to_str().unwrap(), "previous file is unchanged"]));
     assert_eq!(std::fs::read(&file).unwrap(), before, "the previous trial's memory is intact");
-    // A memory path in a folder that does not exist: also an error, nothing written.
+    assert!(!dir.join("memory.csv.lock").exists(), "the lock is released after a failed write too");
+    // A folder there already at initialization is reported then.
     inst.reset();
+    assert_eq!(init_status(&inst, &file), Fmi2Status::Error);
+    assert!(inst.callbacks.logged(&["cannot be written", "memory.csv.partial"]));
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+/// Sets `memory_file` and initializes; the status of fmi2ExitInitializationMode (the
+/// log holds only what that call reported).
+fn init_status(inst: &Instance, file: &Path) -> Fmi2Status {
+    assert_eq!(set_string(inst, "memory_file", file.to_str().unwrap()), Fmi2Status::Ok);
+    assert_eq!(inst.setup(0.0, None), Fmi2Status::Ok);
+    assert_eq!(inst.enter_init(), Fmi2Status::Ok);
+    inst.callbacks.clear();
+    inst.exit_init()
+}
+
+#[test]
+fn symbolic_links_at_the_aside_file_are_not_followed() {
+    let dir = scratch("symlink");
+    let file = dir.join("memory.csv");
+    let partial = dir.join("memory.csv.partial");
+    let victim = dir.join("victim.txt");
+    std::fs::write(&victim, "precious\n").unwrap();
+    let fmu = subject().fmu();
+    let inst = subject().instance(&fmu, "symlink");
+    // Planted before the trial, and again while it runs (after initialization).
+    let plant = |target: &Path| {
+        let _ = std::fs::remove_file(&partial);
+        std::os::unix::fs::symlink(target, &partial).unwrap();
+    };
+    plant(&victim);
+    let (seen, n, status) = trial_with(&inst, &file, 100, H, &|| plant(&victim));
+    assert_eq!((n, status), (1, Fmi2Status::Ok), "{:?}", inst.callbacks.messages());
+    assert_eq!(std::fs::read_to_string(&victim).unwrap(), "precious\n", "the link's target is untouched");
+    assert!(std::fs::symlink_metadata(&file).unwrap().file_type().is_file(), "the memory is a file, not a link");
+    assert!(std::fs::symlink_metadata(&partial).is_err(), "no aside file is left");
+    let stored = memory::read(&file).unwrap().unwrap();
+    assert_eq!(stored.trials, 1);
+    for (k, row) in seen.iter().enumerate() {
+        assert_eq!([stored.profile.tau_ilc[0][k], stored.profile.delta_hat[0][k]], *row);
+    }
+    // A dangling link: its target is not created. A stale aside file left by a writer
+    // that crashed is replaced.
+    let nowhere = dir.join("nowhere.txt");
+    inst.reset();
+    let (_, n, status) = trial_with(&inst, &file, 100, H, &|| plant(&nowhere));
+    assert_eq!((n, status), (2, Fmi2Status::Ok));
+    assert!(!nowhere.exists(), "a dangling link's target is not created");
+    std::fs::write(&partial, "half a memory").unwrap();
+    inst.reset();
+    let (_, n, status) = trial(&inst, &file, 100, H);
+    assert_eq!((n, status), (3, Fmi2Status::Ok));
+    assert_eq!(memory::read(&file).unwrap().unwrap().trials, 3);
+    assert_eq!(std::fs::read_to_string(&victim).unwrap(), "precious\n");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn trial_counts_that_cannot_advance_are_refused_at_initialization() {
+    let dir = scratch("count-limit");
+    let file = dir.join("memory.csv");
+    let fmu = subject().fmu();
+    let inst = subject().instance(&fmu, "count-limit");
+    trial(&inst, &file, 10, H);
+    let good = std::fs::read_to_string(&file).unwrap();
+    assert!(good.contains("# trials: 1\n"));
+    for count in ["4294967295", "2147483647"] {
+        std::fs::write(&file, good.replace("# trials: 1\n", &format!("# trials: {count}\n"))).unwrap();
+        inst.reset();
+        assert_eq!(init_status(&inst, &file), Fmi2Status::Error, "{count} trials");
+        assert!(inst.callbacks.logged(&[file.to_str().unwrap(), count, "2147483647"]), "{count} trials");
+    }
+    // The last count that still advances: this is trial 2147483647, and it is stored.
+    std::fs::write(&file, good.replace("# trials: 1\n", "# trials: 2147483646\n")).unwrap();
+    inst.reset();
+    assert_eq!(init_status(&inst, &file), Fmi2Status::Ok);
+    assert_eq!(trial_number(&inst), i32::MAX);
+    assert_eq!(inst.do_step(0.0, H), Fmi2Status::Ok);
+    assert_eq!(inst.terminate(), Fmi2Status::Ok);
+    assert_eq!(memory::read(&file).unwrap().unwrap().trials, i32::MAX as u32);
+    inst.reset();
+    assert_eq!(init_status(&inst, &file), Fmi2Status::Error);
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn a_device_as_memory_file_is_refused_at_initialization() {
+    let fmu = subject().fmu();
+    let inst = subject().instance(&fmu, "device");
+    let start = std::time::Instant::now();
+    assert_eq!(init_status(&inst, Path::new("/dev/zero")), Fmi2Status::Error);
+    assert!(start.elapsed().as_secs_f64() < 5.0, "took {:?}", start.elapsed());
+    assert!(inst.callbacks.logged(&["/dev/zero", "not a regular file"]), "{:?}", inst.callbacks.messages());
+    assert!(!Path::new("/dev/zero.lock").exists() && !Path::new("/dev/zero.partial").exists());
+}
+
+#[test]
+fn a_file_larger_than_its_header_allows_is_refused_unread() {
+    let dir = scratch("large");
+    let file = dir.join("memory.csv");
+    let fmu = subject().fmu();
+    let inst = subject().instance(&fmu, "large");
+    trial(&inst, &file, 100, H);
+    // 100 samples, then a quarter of a GiB (sparse: nothing is stored) after '# end'.
+    let size = 1u64 << 28;
+    std::fs::OpenOptions::new().write(true).open(&file).unwrap().set_len(size).unwrap();
+    inst.reset();
+    let start = std::time::Instant::now();
+    assert_eq!(init_status(&inst, &file), Fmi2Status::Error);
+    assert!(start.elapsed().as_secs_f64() < 1.0, "took {:?}", start.elapsed());
+    assert!(
+        inst.callbacks.logged(&[file.to_str().unwrap(), &size.to_string(), "100 samples"]),
+        "{:?}",
+        inst.callbacks.messages()
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn an_unwritable_memory_path_is_reported_at_initialization() {
+    let dir = scratch("unwritable");
+    let fmu = subject().fmu();
+    let inst = subject().instance(&fmu, "unwritable");
+    // Tests may run as root, who can write anywhere there is a folder: so no folder.
     let missing = dir.join("no/such/folder/memory.csv");
-    let (_, _, status) = trial(&inst, &missing, 10, H);
-    assert_eq!(status, Fmi2Status::Error);
+    assert_eq!(init_status(&inst, &missing), Fmi2Status::Error);
+    assert!(inst.callbacks.logged(&[missing.to_str().unwrap(), "cannot be written"]));
+    std::fs::write(dir.join("plain"), "a file, not a folder").unwrap();
+    let under_a_file = dir.join("plain/memory.csv");
+    inst.reset();
+    assert_eq!(init_status(&inst, &under_a_file), Fmi2Status::Error);
+    assert!(inst.callbacks.logged(&[under_a_file.to_str().unwrap()]), "{:?}", inst.callbacks.messages());
+    // The instance can be corrected in Initialization Mode and then runs.
+    let file = dir.join("memory.csv");
+    assert_eq!(set_string(&inst, "memory_file", file.to_str().unwrap()), Fmi2Status::Ok);
+    assert_eq!(inst.exit_init(), Fmi2Status::Ok);
+    assert_eq!(inst.do_step(0.0, H), Fmi2Status::Ok);
+    assert_eq!(inst.terminate(), Fmi2Status::Ok);
+    assert_eq!(memory::read(&file).unwrap().unwrap().trials, 1);
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn instances_sharing_a_memory_file_are_refused_clearly() {
+    let dir = scratch("shared");
+    let file = dir.join("memory.csv");
+    let lock = dir.join("memory.csv.lock");
+    let fmu = subject().fmu();
+    let (a, b) = (subject().instance(&fmu, "a"), subject().instance(&fmu, "b"));
+    assert_eq!(init_status(&a, &file), Fmi2Status::Ok);
+    assert_eq!(init_status(&b, &file), Fmi2Status::Error);
+    assert!(
+        b.callbacks.logged(&[file.to_str().unwrap(), "another controller instance or process"]),
+        "{:?}",
+        b.callbacks.messages()
+    );
+    // An FMU state taken and restored keeps the file in a's hands.
+    let state = a.get_state();
+    assert_eq!(a.do_step(0.0, H), Fmi2Status::Ok);
+    assert_eq!(a.set_state(state), Fmi2Status::Ok);
+    assert_eq!(a.free_state(state), Fmi2Status::Ok);
+    b.reset();
+    assert_eq!(init_status(&b, &file), Fmi2Status::Error);
+    // A standalone write is refused too.
+    let gains = ailc_controller::law::JointGains { kp: 110.0, kd: 60.0, gamma: 10.0, tau_bar: 18.0 };
+    let other = memory::Memory { trials: 9, gains: [gains; 3], profile: memory::Profile::default() };
+    let error = memory::write(&file, other).unwrap_err();
+    assert!(error.contains("another controller instance or process"), "{error}");
+    assert!(!file.exists());
+    assert_eq!(a.do_step(0.0, H), Fmi2Status::Ok);
+    assert_eq!(a.terminate(), Fmi2Status::Ok);
+    assert_eq!(memory::read(&file).unwrap().unwrap().trials, 1);
+    assert!(!lock.exists(), "terminate releases the file");
+    // Now b may use it; an instance freed without fmi2Terminate releases it too.
+    b.reset();
+    assert_eq!(init_status(&b, &file), Fmi2Status::Ok);
+    assert_eq!(trial_number(&b), 2);
+    drop(b);
+    assert!(!lock.exists());
+    a.reset();
+    assert_eq!(init_status(&a, &file), Fmi2Status::Ok);
+    // fmi2Reset releases it as well.
+    a.reset();
+    let c = subject().instance(&fmu, "c");
+    assert_eq!(init_status(&c, &file), Fmi2Status::Ok);
     let _ = std::fs::remove_dir_all(dir);
 }
 
@@ -319,4 +514,50 @@ fn nan_measurements_are_rejected_by_name() {
     assert_eq!(inst.set_real(&[vr("dtheta2")], &[f64::NAN]), Fmi2Status::Error);
     assert!(inst.callbacks.logged(&["'dtheta2'", "NaN"]));
     assert_eq!(inst.set_real(&[vr("theta_d1")], &[f64::INFINITY]), Fmi2Status::Error);
+}
+
+#[test]
+fn another_process_using_the_memory_file_is_detected() {
+    use std::io::{BufRead, Read, Write};
+    const HOLD: &str = "AILC_TEST_HOLD_MEMORY";
+    if let Ok(file) = std::env::var(HOLD) {
+        // The other process: holds the file's lock until its standard input closes.
+        let lock = memory::Lock::acquire(Path::new(&file)).unwrap();
+        println!("locked");
+        std::io::stdout().flush().unwrap();
+        let _ = std::io::stdin().read_to_end(&mut Vec::new());
+        drop(lock);
+        return;
+    }
+    let dir = scratch("process");
+    let file = dir.join("memory.csv");
+    let mut other = std::process::Command::new(std::env::current_exe().unwrap())
+        .args(["another_process_using_the_memory_file_is_detected", "--exact", "--nocapture"])
+        .env(HOLD, &file)
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut out = std::io::BufReader::new(other.stdout.take().unwrap());
+    let mut line = String::new();
+    while line.trim() != "locked" {
+        line.clear();
+        assert!(out.read_line(&mut line).unwrap() > 0, "the other process ended before it locked");
+    }
+    let fmu = subject().fmu();
+    let inst = subject().instance(&fmu, "process");
+    assert_eq!(init_status(&inst, &file), Fmi2Status::Error);
+    assert!(
+        inst.callbacks.logged(&[file.to_str().unwrap(), "another controller instance or process"]),
+        "{:?}",
+        inst.callbacks.messages()
+    );
+    drop(other.stdin.take());
+    assert!(other.wait().unwrap().success());
+    inst.reset();
+    assert_eq!(init_status(&inst, &file), Fmi2Status::Ok);
+    assert_eq!(inst.do_step(0.0, H), Fmi2Status::Ok);
+    assert_eq!(inst.terminate(), Fmi2Status::Ok);
+    assert_eq!(memory::read(&file).unwrap().unwrap().trials, 1);
+    let _ = std::fs::remove_dir_all(dir);
 }
