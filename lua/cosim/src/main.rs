@@ -104,6 +104,10 @@ struct SimulateArgs {
     /// that can vary their step, and so does cosim simulate by default)
     #[arg(long)]
     no_input_events: bool,
+    /// Record every output before the inputs at each point are set, as fmpy does (by
+    /// default outputs that depend on inputs are recorded after them)
+    #[arg(long)]
+    record_before_inputs: bool,
 }
 
 #[derive(Args)]
@@ -177,6 +181,7 @@ fn simulate(args: SimulateArgs) -> ExitCode {
         settings,
         validation: if args.no_validate { Validation::Lenient } else { Validation::Strict },
         input_events: !args.no_input_events,
+        record_before_inputs: args.record_before_inputs,
     };
     let written = simulate::simulate(&simulation).and_then(|trial| {
         if let Some(why) = &trial.ended_early {

@@ -36,6 +36,9 @@ pub trait Observer {
 pub struct Recorder {
     pub variables: Vec<VarRef>,
     pub decimation: usize,
+    /// Read every variable before the point's inputs are set (fmpy's convention: a
+    /// feedthrough output's row shows it from the previous point's inputs).
+    pub before_inputs: bool,
     gathers: Vec<Gather>,
     /// Non-Real variables, with whether they are read early.
     discrete: Vec<(usize, bool)>,
@@ -48,6 +51,7 @@ impl Recorder {
         Recorder {
             variables: Vec::new(),
             decimation: 1,
+            before_inputs: false,
             gathers: Vec::new(),
             discrete: Vec::new(),
             buffer: Vec::new(),
@@ -95,7 +99,8 @@ impl Default for Recorder {
 
 impl Observer for Recorder {
     fn trial_started(&mut self, units: &mut [Box<dyn Unit>], at: Point) -> Result<()> {
-        let early = |v: &VarRef| independent_of_inputs(units[v.unit].description(), v);
+        let all = self.before_inputs;
+        let early = |v: &VarRef| all || independent_of_inputs(units[v.unit].description(), v);
         let real = self.variables.iter().enumerate().filter(|(_, v)| v.ty == Type::Real);
         self.gathers = Gather::by_unit(real.map(|(k, v)| (k, v, early(v))));
         self.discrete =

@@ -78,7 +78,9 @@ pub fn interpolate(t: &[f64], v: &[f64], time: f64) -> f64 {
     if t[b] == t[a] {
         return v[b];
     }
-    v[a] + (v[b] - v[a]) * (time - t[a]) / (t[b] - t[a])
+    // fmpy's weights, so a table gives the same inputs to the last bit.
+    let w = (t[b] - time) / (t[b] - t[a]);
+    w * v[a] + (1.0 - w) * v[b]
 }
 
 /// One of the standard sources; each is `offset` before `start` plus its own shape

@@ -34,6 +34,8 @@ pub struct Simulation {
     pub validation: Validation,
     /// A communication point where an input table jumps (fmpy's default).
     pub input_events: bool,
+    /// Record every output before the point's inputs are set, as fmpy does.
+    pub record_before_inputs: bool,
 }
 
 /// fmpy's `auto_interval`: a round interval that divides `span` into 500 to 1000 steps.
@@ -94,6 +96,7 @@ pub fn simulate(s: &Simulation) -> Result<Trial> {
     let mut system = System::new(start, stop, StepSize::Fixed(step))?;
     system.tolerance = s.tolerance;
     system.input_events = s.input_events;
+    system.recorder.before_inputs = s.record_before_inputs;
     system.add_unit(Box::new(unit))?;
     for (name, setting) in &s.settings {
         let value = match setting {

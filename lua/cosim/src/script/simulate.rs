@@ -10,8 +10,20 @@ use mlua::{Lua, Table, Value as LuaValue};
 use std::path::PathBuf;
 use std::sync::Arc;
 
-const KEYS: &[&str] =
-    &["fmu", "start", "stop", "step", "tolerance", "inputs", "record", "set", "output", "validate", "input_events"];
+const KEYS: &[&str] = &[
+    "fmu",
+    "start",
+    "stop",
+    "step",
+    "tolerance",
+    "inputs",
+    "record",
+    "set",
+    "output",
+    "validate",
+    "input_events",
+    "record_before_inputs",
+];
 
 pub fn function(lua: &Lua, output: &Output) -> mlua::Result<mlua::Function> {
     let output = output.clone();
@@ -44,6 +56,7 @@ pub fn function(lua: &Lua, output: &Output) -> mlua::Result<mlua::Function> {
             settings,
             validation: validation(Some(&spec))?,
             input_events: spec.get::<Option<bool>>("input_events")?.unwrap_or(true),
+            record_before_inputs: spec.get::<Option<bool>>("record_before_inputs")?.unwrap_or(false),
         };
         let trial = simulate(&simulation).map_err(|e| lua_error(lua, e))?;
         let trial = LuaTrial { trial: Arc::new(trial), number: 1, output: output.clone() };

@@ -49,6 +49,7 @@ pub fn constructor(lua: &Lua, context: &Context) -> mlua::Result<mlua::Function>
         system.jacobi = options.get::<Option<bool>>("jacobi")?.unwrap_or(false);
         system.tolerance = tolerance(options.get("tolerance")?)?;
         system.input_events = options.get::<Option<bool>>("input_events")?.unwrap_or(false);
+        system.recorder.before_inputs = options.get::<Option<bool>>("record_before_inputs")?.unwrap_or(false);
         system.recorder.decimation = options.get::<Option<usize>>("decimation")?.unwrap_or(1).max(1);
         if std::io::stderr().is_terminal() && !worker {
             system.observers.push(Box::new(Progress::new(start, stop)));
