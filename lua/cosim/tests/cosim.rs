@@ -197,8 +197,11 @@ sys:set("ctrl.memory_file", "/nonexistent-folder/memory.csv")
 sys:run()
 "#;
     let e = s.run("midrun.lua", script).unwrap_err();
+    // The controller refuses an unwritable memory path when the trial starts, not after
+    // the whole trial at fmi2Terminate (issue 13, item 22).
     assert!(
-        e.contains("ctrl: fmi2Terminate returned fmi2Error") && e.contains("/nonexistent-folder/memory.csv"),
+        e.contains("ctrl: fmi2ExitInitializationMode returned fmi2Error")
+            && e.contains("/nonexistent-folder/memory.csv"),
         "{e}"
     );
     assert!(s.dir.join("out/first.csv").is_file(), "results written before the error stay");
@@ -414,13 +417,18 @@ local sys = cosim.system{{ stop = 0.01, step = 1e-3 }}
 sys:add("ctrl", "CTRL")
 sys:set("ctrl.learning", false)
 sys:set("ctrl.memory_file", "kept.csv")
-sys:run()
+sys:record("ctrl.memory_file", "ctrl.learning")
+local t = sys:run()
+t:csv("strings.csv")
+assert(t:column("ctrl.memory_file")[1] == "kept.csv", "a String column holds text")
 assert(sys:get("ctrl.memory_file") == "kept.csv", "a String reads back as text")
 assert(sys:get("ctrl.learning") == false, "a Boolean reads back as a boolean")
 "#,
         csv = s.dir.join("in.csv").display()
     );
-    s.run("quoted.lua", &script).unwrap();
+    let out = s.run("quoted.lua", &script).unwrap();
+    let written = std::fs::read_to_string(out.join("strings.csv")).unwrap();
+    assert_eq!(written.lines().nth(1), Some("0.0,\"kept.csv\",0"), "quoted text, a whole-number Boolean: {written}");
 }
 
 #[test]

@@ -4,7 +4,7 @@
 //! without touching the stepping loop.
 
 use super::algorithm::{independent_of_inputs, Gather, Point};
-use super::trial::Trial;
+use super::trial::{Kind, Trial};
 use super::unit::{read_number, Unit, VarRef};
 use fmi2_import::description::Type;
 use fmi2_import::Result;
@@ -40,7 +40,7 @@ pub struct Recorder {
     /// feedthrough output's row shows it from the previous point's inputs).
     pub before_inputs: bool,
     gathers: Vec<Gather>,
-    /// Non-Real variables, with whether they are read early.
+    /// Non-Real variables (Strings among them), with whether they are read early.
     discrete: Vec<(usize, bool)>,
     buffer: Vec<f64>,
     trial: Trial,
@@ -85,7 +85,12 @@ impl Recorder {
         }
         for &(k, _) in self.discrete.iter().filter(|(_, e)| early.map_or(true, |wanted| *e == wanted)) {
             let v = &self.variables[k];
-            self.trial.columns[k].push(read_number(&mut *units[v.unit], v)?);
+            if v.ty == Type::String {
+                let text = units[v.unit].get_string(&[v.vr])?.remove(0);
+                self.trial.texts[k].push(text);
+            } else {
+                self.trial.columns[k].push(read_number(&mut *units[v.unit], v)?);
+            }
         }
         Ok(())
     }
@@ -110,7 +115,16 @@ impl Observer for Recorder {
             time: vec![at.time],
             columns: vec![Vec::new(); self.variables.len()],
             ended_early: None,
-            whole: self.variables.iter().map(|v| v.ty != Type::Real).collect(),
+            kinds: self
+                .variables
+                .iter()
+                .map(|v| match v.ty {
+                    Type::Real => Kind::Real,
+                    Type::String => Kind::Text,
+                    _ => Kind::Whole,
+                })
+                .collect(),
+            texts: vec![Vec::new(); self.variables.len()],
         };
         self.read(units, None)
     }
@@ -132,8 +146,7 @@ impl Observer for Recorder {
 
     fn restored(&mut self, at: Point) {
         let rows = self.trial.time.partition_point(|&t| t <= at.time);
-        self.trial.time.truncate(rows);
-        self.trial.columns.iter_mut().for_each(|c| c.truncate(rows));
+        self.trial.truncate(rows);
     }
 }
 

@@ -9,17 +9,43 @@ pub struct Trial {
     pub columns: Vec<Vec<f64>>,
     /// Why the trial ended before its stop time, if it did (an FMU asked to stop).
     pub ended_early: Option<String>,
-    /// Per column: whether it holds Integer, Enumeration or Boolean values, which the
-    /// CSV writes as whole numbers (as fmpy does).
-    pub whole: Vec<bool>,
+    /// Per column, what it holds; a Text column keeps its values in `texts`.
+    pub kinds: Vec<Kind>,
+    /// Per column: the values of a String variable (empty for the others).
+    pub texts: Vec<Vec<String>>,
+}
+
+/// What a column holds, and so how the CSV writes it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    Real,
+    /// Integer, Enumeration and Boolean values, written as whole numbers (as fmpy does).
+    Whole,
+    /// A String variable's values, written quoted.
+    Text,
 }
 
 impl Trial {
+    /// A numeric column ("time" included); None for Strings and unrecorded names.
     pub fn column(&self, name: &str) -> Option<&[f64]> {
         if name == "time" {
             return Some(&self.time);
         }
-        self.names.iter().position(|n| n == name).map(|i| self.columns[i].as_slice())
+        let k = self.names.iter().position(|n| n == name)?;
+        (self.kinds[k] != Kind::Text).then(|| self.columns[k].as_slice())
+    }
+
+    /// A String variable's column.
+    pub fn texts(&self, name: &str) -> Option<&[String]> {
+        let k = self.names.iter().position(|n| n == name)?;
+        (self.kinds[k] == Kind::Text).then(|| self.texts[k].as_slice())
+    }
+
+    /// Keeps the first `rows` rows.
+    pub fn truncate(&mut self, rows: usize) {
+        self.time.truncate(rows);
+        self.columns.iter_mut().for_each(|c| c.truncate(rows));
+        self.texts.iter_mut().for_each(|c| c.truncate(rows));
     }
 
     /// CSV as fmpy writes it: a header of names, `time` first, one row per sample.
@@ -37,10 +63,14 @@ impl Trial {
             out.push_str(number.format(t));
             for (k, c) in self.columns.iter().enumerate() {
                 out.push(',');
-                if self.whole.get(k) == Some(&true) {
-                    out.push_str(&(c[i] as i64).to_string());
-                } else {
-                    out.push_str(number.format(c[i]));
+                match self.kinds[k] {
+                    Kind::Real => out.push_str(number.format(c[i])),
+                    Kind::Whole => out.push_str(&(c[i] as i64).to_string()),
+                    Kind::Text => {
+                        out.push('"');
+                        out.push_str(&self.texts[k][i].replace('"', "\"\""));
+                        out.push('"');
+                    }
                 }
             }
             out.push('\n');

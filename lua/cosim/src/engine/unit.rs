@@ -92,7 +92,7 @@ pub fn read_number(unit: &mut dyn Unit, v: &VarRef) -> Result<f64> {
             unit.get_boolean(&[v.vr], &mut x)?;
             Ok(x[0] as i32 as f64)
         }
-        Type::String => Err(Error::new(format!("'{}' is a String and cannot be recorded as a number", v.name))),
+        Type::String => Err(Error::new(format!("'{}' is a String, not a number", v.name))),
     }
 }
 

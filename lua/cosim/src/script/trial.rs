@@ -15,7 +15,10 @@ pub struct LuaTrial {
 
 impl LuaTrial {
     fn column(&self, name: &str) -> mlua::Result<&[f64]> {
-        self.trial.column(name).ok_or_else(|| runtime(format!("'{name}' was not recorded")))
+        self.trial.column(name).ok_or_else(|| match self.trial.texts(name) {
+            Some(_) => runtime(format!("'{name}' is a String column, not numbers")),
+            None => runtime(format!("'{name}' was not recorded")),
+        })
     }
 }
 
@@ -24,8 +27,9 @@ impl UserData for LuaTrial {
         methods.add_method("number", |_, this, ()| Ok(this.number));
         // Why the trial ended before its stop time (an FMU asked to stop), or nil.
         methods.add_method("ended_early", |_, this, ()| Ok(this.trial.ended_early.clone()));
-        methods.add_method("column", |lua, this, name: String| {
-            lua.create_sequence_from(this.column(&name)?.iter().copied())
+        methods.add_method("column", |lua, this, name: String| match this.trial.texts(&name) {
+            Some(texts) => lua.create_sequence_from(texts.iter().map(String::as_str)),
+            None => lua.create_sequence_from(this.column(&name)?.iter().copied()),
         });
         methods.add_method("summary", |lua, this, name: String| {
             let s = summarize(this.column(&name)?);
