@@ -122,3 +122,26 @@ def test_integer_and_boolean_inputs_take_held_tables_and_functions_and_refuse_fr
     # Relay has no feedthrough: the outputs at t come from the inputs at t - h.
     for before, row in zip(rows, rows[1:]):
         assert row["a.k2"] == 2 * before["a.k"] and row["a.b2"] == 1 - before["a.b"]
+
+
+def test_string_inputs_and_outputs_run_in_cosim():
+    script = """
+local sys = cosim.system{ stop = 0.03, step = 0.01 }
+sys:add("e", arg[1])
+sys:input("e.text", "hello, fmi")
+sys:record("e.echo")
+local t = sys:run()
+t:csv("echo.csv")
+assert(t:column("e.echo")[4] == "HELLO, FMI", tostring(t:column("e.echo")[4]))
+assert(sys:get("e.echo") == "HELLO, FMI")
+"""
+    with tempfile.TemporaryDirectory() as folder:
+        fmu = build(folder, "Echo")
+        path = os.path.join(folder, "script.lua")
+        with open(path, "w") as f:
+            f.write(script)
+        subprocess.run([COSIM, "--output", os.path.join(folder, "out"), path, fmu], check=True, env=python_host_env())
+        with open(os.path.join(folder, "out", "echo.csv")) as f:
+            rows = list(csv.reader(f))
+        assert rows[0] == ["time", "e.echo"]
+        assert [r[1] for r in rows[1:]] == ["", "HELLO, FMI", "HELLO, FMI", "HELLO, FMI"]

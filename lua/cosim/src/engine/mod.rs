@@ -224,6 +224,20 @@ impl System {
         Ok(())
     }
 
+    /// A String input's text for every trial (a String cannot be interpolated, so it
+    /// is set with the settings, before initialization, and holds).
+    pub fn set_input_text(&mut self, to: &str, text: Value) -> Result<()> {
+        let t = self.resolve(to)?;
+        let tv = self.variable(&t);
+        if tv.causality != Causality::Input || tv.ty != Type::String {
+            return Err(Error::new(format!(
+                "'{to}' is not a String input: give it a number, function, table or signal"
+            )));
+        }
+        self.check_no_source(&t, to)?;
+        self.set(to, text)
+    }
+
     pub fn record(&mut self, qualified: &str) -> Result<()> {
         let v = self.resolve(qualified)?;
         self.recorder.record(v);

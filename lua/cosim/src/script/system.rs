@@ -139,6 +139,11 @@ fn building<M: UserDataMethods<LuaSystem>>(methods: &mut M) {
         this.system.connect(&from, &to).map_err(|e| lua_error(lua, e))
     });
     methods.add_method_mut("input", |lua, this, (to, source): (String, LuaValue)| {
+        // A String input holds one text for the whole trial: set before initialization.
+        if let LuaValue::String(text) = &source {
+            let value = Value::String(text.to_str()?.to_string());
+            return this.system.set_input_text(&to, value).map_err(|e| lua_error(lua, e));
+        }
         let source = signal(lua, source)?;
         this.system.input(&to, source).map_err(|e| lua_error(lua, e))
     });
