@@ -116,24 +116,28 @@ impl ModelDescription {
     /// Rules of the standard that many FMUs in use break without harm to a master
     /// (fmpy runs them too), so they do not stop loading: `cosim check` reports them.
     /// FMI 2.0 §2.2.8: InitialUnknowns lists exactly the outputs with initial approx or
-    /// calculated and the calculated parameters (Co-Simulation). §2.2.7: flat names hold
+    /// calculated, the calculated parameters, and the derivatives the Derivatives
+    /// element exposes whose initial is approx or calculated (Co-Simulation too). §2.2.7: flat names hold
     /// no CR, LF or TAB.
     pub fn lint(&self) -> Vec<String> {
         let mut problems = Vec::new();
+        let derivatives: HashSet<usize> = self.derivatives.iter().map(|u| u.index).collect();
         let expected: HashSet<usize> = self
             .variables
             .iter()
             .enumerate()
-            .filter(|(_, v)| {
+            .filter(|(i, v)| {
                 let (default, _) = initial_rule(v.causality, v.variability);
                 let initial = v.initial.or(default);
-                (v.causality == Causality::Output && matches!(initial, Some(Initial::Approx | Initial::Calculated)))
+                let unknown_at_start = matches!(initial, Some(Initial::Approx | Initial::Calculated));
+                (v.causality == Causality::Output && unknown_at_start)
                     || v.causality == Causality::CalculatedParameter
+                    || (derivatives.contains(&(i + 1)) && unknown_at_start)
             })
             .map(|(i, _)| i + 1)
             .collect();
         let listed: HashSet<usize> = self.initial_unknowns.iter().map(|u| u.index).collect();
-        if self.derivatives.is_empty() && listed != expected {
+        if listed != expected {
             let names = |set: &HashSet<usize>| {
                 let mut n: Vec<&str> =
                     set.iter().filter_map(|i| self.variables.get(i - 1)).map(|v| v.name.as_str()).collect();

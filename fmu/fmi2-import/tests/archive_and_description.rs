@@ -246,3 +246,20 @@ fn duplicate_entries_and_expansions_past_the_budget_are_refused_and_repetitive_d
     assert!(archive::extract(&fmu).is_ok());
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn initial_unknowns_are_checked_with_derivatives_too() {
+    // As fmpy validate: an exposed derivative (initial calculated by default) must be
+    // an InitialUnknown, in Co-Simulation too.
+    let with_state = MINIMAL
+        .replacen(
+            "  </ModelVariables>",
+            "    <ScalarVariable name=\"x\" valueReference=\"5\" causality=\"local\" initial=\"exact\"><Real start=\"0\"/></ScalarVariable>\n    \
+             <ScalarVariable name=\"der(x)\" valueReference=\"6\" causality=\"local\"><Real derivative=\"5\"/></ScalarVariable>\n  </ModelVariables>",
+            1,
+        )
+        .replacen("</Outputs>", "</Outputs><Derivatives><Unknown index=\"6\"/></Derivatives>", 1);
+    let problems = ModelDescription::parse(&with_state).unwrap().lint();
+    assert_eq!(problems.len(), 1, "{problems:?}");
+    assert!(problems[0].contains("must list {der(x), y} but lists {}"), "{}", problems[0]);
+}

@@ -112,10 +112,10 @@ struct SimulateArgs {
 
 #[derive(Args)]
 struct CheckArgs {
-    /// Print the findings as JSON
+    /// Print the findings as JSON: one object per FMU, one per line (JSON Lines)
     #[arg(long)]
     json: bool,
-    /// Also write the findings as JUnit XML to FILE
+    /// Also write the findings as JUnit XML to FILE (one <testsuite> per FMU)
     #[arg(long, value_name = "FILE")]
     junit: Option<PathBuf>,
     /// Skip the checks that are policy beyond the standard
@@ -212,10 +212,10 @@ fn check_fmus(args: &CheckArgs) -> ExitCode {
             println!("{}", fmu.display());
             print!("{}", report::text(&findings));
         }
-        suites.push(report::junit(fmu, &findings));
+        suites.push(report::junit_suite(fmu, &findings));
     }
     if let Some(path) = &args.junit {
-        if let Err(e) = std::fs::write(path, suites.join("")) {
+        if let Err(e) = std::fs::write(path, report::junit(&suites)) {
             eprintln!("cosim: {}: {e}", path.display());
             return ExitCode::FAILURE;
         }

@@ -73,6 +73,51 @@ fn each_deliberate_fault_is_caught_by_its_check() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
+/// What other exporters' FMUs do, reproduced one at a time: the checker must give
+/// each its exact verdict, not fail it for the checker's own mistakes.
+#[test]
+fn real_fmu_behaviours_get_exact_verdicts() {
+    let dir = scratch("real-behaviours");
+    let fmu = faulty_fmu(&dir);
+    // Needs its resource location; goes to Terminated after a refused call (every
+    // probe must start from the state it is about); a doStep far from where it stands
+    // takes long (probes must not ask for it): clean verdicts for all three.
+    for fault in ["needs_resources", "terminated_after_refusal", "slow_far_step"] {
+        let (findings, ok) = check(&fmu, fault);
+        assert!(ok, "{fault}: {findings:?}");
+    }
+    // One instance per process, declared: the scenarios that need two are skipped with
+    // the reason, the others pass.
+    let once_xml = common::FAULTY_XML.replace(
+        "canHandleVariableCommunicationStepSize=\"true\"",
+        "canHandleVariableCommunicationStepSize=\"true\" canBeInstantiatedOnlyOncePerProcess=\"true\"",
+    );
+    let once = common::faulty_fmu_described(&dir, "Once", &once_xml);
+    let (findings, ok) = check(&once, "once_per_process");
+    assert!(ok, "{findings:?}");
+    for id in ["reset", "independent_instances", "no_leak"] {
+        assert_eq!(outcome(&findings, id), "SKIP", "{id}: {findings:?}");
+    }
+    for id in ["normal_run", "calling_sequence", "invalid_arguments", "nan_inputs"] {
+        assert_eq!(outcome(&findings, id), "PASS", "{id}: {findings:?}");
+    }
+    // A crash in fmi2FreeInstance is named as that call, under the scenario's own ids.
+    let out = Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .args(["check", "--json"])
+        .arg(&fmu)
+        .env("FAULTY_FMU", "crash_in_free_instance")
+        .env("COSIM_CHECK_TIMEOUT", "3")
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("last FMI call: fmi2FreeInstance"), "{text}");
+    assert!(!text.contains("\"id\":\"reset\",\"outcome\":\"FAIL\",\"policy\":false,\"section\":\"process"), "{text}");
+    let (findings, _) = check(&fmu, "crash_in_free_instance");
+    assert_eq!(outcome(&findings, "reset"), "FAIL");
+    assert_eq!(outcome(&findings, "no_leak"), "FAIL", "ids stay the checks' own: {findings:?}");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
 #[test]
 fn text_output_ends_with_the_counts_and_junit_is_written() {
     let dir = scratch("formats");

@@ -50,6 +50,15 @@ pub fn child(name: &str, path: &Path) -> i32 {
     };
     fmi2_import::trace::listen(announce_call);
     match Subject::open(path) {
+        Ok(subject) if scenario.several_instances && subject.once_per_process => {
+            for check in scenario.checks {
+                report(
+                    check.id,
+                    Outcome::Skip,
+                    "needs two instances in one process; canBeInstantiatedOnlyOncePerProcess",
+                );
+            }
+        }
         Ok(subject) => {
             if let Err(e) = (scenario.run)(&subject) {
                 error("scenario", &e.to_string());
@@ -63,16 +72,23 @@ pub fn child(name: &str, path: &Path) -> i32 {
 /// Parent side: runs one scenario in a child process and collects its findings.
 pub fn run_scenario(path: &Path, scenario: &Scenario) -> Vec<Finding> {
     let exe = std::env::current_exe().expect("own executable");
+    // The child extracts the FMU into its own temporary folder, removed here however
+    // the child ends (a crash or a kill leaves its extraction behind otherwise).
+    let temp = private_temp(scenario.name);
     let mut child = match Command::new(exe)
         .args(["__check-scenario", scenario.name])
         .arg(path)
+        .env("TMPDIR", &temp)
         .stdout(Stdio::piped())
         .stderr(Stdio::null())
         .spawn()
     {
         Ok(c) => c,
         Err(e) => {
-            return vec![failure(scenario, "process isolation", &format!("cannot start the scenario process: {e}"))]
+            let mut findings = Vec::new();
+            fail_unreported(&mut findings, scenario, &format!("cannot start the scenario process: {e}"));
+            remove_private_temp(&temp);
+            return findings;
         }
     };
     let stdout = child.stdout.take().unwrap();
@@ -94,12 +110,18 @@ pub fn run_scenario(path: &Path, scenario: &Scenario) -> Vec<Finding> {
                 match parts.as_slice() {
                     ["CALL", name] => last_call = name.to_string(),
                     ["RESULT", outcome, id, detail] => {
-                        findings.push(match scenario.checks.iter().find(|c| c.id == *id) {
-                            Some(check) => check.finding(Outcome::parse(outcome).unwrap_or(Outcome::Fail), *detail),
-                            None => failure(scenario, "scenario", &format!("reported an unknown check '{id}'")),
-                        });
+                        match scenario.checks.iter().find(|c| c.id == *id) {
+                            Some(check) if !findings.iter().any(|f: &Finding| f.id == check.id) => {
+                                findings.push(check.finding(Outcome::parse(outcome).unwrap_or(Outcome::Fail), *detail))
+                            }
+                            // An id the table does not list, or one reported twice: not
+                            // the checker's own words.
+                            _ => fail_unreported(&mut findings, scenario, &format!("reported '{id}' out of turn")),
+                        }
                     }
-                    ["ERROR", section, detail] => findings.push(failure(scenario, section, detail)),
+                    ["ERROR", section, detail] => {
+                        fail_unreported(&mut findings, scenario, &format!("{section}: {detail}"))
+                    }
                     _ => {}
                 }
             }
@@ -108,7 +130,8 @@ pub fn run_scenario(path: &Path, scenario: &Scenario) -> Vec<Finding> {
                     let _ = child.kill();
                     let _ = child.wait();
                     let detail = format!("hung for {} s; last FMI call: {last_call}", timeout.as_secs_f64());
-                    findings.push(failure(scenario, "process isolation", &detail));
+                    fail_unreported(&mut findings, scenario, &detail);
+                    remove_private_temp(&temp);
                     return findings;
                 }
             }
@@ -123,15 +146,30 @@ pub fn run_scenario(path: &Path, scenario: &Scenario) -> Vec<Finding> {
                 Some(sig) => format!("killed by signal {sig} ({})", signal_name(sig)),
                 None => format!("exited with code {}", s.code().unwrap_or(-1)),
             };
-            findings.push(failure(
-                scenario,
-                "process isolation",
-                &format!("the FMU {how}; last FMI call: {last_call}"),
-            ));
+            let detail = format!("the FMU {how}; last FMI call: {last_call}");
+            // A crash after a check passed (in fmi2FreeInstance, say) still fails it.
+            for f in findings.iter_mut().filter(|f| f.outcome == Outcome::Pass) {
+                f.outcome = Outcome::Fail;
+                f.detail = format!("{} passed, then {detail}", f.detail);
+            }
+            fail_unreported(&mut findings, scenario, &detail);
         }
-        Err(e) => findings.push(failure(scenario, "process isolation", &format!("cannot wait for the scenario: {e}"))),
+        Err(e) => fail_unreported(&mut findings, scenario, &format!("cannot wait for the scenario: {e}")),
     }
+    remove_private_temp(&temp);
     findings
+}
+
+fn private_temp(scenario: &str) -> std::path::PathBuf {
+    static COUNT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = COUNT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let temp = std::env::temp_dir().join(format!("cosim-check-{}-{n}-{scenario}", std::process::id()));
+    let _ = std::fs::create_dir_all(&temp);
+    temp
+}
+
+fn remove_private_temp(temp: &Path) {
+    let _ = std::fs::remove_dir_all(temp);
 }
 
 fn signal_name(sig: i32) -> &'static str {
@@ -146,13 +184,16 @@ fn signal_name(sig: i32) -> &'static str {
     }
 }
 
-/// A failure of the scenario as a whole (it could not run, or its process died).
-fn failure(scenario: &Scenario, section: &str, detail: &str) -> Finding {
-    Finding {
-        id: scenario.name.into(),
-        section: section.into(),
-        outcome: Outcome::Fail,
-        policy: false,
-        detail: detail.into(),
+/// A failure of the scenario as a whole (it could not run, or its process died):
+/// every check it has not reported yet fails with the reason, under its own id and
+/// policy flag, so ids stay the same whatever happens and --no-policy still applies.
+fn fail_unreported(findings: &mut Vec<Finding>, scenario: &Scenario, detail: &str) {
+    for check in scenario.checks {
+        if !findings.iter().any(|f| f.id == check.id) {
+            // Named by the scenario where its checks' ids do not already say it.
+            let detail =
+                if check.id == scenario.name { detail.to_string() } else { format!("{}: {detail}", scenario.name) };
+            findings.push(check.finding(Outcome::Fail, detail));
+        }
     }
 }

@@ -57,12 +57,18 @@ pub fn json(fmu: &Path, findings: &[Finding]) -> String {
     format!("{{\"fmu\":{},\"findings\":[{}]}}\n", json_string(&fmu.display().to_string()), items.join(","))
 }
 
-pub fn junit(fmu: &Path, findings: &[Finding]) -> String {
+/// One JUnit document for every FMU checked: a `<testsuites>` of their suites.
+pub fn junit(suites: &[String]) -> String {
+    format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n{}</testsuites>\n", suites.concat())
+}
+
+/// The JUnit `<testsuite>` of one FMU.
+pub fn junit_suite(fmu: &Path, findings: &[Finding]) -> String {
     let esc = |s: &str| s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;");
     let failures = findings.iter().filter(|f| f.outcome == Outcome::Fail).count();
     let skipped = findings.iter().filter(|f| f.outcome == Outcome::Skip).count();
     let mut out = format!(
-        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuite name=\"{}\" tests=\"{}\" failures=\"{failures}\" skipped=\"{skipped}\">\n",
+        "<testsuite name=\"{}\" tests=\"{}\" failures=\"{failures}\" skipped=\"{skipped}\">\n",
         esc(&fmu.display().to_string()),
         findings.len()
     );

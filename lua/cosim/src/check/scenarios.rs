@@ -6,7 +6,9 @@
 use super::protocol::{report, verdict};
 use super::{Check, Outcome};
 use fmi2_import::binary::{CallbackFunctions, Status};
-use fmi2_import::description::{Causality, ModelDescription, Type, Value, Variability};
+use fmi2_import::description::{
+    Causality, Initial, ModelDescription, ScalarVariable, Type, Validation, Value, Variability,
+};
 use fmi2_import::instance::{Callbacks, Instance};
 use fmi2_import::Fmu;
 use std::ffi::CString;
@@ -19,6 +21,9 @@ pub struct Scenario {
     pub name: &'static str,
     pub checks: &'static [Check],
     pub run: fn(&Subject) -> Checked,
+    /// It needs more than one instance in one process (skipped for an FMU that
+    /// declares canBeInstantiatedOnlyOncePerProcess).
+    pub several_instances: bool,
 }
 
 const fn check(id: &'static str, section: &'static str) -> Check {
@@ -36,6 +41,7 @@ pub const SCENARIOS: &[Scenario] = &[
             check("types_platform", "FMI 2.0 §2.1.4 (fmi2GetTypesPlatform = \"default\")"),
             check("version", "FMI 2.0 §2.1.4 (fmi2GetVersion = \"2.0\")"),
         ],
+        several_instances: false,
         run: platform,
     },
     Scenario {
@@ -45,21 +51,25 @@ pub const SCENARIOS: &[Scenario] = &[
             policy("finite_outputs", "policy: outputs are finite numbers"),
             check("normal_run", "FMI 2.0 §4.2.4 (instantiate, initialize, step, terminate)"),
         ],
+        several_instances: false,
         run: normal_run,
     },
     Scenario {
         name: "reset",
         checks: &[check("reset", "FMI 2.0 §2.1.6 (fmi2Reset returns to the instantiated state)")],
+        several_instances: true,
         run: reset,
     },
     Scenario {
         name: "interleaved",
         checks: &[check("independent_instances", "FMI 2.0 §2.1.5 (instances are independent)")],
+        several_instances: true,
         run: interleaved,
     },
     Scenario {
         name: "instantiate_free_cycles",
         checks: &[policy("no_leak", "policy: no memory growth over 1000 instantiate/free cycles")],
+        several_instances: true,
         run: cycles,
     },
     Scenario {
@@ -69,11 +79,13 @@ pub const SCENARIOS: &[Scenario] = &[
             check("serialized_state", "FMI 2.0 §2.1.8 (serialized state in a fresh instance)"),
             check("serialized_state_process", "FMI 2.0 §2.1.8 (serialized state in another process)"),
         ],
+        several_instances: true,
         run: fmu_state,
     },
     Scenario {
         name: "calling_sequence",
         checks: &[check("calling_sequence", "FMI 2.0 §4.2.4 (state machine: forbidden calls return fmi2Error)")],
+        several_instances: false,
         run: calling_sequence,
     },
     Scenario {
@@ -82,6 +94,7 @@ pub const SCENARIOS: &[Scenario] = &[
             "invalid_arguments",
             "FMI 2.0 §2.1.7, §4.2.2 (invalid value references, step sizes, communication points)",
         )],
+        several_instances: false,
         run: invalid_arguments,
     },
     Scenario {
@@ -90,6 +103,7 @@ pub const SCENARIOS: &[Scenario] = &[
             check("wrong_guid", "FMI 2.0 §2.1.5 (fmi2Instantiate checks the GUID)"),
             check("wrong_fmu_type", "FMI 2.0 §2.1.5 (fmi2Instantiate checks fmuType)"),
         ],
+        several_instances: false,
         run: instantiation,
     },
     Scenario {
@@ -98,16 +112,19 @@ pub const SCENARIOS: &[Scenario] = &[
             check("log_categories", "FMI 2.0 §2.1.5 (fmi2SetDebugLogging with declared categories)"),
             policy("unknown_log_category", "policy: an undeclared log category is rejected"),
         ],
+        several_instances: false,
         run: logging,
     },
     Scenario {
         name: "nan_inputs",
         checks: &[policy("nan_inputs", "policy: NaN inputs are rejected")],
+        several_instances: false,
         run: nan_inputs,
     },
     Scenario {
         name: "out_of_range",
         checks: &[policy("out_of_range", "policy: parameters below min are rejected")],
+        several_instances: false,
         run: out_of_range,
     },
 ];
@@ -125,6 +142,10 @@ pub struct Subject {
     path: std::path::PathBuf,
     step: f64,
     stop: f64,
+    /// The extracted resources folder's URI, as fmpy and the engine pass it.
+    resources: String,
+    /// canBeInstantiatedOnlyOncePerProcess.
+    pub once_per_process: bool,
 }
 
 impl Subject {
@@ -133,7 +154,7 @@ impl Subject {
     }
 
     fn instantiate(&self, name: &str) -> fmi2_import::Result<Instance> {
-        Instance::instantiate(Arc::clone(&self.fmu.binary), name, &self.md().guid, None, false, false)
+        Instance::instantiate(Arc::clone(&self.fmu.binary), name, &self.md().guid, Some(&self.resources), false, false)
     }
 
     /// Instantiated, set up, initialized.
@@ -154,24 +175,34 @@ impl Subject {
             .collect()
     }
 
-    fn real_inputs(&self) -> Vec<(u32, String)> {
-        self.md()
-            .variables
-            .iter()
-            .filter(|v| v.causality == Causality::Input && v.ty == Type::Real)
-            .map(|v| (v.value_reference, v.name.clone()))
-            .collect()
+    fn real_inputs(&self) -> Vec<&ScalarVariable> {
+        self.md().variables.iter().filter(|v| v.causality == Causality::Input && v.ty == Type::Real).collect()
     }
 
-    /// Sets the Real inputs for step `i` to a small signal, scaled by `scale`.
+    /// Sets the Real inputs for step `i` to a small signal around their start values
+    /// (1 % of the start's size, at least 0.01, times `scale`), inside their declared
+    /// range: far from the start an FMU's physics may take long or fail, which is not
+    /// what a scenario is about.
     fn set_inputs(&self, inst: &mut Instance, i: usize, scale: f64) -> fmi2_import::Result<()> {
-        let inputs: Vec<u32> = self.real_inputs().iter().map(|(vr, _)| *vr).collect();
+        let inputs = self.real_inputs();
         if inputs.is_empty() {
             return Ok(());
         }
         let t = i as f64 * self.step;
-        let values: Vec<f64> = (0..inputs.len()).map(|k| scale * 0.01 * ((k + 1) as f64 * t * 10.0).sin()).collect();
-        inst.set_real(&inputs, &values)
+        let vrs: Vec<u32> = inputs.iter().map(|v| v.value_reference).collect();
+        let values: Vec<f64> = inputs
+            .iter()
+            .enumerate()
+            .map(|(k, v)| {
+                let start = match v.start {
+                    Some(Value::Real(x)) => x,
+                    _ => 0.0,
+                };
+                let wave = scale * 0.01 * start.abs().max(1.0) * ((k + 1) as f64 * t * 10.0).sin();
+                (start + wave).clamp(v.min.unwrap_or(f64::NEG_INFINITY), v.max.unwrap_or(f64::INFINITY))
+            })
+            .collect();
+        inst.set_real(&vrs, &values)
     }
 
     /// Step `i`, then the Real outputs.
@@ -198,11 +229,16 @@ impl Subject {
 
 impl Subject {
     pub fn open(path: &Path) -> fmi2_import::Result<Subject> {
-        let fmu = Fmu::open(path)?;
+        // Harmless description problems are reported by the static checks; the
+        // scenarios still run the FMU.
+        let (fmu, _) = Fmu::open_with(path, Validation::Lenient)?;
         let de = fmu.description.default_experiment.clone().unwrap_or_default();
         let step = de.step_size.filter(|s| *s > 0.0).unwrap_or(1e-3).min(0.01);
         let stop = de.stop_time.unwrap_or(1.0);
-        Ok(Subject { fmu, path: path.to_path_buf(), step, stop })
+        let resources = format!("file://{}/resources", fmu.archive.root().display());
+        let once_per_process =
+            fmu.description.co_simulation.as_ref().is_some_and(|cs| cs.can_be_instantiated_only_once_per_process);
+        Ok(Subject { fmu, path: path.to_path_buf(), step, stop, resources, once_per_process })
     }
 }
 
@@ -237,7 +273,12 @@ fn normal_run(s: &Subject) -> Checked {
     let mut mismatches = Vec::new();
     for v in &s.md().variables {
         let Some(start) = &v.start else { continue };
-        if v.variability == Variability::Constant || v.causality == Causality::Independent {
+        // An approx start is an iteration start that initialization may change: the
+        // standard guarantees only exact ones (and inputs' and parameters').
+        if v.variability == Variability::Constant
+            || v.causality == Causality::Independent
+            || v.initial == Some(Initial::Approx)
+        {
             continue;
         }
         let read = match v.ty {
@@ -511,7 +552,7 @@ impl Probe {
     fn call(self, s: &Subject, inst: &Instance) -> Option<i32> {
         let first_of = |ty: Type| s.md().variables.iter().find(|v| v.ty == ty).map_or(0, |v| v.value_reference);
         let (mut x, mut i, mut b, mut text, mut time) = ([0.0], [0], [0], [std::ptr::null()], 0.0);
-        let input = s.real_inputs().first().map(|(vr, _)| *vr);
+        let input = s.real_inputs().first().map(|v| v.value_reference);
         if matches!(self, Probe::SetRealInput) && input.is_none() {
             return None;
         }
@@ -539,8 +580,40 @@ impl Probe {
     }
 }
 
+/// Instances for probes. After a refused call the standard lets an FMU change state
+/// (to Terminated or Error), so each probe gets a fresh instance made for it; an FMU
+/// that allows one instance per process gets one for all, kept in `shared`.
+struct ProbeInstances {
+    shared: Option<Instance>,
+}
+
+impl ProbeInstances {
+    fn new(s: &Subject, make: impl Fn() -> fmi2_import::Result<Instance>) -> fmi2_import::Result<ProbeInstances> {
+        Ok(ProbeInstances { shared: if s.once_per_process { Some(make()?) } else { None } })
+    }
+
+    /// Runs `probe` on the shared instance, or on a fresh one from `make`.
+    fn probe<R>(
+        &self,
+        make: impl Fn() -> fmi2_import::Result<Instance>,
+        probe: impl FnOnce(&Instance) -> R,
+    ) -> fmi2_import::Result<R> {
+        match &self.shared {
+            Some(inst) => Ok(probe(inst)),
+            None => Ok(probe(&make()?)),
+        }
+    }
+
+    fn note(&self) -> &'static str {
+        if self.shared.is_some() {
+            " (one instance for all probes: canBeInstantiatedOnlyOncePerProcess)"
+        } else {
+            ""
+        }
+    }
+}
+
 fn calling_sequence(s: &Subject) -> Checked {
-    let inst = s.instantiate("sequence")?;
     // The legal calls that lead from each state of FORBIDDEN to the next.
     let transitions: [&[Probe]; 4] = [
         &[Probe::SetupExperiment, Probe::EnterInitializationMode],
@@ -548,54 +621,75 @@ fn calling_sequence(s: &Subject) -> Checked {
         &[Probe::Terminate],
         &[],
     ];
+    // An instance in the k-th state of FORBIDDEN.
+    let in_state = |k: usize| -> fmi2_import::Result<Instance> {
+        let inst = s.instantiate("sequence")?;
+        for step in transitions[..k].iter().flat_map(|t| t.iter()) {
+            step.call(s, &inst);
+        }
+        Ok(inst)
+    };
+    let instances = ProbeInstances::new(s, || in_state(0))?;
     let mut wrong = Vec::new();
-    for ((state, probes), next) in FORBIDDEN.iter().zip(transitions) {
+    for (k, ((state, probes), next)) in FORBIDDEN.iter().zip(transitions).enumerate() {
         for probe in probes.iter() {
-            if let Some(code) = probe.call(s, &inst) {
+            if let Some(code) = instances.probe(|| in_state(k), |inst| probe.call(s, inst))? {
                 if !refused(code) {
                     wrong.push(format!("{} in {state} returned {}", probe.name(), Status::describe(code)));
                 }
             }
         }
-        for step in next {
-            step.call(s, &inst);
+        if let Some(inst) = &instances.shared {
+            for step in next {
+                step.call(s, inst);
+            }
         }
     }
     verdict(
         "calling_sequence",
         wrong.is_empty(),
         &if wrong.is_empty() {
-            "every forbidden call of the table in Instantiated, Initialization Mode, Step Complete and Terminated was refused".to_string()
+            format!(
+                "every forbidden call of the table in Instantiated, Initialization Mode, Step Complete and Terminated \
+                 was refused{}",
+                instances.note()
+            )
         } else {
-            wrong.join("; ")
+            format!("{}{}", wrong.join("; "), instances.note())
         },
     );
     Ok(())
 }
 
 fn invalid_arguments(s: &Subject) -> Checked {
-    let inst = s.ready("arguments")?;
+    let ready = || s.ready("arguments");
+    let instances = ProbeInstances::new(s, ready)?;
     let unknown = s.md().variables.iter().map(|v| v.value_reference).max().unwrap_or(0).saturating_add(1000);
-    let mut x = [0.0];
     let mut wrong = Vec::new();
     // SAFETY (each call): the arguments are valid pointers to locals of the right types.
-    if !refused(inst.call_raw("fmi2GetReal", |f, c| unsafe { (f.fmi2GetReal)(c, &unknown, 1, x.as_mut_ptr()) })) {
+    let get = |inst: &Instance| {
+        let mut x = [0.0];
+        inst.call_raw("fmi2GetReal", |f, c| unsafe { (f.fmi2GetReal)(c, &unknown, 1, x.as_mut_ptr()) })
+    };
+    if !refused(instances.probe(ready, get)?) {
         wrong.push(format!("fmi2GetReal accepted the unknown value reference {unknown}"));
     }
     let steps = [
         (0.0, 0.0, "a step size of 0"),
         (0.0, -s.step, "a negative step size"),
-        (1000.0, s.step, "a communication point that does not continue"),
+        // Near the point it stands at: a distant one could be a long integration.
+        (3.0 * s.step, s.step, "a communication point that does not continue"),
     ];
     for (t, h, what) in steps {
-        if !refused(inst.call_raw("fmi2DoStep", |f, c| unsafe { (f.fmi2DoStep)(c, t, h, 1) })) {
+        let step = |inst: &Instance| inst.call_raw("fmi2DoStep", |f, c| unsafe { (f.fmi2DoStep)(c, t, h, 1) });
+        if !refused(instances.probe(ready, step)?) {
             wrong.push(format!("fmi2DoStep accepted {what}"));
         }
     }
     verdict(
         "invalid_arguments",
         wrong.is_empty(),
-        &if wrong.is_empty() { "all refused".to_string() } else { wrong.join("; ") },
+        &if wrong.is_empty() { format!("all refused{}", instances.note()) } else { wrong.join("; ") },
     );
     Ok(())
 }
@@ -671,7 +765,8 @@ fn nan_inputs(s: &Subject) -> Checked {
         return Ok(());
     }
     let inst = s.ready("nan")?;
-    let targets: Vec<(u32, &str, f64)> = inputs.iter().map(|(vr, name)| (*vr, name.as_str(), f64::NAN)).collect();
+    let targets: Vec<(u32, &str, f64)> =
+        inputs.iter().map(|v| (v.value_reference, v.name.as_str(), f64::NAN)).collect();
     refuses_each(&inst, id, &targets, &format!("{} inputs refuse NaN", inputs.len()));
     Ok(())
 }
@@ -702,7 +797,7 @@ pub fn restore_child(path: &Path, state_file: &Path) -> i32 {
     let run = || -> fmi2_import::Result<String> {
         let s = Subject::open(path)?;
         let bytes = std::fs::read(state_file).map_err(|e| fmi2_import::Error::new(e.to_string()))?;
-        let mut inst = Instance::instantiate(Arc::clone(&s.fmu.binary), "restore", &s.md().guid, None, false, false)?;
+        let mut inst = s.instantiate("restore")?;
         let state = inst.deserialize_state(&bytes)?;
         inst.set_state(state)?;
         let rows = s.trajectory(&mut inst, 10, 10)?;

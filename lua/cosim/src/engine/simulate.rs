@@ -84,12 +84,18 @@ pub fn simulate(s: &Simulation) -> Result<Trial> {
     });
     let record: Vec<String> = match &s.record {
         Some(names) => names.clone(),
-        None => md
-            .variables
-            .iter()
-            .filter(|v| v.causality == Causality::Output && v.ty != Type::String)
-            .map(|v| v.name.clone())
-            .collect(),
+        None => {
+            // fmpy's order: Reals, then Integers (Enumerations among them), then Booleans.
+            let group = |ty: Type| match ty {
+                Type::Real => 0,
+                Type::Integer | Type::Enumeration => 1,
+                _ => 2,
+            };
+            let mut outputs: Vec<_> =
+                md.variables.iter().filter(|v| v.causality == Causality::Output && v.ty != Type::String).collect();
+            outputs.sort_by_key(|v| group(v.ty));
+            outputs.iter().map(|v| v.name.clone()).collect()
+        }
     };
     let input_names: Vec<String> =
         md.variables.iter().filter(|v| v.causality == Causality::Input).map(|v| v.name.clone()).collect();

@@ -11,8 +11,15 @@
  * reports_tolerance: y is the tolerance fmi2SetupExperiment gave, or -1 for none;
  * refuses_reset: fmi2Reset returns fmi2Error; once_per_library: a second
  * initialization in the same loaded library fails, as a Hopsan FMU's does).
+ * needs_resources: fmi2Instantiate refuses a NULL resource location;
+ * terminated_after_refusal: a refused call moves the instance to Terminated, as the
+ * Reference FMUs do; once_per_process: a second fmi2Instantiate in the process gets
+ * NULL; slow_far_step: a doStep from another point than the instance's first takes a
+ * second per simulated second of difference (as integrating up to it would);
+ * crash_in_free_instance: fmi2FreeInstance crashes.
  * Several faults may be given, separated by commas. */
 #include <signal.h>
+#include <time.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -57,7 +64,13 @@ static int initialized_in_this_library; /* for once_per_library */
 
 static instance *self(fmi2Component c) { return fault("global_state") ? &shared : (instance *)c; }
 
-static int allowed(instance *s, int states) { return fault("accepts_illegal_calls") || (states & (1 << s->state)); }
+static int allowed(instance *s, int states) {
+    int ok = fault("accepts_illegal_calls") || (states & (1 << s->state));
+    if (!ok && fault("terminated_after_refusal")) s->state = 3;
+    return ok;
+}
+
+static int instances_made; /* for once_per_process */
 
 const char *fmi2GetTypesPlatform(void) { return "default"; }
 const char *fmi2GetVersion(void) { return "2.0"; }
@@ -70,8 +83,13 @@ fmi2Status fmi2SetDebugLogging(fmi2Component c, int on, size_t n, const char *co
 
 fmi2Component fmi2Instantiate(const char *name, int type, const char *guid, const char *res, const callbacks *cb,
                               int visible, int logging) {
-    (void)res; (void)visible; (void)logging;
+    (void)visible; (void)logging;
     if (type != 1) return NULL;
+    if (fault("needs_resources") && res == NULL) {
+        if (cb && cb->logger) cb->logger(cb->env, name, ERROR, "logAll", "Resource location must not be NULL");
+        return NULL;
+    }
+    if (fault("once_per_process") && instances_made++) return NULL;
     if (!fault("accepts_wrong_guid") && (guid == NULL || strcmp(guid, GUID) != 0)) return NULL;
     instance *s = calloc(1, sizeof(instance));
     if (fault("global_state")) memset(&shared, 0, sizeof shared);
@@ -83,6 +101,7 @@ fmi2Component fmi2Instantiate(const char *name, int type, const char *guid, cons
 void fmi2FreeInstance(fmi2Component c) {
     instance *s = (instance *)c;
     if (s == NULL) return;
+    if (fault("crash_in_free_instance")) *(volatile int *)0 = 0; /* a real fault, not a raise a handler may swallow */
     if (fault("leak")) return; /* never freed */
     free(s);
 }
@@ -182,6 +201,12 @@ fmi2Status fmi2DoStep(fmi2Component c, double t, double h, int no_prior) {
     if (!allowed(s, 1 << 2)) return ERROR;
     if (fault("crash_in_do_step")) raise(SIGSEGV);
     if (fault("hang_in_do_step")) for (;;) pause();
+    if (fault("slow_far_step") && (t > s->time + 1e-9 || t < s->time - 1e-9)) {
+        double seconds = t > s->time ? t - s->time : s->time - t;
+        if (seconds > 60) seconds = 60;
+        struct timespec nap = {(time_t)seconds, (long)((seconds - (double)(time_t)seconds) * 1e9)};
+        nanosleep(&nap, NULL);
+    }
     if (!fault("accepts_illegal_calls") && (h <= 0 || t < s->time - 1e-9 || t > s->time + 1e-9)) return ERROR;
     if ((fault("asks_to_stop") || fault("discards")) && t >= 0.05 - 1e-9) {
         s->stopped = fault("asks_to_stop");
