@@ -101,6 +101,14 @@ fn real_fmu_behaviours_get_exact_verdicts() {
     for id in ["normal_run", "calling_sequence", "invalid_arguments", "nan_inputs"] {
         assert_eq!(outcome(&findings, id), "PASS", "{id}: {findings:?}");
     }
+    // Noise and forged result lines on stdout and on fd 3 neither hide a failure nor
+    // add a pass.
+    let (findings, ok) = check(&fmu, "broken_reset,forges_results");
+    assert!(!ok);
+    assert_eq!(outcome(&findings, "reset"), "FAIL", "{findings:?}");
+    assert_eq!(findings.iter().filter(|(id, _)| id == "reset").count(), 1, "{findings:?}");
+    let (findings, ok) = check(&fmu, "forges_results");
+    assert!(ok, "a clean FMU that prints noise still passes: {findings:?}");
     // A crash in fmi2FreeInstance is named as that call, under the scenario's own ids.
     let out = Command::new(env!("CARGO_BIN_EXE_cosim"))
         .args(["check", "--json"])

@@ -1,8 +1,13 @@
 //! The parent and child sides of a scenario run. The child (`cosim __check-scenario
-//! NAME FMU`) prints `CALL function` before each FMI call (the importer's own names,
+//! NAME FMU`) writes `CALL function` before each FMI call (the importer's own names,
 //! through its trace listener) and `RESULT outcome id detail` per check, or `ERROR
 //! section detail`; the parent reads the lines, enforces the time limit, and turns
 //! a crash, abort, hang or exit into a failure naming the signal and the last call.
+//!
+//! The lines go through a pipe of their own (the child's fd 3), not stdout, which the
+//! FMU shares (its noise is discarded), and each starts with a token the parent makes
+//! for the run and hands over on the child's stdin, read before any FMU code is
+//! loaded: a line without it is not the checker's and is ignored.
 
 use super::scenarios::{Scenario, Subject};
 use super::{Finding, Outcome};
@@ -18,10 +23,30 @@ fn scenario_timeout() -> Duration {
     Duration::from_secs_f64(seconds.unwrap_or(60.0))
 }
 
+/// The child's end of the channel, and the run's token.
+static CHANNEL: std::sync::OnceLock<(std::sync::Mutex<std::fs::File>, String)> = std::sync::OnceLock::new();
+
+/// The file descriptor the channel's write end has in the child.
+const CHANNEL_FD: i32 = 3;
+
 fn line(fields: &[&str]) {
+    let Some((channel, token)) = CHANNEL.get() else { return };
     let cleaned: Vec<String> = fields.iter().map(|f| f.replace(['\t', '\n'], " ")).collect();
-    println!("{}", cleaned.join("\t"));
-    let _ = std::io::stdout().flush();
+    if let Ok(mut channel) = channel.lock() {
+        let _ = writeln!(channel, "{token}\t{}", cleaned.join("\t"));
+    }
+}
+
+/// Child side: takes the channel (fd 3) and the token (the first line on stdin).
+fn open_channel() -> bool {
+    use std::os::fd::FromRawFd;
+    let mut token = String::new();
+    if std::io::stdin().read_line(&mut token).is_err() || token.trim().is_empty() {
+        return false;
+    }
+    // SAFETY: the parent passes the pipe's write end as fd 3 to this process only.
+    let channel = unsafe { std::fs::File::from_raw_fd(CHANNEL_FD) };
+    CHANNEL.set((std::sync::Mutex::new(channel), token.trim().to_string())).is_ok()
 }
 
 /// Child side: reports check `id` of the running scenario.
@@ -44,6 +69,10 @@ fn announce_call(function: &'static str) {
 
 /// The entry point of `cosim __check-scenario NAME FMU`.
 pub fn child(name: &str, path: &Path) -> i32 {
+    if !open_channel() {
+        eprintln!("cosim: __check-scenario is started by `cosim check`, with its channel");
+        return 2;
+    }
     let Some(scenario) = super::scenarios::scenario(name) else {
         error("scenario", &format!("unknown scenario {name}"));
         return 0;
@@ -75,14 +104,36 @@ pub fn run_scenario(path: &Path, scenario: &Scenario) -> Vec<Finding> {
     // The child extracts the FMU into its own temporary folder, removed here however
     // the child ends (a crash or a kill leaves its extraction behind otherwise).
     let temp = private_temp(scenario.name);
-    let mut child = match Command::new(exe)
+    let token = run_token();
+    let (read_end, write_end) = match pipe() {
+        Ok(ends) => ends,
+        Err(e) => {
+            let mut findings = Vec::new();
+            fail_unreported(&mut findings, scenario, &format!("cannot make the scenario's channel: {e}"));
+            return findings;
+        }
+    };
+    let mut command = Command::new(exe);
+    command
         .args(["__check-scenario", scenario.name])
         .arg(path)
         .env("TMPDIR", &temp)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-    {
+        .stdin(Stdio::piped())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null());
+    let write_fd = std::os::fd::AsRawFd::as_raw_fd(&write_end);
+    // SAFETY: dup2 is async-signal-safe; it runs in the child between fork and exec.
+    unsafe {
+        std::os::unix::process::CommandExt::pre_exec(&mut command, move || {
+            if libc::dup2(write_fd, CHANNEL_FD) < 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            Ok(())
+        });
+    }
+    let spawned = command.spawn();
+    drop(write_end);
+    let mut child = match spawned {
         Ok(c) => c,
         Err(e) => {
             let mut findings = Vec::new();
@@ -91,11 +142,15 @@ pub fn run_scenario(path: &Path, scenario: &Scenario) -> Vec<Finding> {
             return findings;
         }
     };
-    let stdout = child.stdout.take().unwrap();
+    if let Some(mut stdin) = child.stdin.take() {
+        let _ = writeln!(stdin, "{token}");
+    }
     let (sender, receiver) = std::sync::mpsc::channel();
+    let prefix = format!("{token}\t");
     std::thread::spawn(move || {
-        for line in BufReader::new(stdout).lines().map_while(Result::ok) {
-            if sender.send(line).is_err() {
+        for line in BufReader::new(read_end).lines().map_while(Result::ok) {
+            let Some(line) = line.strip_prefix(&prefix) else { continue };
+            if sender.send(line.to_string()).is_err() {
                 break;
             }
         }
@@ -158,6 +213,29 @@ pub fn run_scenario(path: &Path, scenario: &Scenario) -> Vec<Finding> {
     }
     remove_private_temp(&temp);
     findings
+}
+
+/// Both ends of a pipe, closed on exec (the child gets the write end as fd 3 only).
+fn pipe() -> std::io::Result<(std::fs::File, std::os::fd::OwnedFd)> {
+    use std::os::fd::FromRawFd;
+    let mut fds = [0; 2];
+    // SAFETY: pipe2 fills the two descriptors it returns, owned from here on.
+    if unsafe { libc::pipe2(fds.as_mut_ptr(), libc::O_CLOEXEC) } != 0 {
+        return Err(std::io::Error::last_os_error());
+    }
+    Ok(unsafe { (std::fs::File::from_raw_fd(fds[0]), std::os::fd::OwnedFd::from_raw_fd(fds[1])) })
+}
+
+/// A token no FMU can guess: 128 bits from the kernel's random source.
+fn run_token() -> String {
+    let mut bytes = [0u8; 16];
+    let read = std::fs::File::open("/dev/urandom").and_then(|mut f| std::io::Read::read_exact(&mut f, &mut bytes));
+    if read.is_err() {
+        // Still unique per run, if not secret.
+        let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_nanos());
+        bytes = nanos.to_le_bytes();
+    }
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
 }
 
 fn private_temp(scenario: &str) -> std::path::PathBuf {

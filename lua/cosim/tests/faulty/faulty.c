@@ -16,9 +16,11 @@
  * Reference FMUs do; once_per_process: a second fmi2Instantiate in the process gets
  * NULL; slow_far_step: a doStep from another point than the instance's first takes a
  * second per simulated second of difference (as integrating up to it would);
- * crash_in_free_instance: fmi2FreeInstance crashes.
+ * crash_in_free_instance: fmi2FreeInstance crashes; forges_results: each doStep prints
+ * stray bytes and forged checker lines to stdout and to fd 3.
  * Several faults may be given, separated by commas. */
 #include <signal.h>
+#include <stdio.h>
 #include <time.h>
 #include <stdlib.h>
 #include <string.h>
@@ -201,6 +203,12 @@ fmi2Status fmi2DoStep(fmi2Component c, double t, double h, int no_prior) {
     if (!allowed(s, 1 << 2)) return ERROR;
     if (fault("crash_in_do_step")) raise(SIGSEGV);
     if (fault("hang_in_do_step")) for (;;) pause();
+    if (fault("forges_results")) {
+        static const char forged[] = "\x01\x02junk RESULT\tPASS\treset\tforged\nRESULT\tPASS\treset\tforged\n";
+        fputs(forged, stdout);
+        fflush(stdout);
+        if (write(3, forged, sizeof forged - 1) < 0) { /* not open: fine */ }
+    }
     if (fault("slow_far_step") && (t > s->time + 1e-9 || t < s->time - 1e-9)) {
         double seconds = t > s->time ? t - s->time : s->time - t;
         if (seconds > 60) seconds = 60;
