@@ -127,6 +127,45 @@ fn real_fmu_behaviours_get_exact_verdicts() {
 }
 
 #[test]
+fn hostile_constructors_cannot_take_the_checker_down() {
+    // The library's constructor runs where it is loaded: only in scenario children.
+    let dir = scratch("constructors");
+    let fmu = faulty_fmu(&dir);
+    let ours = pack_built::<Plant>("rigid-flex-manipulator", &dir);
+    let junit = dir.join("report.xml");
+    for (fault, how) in [
+        ("exit_in_constructor", "exited with code 42"),
+        ("crash_in_constructor", "killed by signal 11"),
+        ("hang_in_constructor", "hung for 3 s"),
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_cosim"))
+            .args(["check", "--json", "--junit"])
+            .arg(&junit)
+            .arg(&fmu)
+            .arg(&ours)
+            .env("FAULTY_FMU", fault)
+            .env("COSIM_CHECK_TIMEOUT", "3")
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert_eq!(out.status.code(), Some(1), "{fault}: {text}");
+        let reports: Vec<&str> = text.lines().collect();
+        assert_eq!(reports.len(), 2, "{fault}: one JSON object per FMU, both checked: {text}");
+        assert!(
+            reports[0].contains("\"id\":\"exports\",\"outcome\":\"FAIL\"") && reports[0].contains(how),
+            "{fault}: {}",
+            reports[0]
+        );
+        assert!(!reports[0].contains("\"id\":\"normal_run\""), "nothing else runs without a loadable binary");
+        assert!(!reports[1].contains("FAIL"), "{fault}: the next FMU is checked as usual: {}", reports[1]);
+        let xml = std::fs::read_to_string(&junit).unwrap();
+        assert_eq!(xml.matches("<?xml").count(), 1, "one document");
+        assert_eq!(xml.matches("<testsuite ").count(), 2);
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
 fn text_output_ends_with_the_counts_and_junit_is_written() {
     let dir = scratch("formats");
     let fmu = faulty_fmu(&dir);

@@ -16,7 +16,6 @@ pub use protocol::child;
 pub use scenarios::restore_child;
 
 use fmi2_import::archive;
-use fmi2_import::binary::Binary;
 use fmi2_import::description::{ModelDescription, Validation};
 use std::path::Path;
 
@@ -84,15 +83,22 @@ const CO_SIMULATION: Check =
     Check { id: "co_simulation", section: "FMI 2.0 §4.3 (CoSimulation element)", policy: false };
 const BINARY: Check =
     Check { id: "binary", section: "FMI 2.0 §2.3 (binaries/linux64/<modelIdentifier>.so)", policy: false };
-const EXPORTS: Check =
-    Check { id: "exports", section: "FMI 2.0 §2.1, §4.2 (all common and CS functions exported)", policy: false };
 
 /// Runs every check on one FMU.
 pub fn check(path: &Path, options: &Options) -> Vec<Finding> {
     let mut findings = Vec::new();
     if static_checks(path, &mut findings) {
         for scenario in scenarios::SCENARIOS {
-            findings.extend(protocol::run_scenario(path, scenario));
+            let found = protocol::run_scenario(path, scenario);
+            // A binary that cannot be loaded leaves nothing to run: one failure, not
+            // one per scenario (missing functions still let the others report).
+            let unloadable = found.iter().any(|f| {
+                f.id == scenarios::EXPORTS.id && f.outcome == Outcome::Fail && !f.detail.starts_with("missing:")
+            });
+            findings.extend(found);
+            if unloadable {
+                break;
+            }
         }
     }
     if !options.policy {
@@ -104,8 +110,8 @@ pub fn check(path: &Path, options: &Options) -> Vec<Finding> {
     findings
 }
 
-/// The archive, the modelDescription, the binary and its exports. False when a
-/// failure leaves nothing to run (then the list ends there).
+/// The archive, the modelDescription and the binary's presence (no FMU code runs in
+/// the checker). False when a failure leaves nothing to run (then the list ends).
 fn static_checks(path: &Path, findings: &mut Vec<Finding>) -> bool {
     let extracted = match archive::extract(path) {
         Ok(e) => {
@@ -149,14 +155,5 @@ fn static_checks(path: &Path, findings: &mut Vec<Finding>) -> bool {
         return false;
     }
     findings.push(BINARY.finding(Outcome::Pass, "present"));
-    match Binary::missing_functions(&library) {
-        Ok(missing) if missing.is_empty() => findings.push(EXPORTS.finding(Outcome::Pass, "all 34 functions")),
-        Ok(missing) => findings.push(EXPORTS.finding(Outcome::Fail, format!("missing: {}", missing.join(", ")))),
-        Err(e) => {
-            // Nothing can run without the library: one failure, not one per scenario.
-            findings.push(EXPORTS.finding(Outcome::Fail, e.to_string()));
-            return false;
-        }
-    }
     true
 }

@@ -9,7 +9,7 @@
 //! for the run and hands over on the child's stdin, read before any FMU code is
 //! loaded: a line without it is not the checker's and is ignored.
 
-use super::scenarios::{Scenario, Subject};
+use super::scenarios::{Run, Scenario, Subject};
 use super::{Finding, Outcome};
 use std::io::{BufRead, BufReader, Write};
 use std::path::Path;
@@ -78,6 +78,15 @@ pub fn child(name: &str, path: &Path) -> i32 {
         return 0;
     };
     fmi2_import::trace::listen(announce_call);
+    let run = match scenario.run {
+        Run::Archive(run) => {
+            if let Err(e) = run(path) {
+                error("scenario", &e.to_string());
+            }
+            return 0;
+        }
+        Run::Subject(run) => run,
+    };
     match Subject::open(path) {
         Ok(subject) if scenario.several_instances && subject.once_per_process => {
             for check in scenario.checks {
@@ -89,7 +98,7 @@ pub fn child(name: &str, path: &Path) -> i32 {
             }
         }
         Ok(subject) => {
-            if let Err(e) = (scenario.run)(&subject) {
+            if let Err(e) = run(&subject) {
                 error("scenario", &e.to_string());
             }
         }

@@ -5,7 +5,7 @@
 
 use super::protocol::{report, verdict};
 use super::{Check, Outcome};
-use fmi2_import::binary::{CallbackFunctions, Status};
+use fmi2_import::binary::{Binary, CallbackFunctions, Status};
 use fmi2_import::description::{
     Causality, Initial, ModelDescription, ScalarVariable, Type, Validation, Value, Variability,
 };
@@ -16,11 +16,17 @@ use std::path::Path;
 use std::process::Command;
 use std::sync::Arc;
 
+/// How a scenario runs: on the archive alone, or on the loaded FMU.
+pub enum Run {
+    Archive(fn(&Path) -> Checked),
+    Subject(fn(&Subject) -> Checked),
+}
+
 /// A runtime scenario: its name (the child's argument), what it reports, and how.
 pub struct Scenario {
     pub name: &'static str,
     pub checks: &'static [Check],
-    pub run: fn(&Subject) -> Checked,
+    pub run: Run,
     /// It needs more than one instance in one process (skipped for an FMU that
     /// declares canBeInstantiatedOnlyOncePerProcess).
     pub several_instances: bool,
@@ -34,7 +40,12 @@ const fn policy(id: &'static str, section: &'static str) -> Check {
     Check { id, section, policy: true }
 }
 
+/// The exports check, first: it loads the binary (its constructors run), so it runs in
+/// a child like the rest, never in the checker.
+pub const EXPORTS: Check = check("exports", "FMI 2.0 §2.1, §4.2 (all common and CS functions exported)");
+
 pub const SCENARIOS: &[Scenario] = &[
+    Scenario { name: "exports", checks: &[EXPORTS], several_instances: false, run: Run::Archive(exports) },
     Scenario {
         name: "platform",
         checks: &[
@@ -42,7 +53,7 @@ pub const SCENARIOS: &[Scenario] = &[
             check("version", "FMI 2.0 §2.1.4 (fmi2GetVersion = \"2.0\")"),
         ],
         several_instances: false,
-        run: platform,
+        run: Run::Subject(platform),
     },
     Scenario {
         name: "normal_run",
@@ -52,25 +63,25 @@ pub const SCENARIOS: &[Scenario] = &[
             check("normal_run", "FMI 2.0 §4.2.4 (instantiate, initialize, step, terminate)"),
         ],
         several_instances: false,
-        run: normal_run,
+        run: Run::Subject(normal_run),
     },
     Scenario {
         name: "reset",
         checks: &[check("reset", "FMI 2.0 §2.1.6 (fmi2Reset returns to the instantiated state)")],
         several_instances: true,
-        run: reset,
+        run: Run::Subject(reset),
     },
     Scenario {
         name: "interleaved",
         checks: &[check("independent_instances", "FMI 2.0 §2.1.5 (instances are independent)")],
         several_instances: true,
-        run: interleaved,
+        run: Run::Subject(interleaved),
     },
     Scenario {
         name: "instantiate_free_cycles",
         checks: &[policy("no_leak", "policy: no memory growth over 1000 instantiate/free cycles")],
         several_instances: true,
-        run: cycles,
+        run: Run::Subject(cycles),
     },
     Scenario {
         name: "fmu_state",
@@ -80,13 +91,13 @@ pub const SCENARIOS: &[Scenario] = &[
             check("serialized_state_process", "FMI 2.0 §2.1.8 (serialized state in another process)"),
         ],
         several_instances: true,
-        run: fmu_state,
+        run: Run::Subject(fmu_state),
     },
     Scenario {
         name: "calling_sequence",
         checks: &[check("calling_sequence", "FMI 2.0 §4.2.4 (state machine: forbidden calls return fmi2Error)")],
         several_instances: false,
-        run: calling_sequence,
+        run: Run::Subject(calling_sequence),
     },
     Scenario {
         name: "invalid_arguments",
@@ -95,7 +106,7 @@ pub const SCENARIOS: &[Scenario] = &[
             "FMI 2.0 §2.1.7, §4.2.2 (invalid value references, step sizes, communication points)",
         )],
         several_instances: false,
-        run: invalid_arguments,
+        run: Run::Subject(invalid_arguments),
     },
     Scenario {
         name: "instantiation",
@@ -104,7 +115,7 @@ pub const SCENARIOS: &[Scenario] = &[
             check("wrong_fmu_type", "FMI 2.0 §2.1.5 (fmi2Instantiate checks fmuType)"),
         ],
         several_instances: false,
-        run: instantiation,
+        run: Run::Subject(instantiation),
     },
     Scenario {
         name: "logging",
@@ -113,19 +124,19 @@ pub const SCENARIOS: &[Scenario] = &[
             policy("unknown_log_category", "policy: an undeclared log category is rejected"),
         ],
         several_instances: false,
-        run: logging,
+        run: Run::Subject(logging),
     },
     Scenario {
         name: "nan_inputs",
         checks: &[policy("nan_inputs", "policy: NaN inputs are rejected")],
         several_instances: false,
-        run: nan_inputs,
+        run: Run::Subject(nan_inputs),
     },
     Scenario {
         name: "out_of_range",
         checks: &[policy("out_of_range", "policy: parameters below min are rejected")],
         several_instances: false,
-        run: out_of_range,
+        run: Run::Subject(out_of_range),
     },
 ];
 
@@ -240,6 +251,26 @@ impl Subject {
             fmu.description.co_simulation.as_ref().is_some_and(|cs| cs.can_be_instantiated_only_once_per_process);
         Ok(Subject { fmu, path: path.to_path_buf(), step, stop, resources, once_per_process })
     }
+}
+
+fn exports(path: &Path) -> Checked {
+    let extracted = fmi2_import::archive::extract(path)?;
+    let (md, _) = ModelDescription::read_with(&extracted.root().join("modelDescription.xml"), Validation::Lenient)?;
+    let identifier = md.co_simulation.map(|cs| cs.model_identifier).unwrap_or_default();
+    let library = extracted.root().join(format!("binaries/linux64/{identifier}.so"));
+    match Binary::missing_functions(&library) {
+        Ok(missing) if missing.is_empty() => report("exports", Outcome::Pass, "all 34 functions"),
+        Ok(missing) => report("exports", Outcome::Fail, &format!("missing: {}", missing.join(", "))),
+        // A library the binary needs that this machine lacks is the environment's
+        // problem, said as such, with the library's name from the loader.
+        Err(e) if e.message.contains("cannot open shared object file") => report(
+            "exports",
+            Outcome::Fail,
+            &format!("the binary cannot be loaded on this machine (a library it needs is missing here): {e}"),
+        ),
+        Err(e) => report("exports", Outcome::Fail, &format!("the binary cannot be loaded: {e}")),
+    }
+    Ok(())
 }
 
 fn c_str(p: *const std::os::raw::c_char) -> String {

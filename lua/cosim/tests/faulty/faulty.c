@@ -17,7 +17,9 @@
  * NULL; slow_far_step: a doStep from another point than the instance's first takes a
  * second per simulated second of difference (as integrating up to it would);
  * crash_in_free_instance: fmi2FreeInstance crashes; forges_results: each doStep prints
- * stray bytes and forged checker lines to stdout and to fd 3.
+ * stray bytes and forged checker lines to stdout and to fd 3; exit_in_constructor,
+ * crash_in_constructor, hang_in_constructor: the library's constructor does so when
+ * it is loaded.
  * Several faults may be given, separated by commas. */
 #include <signal.h>
 #include <stdio.h>
@@ -73,6 +75,12 @@ static int allowed(instance *s, int states) {
 }
 
 static int instances_made; /* for once_per_process */
+
+__attribute__((constructor)) static void on_load(void) {
+    if (fault("exit_in_constructor")) exit(42);
+    if (fault("crash_in_constructor")) *(volatile int *)0 = 0;
+    if (fault("hang_in_constructor")) for (;;) pause();
+}
 
 const char *fmi2GetTypesPlatform(void) { return "default"; }
 const char *fmi2GetVersion(void) { return "2.0"; }
