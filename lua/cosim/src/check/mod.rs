@@ -57,6 +57,7 @@ impl Check {
             outcome,
             policy: self.policy,
             detail: detail.into(),
+            seconds: None,
         }
     }
 }
@@ -68,6 +69,8 @@ pub struct Finding {
     pub outcome: Outcome,
     pub policy: bool,
     pub detail: String,
+    /// For a runtime check: how long its scenario took, s.
+    pub seconds: Option<f64>,
 }
 
 pub struct Options {

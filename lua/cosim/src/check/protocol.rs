@@ -221,6 +221,8 @@ pub fn run_scenario(path: &Path, scenario: &Scenario) -> Vec<Finding> {
         Err(e) => fail_unreported(&mut findings, scenario, &format!("cannot wait for the scenario: {e}")),
     }
     remove_private_temp(&temp);
+    let seconds = started.elapsed().as_secs_f64();
+    findings.iter_mut().for_each(|f| f.seconds = Some(seconds));
     findings
 }
 

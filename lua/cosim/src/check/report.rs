@@ -8,12 +8,13 @@ pub fn text(findings: &[Finding]) -> String {
     let mut out = String::new();
     for f in findings {
         out.push_str(&format!(
-            "{} {}{}: {} [{}]\n",
+            "{} {}{}: {} [{}]{}\n",
             f.outcome.name(),
             f.id,
             if f.policy { " (policy)" } else { "" },
             f.detail,
-            f.section
+            f.section,
+            f.seconds.map(|s| format!(" ({s:.2} s)")).unwrap_or_default()
         ));
     }
     let count = |o| findings.iter().filter(|f| f.outcome == o).count();
@@ -45,12 +46,13 @@ pub fn json(fmu: &Path, findings: &[Finding]) -> String {
         .iter()
         .map(|f| {
             format!(
-                "{{\"id\":{},\"outcome\":{},\"policy\":{},\"section\":{},\"detail\":{}}}",
+                "{{\"id\":{},\"outcome\":{},\"policy\":{},\"section\":{},\"detail\":{},\"seconds\":{}}}",
                 json_string(&f.id),
                 json_string(f.outcome.name()),
                 f.policy,
                 json_string(&f.section),
-                json_string(&f.detail)
+                json_string(&f.detail),
+                f.seconds.map_or("null".to_string(), |s| format!("{s}"))
             )
         })
         .collect();
