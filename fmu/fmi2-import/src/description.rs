@@ -158,6 +158,90 @@ impl ModelDescription {
         problems
     }
 
+    /// Consistency rules few checkers make (after VDMCheck's): alias sets (variables
+    /// sharing a type and value reference) hold at most one settable variable, one
+    /// unit, one start when constant, and no settable variable beside an independent
+    /// one; an Integer or Real start lies in [min, max]; unit and log category names are
+    /// unique; ModelStructure lists are sorted; the DefaultExperiment's step is shorter
+    /// than its span. Reported by `cosim check`, not refused: fmpy runs such FMUs.
+    pub fn consistency(&self) -> Vec<String> {
+        let mut problems = Vec::new();
+        let settable = |v: &ScalarVariable| {
+            matches!(v.causality, Causality::Parameter | Causality::Input)
+                || (v.variability != Variability::Constant
+                    && v.start.is_some()
+                    && v.causality != Causality::Independent)
+        };
+        let mut sets: HashMap<(Type, u32), Vec<&ScalarVariable>> = HashMap::new();
+        for v in &self.variables {
+            sets.entry((v.ty, v.value_reference)).or_default().push(v);
+        }
+        let mut keys: Vec<_> = sets.keys().copied().collect();
+        keys.sort_by_key(|(ty, vr)| (ty.name(), *vr));
+        for key in keys {
+            let set = &sets[&key];
+            if set.len() < 2 {
+                continue;
+            }
+            let names = set.iter().map(|v| v.name.as_str()).collect::<Vec<_>>().join(", ");
+            let line = set[0].line;
+            let mut rule = |what: &str| {
+                problems.push(format!(":{line}: alias set {{{names}}} ({} vr {}): {what}", key.0.name(), key.1))
+            };
+            if set.iter().filter(|v| settable(v)).count() > 1 {
+                rule("more than one settable variable");
+            }
+            let units: HashSet<Option<&str>> = set.iter().map(|v| v.unit.as_deref()).collect();
+            if units.len() > 1 {
+                rule("more than one unit");
+            }
+            let constant_starts: Vec<&Option<Value>> =
+                set.iter().filter(|v| v.variability == Variability::Constant).map(|v| &v.start).collect();
+            if constant_starts.windows(2).any(|w| w[0] != w[1]) {
+                rule("constants with different start values");
+            }
+            if set.iter().any(|v| v.causality == Causality::Independent) && set.iter().any(|v| settable(v)) {
+                rule("a settable variable beside the independent one");
+            }
+        }
+        for v in &self.variables {
+            let start = match &v.start {
+                Some(Value::Integer(i)) => Some(f64::from(*i)),
+                _ => None,
+            };
+            if let Some(x) = start.filter(|x| v.min.is_some_and(|m| *x < m) || v.max.is_some_and(|m| *x > m)) {
+                problems.push(format!(":{}: variable '{}': start {x} lies outside [min, max]", v.line, v.name));
+            }
+        }
+        let duplicates = |names: Vec<&str>| {
+            let mut seen = HashSet::new();
+            names.into_iter().filter(|n| !seen.insert(*n)).map(str::to_string).collect::<Vec<_>>()
+        };
+        for name in duplicates(self.units.iter().map(|(n, _)| n.as_str()).collect()) {
+            problems.push(format!("unit '{name}' is defined twice in UnitDefinitions"));
+        }
+        for name in duplicates(self.log_categories.iter().map(String::as_str).collect()) {
+            problems.push(format!("log category '{name}' is declared twice"));
+        }
+        for (list, name) in [
+            (&self.outputs, "Outputs"),
+            (&self.derivatives, "Derivatives"),
+            (&self.initial_unknowns, "InitialUnknowns"),
+        ] {
+            if let Some(w) = list.windows(2).find(|w| w[1].index <= w[0].index) {
+                problems.push(format!(":{}: ModelStructure/{name} is not sorted by index (2.2.8)", w[1].line));
+            }
+        }
+        if let Some(de) = &self.default_experiment {
+            let span = de.stop_time.unwrap_or(1.0) - de.start_time.unwrap_or(0.0);
+            if let Some(h) = de.step_size.filter(|h| *h >= span) {
+                problems
+                    .push(format!("DefaultExperiment stepSize {h} is not shorter than stopTime - startTime = {span}"));
+            }
+        }
+        problems
+    }
+
     /// Parses and checks. Error messages start with ":<line>: " so callers can prefix
     /// the file name.
     pub fn parse(text: &str) -> Result<ModelDescription> {

@@ -263,3 +263,27 @@ fn initial_unknowns_are_checked_with_derivatives_too() {
     assert_eq!(problems.len(), 1, "{problems:?}");
     assert!(problems[0].contains("must list {der(x), y} but lists {}"), "{}", problems[0]);
 }
+
+#[test]
+fn consistency_rules_beyond_the_usual_checkers_are_reported() {
+    assert!(ModelDescription::parse(MINIMAL).unwrap().consistency().is_empty(), "MINIMAL is consistent");
+    let inconsistent = MINIMAL
+        // A second settable variable on k's value reference, with another unit.
+        .replacen(
+            "  </ModelVariables>",
+            "    <ScalarVariable name=\"k2\" valueReference=\"0\" causality=\"parameter\" variability=\"fixed\"><Real start=\"2\"/></ScalarVariable>\n  </ModelVariables>",
+            1,
+        )
+        .replacen("<Category", "<Category", 1)
+        .replacen("</UnitDefinitions>", "<Unit name=\"m\"><BaseUnit m=\"1\"/></Unit></UnitDefinitions>", 1)
+        .replacen("<ModelVariables>", "<DefaultExperiment startTime=\"0\" stopTime=\"1\" stepSize=\"2\"/>\n  <ModelVariables>", 1);
+    let problems = ModelDescription::parse(&inconsistent).unwrap().consistency().join("\n");
+    for expected in [
+        "alias set {k, k2} (Real vr 0): more than one settable variable",
+        "alias set {k, k2} (Real vr 0): more than one unit",
+        "unit 'm' is defined twice",
+        "DefaultExperiment stepSize 2 is not shorter than stopTime - startTime = 1",
+    ] {
+        assert!(problems.contains(expected), "'{expected}' missing from:\n{problems}");
+    }
+}

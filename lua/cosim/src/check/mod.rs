@@ -82,6 +82,12 @@ const MODEL_DESCRIPTION: Check =
     Check { id: "model_description", section: "FMI 2.0 §2.2 (modelDescription.xml rules)", policy: false };
 const MODEL_STRUCTURE: Check =
     Check { id: "model_structure", section: "FMI 2.0 §2.2.8 (InitialUnknowns), §2.2.7 (names)", policy: false };
+const MODEL_CONSISTENCY: Check = Check {
+    id: "model_consistency",
+    section:
+        "FMI 2.0 §2.2.7, §2.2.8 (alias sets, start in range, unique names, sorted ModelStructure, DefaultExperiment)",
+    policy: false,
+};
 const CO_SIMULATION: Check =
     Check { id: "co_simulation", section: "FMI 2.0 §4.3 (CoSimulation element)", policy: false };
 const BINARY: Check =
@@ -147,6 +153,12 @@ fn static_checks(path: &Path, findings: &mut Vec<Finding>) -> bool {
         MODEL_STRUCTURE.finding(Outcome::Pass, "InitialUnknowns complete, names clean")
     } else {
         MODEL_STRUCTURE.finding(Outcome::Fail, lint.join("; "))
+    });
+    let inconsistent = md.consistency();
+    findings.push(if inconsistent.is_empty() {
+        MODEL_CONSISTENCY.finding(Outcome::Pass, "alias sets, ranges, names, ModelStructure order, DefaultExperiment")
+    } else {
+        MODEL_CONSISTENCY.finding(Outcome::Fail, inconsistent.join("; "))
     });
     let Some(cs) = md.co_simulation.clone() else {
         findings.push(CO_SIMULATION.finding(Outcome::Fail, "no CoSimulation element"));

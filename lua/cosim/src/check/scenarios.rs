@@ -60,6 +60,12 @@ pub const SCENARIOS: &[Scenario] = &[
         checks: &[
             check("start_values", "FMI 2.0 §2.2.7 (start values hold after instantiation)"),
             policy("finite_outputs", "policy: outputs are finite numbers"),
+            // The Reference FMUs with a fixed internal solver step report their solver's
+            // time, behind the communication point: policy, not the standard's letter.
+            policy(
+                "last_successful_time",
+                "policy: fmi2GetRealStatus(fmi2LastSuccessfulTime) is the end of the last doStep (FMI 2.0 §4.2.3)",
+            ),
             check("normal_run", "FMI 2.0 §4.2.4 (instantiate, initialize, step, terminate)"),
         ],
         several_instances: false,
@@ -346,6 +352,15 @@ fn normal_run(s: &Subject) -> Checked {
     let rows = s.trajectory(&mut inst, 0, 20)?;
     let finite = rows.iter().flatten().all(|x| x.is_finite());
     verdict("finite_outputs", finite, &format!("{} steps of {} s", rows.len(), s.step));
+    let end = 20.0 * s.step;
+    match inst.last_successful_time() {
+        Ok(t) => verdict(
+            "last_successful_time",
+            (t - end).abs() <= 1e-9 * end.max(1.0),
+            &format!("fmi2LastSuccessfulTime {t} after 20 steps to {end}"),
+        ),
+        Err(e) => report("last_successful_time", Outcome::Skip, &format!("not answered: {e}")),
+    }
     inst.terminate()?;
     report("normal_run", Outcome::Pass, "completed");
     Ok(())
