@@ -127,6 +127,51 @@ fn real_fmu_behaviours_get_exact_verdicts() {
 }
 
 #[test]
+fn static_problems_are_all_listed_and_later_checks_run_where_they_can() {
+    let dir = scratch("static");
+    // Two harmless description problems: both listed with their lines, and the FMU
+    // still runs every scenario.
+    let two_problems = common::FAULTY_XML
+        .replace(
+            "name=\"y\" valueReference=\"0\" causality=\"output\"><Real/>",
+            "name=\"y\" valueReference=\"0\" causality=\"output\" initial=\"calculated\"><Real start=\"0\"/>",
+        )
+        .replace("causality=\"input\"><Real start=\"0\"/>", "causality=\"input\"><Real start=\"0\" unit=\"bar\"/>");
+    let fmu = common::faulty_fmu_described(&dir, "Two", &two_problems);
+    let (findings, _) = check(&fmu, "none");
+    let text = check_text(&fmu);
+    assert_eq!(outcome(&findings, "model_description"), "FAIL");
+    assert!(text.contains(":7:") && text.contains("initial=\"calculated\"") && text.contains("unit 'bar'"), "{text}");
+    assert_eq!(outcome(&findings, "normal_run"), "PASS", "{findings:?}");
+    // A binary missing six functions: the exports check names them.
+    let fmu = common::faulty_fmu_built(&dir, "Missing", common::FAULTY_XML, &["-DWITHOUT_STATE_FUNCTIONS"]);
+    let (findings, ok) = check(&fmu, "none");
+    assert!(!ok);
+    assert_eq!(outcome(&findings, "exports"), "FAIL");
+    assert!(check_text(&fmu).contains("missing: fmi2GetFMUstate, fmi2SetFMUstate, fmi2FreeFMUstate"));
+    // An output that leaves its declared range: a policy finding.
+    let bounded = common::FAULTY_XML.replace("causality=\"output\"><Real/>", "causality=\"output\"><Real max=\"-1\"/>");
+    let fmu = common::faulty_fmu_described(&dir, "Bounded", &bounded);
+    let (findings, _) = check(&fmu, "none");
+    assert_eq!(outcome(&findings, "outputs_in_range"), "FAIL", "{findings:?}");
+    assert!(check_text(&fmu).contains("y = 0 outside [-inf, -1]"));
+    // A modelIdentifier that is a path: refused, and no library is loaded at all.
+    let escaping = common::FAULTY_XML.replace("modelIdentifier=\"Faulty\"", "modelIdentifier=\"../../tmp/evil\"");
+    let fmu = common::faulty_fmu_described(&dir, "Escaping", &escaping);
+    let (findings, ok) = check(&fmu, "none");
+    assert!(!ok);
+    assert_eq!(outcome(&findings, "model_description"), "FAIL");
+    assert!(check_text(&fmu).contains("is not a C identifier"));
+    assert!(findings.iter().all(|(id, _)| id != "binary" && id != "exports"), "{findings:?}");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+fn check_text(fmu: &Path) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_cosim")).arg("check").arg(fmu).output().unwrap();
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+#[test]
 fn hostile_constructors_cannot_take_the_checker_down() {
     // The library's constructor runs where it is loaded: only in scenario children.
     let dir = scratch("constructors");

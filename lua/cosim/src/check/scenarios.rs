@@ -60,6 +60,7 @@ pub const SCENARIOS: &[Scenario] = &[
         checks: &[
             check("start_values", "FMI 2.0 §2.2.7 (start values hold after instantiation)"),
             policy("finite_outputs", "policy: outputs are finite numbers"),
+            policy("outputs_in_range", "policy: outputs stay within their declared min and max"),
             // The Reference FMUs with a fixed internal solver step report their solver's
             // time, behind the communication point: policy, not the standard's letter.
             policy(
@@ -352,6 +353,34 @@ fn normal_run(s: &Subject) -> Checked {
     let rows = s.trajectory(&mut inst, 0, 20)?;
     let finite = rows.iter().flatten().all(|x| x.is_finite());
     verdict("finite_outputs", finite, &format!("{} steps of {} s", rows.len(), s.step));
+    // real_outputs' order is the rows' order.
+    let outputs: Vec<&ScalarVariable> =
+        s.md().variables.iter().filter(|v| v.causality == Causality::Output && v.ty == Type::Real).collect();
+    let outside: Vec<String> = outputs
+        .iter()
+        .enumerate()
+        .filter_map(|(k, v)| {
+            let bad =
+                rows.iter().map(|r| r[k]).find(|x| v.min.is_some_and(|m| *x < m) || v.max.is_some_and(|m| *x > m));
+            bad.map(|x| {
+                format!(
+                    "{} = {x} outside [{}, {}]",
+                    v.name,
+                    v.min.unwrap_or(f64::NEG_INFINITY),
+                    v.max.unwrap_or(f64::INFINITY)
+                )
+            })
+        })
+        .collect();
+    verdict(
+        "outputs_in_range",
+        outside.is_empty(),
+        &if outside.is_empty() {
+            "every output within its declared min and max".to_string()
+        } else {
+            outside.join("; ")
+        },
+    );
     let end = 20.0 * s.step;
     match inst.last_successful_time() {
         Ok(t) => verdict(

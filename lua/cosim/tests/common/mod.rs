@@ -35,10 +35,21 @@ pub fn faulty_fmu(dir: &Path) -> PathBuf {
 
 /// The faulty C FMU packed with another modelDescription (same variables), as `name`.fmu.
 pub fn faulty_fmu_described(dir: &Path, name: &str, xml: &str) -> PathBuf {
+    faulty_fmu_built(dir, name, xml, &[])
+}
+
+/// The faulty C FMU compiled with extra C flags (`-DWITHOUT_STATE_FUNCTIONS`).
+pub fn faulty_fmu_built(dir: &Path, name: &str, xml: &str, flags: &[&str]) -> PathBuf {
     let source = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/faulty/faulty.c");
-    let library = dir.join("Faulty.so");
-    let status =
-        Command::new("cc").args(["-shared", "-fPIC", "-O1", "-o"]).arg(&library).arg(&source).status().unwrap();
+    let library = dir.join(format!("{name}.so"));
+    let status = Command::new("cc")
+        .args(["-shared", "-fPIC", "-O1"])
+        .args(flags)
+        .arg("-o")
+        .arg(&library)
+        .arg(&source)
+        .status()
+        .unwrap();
     assert!(status.success(), "cc failed");
     let path = dir.join(format!("{name}.fmu"));
     let binary = std::fs::read(&library).unwrap();

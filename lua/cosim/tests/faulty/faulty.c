@@ -189,12 +189,14 @@ fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
 fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, const int v[]) { (void)c; (void)vr; (void)n; (void)v; return ERROR; }
 fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, const int v[]) { (void)c; (void)vr; (void)n; (void)v; return ERROR; }
 fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, const char *const v[]) { (void)c; (void)vr; (void)n; (void)v; return ERROR; }
+#ifndef WITHOUT_STATE_FUNCTIONS /* compiled without them: a binary missing 6 of the 34 */
 fmi2Status fmi2GetFMUstate(fmi2Component c, void **s) { (void)c; (void)s; return ERROR; }
 fmi2Status fmi2SetFMUstate(fmi2Component c, void *s) { (void)c; (void)s; return ERROR; }
 fmi2Status fmi2FreeFMUstate(fmi2Component c, void **s) { (void)c; (void)s; return ERROR; }
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, void *s, size_t *n) { (void)c; (void)s; (void)n; return ERROR; }
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, void *s, char b[], size_t n) { (void)c; (void)s; (void)b; (void)n; return ERROR; }
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const char b[], size_t n, void **s) { (void)c; (void)b; (void)n; (void)s; return ERROR; }
+#endif
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference a[], size_t na, const fmi2ValueReference b[],
                                         size_t nb, const double dv[], double du[]) {
     (void)c; (void)a; (void)na; (void)b; (void)nb; (void)dv; (void)du; return ERROR;
