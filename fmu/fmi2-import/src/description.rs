@@ -85,6 +85,8 @@ pub struct ModelDescription {
     /// Unit name → base-unit exponents as written (kg, m, s, A, K, mol, cd, rad).
     pub units: Vec<(String, Vec<(String, i32)>)>,
     pub type_definitions: Vec<String>,
+    /// The min and max a Real or Integer SimpleType declares, by type name.
+    pub type_ranges: HashMap<String, (Option<f64>, Option<f64>)>,
     pub log_categories: Vec<String>,
     pub default_experiment: Option<DefaultExperiment>,
     pub variables: Vec<ScalarVariable>,
@@ -211,6 +213,21 @@ impl ModelDescription {
             };
             if let Some(x) = start.filter(|x| v.min.is_some_and(|m| *x < m) || v.max.is_some_and(|m| *x > m)) {
                 problems.push(format!(":{}: variable '{}': start {x} lies outside [min, max]", v.line, v.name));
+            }
+        }
+        for v in &self.variables {
+            let Some((min, max)) = v.declared_type.as_ref().and_then(|t| self.type_ranges.get(t)) else { continue };
+            let below = matches!((v.min, min), (Some(m), Some(t)) if m < *t);
+            let above = matches!((v.max, max), (Some(m), Some(t)) if m > *t);
+            if below || above {
+                problems.push(format!(
+                    ":{}: variable '{}': its range leaves its declaredType '{}''s [{}, {}]",
+                    v.line,
+                    v.name,
+                    v.declared_type.as_deref().unwrap_or(""),
+                    min.unwrap_or(f64::NEG_INFINITY),
+                    max.unwrap_or(f64::INFINITY)
+                ));
             }
         }
         let duplicates = |names: Vec<&str>| {
@@ -489,6 +506,11 @@ fn parse(text: &str) -> Result<ModelDescription> {
                 }
             }
             ("TypeDefinitions", "SimpleType") => md.type_definitions.push(a.required("name")?.to_string()),
+            ("SimpleType", "Real" | "Integer") => {
+                if let Some(name) = md.type_definitions.last() {
+                    md.type_ranges.insert(name.clone(), (a.real("min")?, a.real("max")?));
+                }
+            }
             ("LogCategories", "Category") => md.log_categories.push(a.required("name")?.to_string()),
             ("fmiModelDescription", "DefaultExperiment") => {
                 md.default_experiment = Some(DefaultExperiment {

@@ -275,7 +275,13 @@ fn consistency_rules_beyond_the_usual_checkers_are_reported() {
             1,
         )
         .replacen("<Category", "<Category", 1)
-        .replacen("</UnitDefinitions>", "<Unit name=\"m\"><BaseUnit m=\"1\"/></Unit></UnitDefinitions>", 1)
+        .replacen(
+            "</UnitDefinitions>",
+            "<Unit name=\"m\"><BaseUnit m=\"1\"/></Unit></UnitDefinitions>\n  \
+             <TypeDefinitions><SimpleType name=\"Positive\"><Real min=\"0\"/></SimpleType></TypeDefinitions>",
+            1,
+        )
+        .replacen("<Real start=\"1.5\" unit=\"m\" min=\"0\"/>", "<Real start=\"1.5\" unit=\"m\" min=\"-1\" declaredType=\"Positive\"/>", 1)
         .replacen("<ModelVariables>", "<DefaultExperiment startTime=\"0\" stopTime=\"1\" stepSize=\"2\"/>\n  <ModelVariables>", 1);
     let problems = ModelDescription::parse(&inconsistent).unwrap().consistency().join("\n");
     for expected in [
@@ -283,6 +289,7 @@ fn consistency_rules_beyond_the_usual_checkers_are_reported() {
         "alias set {k, k2} (Real vr 0): more than one unit",
         "unit 'm' is defined twice",
         "DefaultExperiment stepSize 2 is not shorter than stopTime - startTime = 1",
+        "variable 'k': its range leaves its declaredType 'Positive''s [0, inf]",
     ] {
         assert!(problems.contains(expected), "'{expected}' missing from:\n{problems}");
     }
