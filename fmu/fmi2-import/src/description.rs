@@ -164,8 +164,8 @@ impl ModelDescription {
     /// sharing a type and value reference) hold at most one settable variable, one
     /// unit, one start when constant, and no settable variable beside an independent
     /// one; an Integer or Real start lies in [min, max]; unit and log category names are
-    /// unique; ModelStructure lists are sorted; the DefaultExperiment's step is shorter
-    /// than its span. Reported by `cosim check`, not refused: fmpy runs such FMUs.
+    /// unique; ModelStructure lists are sorted; no Model Exchange attribute is set in a
+    /// Co-Simulation-only FMU; the DefaultExperiment's step is shorter than its span. Reported by `cosim check`, not refused: fmpy runs such FMUs.
     pub fn consistency(&self) -> Vec<String> {
         let mut problems = Vec::new();
         let settable = |v: &ScalarVariable| {
@@ -248,6 +248,14 @@ impl ModelDescription {
             if let Some(w) = list.windows(2).find(|w| w[1].index <= w[0].index) {
                 problems.push(format!(":{}: ModelStructure/{name} is not sorted by index (2.2.8)", w[1].line));
             }
+        }
+        // An attribute only Model Exchange reads, set in an FMU that offers no Model
+        // Exchange (0, the neutral value, is let pass).
+        if self.model_exchange_identifier.is_none() && self.number_of_event_indicators.is_some_and(|n| n > 0) {
+            problems.push(format!(
+                "numberOfEventIndicators = {} in a Co-Simulation-only FMU (a Model Exchange attribute)",
+                self.number_of_event_indicators.unwrap_or(0)
+            ));
         }
         if let Some(de) = &self.default_experiment {
             let span = de.stop_time.unwrap_or(1.0) - de.start_time.unwrap_or(0.0);

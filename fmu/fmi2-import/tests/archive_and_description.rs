@@ -282,7 +282,8 @@ fn consistency_rules_beyond_the_usual_checkers_are_reported() {
             1,
         )
         .replacen("<Real start=\"1.5\" unit=\"m\" min=\"0\"/>", "<Real start=\"1.5\" unit=\"m\" min=\"-1\" declaredType=\"Positive\"/>", 1)
-        .replacen("<ModelVariables>", "<DefaultExperiment startTime=\"0\" stopTime=\"1\" stepSize=\"2\"/>\n  <ModelVariables>", 1);
+        .replacen("<ModelVariables>", "<DefaultExperiment startTime=\"0\" stopTime=\"1\" stepSize=\"2\"/>\n  <ModelVariables>", 1)
+        .replacen("guid=\"{1}\"", "guid=\"{1}\" numberOfEventIndicators=\"2\"", 1);
     let problems = ModelDescription::parse(&inconsistent).unwrap().consistency().join("\n");
     for expected in [
         "alias set {k, k2} (Real vr 0): more than one settable variable",
@@ -290,6 +291,7 @@ fn consistency_rules_beyond_the_usual_checkers_are_reported() {
         "unit 'm' is defined twice",
         "DefaultExperiment stepSize 2 is not shorter than stopTime - startTime = 1",
         "variable 'k': its range leaves its declaredType 'Positive''s [0, inf]",
+        "numberOfEventIndicators = 2 in a Co-Simulation-only FMU",
     ] {
         assert!(problems.contains(expected), "'{expected}' missing from:\n{problems}");
     }
