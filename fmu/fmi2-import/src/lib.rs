@@ -102,6 +102,14 @@ impl std::error::Error for Error {}
 
 pub type Result<T> = std::result::Result<T, Error>;
 
+/// Every FMU file this process opened, with its GUID, in the order first opened (for
+/// records of what a run used).
+pub fn opened_fmus() -> Vec<(std::path::PathBuf, String)> {
+    OPENED.lock().map(|o| o.clone()).unwrap_or_default()
+}
+
+static OPENED: std::sync::Mutex<Vec<(std::path::PathBuf, String)>> = std::sync::Mutex::new(Vec::new());
+
 /// An FMU ready to instantiate: extracted, described, its binary loaded.
 pub struct Fmu {
     // Fields drop in order: the library is closed before its folder is removed.
@@ -139,6 +147,12 @@ impl Fmu {
             )));
         }
         let binary = std::sync::Arc::new(binary::Binary::load(&library)?);
+        if let Ok(mut opened) = OPENED.lock() {
+            let file = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
+            if !opened.iter().any(|(p, _)| *p == file) {
+                opened.push((file, description.guid.clone()));
+            }
+        }
         Ok((Fmu { binary, description, archive }, warnings))
     }
 

@@ -5,12 +5,15 @@ use cosim::check::{self, report, Options, Outcome};
 use cosim::engine::simulate::{self, Setting, Simulation};
 use cosim::engine::unit::Tolerance;
 use cosim::script::{run_file, Output};
+use cosim::task::{self, Task};
 use fmi2_import::description::Validation;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 const EXIT_CODES: &str = "Exit codes: 0 the script ran to its end; 1 it failed (its error is printed with \
 file and line); 2 the command line is wrong.";
+const RUN_EXIT_CODES: &str = "Exit codes: 0 the task is done (now or before: nothing was rerun); 1 it failed (its \
+error and stderr are in meta.json); 2 the command line is wrong.";
 const CHECK_EXIT_CODES: &str =
     "Exit codes: 0 every check passed or was skipped; 1 a check failed; 2 the command line is wrong.";
 
@@ -19,7 +22,7 @@ const CHECK_EXIT_CODES: &str =
 #[command(
     name = "cosim",
     version,
-    override_usage = "cosim [--output DIR] SCRIPT.lua [ARGS]...\n       cosim simulate [OPTIONS] FMU\n       cosim check [--json] [--junit FILE] [--no-policy] FMU...",
+    override_usage = "cosim [--output DIR] SCRIPT.lua [ARGS]...\n       cosim run SCRIPT.lua [--params JSON] [--param NAME=VALUE]... --output DIR [ARGS]...\n       cosim simulate [OPTIONS] FMU\n       cosim check [--json] [--junit FILE] [--no-policy] FMU...",
     after_help = EXIT_CODES,
     args_conflicts_with_subcommands = true,
     subcommand_negates_reqs = true
@@ -33,6 +36,10 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Verb {
+    /// Run a script as a task: with params (cosim.params), its results in
+    /// DIR/<content hash> with meta.json and _SUCCESS; a done task is not rerun
+    #[command(after_help = RUN_EXIT_CODES)]
+    Run(RunArgs),
     /// Simulate one FMU from start to stop and write its outputs as CSV, with fmpy
     /// simulate's defaults (DefaultExperiment start, stop and step; every output)
     #[command(after_help = EXIT_CODES)]
@@ -58,6 +65,25 @@ struct ScriptArgs {
     /// The Lua script to run
     #[arg(value_name = "SCRIPT.lua", required = true)]
     script: Option<PathBuf>,
+    /// The script's arguments, in `arg` and `cosim.args`
+    #[arg(trailing_var_arg = true, allow_hyphen_values = true, value_name = "ARGS")]
+    args: Vec<String>,
+}
+
+#[derive(Args)]
+struct RunArgs {
+    /// The Lua script of the task
+    #[arg(value_name = "SCRIPT.lua")]
+    script: PathBuf,
+    /// The params as a JSON object of numbers, strings and booleans
+    #[arg(long, value_name = "JSON")]
+    params: Option<String>,
+    /// One param (repeatable; the value is read as JSON, or else as a string)
+    #[arg(long = "param", value_name = "NAME=VALUE")]
+    param: Vec<String>,
+    /// The folder that holds every task's results folder
+    #[arg(long, value_name = "DIR")]
+    output: PathBuf,
     /// The script's arguments, in `arg` and `cosim.args`
     #[arg(trailing_var_arg = true, allow_hyphen_values = true, value_name = "ARGS")]
     args: Vec<String>,
@@ -131,6 +157,7 @@ fn main() -> ExitCode {
     fmi2_import::archive::remove_folders_on_stop_signals();
     let cli = Cli::parse();
     match cli.verb {
+        Some(Verb::Run(args)) => run_task(args),
         Some(Verb::Simulate(args)) => simulate(args),
         Some(Verb::Check(args)) => check_fmus(&args),
         Some(Verb::CheckScenario { scenario, fmu }) => ExitCode::from(check::child(&scenario, &fmu) as u8),
@@ -152,12 +179,52 @@ fn run_script(args: ScriptArgs) -> ExitCode {
     }
 }
 
+fn run_task(args: RunArgs) -> ExitCode {
+    let mut params = match args.params.as_deref().map(serde_json::from_str::<serde_json::Value>) {
+        None => serde_json::Map::new(),
+        Some(Ok(serde_json::Value::Object(map))) => map,
+        Some(Ok(_)) => return usage("--params takes a JSON object, e.g. '{\"gamma\": 10}'"),
+        Some(Err(e)) => return usage(&format!("--params is not JSON: {e}")),
+    };
+    for text in &args.param {
+        let Some((name, value)) = text.split_once('=') else {
+            return usage(&format!("--param takes NAME=VALUE, not '{text}'"));
+        };
+        let value = serde_json::from_str(value).unwrap_or_else(|_| serde_json::Value::String(value.to_string()));
+        params.insert(name.to_string(), value);
+    }
+    let task = Task { script: args.script, params, output: args.output, args: args.args };
+    match task::run(&task) {
+        Ok(task::Outcome::Done(dir)) => {
+            println!("done: {}", dir.display());
+            ExitCode::SUCCESS
+        }
+        Ok(task::Outcome::AlreadyDone(dir)) => {
+            println!("done before, not rerun: {}", dir.display());
+            ExitCode::SUCCESS
+        }
+        Ok(task::Outcome::Failed(error, dir)) => {
+            eprintln!("cosim: {error}");
+            eprintln!("cosim: the task failed; its record: {}", dir.join("meta.json").display());
+            ExitCode::FAILURE
+        }
+        Err(e) => {
+            eprintln!("cosim: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn usage(message: &str) -> ExitCode {
+    eprintln!("cosim: {message}");
+    ExitCode::from(2)
+}
+
 fn simulate(args: SimulateArgs) -> ExitCode {
     let mut settings = Vec::new();
     for text in &args.settings {
         let Some((name, value)) = text.split_once('=') else {
-            eprintln!("cosim: --set takes NAME=VALUE, not '{text}'");
-            return ExitCode::from(2);
+            return usage(&format!("--set takes NAME=VALUE, not '{text}'"));
         };
         settings.push((name.to_string(), Setting::Text(value.to_string())));
     }

@@ -28,6 +28,8 @@ pub struct Context {
     pub script: Option<PathBuf>,
     /// A worker of `cosim.parallel`: no progress bar (the main script has the terminal).
     pub worker: bool,
+    /// A task's params (`cosim run --params`), as `cosim.params`.
+    pub params: serde_json::Map<String, serde_json::Value>,
 }
 
 /// An engine or importer error as a Lua error, naming the script's file:line that
@@ -61,11 +63,30 @@ pub fn register(lua: &Lua, context: &Context) -> mlua::Result<()> {
     figures::register(lua, &cosim, &context.output)?;
     signals::register(lua, &cosim)?;
     cosim.set("csv", files::csv_function(lua)?)?;
+    cosim.set("params", params_table(lua, &context.params)?)?;
     cosim.set("output", context.output.dir.display().to_string())?;
     cosim.set("args", lua.create_sequence_from(context.args.iter().cloned())?)?;
     lua.globals().set("cosim", cosim)?;
     lua.globals().set("arg", lua.create_sequence_from(context.args.iter().cloned())?)?;
     Ok(())
+}
+
+/// A task's params as a Lua table of numbers (integers kept), strings and booleans.
+fn params_table(lua: &Lua, params: &serde_json::Map<String, serde_json::Value>) -> mlua::Result<Table> {
+    use serde_json::Value as Json;
+    let table = lua.create_table()?;
+    for (name, value) in params {
+        match value {
+            Json::Bool(b) => table.set(name.as_str(), *b)?,
+            Json::Number(n) if n.is_i64() => table.set(name.as_str(), n.as_i64())?,
+            Json::Number(n) => table.set(name.as_str(), n.as_f64())?,
+            Json::String(text) => table.set(name.as_str(), text.as_str())?,
+            other => {
+                return Err(runtime(format!("param '{name}' is {other}: params are numbers, strings or booleans")))
+            }
+        }
+    }
+    Ok(table)
 }
 
 /// `require` finds modules beside the script and in its lib/ folder.
@@ -79,10 +100,23 @@ fn module_path(lua: &Lua, script: &Path) -> mlua::Result<()> {
 
 /// Runs a script file; errors carry the file and line.
 pub fn run_file(script: &Path, output: Output, args: &[String]) -> Result<(), String> {
+    let context = Context {
+        output,
+        args: args.to_vec(),
+        script: Some(script.to_path_buf()),
+        worker: false,
+        params: Default::default(),
+    };
+    run_with(&context)
+}
+
+/// Runs the context's script.
+pub fn run_with(context: &Context) -> Result<(), String> {
+    let script = context.script.as_ref().ok_or("no script to run")?;
     let code = std::fs::read_to_string(script).map_err(|e| format!("{}: {e}", script.display()))?;
-    std::fs::create_dir_all(&output.dir).map_err(|e| format!("{}: {e}", output.dir.display()))?;
+    let dir = &context.output.dir;
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let lua = Lua::new();
-    let context = Context { output, args: args.to_vec(), script: Some(script.to_path_buf()), worker: false };
-    register(&lua, &context).map_err(|e| e.to_string())?;
+    register(&lua, context).map_err(|e| e.to_string())?;
     lua.load(&code).set_name(format!("@{}", script.display())).exec().map_err(|e| e.to_string())
 }
