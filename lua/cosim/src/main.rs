@@ -79,8 +79,8 @@ struct RunArgs {
     #[arg(long, value_name = "JSON")]
     params: Option<String>,
     /// One param (repeatable; the value is read as JSON, or else as a string)
-    #[arg(long = "param", value_name = "NAME=VALUE")]
-    param: Vec<String>,
+    #[arg(long = "param", value_name = "NAME=VALUE", value_parser = name_value)]
+    param: Vec<(String, String)>,
     /// The folder that holds every task's results folder
     #[arg(long, value_name = "DIR")]
     output: PathBuf,
@@ -116,8 +116,8 @@ struct SimulateArgs {
     #[arg(long, value_name = "CSV")]
     output: Option<PathBuf>,
     /// A parameter or start value, read in the variable's type (repeatable)
-    #[arg(long = "set", value_name = "NAME=VALUE")]
-    settings: Vec<String>,
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = name_value)]
+    settings: Vec<(String, String)>,
     /// A variable to record instead of every output (repeatable)
     #[arg(long = "record", value_name = "NAME")]
     record: Vec<String>,
@@ -186,12 +186,9 @@ fn run_task(args: RunArgs) -> ExitCode {
         Some(Ok(_)) => return usage("--params takes a JSON object, e.g. '{\"gamma\": 10}'"),
         Some(Err(e)) => return usage(&format!("--params is not JSON: {e}")),
     };
-    for text in &args.param {
-        let Some((name, value)) = text.split_once('=') else {
-            return usage(&format!("--param takes NAME=VALUE, not '{text}'"));
-        };
-        let value = serde_json::from_str(value).unwrap_or_else(|_| serde_json::Value::String(value.to_string()));
-        params.insert(name.to_string(), value);
+    for (name, value) in args.param {
+        let value = serde_json::from_str(&value).unwrap_or(serde_json::Value::String(value));
+        params.insert(name, value);
     }
     let task = Task { script: args.script, params, output: args.output, args: args.args };
     match task::run(&task) {
@@ -215,19 +212,18 @@ fn run_task(args: RunArgs) -> ExitCode {
     }
 }
 
+/// `NAME=VALUE` from the command line.
+fn name_value(text: &str) -> Result<(String, String), String> {
+    text.split_once('=').map(|(n, v)| (n.to_string(), v.to_string())).ok_or_else(|| "give NAME=VALUE".to_string())
+}
+
 fn usage(message: &str) -> ExitCode {
     eprintln!("cosim: {message}");
     ExitCode::from(2)
 }
 
 fn simulate(args: SimulateArgs) -> ExitCode {
-    let mut settings = Vec::new();
-    for text in &args.settings {
-        let Some((name, value)) = text.split_once('=') else {
-            return usage(&format!("--set takes NAME=VALUE, not '{text}'"));
-        };
-        settings.push((name.to_string(), Setting::Text(value.to_string())));
-    }
+    let settings = args.settings.into_iter().map(|(name, value)| (name, Setting::Text(value))).collect();
     let tolerance = match (args.tolerance, args.no_tolerance) {
         (Some(x), _) => Tolerance::Given(x),
         (None, true) => Tolerance::Off,

@@ -112,7 +112,7 @@ pub fn run_scenario(path: &Path, scenario: &Scenario) -> Vec<Finding> {
     let exe = std::env::current_exe().expect("own executable");
     // The child extracts the FMU into its own temporary folder, removed here however
     // the child ends (a crash or a kill leaves its extraction behind otherwise).
-    let temp = private_temp(scenario.name);
+    let temp = PrivateTemp::new(scenario.name);
     let token = run_token();
     let (read_end, write_end) = match pipe() {
         Ok(ends) => ends,
@@ -126,7 +126,7 @@ pub fn run_scenario(path: &Path, scenario: &Scenario) -> Vec<Finding> {
     command
         .args(["__check-scenario", scenario.name])
         .arg(path)
-        .env("TMPDIR", &temp)
+        .env("TMPDIR", &temp.0)
         .stdin(Stdio::piped())
         .stdout(Stdio::null())
         .stderr(Stdio::null());
@@ -147,7 +147,6 @@ pub fn run_scenario(path: &Path, scenario: &Scenario) -> Vec<Finding> {
         Err(e) => {
             let mut findings = Vec::new();
             fail_unreported(&mut findings, scenario, &format!("cannot start the scenario process: {e}"));
-            remove_private_temp(&temp);
             return findings;
         }
     };
@@ -195,7 +194,6 @@ pub fn run_scenario(path: &Path, scenario: &Scenario) -> Vec<Finding> {
                     let _ = child.wait();
                     let detail = format!("hung for {} s; last FMI call: {last_call}", timeout.as_secs_f64());
                     fail_unreported(&mut findings, scenario, &detail);
-                    remove_private_temp(&temp);
                     return findings;
                 }
             }
@@ -220,7 +218,6 @@ pub fn run_scenario(path: &Path, scenario: &Scenario) -> Vec<Finding> {
         }
         Err(e) => fail_unreported(&mut findings, scenario, &format!("cannot wait for the scenario: {e}")),
     }
-    remove_private_temp(&temp);
     let seconds = started.elapsed().as_secs_f64();
     findings.iter_mut().for_each(|f| f.seconds = Some(seconds));
     findings
@@ -249,16 +246,23 @@ fn run_token() -> String {
     bytes.iter().map(|b| format!("{b:02x}")).collect()
 }
 
-fn private_temp(scenario: &str) -> std::path::PathBuf {
-    static COUNT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-    let n = COUNT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let temp = std::env::temp_dir().join(format!("cosim-check-{}-{n}-{scenario}", std::process::id()));
-    let _ = std::fs::create_dir_all(&temp);
-    temp
+/// A child's own temporary folder, removed when this goes, however the run ended.
+struct PrivateTemp(std::path::PathBuf);
+
+impl PrivateTemp {
+    fn new(scenario: &str) -> PrivateTemp {
+        static COUNT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let n = COUNT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let temp = std::env::temp_dir().join(format!("cosim-check-{}-{n}-{scenario}", std::process::id()));
+        let _ = std::fs::create_dir_all(&temp);
+        PrivateTemp(temp)
+    }
 }
 
-fn remove_private_temp(temp: &Path) {
-    let _ = std::fs::remove_dir_all(temp);
+impl Drop for PrivateTemp {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
 }
 
 fn signal_name(sig: i32) -> &'static str {

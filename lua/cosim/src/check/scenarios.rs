@@ -184,17 +184,13 @@ impl Subject {
         Ok(inst)
     }
 
-    fn real_outputs(&self) -> Vec<u32> {
-        self.md()
-            .variables
-            .iter()
-            .filter(|v| v.causality == Causality::Output && v.ty == Type::Real)
-            .map(|v| v.value_reference)
-            .collect()
+    /// The Real variables of one causality, in the description's order.
+    fn reals(&self, causality: Causality) -> Vec<&ScalarVariable> {
+        self.md().variables.iter().filter(|v| v.causality == causality && v.ty == Type::Real).collect()
     }
 
     fn real_inputs(&self) -> Vec<&ScalarVariable> {
-        self.md().variables.iter().filter(|v| v.causality == Causality::Input && v.ty == Type::Real).collect()
+        self.reals(Causality::Input)
     }
 
     /// Sets the Real inputs for step `i` to a small signal around their start values
@@ -226,7 +222,7 @@ impl Subject {
     /// Step `i`, then the Real outputs.
     fn step_and_read(&self, inst: &mut Instance, i: usize) -> fmi2_import::Result<Vec<f64>> {
         inst.do_step(i as f64 * self.step, self.step)?;
-        let outputs = self.real_outputs();
+        let outputs: Vec<u32> = self.reals(Causality::Output).iter().map(|v| v.value_reference).collect();
         let mut row = vec![0.0; outputs.len()];
         if !outputs.is_empty() {
             inst.get_real(&outputs, &mut row)?;
@@ -353,9 +349,8 @@ fn normal_run(s: &Subject) -> Checked {
     let rows = s.trajectory(&mut inst, 0, 20)?;
     let finite = rows.iter().flatten().all(|x| x.is_finite());
     verdict("finite_outputs", finite, &format!("{} steps of {} s", rows.len(), s.step));
-    // real_outputs' order is the rows' order.
-    let outputs: Vec<&ScalarVariable> =
-        s.md().variables.iter().filter(|v| v.causality == Causality::Output && v.ty == Type::Real).collect();
+    // The rows hold these outputs, in this order.
+    let outputs = s.reals(Causality::Output);
     let outside: Vec<String> = outputs
         .iter()
         .enumerate()

@@ -8,7 +8,7 @@ use super::algorithm::{evaluation_order, Next, Plan, Point};
 use super::manipulator::{Changes, Manipulator};
 use super::observer::{Observer, Recorder};
 use super::trial::Trial;
-use super::unit::{self, StateHandle, StepEnd, VarRef};
+use super::unit::{self, StateHandle, StepEnd, Unit, VarRef};
 use super::System;
 use fmi2_import::{Error, Result};
 use std::sync::Arc;
@@ -47,13 +47,24 @@ impl System {
     }
 
     fn observers(&mut self) -> impl Iterator<Item = &mut (dyn Observer + 'static)> + '_ {
-        std::iter::once(&mut self.recorder as &mut (dyn Observer + 'static))
-            .chain(self.observers.iter_mut().map(|o| &mut **o))
+        observers(&mut self.recorder, &mut self.observers)
+    }
+
+    /// The manipulators, read only, in the order of [`Self::manipulators`].
+    fn manipulators_ref(&self) -> impl Iterator<Item = &dyn Manipulator> {
+        std::iter::once(&self.inputs as &dyn Manipulator).chain(self.manipulators.iter().map(|m| &**m))
     }
 
     /// The variables each manipulator may change, in the order of [`Self::manipulators`].
     fn targets(&self) -> Vec<&[VarRef]> {
-        std::iter::once(self.inputs.targets()).chain(self.manipulators.iter().map(|m| m.targets())).collect()
+        self.manipulators_ref().map(|m| m.targets()).collect()
+    }
+
+    /// Prints a warning, once per system.
+    fn warn_once(&mut self, warning: String) {
+        if self.warned.insert(warning.clone()) {
+            eprintln!("cosim: warning: {warning}");
+        }
     }
 
     /// Runs one trial from start to stop and keeps its results. Every instance is
@@ -72,10 +83,11 @@ impl System {
         if self.running.is_some() {
             return Err(Error::new("a trial is running already: finish it first"));
         }
+        let varies = |u: &&Box<dyn Unit>| {
+            u.description().co_simulation.as_ref().is_some_and(|cs| cs.can_handle_variable_communication_step_size)
+        };
+        let fixed_only = self.units.iter().find(|u| !varies(u));
         if self.grid.is_variable() {
-            let fixed_only = self.units.iter().find(|u| {
-                !u.description().co_simulation.as_ref().is_some_and(|cs| cs.can_handle_variable_communication_step_size)
-            });
             if let Some(u) = fixed_only {
                 return Err(Error::new(format!(
                     "'{}' cannot handle variable communication steps (canHandleVariableCommunicationStepSize is false)",
@@ -84,20 +96,16 @@ impl System {
             }
         }
         let order = evaluation_order(&self.units, &self.connections, self.jacobi)?;
-        let can_vary = self.units.iter().all(|u| {
-            u.description().co_simulation.as_ref().is_some_and(|cs| cs.can_handle_variable_communication_step_size)
-        });
+        let can_vary = fixed_only.is_none();
         if let Some(warning) = self.grid.prepare(can_vary) {
-            if self.warned.insert(warning.clone()) {
-                eprintln!("cosim: warning: {warning}");
-            }
+            self.warn_once(warning);
         }
         let targets = self.targets();
         let plan = Plan::new(&order, &self.units, &self.connections, &targets, self.jacobi);
         let changes = targets.iter().map(|t| Changes::new(t.len())).collect();
         let start = Point { steps_taken: 0, time: self.grid.start };
-        if self.input_events && !can_vary && self.warned.insert("input events".into()) {
-            eprintln!("cosim: warning: input_events needs FMUs that can vary their step; inputs change at grid points");
+        if self.input_events && !can_vary {
+            self.warn_once("input_events needs FMUs that can vary their step; inputs change at grid points".into());
         }
         let stop_at_input_events = self.input_events && can_vary;
         let mut run = Running { plan, order, changes, now: start, ended_early: None, stop_at_input_events };
@@ -160,10 +168,7 @@ impl System {
 
     /// The first jump of any manipulator's values after `after`.
     fn next_input_event(&self, after: f64) -> Option<f64> {
-        std::iter::once(&self.inputs as &dyn Manipulator)
-            .chain(self.manipulators.iter().map(|m| &**m))
-            .filter_map(|m| m.next_event(after))
-            .reduce(f64::min)
+        self.manipulators_ref().filter_map(|m| m.next_event(after)).reduce(f64::min)
     }
 
     /// Time of the running trial, if one runs.
