@@ -92,16 +92,25 @@ function M.print_row(label, r)
     r.max_w_tip, r.max_tau1, r.max_tau2, r.max_tau3))
 end
 
--- summary.csv under the output folder: one row per labelled trial.
+-- What each summary column is, for the Parquet file's field metadata.
+M.about = { max_e = { "rad", "max |e%d| over the trial" }, rms_e = { "rad", "RMS of e%d over the trial" },
+  final_e = { "rad", "|e%d(T)|" }, max_tau = { "N.m", "max |tau0%d| (the command before saturation)" } }
+
+-- A table under the output folder, one row per labelled trial (trial 0: the PD
+-- baseline): CSV, or Parquet when the name ends in .parquet.
 function M.write_summary(file, labelled)
-  local f = assert(io.open(cosim.output .. "/" .. file, "w"))
-  f:write("trial," .. table.concat(M.columns, ",") .. "\n")
-  for _, entry in ipairs(labelled) do
-    local v = {}
-    for _, c in ipairs(M.columns) do v[#v + 1] = string.format("%.17g", entry.row[c]) end
-    f:write(entry.label .. "," .. table.concat(v, ",") .. "\n")
+  local columns = { { name = "trial", values = {}, description = "trial number (0: PD baseline)" } }
+  for _, c in ipairs(M.columns) do
+    local stem, i = c:match("^(.-)(%d)$")
+    local about = stem and M.about[stem]
+    columns[#columns + 1] = c == "max_w_tip" and { name = c, values = {}, unit = "m", description = "max |w_tip|" }
+      or { name = c, values = {}, unit = about[1], description = string.format(about[2], tonumber(i)) }
   end
-  f:close()
+  for r, entry in ipairs(labelled) do
+    columns[1].values[r] = entry.label
+    for k, c in ipairs(M.columns) do columns[k + 1].values[r] = entry.row[c] end
+  end
+  cosim.write_table(file, columns)
 end
 
 -- Error norms per trial on a log axis.

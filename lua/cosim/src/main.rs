@@ -13,7 +13,7 @@ use std::process::ExitCode;
 const EXIT_CODES: &str = "Exit codes: 0 the script ran to its end; 1 it failed (its error is printed with \
 file and line); 2 the command line is wrong.";
 const RUN_EXIT_CODES: &str = "Exit codes: 0 the task is done (now or before: nothing was rerun); 1 it failed (its \
-error and stderr are in meta.json); 2 the command line is wrong.";
+error and stderr are in meta.json); 2 the command line is wrong; 3 (--dry-run) it is not done.";
 const CHECK_EXIT_CODES: &str =
     "Exit codes: 0 every check passed or was skipped; 1 a check failed; 2 the command line is wrong.";
 
@@ -84,6 +84,13 @@ struct RunArgs {
     /// The folder that holds every task's results folder
     #[arg(long, value_name = "DIR")]
     output: PathBuf,
+    /// Only say whether the task is done (exit 0, "done: DIR") or not (exit 3)
+    #[arg(long)]
+    dry_run: bool,
+    /// End with the process that started this one (Linux): a sweep worker that is
+    /// killed takes its running task along instead of leaving it to finish unseen
+    #[arg(long)]
+    exit_with_parent: bool,
     /// The script's arguments, in `arg` and `cosim.args`
     #[arg(trailing_var_arg = true, allow_hyphen_values = true, value_name = "ARGS")]
     args: Vec<String>,
@@ -169,7 +176,7 @@ fn main() -> ExitCode {
 fn run_script(args: ScriptArgs) -> ExitCode {
     let script = args.script.expect("clap requires the script");
     let stem = script.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "script".into());
-    let output = Output { dir: args.output.unwrap_or_else(|| PathBuf::from("out").join(stem)) };
+    let output = Output::new(args.output.unwrap_or_else(|| PathBuf::from("out").join(stem)));
     match run_file(&script, output, &args.args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => {
@@ -191,6 +198,25 @@ fn run_task(args: RunArgs) -> ExitCode {
         params.insert(name, value);
     }
     let task = Task { script: args.script, params, output: args.output, args: args.args };
+    if args.exit_with_parent {
+        task::exit_with_parent();
+    }
+    if args.dry_run {
+        return match task::find_done(&task) {
+            Ok(Some(dir)) => {
+                println!("done: {}", dir.display());
+                ExitCode::SUCCESS
+            }
+            Ok(None) => {
+                println!("not done");
+                ExitCode::from(3)
+            }
+            Err(e) => {
+                eprintln!("cosim: {e}");
+                ExitCode::FAILURE
+            }
+        };
+    }
     match task::run(&task) {
         Ok(task::Outcome::Done(dir)) => {
             println!("done: {}", dir.display());

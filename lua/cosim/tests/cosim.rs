@@ -32,7 +32,7 @@ impl Scratch {
             .replace("CTRL", &self.ctrl.display().to_string());
         std::fs::write(&path, text).unwrap();
         let out = self.dir.join("out");
-        run_file(&path, Output { dir: out.clone() }, &[]).map(|_| out)
+        run_file(&path, Output::new(out.clone()), &[]).map(|_| out)
     }
 }
 

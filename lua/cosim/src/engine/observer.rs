@@ -4,7 +4,7 @@
 //! without touching the stepping loop.
 
 use super::algorithm::{independent_of_inputs, Gather, Point};
-use super::trial::{Kind, Trial};
+use super::trial::{About, Kind, Source, Trial};
 use super::unit::{read_number, Unit, VarRef};
 use fmi2_import::description::Type;
 use fmi2_import::Result;
@@ -125,6 +125,22 @@ impl Observer for Recorder {
                 })
                 .collect(),
             texts: vec![Vec::new(); self.variables.len()],
+            about: self
+                .variables
+                .iter()
+                .map(|v| {
+                    let variable = &units[v.unit].description().variables[v.index];
+                    About { unit: variable.unit.clone(), description: variable.description.clone() }
+                })
+                .collect(),
+            fmus: units
+                .iter()
+                .map(|u| Source {
+                    instance: u.name().to_string(),
+                    model: u.description().model_name.clone(),
+                    guid: u.description().guid.clone(),
+                })
+                .collect(),
         };
         self.read(units, None)
     }

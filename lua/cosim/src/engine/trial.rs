@@ -1,6 +1,8 @@
 //! A trial's results: `time` first, then one column per recorded variable, as fmpy
 //! returns them; CSV as fmpy writes it.
 
+use crate::results::{self, Field, Values};
+
 /// The results of one trial: `time` first, then one column per recorded variable.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Trial {
@@ -13,6 +15,25 @@ pub struct Trial {
     pub kinds: Vec<Kind>,
     /// Per column: the values of a String variable (empty for the others).
     pub texts: Vec<Vec<String>>,
+    /// Per column: its variable's unit and description from the modelDescription.
+    pub about: Vec<About>,
+    /// The FMUs of the system that recorded the trial.
+    pub fmus: Vec<Source>,
+}
+
+/// What the modelDescription says of a recorded variable.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct About {
+    pub unit: Option<String>,
+    pub description: Option<String>,
+}
+
+/// One FMU instance of the system: its name, model name and GUID.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Source {
+    pub instance: String,
+    pub model: String,
+    pub guid: String,
 }
 
 /// What a column holds, and so how the CSV writes it.
@@ -48,34 +69,25 @@ impl Trial {
         self.texts.iter_mut().for_each(|c| c.truncate(rows));
     }
 
+    /// The columns with `time` first, for [`crate::results`].
+    pub fn fields(&self) -> Vec<Field<'_>> {
+        let time = Field { name: "time", values: Values::Real(&self.time), unit: Some("s"), description: None };
+        let columns = self.names.iter().enumerate().map(|(k, name)| Field {
+            name,
+            values: match self.kinds[k] {
+                Kind::Real => Values::Real(&self.columns[k]),
+                Kind::Whole => Values::Whole(&self.columns[k]),
+                Kind::Text => Values::Text(&self.texts[k]),
+            },
+            unit: self.about.get(k).and_then(|a| a.unit.as_deref()),
+            description: self.about.get(k).and_then(|a| a.description.as_deref()),
+        });
+        std::iter::once(time).chain(columns).collect()
+    }
+
     /// CSV as fmpy writes it: a header of names, `time` first, one row per sample.
     pub fn to_csv(&self) -> String {
-        let mut out = String::with_capacity(self.time.len() * (self.columns.len() + 1) * 20);
-        out.push_str("time");
-        for n in &self.names {
-            out.push(',');
-            out.push_str(n);
-        }
-        out.push('\n');
-        // Shortest round-trip decimals by Żmij, several times faster than std's.
-        let mut number = zmij::Buffer::new();
-        for (i, &t) in self.time.iter().enumerate() {
-            out.push_str(number.format(t));
-            for (k, c) in self.columns.iter().enumerate() {
-                out.push(',');
-                match self.kinds[k] {
-                    Kind::Real => out.push_str(number.format(c[i])),
-                    Kind::Whole => out.push_str(&(c[i] as i64).to_string()),
-                    Kind::Text => {
-                        out.push('"');
-                        out.push_str(&self.texts[k][i].replace('"', "\"\""));
-                        out.push('"');
-                    }
-                }
-            }
-            out.push('\n');
-        }
-        out
+        results::csv(&self.fields()).expect("a trial's columns have one length")
     }
 }
 

@@ -1,18 +1,41 @@
 //! Files a script reads and writes: everything it writes goes below the output
-//! folder; `cosim.csv` reads an input signal from a CSV file.
+//! folder; `cosim.csv` reads an input signal from a CSV file; `cosim.write_table`
+//! writes a table of the script's own (a campaign's summary) as CSV or Parquet.
 
 use super::{lua_error, runtime};
 use crate::engine::table::Table;
 use mlua::Lua;
+use crate::results::{self, Field, Values};
+use mlua::Table as LuaTable;
+use serde_json::{json, Map, Value as Json};
 use std::path::{Component, Path, PathBuf};
+use std::sync::Arc;
 
-/// Where a script may write: everything goes under the output folder.
+/// Where a script may write (everything goes under the output folder), and the run's
+/// params, which the Parquet files written there record.
 #[derive(Clone)]
 pub struct Output {
     pub dir: PathBuf,
+    pub params: Arc<Map<String, Json>>,
 }
 
 impl Output {
+    pub fn new(dir: PathBuf) -> Output {
+        Output { dir, params: Arc::default() }
+    }
+
+    /// The key-value metadata of a Parquet file written here: cosim's version, the
+    /// run's params and the FMUs the values came from (GUIDs included), as JSON.
+    fn metadata(&self, fmus: Vec<Json>, extra: &[(&str, String)]) -> Vec<(String, String)> {
+        let mut metadata = vec![
+            ("cosim.version".to_string(), env!("CARGO_PKG_VERSION").to_string()),
+            ("cosim.params".to_string(), Json::Object((*self.params).clone()).to_string()),
+            ("cosim.fmus".to_string(), Json::Array(fmus).to_string()),
+        ];
+        metadata.extend(extra.iter().map(|(k, v)| (format!("cosim.{k}"), v.clone())));
+        metadata
+    }
+
     /// A path below the output folder; absolute paths and `..` are refused, and so is
     /// a path that a symbolic link inside the folder leads out of it (checked on the
     /// real folders before any is created).
@@ -43,11 +66,83 @@ impl Output {
     }
 
     /// Writes `contents` below the output folder; returns the full path.
-    pub fn write(&self, relative: &str, contents: &str) -> mlua::Result<String> {
+    pub fn write(&self, relative: &str, contents: impl AsRef<[u8]>) -> mlua::Result<String> {
         let path = self.path(relative)?;
         std::fs::write(&path, contents).map_err(|e| runtime(format!("{}: {e}", path.display())))?;
         Ok(path.display().to_string())
     }
+
+    /// Writes a table as Parquet when the name ends in `.parquet`, else as CSV.
+    /// `fmus` are recorded in the metadata.
+    pub fn write_table(&self, relative: &str, fields: &[Field], fmus: Vec<Json>, extra: &[(&str, String)]) -> mlua::Result<String> {
+        let bytes = if relative.ends_with(".parquet") {
+            results::parquet(fields, &self.metadata(fmus, extra))
+        } else {
+            results::csv(fields).map(String::into_bytes)
+        };
+        self.write(relative, bytes.map_err(|e| runtime(format!("{relative}: {e}")))?)
+    }
+}
+
+/// A column of `cosim.write_table`, owned while the file is written.
+enum Column {
+    Numbers(Vec<f64>, bool),
+    Texts(Vec<String>),
+}
+
+/// `cosim.write_table(file, columns)`: columns is a sequence of {name = ..., values =
+/// {...}, unit = ..., description = ...}; a column of Lua integers is written as
+/// whole numbers, of strings as text, else as Reals.
+pub fn write_table_function(lua: &Lua, output: &Output) -> mlua::Result<mlua::Function> {
+    let output = output.clone();
+    lua.create_function(move |_, (file, spec): (String, LuaTable)| {
+        let mut owned = Vec::new();
+        for column in spec.sequence_values::<LuaTable>() {
+            let column = column?;
+            let name: String = column.get("name").map_err(|_| runtime(format!("{file}: every column needs a name")))?;
+            let values: LuaTable = column.get("values").map_err(|_| runtime(format!("{file}: column '{name}' needs values")))?;
+            let values: Vec<mlua::Value> = values.sequence_values().collect::<mlua::Result<_>>()?;
+            let data = if values.iter().all(|v| matches!(v, mlua::Value::String(_))) && !values.is_empty() {
+                Column::Texts(values.iter().map(|v| v.to_string()).collect::<mlua::Result<_>>()?)
+            } else {
+                let whole = values.iter().all(|v| matches!(v, mlua::Value::Integer(_)));
+                let numbers = values
+                    .iter()
+                    .map(|v| match v {
+                        mlua::Value::Integer(i) => Ok(*i as f64),
+                        mlua::Value::Number(x) => Ok(*x),
+                        other => Err(runtime(format!(
+                            "{file}: column '{name}' mixes numbers and {}: a column holds numbers or strings",
+                            other.type_name()
+                        ))),
+                    })
+                    .collect::<mlua::Result<Vec<f64>>>()?;
+                Column::Numbers(numbers, whole)
+            };
+            let unit: Option<String> = column.get("unit")?;
+            let description: Option<String> = column.get("description")?;
+            owned.push((name, data, unit, description));
+        }
+        let fields: Vec<Field> = owned
+            .iter()
+            .map(|(name, data, unit, description)| Field {
+                name,
+                values: match data {
+                    Column::Numbers(v, true) => Values::Whole(v),
+                    Column::Numbers(v, false) => Values::Real(v),
+                    Column::Texts(v) => Values::Text(v),
+                },
+                unit: unit.as_deref(),
+                description: description.as_deref(),
+            })
+            .collect();
+        // A script's table may draw on every FMU the run opened.
+        let fmus = fmi2_import::opened_fmus()
+            .into_iter()
+            .map(|(path, guid)| json!({ "path": path.display().to_string(), "guid": guid }))
+            .collect();
+        output.write_table(&file, &fields, fmus, &[])
+    })
 }
 
 /// `cosim.csv(file, column)`: a table {t = ..., v = ...} for `sys:input`.

@@ -3,7 +3,7 @@
 //! (what a trial offers), [`simulate`] (cosim.simulate), [`signals`] (cosim.sine and the
 //! other sources), [`parallel`]
 //! (cosim.parallel and its workers), [`figures`] (cosim.plot, cosim.heatmap),
-//! [`files`] (the output folder, cosim.csv).
+//! [`files`] (the output folder, cosim.csv, cosim.write_table).
 
 mod figures;
 mod files;
@@ -28,8 +28,6 @@ pub struct Context {
     pub script: Option<PathBuf>,
     /// A worker of `cosim.parallel`: no progress bar (the main script has the terminal).
     pub worker: bool,
-    /// A task's params (`cosim run --params`), as `cosim.params`.
-    pub params: serde_json::Map<String, serde_json::Value>,
 }
 
 /// An engine or importer error as a Lua error, naming the script's file:line that
@@ -63,7 +61,8 @@ pub fn register(lua: &Lua, context: &Context) -> mlua::Result<()> {
     figures::register(lua, &cosim, &context.output)?;
     signals::register(lua, &cosim)?;
     cosim.set("csv", files::csv_function(lua)?)?;
-    cosim.set("params", params_table(lua, &context.params)?)?;
+    cosim.set("write_table", files::write_table_function(lua, &context.output)?)?;
+    cosim.set("params", params_table(lua, &context.output.params)?)?;
     cosim.set("output", context.output.dir.display().to_string())?;
     cosim.set("args", lua.create_sequence_from(context.args.iter().cloned())?)?;
     lua.globals().set("cosim", cosim)?;
@@ -105,7 +104,6 @@ pub fn run_file(script: &Path, output: Output, args: &[String]) -> Result<(), St
         args: args.to_vec(),
         script: Some(script.to_path_buf()),
         worker: false,
-        params: Default::default(),
     };
     run_with(&context)
 }

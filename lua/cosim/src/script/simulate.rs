@@ -61,7 +61,7 @@ pub fn function(lua: &Lua, output: &Output) -> mlua::Result<mlua::Function> {
         let trial = simulate(&simulation).map_err(|e| lua_error(lua, e))?;
         let trial = LuaTrial { trial: Arc::new(trial), number: 1, output: output.clone() };
         if let Some(file) = spec.get::<Option<String>>("output")? {
-            output.write(&file, &trial.trial.to_csv())?;
+            output.write(&file, trial.trial.to_csv())?;
         }
         Ok(trial)
     })

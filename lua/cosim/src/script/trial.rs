@@ -5,6 +5,7 @@ use super::files::Output;
 use super::runtime;
 use crate::engine::{summarize, Trial};
 use mlua::{UserData, UserDataMethods};
+use serde_json::json;
 use std::sync::Arc;
 
 pub struct LuaTrial {
@@ -39,6 +40,17 @@ impl UserData for LuaTrial {
             t.set("final", s.final_value)?;
             Ok(t)
         });
-        methods.add_method("csv", |_, this, path: String| this.output.write(&path, &this.trial.to_csv()));
+        methods.add_method("csv", |_, this, path: String| this.output.write(&path, this.trial.to_csv()));
+        // Parquet: the columns with units and descriptions, the run's params, the
+        // system's FMUs and the trial's number as metadata.
+        methods.add_method("parquet", |_, this, path: String| {
+            let fmus = this
+                .trial
+                .fmus
+                .iter()
+                .map(|f| json!({ "instance": f.instance, "model": f.model, "guid": f.guid }))
+                .collect();
+            this.output.write_table(&path, &this.trial.fields(), fmus, &[("trial", this.number.to_string())])
+        });
     }
 }

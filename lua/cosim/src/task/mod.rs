@@ -43,18 +43,42 @@ fn now() -> f64 {
     SystemTime::now().duration_since(UNIX_EPOCH).map_or(0.0, |d| d.as_secs_f64())
 }
 
-/// The task's key: the script's bytes and its params (keys sorted, as serde_json's
-/// map keeps them).
-fn key(script: &[u8], params: &Map<String, Value>) -> String {
+/// The task's key: the script's bytes, its params (keys sorted, as serde_json's map
+/// keeps them) and its arguments.
+fn key(script: &[u8], task: &Task) -> String {
     let mut hash = Sha256::new();
     hash.update(script);
     hash.update([0]);
-    hash.update(Value::Object(params.clone()).to_string());
+    hash.update(Value::Object(task.params.clone()).to_string());
+    for arg in &task.args {
+        hash.update([0]);
+        hash.update(arg);
+    }
     hex(&hash.finalize())[..16].to_string()
 }
 
+/// The task's done folder, if it has one.
+pub fn find_done(task: &Task) -> Result<Option<PathBuf>, String> {
+    let script = std::fs::read(&task.script).map_err(|e| format!("{}: {e}", task.script.display()))?;
+    Ok(done_folder(&task.output, &key(&script, task)))
+}
+
+/// Asks the kernel to kill this process when its parent ends, and ends now if the
+/// parent is already gone.
+pub fn exit_with_parent() {
+    #[cfg(target_os = "linux")]
+    // SAFETY: prctl with an integer argument; getppid cannot fail.
+    unsafe {
+        let parent = libc::getppid();
+        libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL as libc::c_ulong);
+        if libc::getppid() != parent {
+            std::process::exit(1);
+        }
+    }
+}
+
 /// A done folder of this task whose recorded FMU files still have their digests.
-fn find_done(output: &Path, key: &str) -> Option<PathBuf> {
+fn done_folder(output: &Path, key: &str) -> Option<PathBuf> {
     let entries = std::fs::read_dir(output).ok()?;
     entries.filter_map(Result::ok).map(|e| e.path()).find(|dir| {
         let name = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
@@ -104,20 +128,19 @@ fn tail(text: &str) -> &str {
 
 pub fn run(task: &Task) -> Result<Outcome, String> {
     let script = std::fs::read(&task.script).map_err(|e| format!("{}: {e}", task.script.display()))?;
-    let key = key(&script, &task.params);
+    let key = key(&script, task);
     std::fs::create_dir_all(&task.output).map_err(|e| format!("{}: {e}", task.output.display()))?;
-    if let Some(done) = find_done(&task.output, &key) {
+    if let Some(done) = done_folder(&task.output, &key) {
         return Ok(Outcome::AlreadyDone(done));
     }
     let started = now();
     let staging = task.output.join(format!(".staging-{key}-{}-{}", std::process::id(), (started * 1e6) as u64));
     std::fs::create_dir_all(&staging).map_err(|e| format!("{}: {e}", staging.display()))?;
     let context = Context {
-        output: Output { dir: staging.clone() },
+        output: Output { dir: staging.clone(), params: std::sync::Arc::new(task.params.clone()) },
         args: task.args.clone(),
         script: Some(task.script.clone()),
         worker: false,
-        params: task.params.clone(),
     };
     let (result, stderr) = capturing_stderr(&staging.join("stderr.log"), || run_with(&context));
     let ended = now();
