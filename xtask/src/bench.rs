@@ -10,7 +10,10 @@
 //!   COSIM_BASELINE=path/to/another/cosim times that build on trials.lua in the same
 //!   rounds (a master before and after a change, compared within one run);
 //! - the export layer's cost per fmi2SetReal / fmi2GetReal call;
-//! `plant`, `fmi` or `campaign` runs only that part.
+//! - sweeps: `cosim run` tasks one after another, cosim.parallel on 1 and 2 threads, and
+//!   Dask LocalClusters of 1 and 2 workers on the same campaigns
+//!   (python/cosim_sweep/bench.py): throughput, efficiency, the task contract's cost;
+//! `plant`, `fmi`, `campaign` or `sweep` runs only that part.
 
 use fmi2_export::types::Fmi2Status;
 use fmi2_export::xml::{guid, index_of};
@@ -81,7 +84,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
     crate::run(&crate::cargo(), &["build", "--release", "-p", "rigid-flex-manipulator"])?;
     // `plant` or `campaign` alone runs only that part.
     let only = |part: &str| args.iter().any(|a| a == part);
-    let all = !only("plant") && !only("fmi") && !only("campaign");
+    let all = !only("plant") && !only("fmi") && !only("campaign") && !only("sweep");
     if all || only("plant") {
         plant_table(&library, quick, max_step)?;
     }
@@ -91,7 +94,23 @@ pub fn run(args: &[String]) -> Result<(), String> {
     if all || only("campaign") {
         campaign(quick)?;
     }
+    if all || only("sweep") {
+        sweep(quick)?;
+    }
     Ok(())
+}
+
+/// The sweep benchmark, python/cosim_sweep/bench.py: `cosim run` tasks, cosim.parallel
+/// and Dask LocalClusters on the same campaigns, in one run.
+fn sweep(quick: bool) -> Result<(), String> {
+    crate::package::build_fmus()?;
+    crate::run(&crate::cargo(), &["build", "--release", "-p", "cosim"])?;
+    let python = crate::venv_python()?;
+    let mut args = vec!["-m", "cosim_sweep.bench"];
+    if quick {
+        args.push("--quick");
+    }
+    crate::run(python.to_str().ok_or("the venv's path is not UTF-8")?, &args)
 }
 
 /// What the export layer costs per call and per value: the controller's fmi2SetReal of

@@ -17,7 +17,7 @@ fn main() -> ExitCode {
             Some("test") => test(),
             Some("bench") => bench::run(&args[1..]),
             Some("paper") => paper(&args[1..]),
-            _ => Err("usage: cargo xtask <fmu | xml | test | paper [TRIALS] [T] | bench [--quick] [--max-step X] [plant | fmi | campaign]>"
+            _ => Err("usage: cargo xtask <fmu | xml | test | paper [TRIALS] [T] | bench [--quick] [--max-step X] [plant | fmi | campaign | sweep]>"
                 .to_string()),
         };
     match result {
@@ -73,8 +73,12 @@ fn test() -> Result<(), String> {
     bench::run(&["--quick".to_string()])
 }
 
-/// The Python packages of the fmpy suite; the venv is created when missing.
-const PYTHON_PACKAGES: &[&str] = &["fmpy>=0.3.20,<0.4", "pytest>=7", "pythonfmu>=0.6,<0.8"];
+/// The Python packages of the fmpy suite and the sweeps (python/, editable, with its
+/// Dask, pandas and pyarrow dependencies and matplotlib for figures; polars reads the
+/// Parquet results back in the tests); the venv is created when missing.
+const PYTHON_PACKAGES: &[&str] =
+    &["fmpy>=0.3.20,<0.4", "pytest>=7", "pythonfmu>=0.6,<0.8", "polars>=0.20", "-e", "./python[plot]"];
+const PYTHON_IMPORTS: &str = "import fmpy, pytest, pythonfmu, polars, matplotlib, cosim_sweep, dask.distributed, dask_jobqueue";
 
 pub fn venv_python() -> Result<PathBuf, String> {
     let venv = root().join(".venv");
@@ -83,7 +87,7 @@ pub fn venv_python() -> Result<PathBuf, String> {
         run("python3", &["-m", "venv", venv.to_str().unwrap()])?;
     }
     let python_str = python.to_str().unwrap();
-    let check = Command::new(&python).args(["-c", "import fmpy, pytest, pythonfmu"]).output();
+    let check = Command::new(&python).args(["-c", PYTHON_IMPORTS]).current_dir(root()).output();
     if !check.is_ok_and(|o| o.status.success()) {
         let mut args = vec!["-m", "pip", "install", "--quiet", "--disable-pip-version-check"];
         args.extend_from_slice(PYTHON_PACKAGES);

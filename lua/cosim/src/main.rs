@@ -227,6 +227,7 @@ fn run_task(args: RunArgs) -> ExitCode {
             ExitCode::SUCCESS
         }
         Ok(task::Outcome::Failed(error, dir)) => {
+            println!("failed: {}", dir.display());
             eprintln!("cosim: {error}");
             eprintln!("cosim: the task failed; its record: {}", dir.join("meta.json").display());
             ExitCode::FAILURE

@@ -474,3 +474,41 @@ fn a_symbolic_link_inside_the_output_folder_cannot_lead_results_out_of_it() {
     s.run("inside.lua", &plot.replace("FILE", "sub/ok.svg")).unwrap();
     assert!(s.dir.join("out/sub/ok.svg").is_file());
 }
+
+#[test]
+fn parquet_files_hold_the_trial_as_the_csv_does_and_bad_tables_get_clear_errors() {
+    let s = Scratch::new("parquet");
+    let out = s
+        .run(
+            "parquet.lua",
+            &format!(
+                "{CLOSED_LOOP}\nlocal t = sys:run()\nt:csv('t.csv')\nt:parquet('t.parquet')\n\
+                 cosim.write_table('s.parquet', {{ {{ name = 'k', values = {{ 1, 2 }} }}, {{ name = 'x', values = {{ 0.5, 1e-300 }}, unit = 'rad' }} }})"
+            ),
+        )
+        .unwrap();
+    let file = std::fs::File::open(out.join("t.parquet")).unwrap();
+    let reader = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(file).unwrap();
+    let schema = reader.schema().clone();
+    assert_eq!(schema.field_with_name("plant.theta1").unwrap().metadata()["unit"], "rad");
+    let (names, rows) = read_csv(&out.join("t.csv"));
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
+    assert_eq!(schema.fields().iter().map(|f| f.name().as_str()).collect::<Vec<_>>(), names);
+    let batch = reader.build().unwrap().next().unwrap().unwrap();
+    for (k, name) in names.iter().enumerate() {
+        let column = batch.column(k).as_any().downcast_ref::<arrow_array::Float64Array>().unwrap();
+        let csv: Vec<f64> = rows.iter().map(|r| r[k]).collect();
+        assert_eq!(column.values().to_vec(), csv, "{name}: the Parquet values are the CSV's, to the bit");
+    }
+    let bad = [
+        ("{ { name = 'a', values = { 1, 2 } }, { name = 'b', values = { 1 } } }", "'b' has 1 values where 'a' has 2"),
+        ("{ { name = 'a', values = { 1, 'x' } } }", "column 'a' mixes numbers and string"),
+        ("{ { values = { 1 } } }", "every column needs a name"),
+    ];
+    for (columns, message) in bad {
+        let e = s.run("bad.lua", &format!("cosim.write_table('bad.parquet', {columns})")).unwrap_err();
+        assert!(e.contains(message) && e.contains("bad.lua:1"), "{e}");
+    }
+    let e = s.run("outside.lua", "cosim.write_table('../x.parquet', { { name = 'a', values = { 1 } } })").unwrap_err();
+    assert!(e.contains("below the output folder"), "{e}");
+}
