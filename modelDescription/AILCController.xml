@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AILCController" guid="{9f350947-08f3-7bc4-98ae-3ee2fd95ae86}" description="Adaptive iterative learning controller of Zhang et al. (Actuators 2022), eqs. 10-18, with trial memory carried between runs in a file" author="rigid-flex-ailc contributors" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AILCController" guid="{4ffebaa5-f925-8b49-338c-e680fa690fac}" description="Adaptive iterative learning controller of Zhang et al. (Actuators 2022), eqs. 10-18, with trial memory carried between runs in a file" author="rigid-flex-ailc contributors" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AILCController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -203,34 +203,34 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="31" dependencies="19 22 25 28"/>
-      <Unknown index="32" dependencies="20 23 26 29"/>
-      <Unknown index="33" dependencies="21 24 27 30"/>
-      <Unknown index="34" dependencies="22 28"/>
-      <Unknown index="35" dependencies="23 29"/>
-      <Unknown index="36" dependencies="24 30"/>
-      <Unknown index="37" dependencies="22 28"/>
-      <Unknown index="38" dependencies="23 29"/>
-      <Unknown index="39" dependencies="24 30"/>
-      <Unknown index="40" dependencies="19 25"/>
-      <Unknown index="41" dependencies="20 26"/>
-      <Unknown index="42" dependencies="21 27"/>
+      <Unknown index="31" dependencies="19 22 25 28" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="32" dependencies="20 23 26 29" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="33" dependencies="21 24 27 30" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="34" dependencies="22 28" dependenciesKind="dependent dependent"/>
+      <Unknown index="35" dependencies="23 29" dependenciesKind="dependent dependent"/>
+      <Unknown index="36" dependencies="24 30" dependenciesKind="dependent dependent"/>
+      <Unknown index="37" dependencies="22 28" dependenciesKind="dependent dependent"/>
+      <Unknown index="38" dependencies="23 29" dependenciesKind="dependent dependent"/>
+      <Unknown index="39" dependencies="24 30" dependenciesKind="dependent dependent"/>
+      <Unknown index="40" dependencies="19 25" dependenciesKind="dependent dependent"/>
+      <Unknown index="41" dependencies="20 26" dependenciesKind="dependent dependent"/>
+      <Unknown index="42" dependencies="21 27" dependenciesKind="dependent dependent"/>
       <Unknown index="43" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="31"/>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
-      <Unknown index="34"/>
-      <Unknown index="35"/>
-      <Unknown index="36"/>
-      <Unknown index="37"/>
-      <Unknown index="38"/>
-      <Unknown index="39"/>
-      <Unknown index="40"/>
-      <Unknown index="41"/>
-      <Unknown index="42"/>
-      <Unknown index="43"/>
+      <Unknown index="31" dependencies="1 4 7 10 13 14 16 17 19 22 25 28" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="32" dependencies="2 5 8 11 13 14 16 17 20 23 26 29" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="33" dependencies="3 6 9 12 13 14 16 17 21 24 27 30" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="34" dependencies="4 10 13 14 16 22 28" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="35" dependencies="5 11 13 14 16 23 29" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="36" dependencies="6 12 13 14 16 24 30" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="37" dependencies="7 13 14 16 17 22 28" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="38" dependencies="8 13 14 16 17 23 29" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="39" dependencies="9 13 14 16 17 24 30" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="40" dependencies="19 25" dependenciesKind="dependent dependent"/>
+      <Unknown index="41" dependencies="20 26" dependenciesKind="dependent dependent"/>
+      <Unknown index="42" dependencies="21 27" dependenciesKind="dependent dependent"/>
+      <Unknown index="43" dependencies="13 14" dependenciesKind="dependent dependent"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

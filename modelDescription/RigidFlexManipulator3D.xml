@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RigidFlexManipulator3D" guid="{e944eb69-29dc-c0f8-a270-193a08da0c61}" description="3D two-link rigid-flexible manipulator (Zhang et al., Actuators 2022): rigid shoulder link, Euler-Bernoulli flexible forearm with assumed modes, rotating base; energy-consistent equations of motion" author="rigid-flex-ailc contributors" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RigidFlexManipulator3D" guid="{0c7beeb4-082e-6c90-6a89-3fe5c3386199}" description="3D two-link rigid-flexible manipulator (Zhang et al., Actuators 2022): rigid shoulder link, Euler-Bernoulli flexible forearm with assumed modes, rotating base; energy-consistent equations of motion" author="rigid-flex-ailc contributors" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RigidFlexManipulator3D" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -240,9 +240,9 @@
       <Unknown index="27" dependencies=""/>
       <Unknown index="28" dependencies=""/>
       <Unknown index="29" dependencies=""/>
-      <Unknown index="30" dependencies="18"/>
-      <Unknown index="31" dependencies="19"/>
-      <Unknown index="32" dependencies="20"/>
+      <Unknown index="30" dependencies="18" dependenciesKind="dependent"/>
+      <Unknown index="31" dependencies="19" dependenciesKind="dependent"/>
+      <Unknown index="32" dependencies="20" dependenciesKind="dependent"/>
       <Unknown index="33" dependencies=""/>
       <Unknown index="34" dependencies=""/>
       <Unknown index="35" dependencies=""/>
@@ -260,30 +260,30 @@
       <Unknown index="47" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="24"/>
-      <Unknown index="25"/>
-      <Unknown index="26"/>
-      <Unknown index="27"/>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
-      <Unknown index="30"/>
-      <Unknown index="31"/>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
-      <Unknown index="34"/>
-      <Unknown index="35"/>
-      <Unknown index="36"/>
-      <Unknown index="37"/>
-      <Unknown index="38"/>
-      <Unknown index="39"/>
-      <Unknown index="40"/>
-      <Unknown index="41"/>
-      <Unknown index="42"/>
-      <Unknown index="43"/>
-      <Unknown index="44"/>
-      <Unknown index="45"/>
-      <Unknown index="46"/>
-      <Unknown index="47"/>
+      <Unknown index="24" dependencies="14" dependenciesKind="dependent"/>
+      <Unknown index="25" dependencies="15" dependenciesKind="dependent"/>
+      <Unknown index="26" dependencies="16" dependenciesKind="dependent"/>
+      <Unknown index="27" dependencies=""/>
+      <Unknown index="28" dependencies=""/>
+      <Unknown index="29" dependencies=""/>
+      <Unknown index="30" dependencies="12 13 18" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="31" dependencies="12 13 19" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="32" dependencies="12 13 20" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="33" dependencies=""/>
+      <Unknown index="34" dependencies=""/>
+      <Unknown index="35" dependencies=""/>
+      <Unknown index="36" dependencies=""/>
+      <Unknown index="37" dependencies=""/>
+      <Unknown index="38" dependencies=""/>
+      <Unknown index="39" dependencies=""/>
+      <Unknown index="40" dependencies=""/>
+      <Unknown index="41" dependencies=""/>
+      <Unknown index="42" dependencies=""/>
+      <Unknown index="43" dependencies=""/>
+      <Unknown index="44" dependencies="4 5 14 15 16" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="45" dependencies="4 5 14 15 16" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="46" dependencies="4 5 14 15" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="47" dependencies="4 5 6 7 9 14 15" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -50,6 +50,10 @@ pub struct Controller {
     /// taken out (released) at fmi2Terminate and fmi2Reset.
     #[serde(skip)]
     lock: Arc<Mutex<Option<memory::Lock>>>,
+    /// The settings the memory was last loaded for in Initialization Mode, where a
+    /// master reads the initial outputs before fmi2ExitInitializationMode.
+    #[serde(skip)]
+    loaded_for: Option<(bool, String, [JointGains; 3], bool)>,
 }
 
 const UNITS: &[Unit] = &[
@@ -86,6 +90,7 @@ macro_rules! gain {
                 unit: $unit,
             },
             dependencies: Dependencies::None,
+            initial_dependencies: Dependencies::None,
         }
     };
 }
@@ -109,12 +114,15 @@ macro_rules! input {
                 unit: $unit,
             },
             dependencies: Dependencies::None,
+            initial_dependencies: Dependencies::None,
         }
     };
 }
 
+/// An output of joint `$i`: the inputs it depends on directly while stepping, then
+/// the knowns its initial value depends on.
 macro_rules! output {
-    ($name:literal, $desc:literal, $unit:expr, $i:literal, $field:ident, [$($dep:literal),*]) => {
+    ($name:literal, $desc:literal, $unit:expr, $i:literal, $field:ident, [$($dep:literal),*], initially [$($known:expr),*]) => {
         Variable {
             name: $name,
             description: $desc,
@@ -129,6 +137,7 @@ macro_rules! output {
                 unit: $unit,
             },
             dependencies: Dependencies::On(&[$($dep),*]),
+            initial_dependencies: Dependencies::On(&[$($known),*]),
         }
     };
 }
@@ -142,6 +151,7 @@ macro_rules! option {
             variability: Fixed,
             kind: Kind::Real { get: $get, set: Some($set), start: Some(0.0), min: Some(0.0), max: $max, unit: $unit },
             dependencies: Dependencies::None,
+            initial_dependencies: Dependencies::None,
         }
     };
 }
@@ -170,6 +180,7 @@ static VARIABLES: &[Variable<Controller>] = &[
             start: Some(true),
         },
         dependencies: Dependencies::None,
+        initial_dependencies: Dependencies::None,
     },
     Variable {
         name: "memory_file",
@@ -183,6 +194,7 @@ static VARIABLES: &[Variable<Controller>] = &[
             start: Some(""),
         },
         dependencies: Dependencies::None,
+        initial_dependencies: Dependencies::None,
     },
     Variable {
         name: "allow_other_gains",
@@ -195,6 +207,7 @@ static VARIABLES: &[Variable<Controller>] = &[
             start: Some(false),
         },
         dependencies: Dependencies::None,
+        initial_dependencies: Dependencies::None,
     },
     option!(
         "forgetting",
@@ -232,18 +245,30 @@ static VARIABLES: &[Variable<Controller>] = &[
     input!("dtheta_d1", "Desired shoulder rate", Some("rad/s"), 0.0, dtheta_d, 0),
     input!("dtheta_d2", "Desired elbow rate", Some("rad/s"), 0.0, dtheta_d, 1),
     input!("dtheta_d3", "Desired base rate", Some("rad/s"), 0.0, dtheta_d, 2),
-    output!("tau1", "Command tau01,k (eq. 10)", Some("N.m"), 0, tau0, ["theta1", "dtheta1", "theta_d1", "dtheta_d1"]),
-    output!("tau2", "Command tau02,k (eq. 11)", Some("N.m"), 1, tau0, ["theta2", "dtheta2", "theta_d2", "dtheta_d2"]),
-    output!("tau3", "Command tau03,k (eq. 12)", Some("N.m"), 2, tau0, ["theta3", "dtheta3", "theta_d3", "dtheta_d3"]),
-    output!("tau_ilc1", "Learned feedforward tau1,k (eq. 16)", Some("N.m"), 0, tau_ilc, ["dtheta1", "dtheta_d1"]),
-    output!("tau_ilc2", "Learned feedforward tau2,k (eq. 17)", Some("N.m"), 1, tau_ilc, ["dtheta2", "dtheta_d2"]),
-    output!("tau_ilc3", "Learned feedforward tau3,k (eq. 18)", Some("N.m"), 2, tau_ilc, ["dtheta3", "dtheta_d3"]),
-    output!("delta_hat1", "Observer delta_hat1k (eq. 13)", Some("N.m"), 0, delta_hat, ["dtheta1", "dtheta_d1"]),
-    output!("delta_hat2", "Observer delta_hat2k (eq. 14)", Some("N.m"), 1, delta_hat, ["dtheta2", "dtheta_d2"]),
-    output!("delta_hat3", "Observer delta_hat3k (eq. 15)", Some("N.m"), 2, delta_hat, ["dtheta3", "dtheta_d3"]),
-    output!("e1", "Tracking error theta1 - theta_d1", Some("rad"), 0, e, ["theta1", "theta_d1"]),
-    output!("e2", "Tracking error theta2 - theta_d2", Some("rad"), 1, e, ["theta2", "theta_d2"]),
-    output!("e3", "Tracking error theta3 - theta_d3", Some("rad"), 2, e, ["theta3", "theta_d3"]),
+    output!("tau1", "Command tau01,k (eq. 10)", Some("N.m"), 0, tau0, ["theta1", "dtheta1", "theta_d1", "dtheta_d1"],
+        initially ["delta_hat_max", "dtheta1", "dtheta_d1", "forgetting", "gamma1", "kd1", "kp1", "learning", "memory_file", "tau_bar1", "theta1", "theta_d1"]),
+    output!("tau2", "Command tau02,k (eq. 11)", Some("N.m"), 1, tau0, ["theta2", "dtheta2", "theta_d2", "dtheta_d2"],
+        initially ["delta_hat_max", "dtheta2", "dtheta_d2", "forgetting", "gamma2", "kd2", "kp2", "learning", "memory_file", "tau_bar2", "theta2", "theta_d2"]),
+    output!("tau3", "Command tau03,k (eq. 12)", Some("N.m"), 2, tau0, ["theta3", "dtheta3", "theta_d3", "dtheta_d3"],
+        initially ["delta_hat_max", "dtheta3", "dtheta_d3", "forgetting", "gamma3", "kd3", "kp3", "learning", "memory_file", "tau_bar3", "theta3", "theta_d3"]),
+    output!("tau_ilc1", "Learned feedforward tau1,k (eq. 16)", Some("N.m"), 0, tau_ilc, ["dtheta1", "dtheta_d1"],
+        initially ["dtheta1", "dtheta_d1", "kd1", "tau_bar1", "learning", "memory_file", "forgetting"]),
+    output!("tau_ilc2", "Learned feedforward tau2,k (eq. 17)", Some("N.m"), 1, tau_ilc, ["dtheta2", "dtheta_d2"],
+        initially ["dtheta2", "dtheta_d2", "kd2", "tau_bar2", "learning", "memory_file", "forgetting"]),
+    output!("tau_ilc3", "Learned feedforward tau3,k (eq. 18)", Some("N.m"), 2, tau_ilc, ["dtheta3", "dtheta_d3"],
+        initially ["dtheta3", "dtheta_d3", "kd3", "tau_bar3", "learning", "memory_file", "forgetting"]),
+    output!("delta_hat1", "Observer delta_hat1k (eq. 13)", Some("N.m"), 0, delta_hat, ["dtheta1", "dtheta_d1"],
+        initially ["dtheta1", "dtheta_d1", "gamma1", "delta_hat_max", "learning", "memory_file", "forgetting"]),
+    output!("delta_hat2", "Observer delta_hat2k (eq. 14)", Some("N.m"), 1, delta_hat, ["dtheta2", "dtheta_d2"],
+        initially ["dtheta2", "dtheta_d2", "gamma2", "delta_hat_max", "learning", "memory_file", "forgetting"]),
+    output!("delta_hat3", "Observer delta_hat3k (eq. 15)", Some("N.m"), 2, delta_hat, ["dtheta3", "dtheta_d3"],
+        initially ["dtheta3", "dtheta_d3", "gamma3", "delta_hat_max", "learning", "memory_file", "forgetting"]),
+    output!("e1", "Tracking error theta1 - theta_d1", Some("rad"), 0, e, ["theta1", "theta_d1"],
+        initially ["theta1", "theta_d1"]),
+    output!("e2", "Tracking error theta2 - theta_d2", Some("rad"), 1, e, ["theta2", "theta_d2"],
+        initially ["theta2", "theta_d2"]),
+    output!("e3", "Tracking error theta3 - theta_d3", Some("rad"), 2, e, ["theta3", "theta_d3"],
+        initially ["theta3", "theta_d3"]),
     Variable {
         name: "trial",
         description: "This trial's number k: 1 + trials already in memory",
@@ -257,6 +282,7 @@ static VARIABLES: &[Variable<Controller>] = &[
             max: None,
         },
         dependencies: Dependencies::None,
+        initial_dependencies: Dependencies::On(&["learning", "memory_file"]),
     },
 ];
 
@@ -282,6 +308,56 @@ impl Controller {
                 law::pd(&self.gains[i], e, e_dot)
             }
         })
+    }
+
+    /// The previous trial from the memory file, checked against these gains, with the
+    /// file's lock held until fmi2Terminate; zero memory when learning is off or no file
+    /// is named or it does not exist yet (trial 1).
+    fn load_memory(&mut self, log: &Logger) -> Result<(), ModelError> {
+        self.commands.set(None);
+        self.previous = Profile::default();
+        self.trials_in_memory = 0;
+        if !self.uses_memory() {
+            return Ok(());
+        }
+        let path = PathBuf::from(&self.memory_file);
+        // Before anything is created beside it: the file must be a regular one (or none).
+        memory::check_file(&path).map_err(ModelError::error)?;
+        // Held until fmi2Terminate (released on any error here): this instance's file.
+        let lock = self.lock_for(&path).map_err(ModelError::error)?;
+        if let Some(warning) = lock.warning() {
+            log.warning(&warning);
+        }
+        lock.check_writable().map_err(ModelError::error)?;
+        let Some(memory) = memory::read_or_reuse(&path, self.written.as_deref()).map_err(ModelError::error)? else {
+            *self.lock.lock().unwrap_or_else(PoisonError::into_inner) = Some(lock);
+            return Ok(()); // no file yet: trial 1, zero memory
+        };
+        if memory.trials > MAX_TRIALS_IN_MEMORY {
+            return Err(ModelError::error(format!(
+                "memory file {} records {} trials: the next trial's number does not fit the Integer output \
+                 'trial' (at most {}); start from a new memory file",
+                path.display(),
+                memory.trials,
+                i32::MAX
+            )));
+        }
+        if memory.gains != self.gains {
+            let message = format!(
+                "memory file {} was recorded with other gains ({:?}) than these ({:?})",
+                path.display(),
+                memory.gains,
+                self.gains
+            );
+            if !self.allow_other_gains {
+                return Err(ModelError::error(format!("{message}; set allow_other_gains to use it anyway")));
+            }
+            log.warning(&message);
+        }
+        self.trials_in_memory = memory.trials;
+        self.previous = memory.profile;
+        *self.lock.lock().unwrap_or_else(PoisonError::into_inner) = Some(lock);
+        Ok(())
     }
 
     fn uses_memory(&self) -> bool {
@@ -355,55 +431,25 @@ impl Model for Controller {
             cursor: Cell::new(0),
             written: None,
             lock: Arc::default(),
+            loaded_for: None,
         }
+    }
+
+    fn update_initial_unknowns(&mut self, log: &Logger) -> Result<(), ModelError> {
+        let settings = (self.learning, self.memory_file.clone(), self.gains, self.allow_other_gains);
+        if self.loaded_for.as_ref() != Some(&settings) {
+            self.load_memory(log)?;
+            self.loaded_for = Some(settings);
+        }
+        Ok(())
     }
 
     fn exit_initialization(&mut self, experiment: &Experiment, log: &Logger) -> Result<(), ModelError> {
         self.start_time = experiment.start_time;
         self.stop_time = experiment.stop_time;
         self.trial_time = 0.0;
-        self.commands.set(None);
-        if !self.uses_memory() {
-            return Ok(());
-        }
-        let path = PathBuf::from(&self.memory_file);
-        // Before anything is created beside it: the file must be a regular one (or none).
-        memory::check_file(&path).map_err(ModelError::error)?;
-        // Held until fmi2Terminate (released on any error here): this instance's file.
-        let lock = self.lock_for(&path).map_err(ModelError::error)?;
-        if let Some(warning) = lock.warning() {
-            log.warning(&warning);
-        }
-        lock.check_writable().map_err(ModelError::error)?;
-        let Some(memory) = memory::read_or_reuse(&path, self.written.as_deref()).map_err(ModelError::error)? else {
-            *self.lock.lock().unwrap_or_else(PoisonError::into_inner) = Some(lock);
-            return Ok(()); // no file yet: trial 1, zero memory
-        };
-        if memory.trials > MAX_TRIALS_IN_MEMORY {
-            return Err(ModelError::error(format!(
-                "memory file {} records {} trials: the next trial's number does not fit the Integer output \
-                 'trial' (at most {}); start from a new memory file",
-                path.display(),
-                memory.trials,
-                i32::MAX
-            )));
-        }
-        if memory.gains != self.gains {
-            let message = format!(
-                "memory file {} was recorded with other gains ({:?}) than these ({:?})",
-                path.display(),
-                memory.gains,
-                self.gains
-            );
-            if !self.allow_other_gains {
-                return Err(ModelError::error(format!("{message}; set allow_other_gains to use it anyway")));
-            }
-            log.warning(&message);
-        }
-        self.trials_in_memory = memory.trials;
-        self.previous = memory.profile;
-        *self.lock.lock().unwrap_or_else(PoisonError::into_inner) = Some(lock);
-        Ok(())
+        // Read again: the file may have changed since a read in Initialization Mode.
+        self.load_memory(log)
     }
 
     fn do_step(&mut self, t: f64, h: f64, _log: &Logger) -> Result<(), ModelError> {

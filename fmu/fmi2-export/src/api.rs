@@ -494,6 +494,9 @@ pub unsafe fn get_values<M: Model, T: ScalarType>(
     with_instance::<M>(c, function, allowed::GET_VALUE, move |inst| {
         let vrs = c_slice(vr, nvr, "vr[]")?;
         let out = c_slice_mut(value, nvr, "value[]")?;
+        if inst.state == State::InitializationMode {
+            inst.model.update_initial_unknowns(&inst.logger)?;
+        }
         for (slot, &r) in out.iter_mut().zip(vrs) {
             let v = lookup::<M, T>(r)?;
             let x = T::read(&v.kind, &inst.model).expect("type checked");

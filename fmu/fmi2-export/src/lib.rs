@@ -80,6 +80,14 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// parameter set as a whole and compute initial outputs.
     fn exit_initialization(&mut self, experiment: &Experiment, log: &Logger) -> Result<(), ModelError>;
 
+    /// Before a value is read in Initialization Mode: bring the initial unknowns up to
+    /// date with the knowns set so far, since a master reads them there (FMI 2.0
+    /// §2.2.8, §3.2.3). Called on every read in that mode, so it should be cheap when
+    /// nothing changed; the outputs of most models need nothing.
+    fn update_initial_unknowns(&mut self, _log: &Logger) -> Result<(), ModelError> {
+        Ok(())
+    }
+
     /// Advance from `t` by `h` (h > 0) with the inputs held.
     fn do_step(&mut self, t: f64, h: f64, log: &Logger) -> Result<(), ModelError>;
 

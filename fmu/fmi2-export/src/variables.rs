@@ -33,12 +33,13 @@ pub enum Kind<M> {
     },
 }
 
-/// Which inputs an output depends on directly (ModelStructure `dependencies`).
+/// What an output depends on (ModelStructure `dependencies`): inputs while stepping,
+/// inputs and parameters at initialization.
 #[derive(Clone, Copy, Debug)]
 pub enum Dependencies {
-    /// Depends on the state only: `dependencies=""`.
+    /// On none of them (the state only): `dependencies=""`.
     None,
-    /// Depends directly on these input variables (by name).
+    /// On these variables (by name).
     On(&'static [&'static str]),
 }
 
@@ -48,8 +49,12 @@ pub struct Variable<M> {
     pub causality: Causality,
     pub variability: Variability,
     pub kind: Kind<M>,
-    /// Only meaningful for outputs.
+    /// Only meaningful for outputs: the inputs it depends on directly while stepping
+    /// (ModelStructure/Outputs).
     pub dependencies: Dependencies,
+    /// Only meaningful for outputs: the knowns (inputs and parameters) its value at the
+    /// end of initialization depends on (ModelStructure/InitialUnknowns).
+    pub initial_dependencies: Dependencies,
 }
 
 impl<M> Variable<M> {

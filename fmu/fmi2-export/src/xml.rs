@@ -115,33 +115,44 @@ fn document<M: Model>() -> String {
     if !outputs.is_empty() {
         x.push_str("    <Outputs>\n");
         for (i, v) in &outputs {
-            let deps = match v.dependencies {
-                Dependencies::None => String::new(),
-                Dependencies::On(names) => {
-                    names.iter().map(|n| (index_of::<M>(n) + 1).to_string()).collect::<Vec<_>>().join(" ")
-                }
-            };
-            let _ = writeln!(x, "      <Unknown index=\"{}\" dependencies=\"{deps}\"/>", i + 1);
+            x.push_str(&unknown::<M>(*i, v.dependencies));
         }
         x.push_str("    </Outputs>\n");
     }
-    // Outputs are computed (initial="calculated"), so each is an initial unknown; the
-    // attribute-free form declares a dependency on every known, which is always true.
-    let initial_unknowns: Vec<usize> = vars
+    // Outputs and calculated parameters are computed (initial="calculated"), so each is
+    // an initial unknown, with the knowns (inputs, parameters) its initial value
+    // depends on.
+    let initial_unknowns: Vec<(usize, &Variable<M>)> = vars
         .iter()
         .enumerate()
         .filter(|(_, v)| matches!(v.causality, Causality::Output | Causality::CalculatedParameter))
-        .map(|(i, _)| i)
         .collect();
     if !initial_unknowns.is_empty() {
         x.push_str("    <InitialUnknowns>\n");
-        for i in initial_unknowns {
-            let _ = writeln!(x, "      <Unknown index=\"{}\"/>", i + 1);
+        for (i, v) in &initial_unknowns {
+            x.push_str(&unknown::<M>(*i, v.initial_dependencies));
         }
         x.push_str("    </InitialUnknowns>\n");
     }
     x.push_str("  </ModelStructure>\n</fmiModelDescription>\n");
     x
+}
+
+/// One `<Unknown>` of ModelStructure: its dependencies as sorted 1-based indices, each
+/// of kind "dependent" (no particular structure claimed; the attribute is left out of
+/// an empty list).
+fn unknown<M: Model>(i: usize, dependencies: Dependencies) -> String {
+    let mut indices: Vec<usize> = match dependencies {
+        Dependencies::None => Vec::new(),
+        Dependencies::On(names) => names.iter().map(|n| index_of::<M>(n) + 1).collect(),
+    };
+    indices.sort_unstable();
+    let list = indices.iter().map(usize::to_string).collect::<Vec<_>>().join(" ");
+    let kinds = match indices.len() {
+        0 => String::new(),
+        n => format!(" dependenciesKind=\"{}\"", vec!["dependent"; n].join(" ")),
+    };
+    format!("      <Unknown index=\"{}\" dependencies=\"{list}\"{kinds}/>\n", i + 1)
 }
 
 /// Position of a variable in the table, by name. Panics on a name the table lacks:

@@ -68,12 +68,18 @@ macro_rules! parameter {
                 unit: $unit,
             },
             dependencies: Dependencies::None,
+            initial_dependencies: Dependencies::None,
         }
     };
 }
 
+/// An output; `initially [...]` lists the knowns its initial value depends on (none:
+/// it starts at zero whatever the parameters).
 macro_rules! output {
     ($name:literal, $desc:literal, $unit:expr, $get:expr) => {
+        output!($name, $desc, $unit, $get, initially [])
+    };
+    ($name:literal, $desc:literal, $unit:expr, $get:expr, initially [$($known:literal),*]) => {
         Variable {
             name: $name,
             description: $desc,
@@ -81,6 +87,7 @@ macro_rules! output {
             variability: Continuous,
             kind: Kind::Real { get: $get, set: None, start: None, min: None, max: None, unit: $unit },
             dependencies: Dependencies::None,
+            initial_dependencies: Dependencies::On(&[$($known),*]),
         }
     };
 }
@@ -101,6 +108,7 @@ macro_rules! input {
                 unit: Some("N.m"),
             },
             dependencies: Dependencies::None,
+            initial_dependencies: Dependencies::None,
         }
     };
 }
@@ -133,6 +141,7 @@ static VARIABLES: &[Variable<Plant>] = &[
             unit: Some("m/s2"),
         },
         dependencies: Dependencies::None,
+        initial_dependencies: Dependencies::None,
     },
     Variable {
         name: "zeta",
@@ -153,6 +162,7 @@ static VARIABLES: &[Variable<Plant>] = &[
             unit: None,
         },
         dependencies: Dependencies::None,
+        initial_dependencies: Dependencies::None,
     },
     Variable {
         name: "n_modes",
@@ -167,6 +177,7 @@ static VARIABLES: &[Variable<Plant>] = &[
             max: Some(MAX_MODES as i32),
         },
         dependencies: Dependencies::None,
+        initial_dependencies: Dependencies::None,
     },
     Variable {
         name: "saturation",
@@ -179,6 +190,7 @@ static VARIABLES: &[Variable<Plant>] = &[
             start: Some(true),
         },
         dependencies: Dependencies::None,
+        initial_dependencies: Dependencies::None,
     },
     parameter!(
         "tau0_bar",
@@ -209,22 +221,25 @@ static VARIABLES: &[Variable<Plant>] = &[
     input!("d1", "Disturbance torque at the shoulder", d, 0),
     input!("d2", "Disturbance torque at the elbow", d, 1),
     input!("d3", "Disturbance torque at the base", d, 2),
-    output!("theta1", "Shoulder angle (elevation of the rigid link)", Some("rad"), |p| p.q(0)),
-    output!("theta2", "Elbow angle (flexible link relative to the rigid link)", Some("rad"), |p| p.q(1)),
-    output!("theta3", "Base angle about Z", Some("rad"), |p| p.q(2)),
+    output!("theta1", "Shoulder angle (elevation of the rigid link)", Some("rad"), |p| p.q(0), initially ["theta1_0"]),
+    output!("theta2", "Elbow angle (flexible link relative to the rigid link)", Some("rad"), |p| p.q(1), initially ["theta2_0"]),
+    output!("theta3", "Base angle about Z", Some("rad"), |p| p.q(2), initially ["theta3_0"]),
     output!("dtheta1", "Shoulder rate", Some("rad/s"), |p| p.qd(0)),
     output!("dtheta2", "Elbow rate", Some("rad/s"), |p| p.qd(1)),
     output!("dtheta3", "Base rate", Some("rad/s"), |p| p.qd(2)),
     Variable {
         dependencies: Dependencies::On(&["tau1"]),
+        initial_dependencies: Dependencies::On(&["saturation", "tau0_bar", "tau1"]),
         ..output!("tau_sat1", "Shoulder torque after saturation, d excluded", Some("N.m"), |p| p.tau_sat(0))
     },
     Variable {
         dependencies: Dependencies::On(&["tau2"]),
+        initial_dependencies: Dependencies::On(&["saturation", "tau0_bar", "tau2"]),
         ..output!("tau_sat2", "Elbow torque after saturation, d excluded", Some("N.m"), |p| p.tau_sat(1))
     },
     Variable {
         dependencies: Dependencies::On(&["tau3"]),
+        initial_dependencies: Dependencies::On(&["saturation", "tau0_bar", "tau3"]),
         ..output!("tau_sat3", "Base torque after saturation, d excluded", Some("N.m"), |p| p.tau_sat(2))
     },
     output!("w_tip", "Tip deflection w(l2, t)", Some("m"), |p| p.deflection_at(9)),
@@ -238,10 +253,11 @@ static VARIABLES: &[Variable<Plant>] = &[
     output!("w_08", "Deflection at 0.8 l2", Some("m"), |p| p.deflection_at(7)),
     output!("w_09", "Deflection at 0.9 l2", Some("m"), |p| p.deflection_at(8)),
     output!("w_10", "Deflection at l2 (same as w_tip)", Some("m"), |p| p.deflection_at(9)),
-    output!("tip_x", "Tip position X, deflection included", Some("m"), |p| p.tip(0)),
-    output!("tip_y", "Tip position Y, deflection included", Some("m"), |p| p.tip(1)),
-    output!("tip_z", "Tip position Z, deflection included", Some("m"), |p| p.tip(2)),
-    output!("energy", "Total energy T + U", Some("J"), |p| p.simulation().energy()),
+    output!("tip_x", "Tip position X, deflection included", Some("m"), |p| p.tip(0), initially ["l1", "l2", "theta1_0", "theta2_0", "theta3_0"]),
+    output!("tip_y", "Tip position Y, deflection included", Some("m"), |p| p.tip(1), initially ["l1", "l2", "theta1_0", "theta2_0", "theta3_0"]),
+    output!("tip_z", "Tip position Z, deflection included", Some("m"), |p| p.tip(2), initially ["l1", "l2", "theta1_0", "theta2_0"]),
+    output!("energy", "Total energy T + U", Some("J"), |p| p.simulation().energy(),
+        initially ["g", "l1", "l2", "m", "rho", "theta1_0", "theta2_0"]),
 ];
 
 impl Plant {

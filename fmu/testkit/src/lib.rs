@@ -3,6 +3,7 @@
 //! exported C functions, with statuses in the export layer's terms.
 
 pub mod conformance;
+pub mod dependencies;
 
 use fmi2_export::types::*;
 pub use fmi2_import::binary::Binary as Fmu;
@@ -164,6 +165,11 @@ impl<'a> Instance<'a> {
         status(unsafe { (self.fmu.functions.fmi2SetBoolean)(self.c, vr.as_ptr(), vr.len(), values.as_ptr()) })
     }
 
+    pub fn set_string(&self, vr: &[u32], values: &[CString]) -> Fmi2Status {
+        let pointers: Vec<*const c_char> = values.iter().map(|v| v.as_ptr()).collect();
+        status(unsafe { (self.fmu.functions.fmi2SetString)(self.c, vr.as_ptr(), vr.len(), pointers.as_ptr()) })
+    }
+
     pub fn terminate(&self) -> Fmi2Status {
         status(unsafe { (self.fmu.functions.fmi2Terminate)(self.c) })
     }
@@ -284,7 +290,8 @@ pub mod description {
 
     /// The ModelStructure output lines that declare a direct dependency on inputs.
     pub fn feedthrough_lines(shipped: &str) -> Vec<&str> {
-        shipped
+        let outputs = shipped.split("<Outputs>").nth(1).and_then(|rest| rest.split("</Outputs>").next()).unwrap_or("");
+        outputs
             .lines()
             .filter(|l| l.contains("<Unknown") && l.contains("dependencies=\"") && !l.contains("dependencies=\"\""))
             .map(str::trim)

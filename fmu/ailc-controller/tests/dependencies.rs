@@ -1,0 +1,79 @@
+//! The controller's ModelStructure against the truth: every known (input, parameter)
+//! perturbed alone before initialization, and every input while stepping; an output
+//! may change only with what its `dependencies` list, and must change with each of them
+//! at one of the operating points (testkit::dependencies). The points learn from a
+//! recorded trial, so what the memory feeds into the outputs shows.
+
+use ailc_controller::Controller;
+use fmi2_export::types::Fmi2Status;
+use fmi2_export::xml::{guid, index_of};
+use std::ffi::CString;
+use testkit::dependencies::{declared, observed_initial, observed_stepping, Value};
+use testkit::{built_library, Fmu, Instance};
+
+fn fmu() -> Fmu {
+    Fmu::load(&built_library("ailc-controller")).expect("controller library loads")
+}
+
+fn vr(name: &str) -> u32 {
+    index_of::<Controller>(name) as u32
+}
+
+/// A trial of 0.2 s with moving inputs, recorded into `file`.
+fn record_a_trial(fmu: &Fmu, file: &str) {
+    let inst = Instance::new(fmu, "recorder", &guid::<Controller>()).unwrap();
+    let name = CString::new(file).unwrap();
+    assert_eq!(inst.set_string(&[vr("memory_file")], &[name]), Fmi2Status::Ok);
+    inst.initialize(0.0, Some(0.2));
+    let h = 1e-3;
+    for k in 0..200 {
+        let t = k as f64 * h;
+        let inputs = [0.05 * t.sin(), 0.1 * t, -0.02, 0.3 * (3.0 * t).cos(), -0.2, 0.1 * t - 0.2];
+        let names = ["theta1", "theta2", "theta3", "dtheta1", "dtheta2", "dtheta3"];
+        assert_eq!(inst.set_real(&names.map(vr), &inputs), Fmi2Status::Ok);
+        assert_eq!(inst.do_step(t, h), Fmi2Status::Ok);
+    }
+    assert_eq!(inst.terminate(), Fmi2Status::Ok, "{:?}", inst.callbacks.messages());
+}
+
+fn points(memory: &str) -> Vec<Vec<(&'static str, Value)>> {
+    let moving = vec![
+        ("theta1", Value::Real(0.05)),
+        ("theta2", Value::Real(0.1)),
+        ("theta3", Value::Real(0.02)),
+        ("dtheta1", Value::Real(0.1)),
+        ("dtheta2", Value::Real(-0.2)),
+        ("dtheta3", Value::Real(0.3)),
+        ("dtheta_d1", Value::Real(0.05)),
+        ("dtheta_d2", Value::Real(0.1)),
+        ("dtheta_d3", Value::Real(-0.1)),
+        ("memory_file", Value::String(memory.to_string())),
+        // Gains may differ from the recorded ones, so each can be perturbed.
+        ("allow_other_gains", Value::Boolean(true)),
+    ];
+    vec![moving]
+}
+
+#[test]
+fn initial_unknowns_depend_on_exactly_the_knowns_they_declare() {
+    let fmu = fmu();
+    let dir = std::env::temp_dir().join(format!("ailc-dependencies-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let memory = dir.join("memory.csv");
+    record_a_trial(&fmu, memory.to_str().unwrap());
+    let observed = observed_initial::<Controller>(&fmu, &points(memory.to_str().unwrap()), &[("memory_file", Value::String(String::new()))]);
+    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(observed, declared::<Controller>(true));
+}
+
+#[test]
+fn outputs_depend_directly_on_exactly_the_inputs_they_declare() {
+    let fmu = fmu();
+    let dir = std::env::temp_dir().join(format!("ailc-dependencies-step-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let memory = dir.join("memory.csv");
+    record_a_trial(&fmu, memory.to_str().unwrap());
+    let observed = observed_stepping::<Controller>(&fmu, &points(memory.to_str().unwrap()), 20, 1e-3);
+    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(observed, declared::<Controller>(false));
+}
