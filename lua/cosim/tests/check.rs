@@ -233,3 +233,21 @@ fn text_output_ends_with_the_counts_and_junit_is_written() {
     assert!(report.contains("<testsuite") && report.contains("<failure"));
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn initial_unknowns_without_dependencies_are_a_policy_finding() {
+    let dir = scratch("initial-dependencies");
+    let all_knowns = common::FAULTY_XML.replace(
+        r#"<InitialUnknowns><Unknown index="1" dependencies=""/></InitialUnknowns>"#,
+        r#"<InitialUnknowns><Unknown index="1"/></InitialUnknowns>"#,
+    );
+    let fmu = common::faulty_fmu_described(&dir, "AllKnowns", &all_knowns);
+    let (findings, ok) = check(&fmu, "none");
+    assert!(!ok && outcome(&findings, "initial_dependencies") == "FAIL", "{findings:?}");
+    assert_eq!(findings.iter().filter(|(_, o)| o == "FAIL").count(), 1, "nothing else is wrong: {findings:?}");
+    let text = check_text(&fmu);
+    assert!(text.contains("1 of 1 InitialUnknowns without dependencies (y)") && text.contains("false loops"), "{text}");
+    let off = Command::new(env!("CARGO_BIN_EXE_cosim")).args(["check", "--no-policy"]).arg(&fmu).output().unwrap();
+    assert!(off.status.success(), "a policy finding only: {}", String::from_utf8_lossy(&off.stdout));
+    let _ = std::fs::remove_dir_all(dir);
+}

@@ -88,6 +88,8 @@ const MODEL_CONSISTENCY: Check = Check {
         "FMI 2.0 §2.2.7, §2.2.8 (alias sets, start in range, unique names, sorted ModelStructure, DefaultExperiment)",
     policy: false,
 };
+const INITIAL_DEPENDENCIES: Check =
+    Check { id: "initial_dependencies", section: "FMI 2.0 §2.2.8 (InitialUnknowns dependencies)", policy: true };
 const CO_SIMULATION: Check =
     Check { id: "co_simulation", section: "FMI 2.0 §4.3 (CoSimulation element)", policy: false };
 const BINARY: Check =
@@ -153,6 +155,28 @@ fn static_checks(path: &Path, findings: &mut Vec<Finding>) -> bool {
         MODEL_STRUCTURE.finding(Outcome::Pass, "InitialUnknowns complete, names clean")
     } else {
         MODEL_STRUCTURE.finding(Outcome::Fail, lint.join("; "))
+    });
+    // Without the attribute an initial unknown depends on every known (2.2.8): legal,
+    // but a master must then assume each initial output depends on every input.
+    let undeclared: Vec<&str> = md
+        .initial_unknowns
+        .iter()
+        .filter(|u| u.dependencies.is_none())
+        .map(|u| md.variables.get(u.index.wrapping_sub(1)).map_or("?", |v| v.name.as_str()))
+        .collect();
+    findings.push(if undeclared.is_empty() {
+        INITIAL_DEPENDENCIES.finding(Outcome::Pass, format!("{} initial unknowns declare theirs", md.initial_unknowns.len()))
+    } else {
+        INITIAL_DEPENDENCIES.finding(
+            Outcome::Fail,
+            format!(
+                "{} of {} InitialUnknowns without dependencies ({}): every output then depends on every input at \
+                 initialization; masters may see false loops",
+                undeclared.len(),
+                md.initial_unknowns.len(),
+                undeclared.join(", ")
+            ),
+        )
     });
     let inconsistent = md.consistency();
     findings.push(if inconsistent.is_empty() {

@@ -16,7 +16,7 @@ pub const FAULTY_XML: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
   </ModelVariables>
   <ModelStructure>
     <Outputs><Unknown index="1" dependencies=""/></Outputs>
-    <InitialUnknowns><Unknown index="1"/></InitialUnknowns>
+    <InitialUnknowns><Unknown index="1" dependencies=""/></InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
 "#;
