@@ -78,7 +78,8 @@ fn test() -> Result<(), String> {
 /// Parquet results back in the tests); the venv is created when missing.
 const PYTHON_PACKAGES: &[&str] =
     &["fmpy>=0.3.20,<0.4", "pytest>=7", "pythonfmu>=0.6,<0.8", "polars>=0.20", "-e", "./python[plot]"];
-const PYTHON_IMPORTS: &str = "import fmpy, pytest, pythonfmu, polars, matplotlib, cosim_sweep, dask.distributed, dask_jobqueue";
+const PYTHON_IMPORTS: &str =
+    "import fmpy, pytest, pythonfmu, polars, matplotlib, cosim_sweep, dask.distributed, dask_jobqueue";
 
 pub fn venv_python() -> Result<PathBuf, String> {
     let venv = root().join(".venv");

@@ -61,7 +61,11 @@ fn initial_unknowns_depend_on_exactly_the_knowns_they_declare() {
     std::fs::create_dir_all(&dir).unwrap();
     let memory = dir.join("memory.csv");
     record_a_trial(&fmu, memory.to_str().unwrap());
-    let observed = observed_initial::<Controller>(&fmu, &points(memory.to_str().unwrap()), &[("memory_file", Value::String(String::new()))]);
+    let observed = observed_initial::<Controller>(
+        &fmu,
+        &points(memory.to_str().unwrap()),
+        &[("memory_file", Value::String(String::new()))],
+    );
     let _ = std::fs::remove_dir_all(&dir);
     assert_eq!(observed, declared::<Controller>(true));
 }

@@ -125,7 +125,12 @@ fn initialized<'a, M: Model>(fmu: &'a Fmu, point: &[(&str, Value)]) -> (Instance
 }
 
 fn changed(reference: &[(String, f64)], now: &[(String, f64)]) -> Vec<String> {
-    reference.iter().zip(now).filter(|((_, a), (_, b))| a.to_bits() != b.to_bits()).map(|((n, _), _)| n.clone()).collect()
+    reference
+        .iter()
+        .zip(now)
+        .filter(|((_, a), (_, b))| a.to_bits() != b.to_bits())
+        .map(|((n, _), _)| n.clone())
+        .collect()
 }
 
 fn knowns<M: Model>(initial: bool) -> Vec<&'static str> {

@@ -96,7 +96,8 @@ pub fn parquet(fields: &[Field], metadata: &[(String, String)]) -> Result<Vec<u8
             ArrowField::new(f.name, ty, false).with_metadata(about)
         })
         .collect();
-    let schema = Arc::new(Schema::new_with_metadata(schema_fields, metadata.iter().cloned().collect::<HashMap<_, _>>()));
+    let schema =
+        Arc::new(Schema::new_with_metadata(schema_fields, metadata.iter().cloned().collect::<HashMap<_, _>>()));
     let arrays: Vec<ArrayRef> = fields
         .iter()
         .map(|f| -> ArrayRef {
@@ -123,7 +124,8 @@ mod tests {
 
     #[test]
     fn parquet_keeps_values_units_and_metadata() {
-        let (x, k, s) = (vec![0.1, -2.5e-300, f64::MAX], vec![1.0, 0.0, -7.0], vec!["a".to_string(), "\"b\"".into(), "".into()]);
+        let (x, k, s) =
+            (vec![0.1, -2.5e-300, f64::MAX], vec![1.0, 0.0, -7.0], vec!["a".to_string(), "\"b\"".into(), "".into()]);
         let fields = [
             Field { name: "x", values: Values::Real(&x), unit: Some("rad"), description: Some("angle") },
             Field { name: "k", values: Values::Whole(&k), unit: None, description: None },

@@ -165,7 +165,8 @@ fn static_checks(path: &Path, findings: &mut Vec<Finding>) -> bool {
         .map(|u| md.variables.get(u.index.wrapping_sub(1)).map_or("?", |v| v.name.as_str()))
         .collect();
     findings.push(if undeclared.is_empty() {
-        INITIAL_DEPENDENCIES.finding(Outcome::Pass, format!("{} initial unknowns declare theirs", md.initial_unknowns.len()))
+        INITIAL_DEPENDENCIES
+            .finding(Outcome::Pass, format!("{} initial unknowns declare theirs", md.initial_unknowns.len()))
     } else {
         INITIAL_DEPENDENCIES.finding(
             Outcome::Fail,

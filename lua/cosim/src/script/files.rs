@@ -4,8 +4,8 @@
 
 use super::{lua_error, runtime};
 use crate::engine::table::Table;
-use mlua::Lua;
 use crate::results::{self, Field, Values};
+use mlua::Lua;
 use mlua::Table as LuaTable;
 use serde_json::{json, Map, Value as Json};
 use std::path::{Component, Path, PathBuf};
@@ -74,7 +74,13 @@ impl Output {
 
     /// Writes a table as Parquet when the name ends in `.parquet`, else as CSV.
     /// `fmus` are recorded in the metadata.
-    pub fn write_table(&self, relative: &str, fields: &[Field], fmus: Vec<Json>, extra: &[(&str, String)]) -> mlua::Result<String> {
+    pub fn write_table(
+        &self,
+        relative: &str,
+        fields: &[Field],
+        fmus: Vec<Json>,
+        extra: &[(&str, String)],
+    ) -> mlua::Result<String> {
         let bytes = if relative.ends_with(".parquet") {
             results::parquet(fields, &self.metadata(fmus, extra))
         } else {
@@ -100,7 +106,8 @@ pub fn write_table_function(lua: &Lua, output: &Output) -> mlua::Result<mlua::Fu
         for column in spec.sequence_values::<LuaTable>() {
             let column = column?;
             let name: String = column.get("name").map_err(|_| runtime(format!("{file}: every column needs a name")))?;
-            let values: LuaTable = column.get("values").map_err(|_| runtime(format!("{file}: column '{name}' needs values")))?;
+            let values: LuaTable =
+                column.get("values").map_err(|_| runtime(format!("{file}: column '{name}' needs values")))?;
             let values: Vec<mlua::Value> = values.sequence_values().collect::<mlua::Result<_>>()?;
             let data = if values.iter().all(|v| matches!(v, mlua::Value::String(_))) && !values.is_empty() {
                 Column::Texts(values.iter().map(|v| v.to_string()).collect::<mlua::Result<_>>()?)

@@ -99,12 +99,7 @@ fn module_path(lua: &Lua, script: &Path) -> mlua::Result<()> {
 
 /// Runs a script file; errors carry the file and line.
 pub fn run_file(script: &Path, output: Output, args: &[String]) -> Result<(), String> {
-    let context = Context {
-        output,
-        args: args.to_vec(),
-        script: Some(script.to_path_buf()),
-        worker: false,
-    };
+    let context = Context { output, args: args.to_vec(), script: Some(script.to_path_buf()), worker: false };
     run_with(&context)
 }
 
