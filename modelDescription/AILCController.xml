@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AILCController" guid="{4ffebaa5-f925-8b49-338c-e680fa690fac}" description="Adaptive iterative learning controller of Zhang et al. (Actuators 2022), eqs. 10-18, with trial memory carried between runs in a file" author="rigid-flex-ailc contributors" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AILCController" guid="{876c59b9-1b5c-8c66-2a77-86a1494be9cd}" description="Adaptive iterative learning controller of Zhang et al. (Actuators 2022), eqs. 10-18, with trial memory carried between runs in a file" author="rigid-flex-ailc contributors" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AILCController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -19,6 +19,9 @@
     </Unit>
     <Unit name="Hz">
       <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -200,37 +203,71 @@
     <ScalarVariable name="trial" valueReference="42" description="This trial's number k: 1 + trials already in memory" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
+    <!-- index 44 -->
+    <ScalarVariable name="gamma_p1" valueReference="43" description="PD-type learning gain: eqs. 16-18 gain the term -gamma_p e (0: the paper's D-type law)" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 45 -->
+    <ScalarVariable name="gamma_p2" valueReference="44" description="PD-type learning gain: eqs. 16-18 gain the term -gamma_p e (0: the paper's D-type law)" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 46 -->
+    <ScalarVariable name="gamma_p3" valueReference="45" description="PD-type learning gain: eqs. 16-18 gain the term -gamma_p e (0: the paper's D-type law)" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 47 -->
+    <ScalarVariable name="reference_rise_time" valueReference="46" description="Reference shaping: &gt; 0 tracks a quintic from the angles of the first communication point to theta_d over this rise time, zero rate and acceleration at both ends (0: theta_d and dtheta_d as given, the paper's task)" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 48 -->
+    <ScalarVariable name="theta_ref1" valueReference="47" description="Reference tracked by joint 1 (theta_d1 without shaping)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- index 49 -->
+    <ScalarVariable name="theta_ref2" valueReference="48" description="Reference tracked by joint 2 (theta_d2 without shaping)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- index 50 -->
+    <ScalarVariable name="theta_ref3" valueReference="49" description="Reference tracked by joint 3 (theta_d3 without shaping)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
       <Unknown index="31" dependencies="19 22 25 28" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="32" dependencies="20 23 26 29" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="33" dependencies="21 24 27 30" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="34" dependencies="22 28" dependenciesKind="dependent dependent"/>
-      <Unknown index="35" dependencies="23 29" dependenciesKind="dependent dependent"/>
-      <Unknown index="36" dependencies="24 30" dependenciesKind="dependent dependent"/>
-      <Unknown index="37" dependencies="22 28" dependenciesKind="dependent dependent"/>
-      <Unknown index="38" dependencies="23 29" dependenciesKind="dependent dependent"/>
-      <Unknown index="39" dependencies="24 30" dependenciesKind="dependent dependent"/>
+      <Unknown index="34" dependencies="19 22 25 28" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="35" dependencies="20 23 26 29" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="36" dependencies="21 24 27 30" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="37" dependencies="22 25 28" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="38" dependencies="23 26 29" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="39" dependencies="24 27 30" dependenciesKind="dependent dependent dependent"/>
       <Unknown index="40" dependencies="19 25" dependenciesKind="dependent dependent"/>
       <Unknown index="41" dependencies="20 26" dependenciesKind="dependent dependent"/>
       <Unknown index="42" dependencies="21 27" dependenciesKind="dependent dependent"/>
       <Unknown index="43" dependencies=""/>
+      <Unknown index="48" dependencies="19 25" dependenciesKind="dependent dependent"/>
+      <Unknown index="49" dependencies="20 26" dependenciesKind="dependent dependent"/>
+      <Unknown index="50" dependencies="21 27" dependenciesKind="dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="31" dependencies="1 4 7 10 13 14 16 17 19 22 25 28" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="32" dependencies="2 5 8 11 13 14 16 17 20 23 26 29" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="33" dependencies="3 6 9 12 13 14 16 17 21 24 27 30" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="34" dependencies="4 10 13 14 16 22 28" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="35" dependencies="5 11 13 14 16 23 29" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="36" dependencies="6 12 13 14 16 24 30" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="37" dependencies="7 13 14 16 17 22 28" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="38" dependencies="8 13 14 16 17 23 29" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="39" dependencies="9 13 14 16 17 24 30" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="40" dependencies="19 25" dependenciesKind="dependent dependent"/>
-      <Unknown index="41" dependencies="20 26" dependenciesKind="dependent dependent"/>
-      <Unknown index="42" dependencies="21 27" dependenciesKind="dependent dependent"/>
+      <Unknown index="31" dependencies="1 4 7 10 13 14 16 17 19 22 25 28 44 47" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="32" dependencies="2 5 8 11 13 14 16 17 20 23 26 29 45 47" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="33" dependencies="3 6 9 12 13 14 16 17 21 24 27 30 46 47" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="34" dependencies="4 10 13 14 16 19 22 25 28 44 47" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="35" dependencies="5 11 13 14 16 20 23 26 29 45 47" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="36" dependencies="6 12 13 14 16 21 24 27 30 46 47" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="37" dependencies="7 13 14 16 17 22 28 47" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="38" dependencies="8 13 14 16 17 23 29 47" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="39" dependencies="9 13 14 16 17 24 30 47" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="40" dependencies="19 25 47" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="41" dependencies="20 26 47" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="42" dependencies="21 27 47" dependenciesKind="dependent dependent dependent"/>
       <Unknown index="43" dependencies="13 14" dependenciesKind="dependent dependent"/>
+      <Unknown index="48" dependencies="19 25 47" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="49" dependencies="20 26 47" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="50" dependencies="21 27 47" dependenciesKind="dependent dependent dependent"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

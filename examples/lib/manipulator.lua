@@ -31,8 +31,8 @@ function M.quintic(goal, rise)
 end
 
 -- The closed loop. Options: T, h, learning, memory (file), smooth (quintic reference
--- rising over `rise` s instead of the constant target), decimation, and tables `plant`
--- and `ctrl` of extra parameter values.
+-- rising over `rise` s instead of the constant target), decimation, tables `plant`
+-- and `ctrl` of extra parameter values, and `record`, more variables to record.
 function M.closed_loop(o)
   local sys = cosim.system{ start = 0, stop = o.T, step = o.h or 2.5e-4, decimation = o.decimation or 4 }
   sys:add("plant", M.fmus .. "RigidFlexManipulator3D.fmu")
@@ -60,6 +60,7 @@ function M.closed_loop(o)
   end
   sys:record("plant.w_tip")
   for k = 1, 10 do sys:record(string.format("plant.w_%02d", k)) end
+  for _, name in ipairs(o.record or {}) do sys:record(name) end
   return sys
 end
 

@@ -60,8 +60,9 @@ def slave(path, name):
     return fmu, {v.name: v.valueReference for v in md.modelVariables}
 
 
-def fmpy_campaign(trials, stop, step, memory_file, decimation=4):
-    """The paper's loop, as examples/paper.lua runs it, with plain fmpy calls."""
+def fmpy_campaign(trials, stop, step, memory_file, decimation=4, options=None):
+    """The paper's loop, as examples/paper.lua runs it, with plain fmpy calls;
+    `options` are controller parameters (Reals) set before each trial."""
     plant, pv = slave(PLANT, "plant")
     ctrl, cv = slave(CTRL, "ctrl")
     plant.instantiate()
@@ -80,6 +81,8 @@ def fmpy_campaign(trials, stop, step, memory_file, decimation=4):
         ctrl.setReal([cv["theta_d1"], cv["theta_d2"], cv["theta_d3"]], [0.1, 0.4, 0.0])
         ctrl.setBoolean([cv["learning"]], [True])
         ctrl.setString([cv["memory_file"]], [memory_file])
+        for name, value in (options or {}).items():
+            ctrl.setReal([cv[name]], [value])
         for fmu in (plant, ctrl):
             fmu.setupExperiment(startTime=0.0, stopTime=stop)
             fmu.enterInitializationMode()
@@ -138,6 +141,29 @@ def test_a_plain_fmpy_loop_reproduces_cosims_per_trial_table():
             assert abs(float(ours[key]) - value) <= 1e-9 * max(1.0, abs(value)), (ours["trial"], key, ours[key], value)
     # The learning changed the second trial.
     assert fmpy_table[0]["max_w_tip"] != fmpy_table[1]["max_w_tip"]
+
+
+def test_the_new_learning_laws_in_fmpy_reproduce_cosims_per_trial_table():
+    # examples/goal.lua's ways: reference shaping; PD-type learning with the Q-filter.
+    ways = {"shaping": {"reference_rise_time": 2.0},
+            "PD-type + Q-filter": {"gamma_p1": 300.0, "gamma_p2": 300.0, "gamma_p3": 300.0, "q_filter_cutoff": 20.0}}
+    with tempfile.TemporaryDirectory() as out:
+        env = dict(os.environ, COSIM_FMU_DIR=FMU_DIR)
+        subprocess.run([COSIM, "--output", out, os.path.join(ROOT, "examples", "goal.lua"), "3", "0.5"],
+                       check=True, env=env, cwd=ROOT, stdout=subprocess.DEVNULL)
+        with open(os.path.join(out, "goal_trials.csv")) as f:
+            rows = list(csv.DictReader(f))
+        for way, options in ways.items():
+            ours = [r for r in rows if r["way"] == way]
+            theirs = fmpy_campaign(3, 0.5, 2.5e-4, os.path.join(out, f"fmpy-{len(way)}.csv"), decimation=1, options=options)
+            assert len(ours) == len(theirs) == 3
+            for o, t in zip(ours, theirs):
+                for i in (1, 2, 3):
+                    value = t[f"rms_e{i}"]
+                    assert abs(float(o[f"rms_e{i}"]) - value) <= 1e-9 * max(1.0, abs(value)), (way, o["trial"], i)
+                peak = max(t[f"max_tau{i}"] for i in (1, 2, 3))
+                assert abs(float(o["max_tau"]) - peak) <= 1e-9 * max(1.0, peak), (way, o["trial"])
+            assert theirs[0]["rms_e2"] != theirs[2]["rms_e2"], "learning changed the trials"
 
 
 def run_plant(results, k):

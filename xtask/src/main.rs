@@ -124,6 +124,8 @@ const EXAMPLES: &[(&str, &[&str])] = &[
     ("examples/saturation.lua", &["2", "0.5"]),
     ("examples/robust.lua", &["3", "0.3"]),
     ("examples/sweep.lua", &["0.1"]),
+    ("examples/goal.lua", &["2", "0.5"]),
+    ("examples/sweep_gains_parallel.lua", &["2", "0.2", "0.5,2", "1", "2"]),
 ];
 
 /// Builds the FMUs and the master, then runs `cosim` on a script with the packed FMUs.

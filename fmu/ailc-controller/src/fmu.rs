@@ -18,6 +18,13 @@ use std::sync::{Arc, Mutex, PoisonError};
 pub struct Controller {
     gains: [JointGains; 3],
     robustness: Robustness,
+    /// γ_p,i of the PD-type learning term (0: the paper's D-type law).
+    gamma_p: [f64; 3],
+    /// Rise time of the shaped reference, s (0: track θd and dθd as given).
+    reference_rise_time: f64,
+    /// The angles at the trial's first communication point, once stepped from it: where
+    /// the shaped reference starts.
+    theta0: Option<[f64; 3]>,
     learning: bool,
     memory_file: String,
     allow_other_gains: bool,
@@ -63,6 +70,7 @@ const UNITS: &[Unit] = &[
     Unit::new("N.m/rad", 1, 2, -2, -1),
     Unit::new("N.m.s/rad", 1, 2, -1, -1),
     Unit::new("Hz", 0, 0, -1, 0),
+    Unit::new("s", 0, 0, 1, 0),
 ];
 
 const POSITIVE: Option<f64> = Some(1e-12);
@@ -150,6 +158,28 @@ macro_rules! option {
             causality: Parameter,
             variability: Fixed,
             kind: Kind::Real { get: $get, set: Some($set), start: Some(0.0), min: Some(0.0), max: $max, unit: $unit },
+            dependencies: Dependencies::None,
+            initial_dependencies: Dependencies::None,
+        }
+    };
+}
+
+/// γ_p,i of the PD-type learning term.
+macro_rules! pd_gain {
+    ($name:literal, $i:literal) => {
+        Variable {
+            name: $name,
+            description: "PD-type learning gain: eqs. 16-18 gain the term -gamma_p e (0: the paper's D-type law)",
+            causality: Parameter,
+            variability: Fixed,
+            kind: Kind::Real {
+                get: |c: &Controller| c.gamma_p[$i],
+                set: Some(|c: &mut Controller, v| c.gamma_p[$i] = v),
+                start: Some(0.0),
+                min: Some(0.0),
+                max: None,
+                unit: Some("N.m/rad"),
+            },
             dependencies: Dependencies::None,
             initial_dependencies: Dependencies::None,
         }
@@ -246,29 +276,38 @@ static VARIABLES: &[Variable<Controller>] = &[
     input!("dtheta_d2", "Desired elbow rate", Some("rad/s"), 0.0, dtheta_d, 1),
     input!("dtheta_d3", "Desired base rate", Some("rad/s"), 0.0, dtheta_d, 2),
     output!("tau1", "Command tau01,k (eq. 10)", Some("N.m"), 0, tau0, ["theta1", "dtheta1", "theta_d1", "dtheta_d1"],
-        initially ["delta_hat_max", "dtheta1", "dtheta_d1", "forgetting", "gamma1", "kd1", "kp1", "learning", "memory_file", "tau_bar1", "theta1", "theta_d1"]),
+        initially ["delta_hat_max", "dtheta1", "dtheta_d1", "forgetting", "gamma1", "kd1", "kp1", "learning", "memory_file", "tau_bar1", "theta1", "theta_d1",
+            "gamma_p1", "reference_rise_time"]),
     output!("tau2", "Command tau02,k (eq. 11)", Some("N.m"), 1, tau0, ["theta2", "dtheta2", "theta_d2", "dtheta_d2"],
-        initially ["delta_hat_max", "dtheta2", "dtheta_d2", "forgetting", "gamma2", "kd2", "kp2", "learning", "memory_file", "tau_bar2", "theta2", "theta_d2"]),
+        initially ["delta_hat_max", "dtheta2", "dtheta_d2", "forgetting", "gamma2", "kd2", "kp2", "learning", "memory_file", "tau_bar2", "theta2", "theta_d2",
+            "gamma_p2", "reference_rise_time"]),
     output!("tau3", "Command tau03,k (eq. 12)", Some("N.m"), 2, tau0, ["theta3", "dtheta3", "theta_d3", "dtheta_d3"],
-        initially ["delta_hat_max", "dtheta3", "dtheta_d3", "forgetting", "gamma3", "kd3", "kp3", "learning", "memory_file", "tau_bar3", "theta3", "theta_d3"]),
-    output!("tau_ilc1", "Learned feedforward tau1,k (eq. 16)", Some("N.m"), 0, tau_ilc, ["dtheta1", "dtheta_d1"],
-        initially ["dtheta1", "dtheta_d1", "kd1", "tau_bar1", "learning", "memory_file", "forgetting"]),
-    output!("tau_ilc2", "Learned feedforward tau2,k (eq. 17)", Some("N.m"), 1, tau_ilc, ["dtheta2", "dtheta_d2"],
-        initially ["dtheta2", "dtheta_d2", "kd2", "tau_bar2", "learning", "memory_file", "forgetting"]),
-    output!("tau_ilc3", "Learned feedforward tau3,k (eq. 18)", Some("N.m"), 2, tau_ilc, ["dtheta3", "dtheta_d3"],
-        initially ["dtheta3", "dtheta_d3", "kd3", "tau_bar3", "learning", "memory_file", "forgetting"]),
-    output!("delta_hat1", "Observer delta_hat1k (eq. 13)", Some("N.m"), 0, delta_hat, ["dtheta1", "dtheta_d1"],
-        initially ["dtheta1", "dtheta_d1", "gamma1", "delta_hat_max", "learning", "memory_file", "forgetting"]),
-    output!("delta_hat2", "Observer delta_hat2k (eq. 14)", Some("N.m"), 1, delta_hat, ["dtheta2", "dtheta_d2"],
-        initially ["dtheta2", "dtheta_d2", "gamma2", "delta_hat_max", "learning", "memory_file", "forgetting"]),
-    output!("delta_hat3", "Observer delta_hat3k (eq. 15)", Some("N.m"), 2, delta_hat, ["dtheta3", "dtheta_d3"],
-        initially ["dtheta3", "dtheta_d3", "gamma3", "delta_hat_max", "learning", "memory_file", "forgetting"]),
+        initially ["delta_hat_max", "dtheta3", "dtheta_d3", "forgetting", "gamma3", "kd3", "kp3", "learning", "memory_file", "tau_bar3", "theta3", "theta_d3",
+            "gamma_p3", "reference_rise_time"]),
+    output!("tau_ilc1", "Learned feedforward tau1,k (eq. 16)", Some("N.m"), 0, tau_ilc, ["dtheta1", "dtheta_d1", "theta1", "theta_d1"],
+        initially ["dtheta1", "dtheta_d1", "kd1", "tau_bar1", "learning", "memory_file", "forgetting",
+            "gamma_p1", "reference_rise_time", "theta1", "theta_d1"]),
+    output!("tau_ilc2", "Learned feedforward tau2,k (eq. 17)", Some("N.m"), 1, tau_ilc, ["dtheta2", "dtheta_d2", "theta2", "theta_d2"],
+        initially ["dtheta2", "dtheta_d2", "kd2", "tau_bar2", "learning", "memory_file", "forgetting",
+            "gamma_p2", "reference_rise_time", "theta2", "theta_d2"]),
+    output!("tau_ilc3", "Learned feedforward tau3,k (eq. 18)", Some("N.m"), 2, tau_ilc, ["dtheta3", "dtheta_d3", "theta3", "theta_d3"],
+        initially ["dtheta3", "dtheta_d3", "kd3", "tau_bar3", "learning", "memory_file", "forgetting",
+            "gamma_p3", "reference_rise_time", "theta3", "theta_d3"]),
+    output!("delta_hat1", "Observer delta_hat1k (eq. 13)", Some("N.m"), 0, delta_hat, ["dtheta1", "dtheta_d1", "theta_d1"],
+        initially ["dtheta1", "dtheta_d1", "gamma1", "delta_hat_max", "learning", "memory_file", "forgetting",
+            "reference_rise_time"]),
+    output!("delta_hat2", "Observer delta_hat2k (eq. 14)", Some("N.m"), 1, delta_hat, ["dtheta2", "dtheta_d2", "theta_d2"],
+        initially ["dtheta2", "dtheta_d2", "gamma2", "delta_hat_max", "learning", "memory_file", "forgetting",
+            "reference_rise_time"]),
+    output!("delta_hat3", "Observer delta_hat3k (eq. 15)", Some("N.m"), 2, delta_hat, ["dtheta3", "dtheta_d3", "theta_d3"],
+        initially ["dtheta3", "dtheta_d3", "gamma3", "delta_hat_max", "learning", "memory_file", "forgetting",
+            "reference_rise_time"]),
     output!("e1", "Tracking error theta1 - theta_d1", Some("rad"), 0, e, ["theta1", "theta_d1"],
-        initially ["theta1", "theta_d1"]),
+        initially ["reference_rise_time", "theta1", "theta_d1"]),
     output!("e2", "Tracking error theta2 - theta_d2", Some("rad"), 1, e, ["theta2", "theta_d2"],
-        initially ["theta2", "theta_d2"]),
+        initially ["reference_rise_time", "theta2", "theta_d2"]),
     output!("e3", "Tracking error theta3 - theta_d3", Some("rad"), 2, e, ["theta3", "theta_d3"],
-        initially ["theta3", "theta_d3"]),
+        initially ["reference_rise_time", "theta3", "theta_d3"]),
     Variable {
         name: "trial",
         description: "This trial's number k: 1 + trials already in memory",
@@ -284,6 +323,25 @@ static VARIABLES: &[Variable<Controller>] = &[
         dependencies: Dependencies::None,
         initial_dependencies: Dependencies::On(&["learning", "memory_file"]),
     },
+    // Beyond the paper (interface.md): appended, so the value references above stay.
+    pd_gain!("gamma_p1", 0),
+    pd_gain!("gamma_p2", 1),
+    pd_gain!("gamma_p3", 2),
+    option!(
+        "reference_rise_time",
+        "Reference shaping: > 0 tracks a quintic from the angles of the first communication point to theta_d over \
+         this rise time, zero rate and acceleration at both ends (0: theta_d and dtheta_d as given, the paper's task)",
+        Some("s"),
+        None,
+        |c: &Controller| c.reference_rise_time,
+        |c: &mut Controller, v| c.reference_rise_time = v
+    ),
+    output!("theta_ref1", "Reference tracked by joint 1 (theta_d1 without shaping)", Some("rad"), 0, theta_ref,
+        ["theta1", "theta_d1"], initially ["reference_rise_time", "theta1", "theta_d1"]),
+    output!("theta_ref2", "Reference tracked by joint 2 (theta_d2 without shaping)", Some("rad"), 1, theta_ref,
+        ["theta2", "theta_d2"], initially ["reference_rise_time", "theta2", "theta_d2"]),
+    output!("theta_ref3", "Reference tracked by joint 3 (theta_d3 without shaping)", Some("rad"), 2, theta_ref,
+        ["theta3", "theta_d3"], initially ["reference_rise_time", "theta3", "theta_d3"]),
 ];
 
 impl Controller {
@@ -300,14 +358,33 @@ impl Controller {
     fn compute(&self) -> [JointCommand; 3] {
         let (tau_prev, delta_prev) = self.previous.sample(self.trial_time, &self.cursor);
         [0, 1, 2].map(|i| {
-            let e = self.theta[i] - self.theta_d[i];
-            let e_dot = self.dtheta[i] - self.dtheta_d[i];
-            if self.learning {
-                law::ailc(&self.gains[i], &self.robustness, e, e_dot, tau_prev[i], delta_prev[i])
+            let (theta_ref, dtheta_ref) = self.reference(i);
+            let e = self.theta[i] - theta_ref;
+            let e_dot = self.dtheta[i] - dtheta_ref;
+            let command = if self.learning {
+                law::ailc(&self.gains[i], &self.robustness, self.gamma_p[i], e, e_dot, tau_prev[i], delta_prev[i])
             } else {
                 law::pd(&self.gains[i], e, e_dot)
-            }
+            };
+            JointCommand { theta_ref, ..command }
         })
+    }
+
+    /// The reference of joint i at the current trial time and its rate: θd and dθd as
+    /// given, or with reference shaping the quintic from θ0 (the angles measured at the
+    /// trial's first communication point) to θd over the rise time, zero rate and
+    /// acceleration at both ends.
+    fn reference(&self, i: usize) -> (f64, f64) {
+        let rise = self.reference_rise_time;
+        if rise <= 0.0 {
+            return (self.theta_d[i], self.dtheta_d[i]);
+        }
+        let start = self.theta0.unwrap_or(self.theta)[i];
+        let span = self.theta_d[i] - start;
+        let s = (self.trial_time / rise).min(1.0);
+        let shape = s.powi(3) * (10.0 - 15.0 * s + 6.0 * s * s);
+        let rate = if s < 1.0 { span * 30.0 * (s * (1.0 - s)).powi(2) / rise } else { 0.0 };
+        (start + span * shape, rate)
     }
 
     /// The previous trial from the memory file, checked against these gains, with the
@@ -414,6 +491,9 @@ impl Model for Controller {
         Controller {
             gains: [gains; 3],
             robustness: Robustness::default(),
+            gamma_p: [0.0; 3],
+            reference_rise_time: 0.0,
+            theta0: None,
             learning: true,
             memory_file: String::new(),
             allow_other_gains: false,
@@ -448,6 +528,7 @@ impl Model for Controller {
         self.start_time = experiment.start_time;
         self.stop_time = experiment.stop_time;
         self.trial_time = 0.0;
+        self.theta0 = None;
         // Read again: the file may have changed since a read in Initialization Mode.
         self.load_memory(log)
     }
@@ -463,6 +544,8 @@ impl Model for Controller {
             let c = [0, 1, 2].map(|i| self.command(i));
             self.record.push(t - self.start_time, c.map(|c| c.tau_ilc), c.map(|c| c.delta_hat));
         }
+        // The shaped reference starts from the angles of the first communication point.
+        self.theta0.get_or_insert(self.theta);
         self.trial_time = t + h - self.start_time;
         self.commands.set(None);
         Ok(())

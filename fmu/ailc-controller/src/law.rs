@@ -1,5 +1,6 @@
 //! The AILC law of the paper, eqs. (10)–(18), for one joint i in trial k, with the
-//! optional robustifications (all off by default, so the paper's law is exact).
+//! optional robustifications and the PD-type learning term (all off by default, so
+//! the paper's law is exact).
 
 use serde::{Deserialize, Serialize};
 
@@ -38,13 +39,25 @@ pub struct JointCommand {
     pub tau_ilc: f64,
     /// δ̂_{ik}, the disturbance-bound estimate, N m (eqs. 13–15).
     pub delta_hat: f64,
-    /// e_ik = θ_ik − θ_id, rad.
+    /// e_ik = θ_ik − θ_id (θ_ref,i with reference shaping), rad.
     pub e: f64,
+    /// The reference tracked: θ_id, or θ_ref,i(t) with reference shaping, rad.
+    pub theta_ref: f64,
 }
 
 /// The AILC law for one joint, given the error, its rate, and the previous trial's
-/// τ_{i,k−1}(t) and δ̂_{i,k−1}(t) at the same trial time.
-pub fn ailc(g: &JointGains, r: &Robustness, e: f64, e_dot: f64, tau_prev: f64, delta_prev: f64) -> JointCommand {
+/// τ_{i,k−1}(t) and δ̂_{i,k−1}(t) at the same trial time. `gamma_p` > 0 makes the
+/// learning PD-type: eqs. (16)–(18) gain − γ_p,i e, which the D-type law lacks (with a
+/// constant target it learns toward ė = 0, not e = 0).
+pub fn ailc(
+    g: &JointGains,
+    r: &Robustness,
+    gamma_p: f64,
+    e: f64,
+    e_dot: f64,
+    tau_prev: f64,
+    delta_prev: f64,
+) -> JointCommand {
     let keep = 1.0 - r.forgetting;
     let tanh_e_dot = e_dot.tanh();
     // (13)–(15): δ̂_ik = δ̂_i,k−1 + γ_i ė tanh(ė); ė tanh(ė) ≥ 0, so δ̂ never decreases
@@ -53,16 +66,16 @@ pub fn ailc(g: &JointGains, r: &Robustness, e: f64, e_dot: f64, tau_prev: f64, d
     if let Some(bound) = r.delta_hat_bound {
         delta_hat = delta_hat.clamp(0.0, bound);
     }
-    // (16)–(18): τ_i,k = τ̄_i tanh(τ_i,k−1/τ̄_i) − k_id ė.
-    let tau_ilc = keep * g.tau_bar * (tau_prev / g.tau_bar).tanh() - g.kd * e_dot;
+    // (16)–(18): τ_i,k = τ̄_i tanh(τ_i,k−1/τ̄_i) − k_id ė (− γ_p,i e, PD-type).
+    let tau_ilc = keep * g.tau_bar * (tau_prev / g.tau_bar).tanh() - g.kd * e_dot - gamma_p * e;
     // (10)–(12): τ_0i,k = τ_i,k − k_ip e − δ̂_ik tanh(ė).
     let tau0 = tau_ilc - g.kp * e - delta_hat * tanh_e_dot;
-    JointCommand { tau0, tau_ilc, delta_hat, e }
+    JointCommand { tau0, tau_ilc, delta_hat, e, theta_ref: 0.0 }
 }
 
 /// The paper's baseline "without AILC" (Figures 2–4 and 8): τ_0i = −k_ip e − k_id ė.
 pub fn pd(g: &JointGains, e: f64, e_dot: f64) -> JointCommand {
-    JointCommand { tau0: -g.kp * e - g.kd * e_dot, tau_ilc: 0.0, delta_hat: 0.0, e }
+    JointCommand { tau0: -g.kp * e - g.kd * e_dot, tau_ilc: 0.0, delta_hat: 0.0, e, theta_ref: 0.0 }
 }
 
 /// Zero-phase low-pass: a first-order filter run forward, then backward, over a

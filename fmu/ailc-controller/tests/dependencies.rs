@@ -51,7 +51,13 @@ fn points(memory: &str) -> Vec<Vec<(&'static str, Value)>> {
         // Gains may differ from the recorded ones, so each can be perturbed.
         ("allow_other_gains", Value::Boolean(true)),
     ];
-    vec![moving]
+    // The same with reference shaping: the reference starts at the measured angles.
+    let mut shaped = moving.clone();
+    shaped.push(("reference_rise_time", Value::Real(2.0)));
+    // And with PD-type learning: the learned term then sees the error itself.
+    let mut pd_type = moving.clone();
+    pd_type.extend([("gamma_p1", Value::Real(5.0)), ("gamma_p2", Value::Real(5.0)), ("gamma_p3", Value::Real(5.0))]);
+    vec![moving, shaped, pd_type]
 }
 
 #[test]
@@ -77,7 +83,12 @@ fn outputs_depend_directly_on_exactly_the_inputs_they_declare() {
     std::fs::create_dir_all(&dir).unwrap();
     let memory = dir.join("memory.csv");
     record_a_trial(&fmu, memory.to_str().unwrap());
-    let observed = observed_stepping::<Controller>(&fmu, &points(memory.to_str().unwrap()), 20, 1e-3);
+    // At the first communication point (the shaped reference's start still follows
+    // the measured angles) and after 20 steps.
+    let mut observed = observed_stepping::<Controller>(&fmu, &points(memory.to_str().unwrap()), 0, 1e-3);
+    for (output, inputs) in observed_stepping::<Controller>(&fmu, &points(memory.to_str().unwrap()), 20, 1e-3) {
+        observed.entry(output).or_default().extend(inputs);
+    }
     let _ = std::fs::remove_dir_all(&dir);
     assert_eq!(observed, declared::<Controller>(false));
 }

@@ -30,6 +30,10 @@ fn every_interface_name_is_present_with_its_causality() {
         "tau_bar3",
         "learning",
         "memory_file",
+        "reference_rise_time",
+        "gamma_p1",
+        "gamma_p2",
+        "gamma_p3",
     ];
     assert_interface::<Controller>(SHIPPED, &parameters, Causality::Parameter);
     let inputs = [
@@ -61,12 +65,16 @@ fn every_interface_name_is_present_with_its_causality() {
         "e2",
         "e3",
         "trial",
+        "theta_ref1",
+        "theta_ref2",
+        "theta_ref3",
     ];
     assert_interface::<Controller>(SHIPPED, &outputs, Causality::Output);
 }
 
 #[test]
 fn commands_and_errors_feed_through_from_the_measurements() {
-    // tau, tau_ilc, delta_hat and e of each joint: 12 outputs with direct dependencies.
-    assert_eq!(feedthrough_lines(SHIPPED).len(), 12);
+    // tau, tau_ilc, delta_hat, e and theta_ref of each joint: 15 outputs with direct
+    // dependencies.
+    assert_eq!(feedthrough_lines(SHIPPED).len(), 15);
 }

@@ -512,3 +512,46 @@ fn parquet_files_hold_the_trial_as_the_csv_does_and_bad_tables_get_clear_errors(
     let e = s.run("outside.lua", "cosim.write_table('../x.parquet', { { name = 'a', values = { 1 } } })").unwrap_err();
     assert!(e.contains("below the output folder"), "{e}");
 }
+
+/// `cosim examples/goal.lua` on the packed FMUs: its summary rows by way.
+fn goal_summary(s: &Scratch, trials: &str, stop: &str) -> Vec<std::collections::HashMap<String, String>> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let out = s.dir.join("goal");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .args(["--output", out.to_str().unwrap(), "examples/goal.lua", trials, stop])
+        .current_dir(&root)
+        .env("COSIM_FMU_DIR", &s.dir)
+        .stdout(std::process::Stdio::null())
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let text = std::fs::read_to_string(out.join("goal_summary.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    lines
+        .map(|l| header.iter().zip(l.split(',')).map(|(h, v)| (h.to_string(), v.trim_matches('"').to_string())).collect())
+        .collect()
+}
+
+#[test]
+fn the_convergence_verdict_tells_the_papers_law_from_the_shaped_one_and_sees_the_burst() {
+    let s = Scratch::new("goal");
+    std::fs::rename(&s.plant, s.dir.join("RigidFlexManipulator3D.fmu")).unwrap();
+    std::fs::rename(&s.ctrl, s.dir.join("AILCController.fmu")).unwrap();
+    let rows = goal_summary(&s, "15", "10");
+    let way = |name: &str| rows.iter().find(|r| r["way"] == name).unwrap_or_else(|| panic!("{name}: {rows:?}"));
+    let number = |r: &std::collections::HashMap<String, String>, k: &str| r[k].parse::<f64>().unwrap();
+    // The paper's law on its own task: e1 and e2 grow, e3 shrinks.
+    let paper = way("paper law");
+    assert_eq!((paper["verdict_e1"].as_str(), paper["verdict_e2"].as_str()), ("diverging", "diverging"), "{paper:?}");
+    assert_eq!(paper["verdict_e3"], "converging", "{paper:?}");
+    // Shaped: every joint converges, and without the Q-filter the learned command's
+    // alternation grows trial after trial; with it, it does not.
+    let (shaped, filtered) = (way("shaping"), way("shaping + Q-filter"));
+    for r in [shaped, filtered] {
+        assert!((1..=3).all(|i| r[&format!("verdict_e{i}")] == "converging"), "{r:?}");
+    }
+    assert!(number(shaped, "burst_growth") > 1.1, "{shaped:?}");
+    assert!(number(filtered, "burst_growth") <= 1.0 + 1e-3, "{filtered:?}");
+    assert!(number(filtered, "max_tau") < 0.2 * number(shaped, "max_tau"), "the burst is what drives the peak");
+}

@@ -14,6 +14,7 @@
 //! - [`simulate`]: one FMU from start to stop in one call, as fmpy's simulate_fmu.
 
 pub mod algorithm;
+pub mod convergence;
 pub mod execution;
 pub mod manipulator;
 pub mod observer;

@@ -61,6 +61,7 @@ pub fn register(lua: &Lua, context: &Context) -> mlua::Result<()> {
     figures::register(lua, &cosim, &context.output)?;
     signals::register(lua, &cosim)?;
     cosim.set("csv", files::csv_function(lua)?)?;
+    cosim.set("convergence", trial::convergence_function(lua)?)?;
     cosim.set("write_table", files::write_table_function(lua, &context.output)?)?;
     cosim.set("params", params_table(lua, &context.output.params)?)?;
     cosim.set("output", context.output.dir.display().to_string())?;

@@ -1,10 +1,12 @@
-//! A finished trial in Lua: its number, columns, summaries and CSV. The trial is
-//! shared with the system, not copied.
+//! A finished trial in Lua: its number, columns, summaries, CSV and Parquet; and
+//! `cosim.convergence` over a campaign's trials. The trial is shared with the system,
+//! not copied.
 
 use super::files::Output;
 use super::runtime;
+use crate::engine::convergence::convergence;
 use crate::engine::{summarize, Trial};
-use mlua::{UserData, UserDataMethods};
+use mlua::{AnyUserData, Lua, Table, UserData, UserDataMethods};
 use serde_json::json;
 use std::sync::Arc;
 
@@ -53,4 +55,36 @@ impl UserData for LuaTrial {
             this.output.write_table(&path, &this.trial.fields(), fmus, &[("trial", this.number.to_string())])
         });
     }
+}
+
+/// `cosim.convergence(trials, error [, { command = name, window = n }])`: the verdict
+/// over a sequence of trials on the recorded column `error` (engine::convergence), the
+/// burst measure on `command` when given; window (default 3) is how many of the last
+/// ratios the asymptotic figures average.
+pub fn convergence_function(lua: &Lua) -> mlua::Result<mlua::Function> {
+    lua.create_function(|lua, (trials, error, options): (Table, String, Option<Table>)| {
+        let trials: Vec<AnyUserData> = trials.sequence_values().collect::<mlua::Result<_>>()?;
+        let trials: Vec<mlua::UserDataRef<LuaTrial>> = trials.iter().map(|t| t.borrow()).collect::<mlua::Result<_>>()?;
+        let command: Option<String> = options.as_ref().map(|o| o.get("command")).transpose()?.flatten();
+        let window: usize = options.as_ref().map(|o| o.get::<Option<usize>>("window")).transpose()?.flatten().unwrap_or(3);
+        let errors = trials.iter().map(|t| t.column(&error)).collect::<mlua::Result<Vec<_>>>()?;
+        let commands = match &command {
+            Some(name) => trials.iter().map(|t| t.column(name)).collect::<mlua::Result<Vec<_>>>()?,
+            None => Vec::new(),
+        };
+        let c = convergence(&errors, &commands, window).map_err(|e| runtime(format!("cosim.convergence: {e}")))?;
+        let t = lua.create_table()?;
+        t.set("rms", c.rms)?;
+        t.set("max_abs", c.max_abs)?;
+        t.set("ratio_2", c.ratio_2)?;
+        t.set("ratio_inf", c.ratio_inf)?;
+        t.set("monotone", c.monotone)?;
+        t.set("asymptotic", c.asymptotic)?;
+        t.set("verdict", c.verdict.label())?;
+        if command.is_some() {
+            t.set("alternation", c.alternation)?;
+            t.set("burst_growth", c.burst_growth)?;
+        }
+        Ok(t)
+    })
 }
