@@ -125,6 +125,7 @@ const EXAMPLES: &[(&str, &[&str])] = &[
     ("examples/robust.lua", &["3", "0.3"]),
     ("examples/sweep.lua", &["0.1"]),
     ("examples/goal.lua", &["2", "0.5"]),
+    ("examples/goal_steps.lua", &["2", "0.3"]),
     ("examples/sweep_gains_parallel.lua", &["2", "0.2", "0.5,2", "1", "2"]),
 ];
 
