@@ -379,12 +379,15 @@ impl Controller {
         if rise <= 0.0 {
             return (self.theta_d[i], self.dtheta_d[i]);
         }
+        let s = self.trial_time / rise;
+        if s >= 1.0 {
+            // The target itself, not start + span·1 rounded.
+            return (self.theta_d[i], 0.0);
+        }
         let start = self.theta0.unwrap_or(self.theta)[i];
         let span = self.theta_d[i] - start;
-        let s = (self.trial_time / rise).min(1.0);
         let shape = s.powi(3) * (10.0 - 15.0 * s + 6.0 * s * s);
-        let rate = if s < 1.0 { span * 30.0 * (s * (1.0 - s)).powi(2) / rise } else { 0.0 };
-        (start + span * shape, rate)
+        (start + span * shape, span * 30.0 * (s * (1.0 - s)).powi(2) / rise)
     }
 
     /// The previous trial from the memory file, checked against these gains, with the

@@ -561,3 +561,44 @@ fn another_process_using_the_memory_file_is_detected() {
     assert_eq!(memory::read(&file).unwrap().unwrap().trials, 1);
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn the_shaped_reference_runs_from_the_first_measured_angles_to_the_target() {
+    let fmu = testkit::load(&testkit::built_library("ailc-controller"));
+    let inst = Instance::new(&fmu, "shaped", &guid::<Controller>()).unwrap();
+    assert_eq!(inst.set_real(&[vr("reference_rise_time")], &[1.0]), Fmi2Status::Ok);
+    assert_eq!(inst.set_boolean(&[vr("learning")], &[false]), Fmi2Status::Ok);
+    let angles = [vr("theta1"), vr("theta2"), vr("theta3")];
+    let start = [0.05, -0.2, 0.3];
+    assert_eq!(inst.set_real(&angles, &start), Fmi2Status::Ok);
+    inst.initialize(0.0, Some(2.0));
+    let reference = [vr("theta_ref1"), vr("theta_ref2"), vr("theta_ref3")];
+    assert_eq!(inst.get_real(&reference).unwrap(), start, "it starts where the arm is");
+    assert_eq!(inst.get_real(&[vr("e1"), vr("e2"), vr("e3")]).unwrap(), [0.0; 3]);
+    let target = [0.1, 0.4, 0.0]; // theta_d's defaults
+    let h = 0.01;
+    for k in 0..200 {
+        let t = k as f64 * h;
+        // The arm moves after the first point; the reference keeps its start.
+        if k > 0 {
+            assert_eq!(inst.set_real(&angles, &[t, -t, 2.0 * t]), Fmi2Status::Ok);
+        }
+        let got = inst.get_real(&reference).unwrap();
+        let s = t.min(1.0);
+        let shape = s.powi(3) * (10.0 - 15.0 * s + 6.0 * s * s);
+        for i in 0..3 {
+            let expected = start[i] + (target[i] - start[i]) * shape;
+            assert!((got[i] - expected).abs() < 1e-12, "t = {t}, joint {}: {} against {expected}", i + 1, got[i]);
+        }
+        if k == 50 {
+            // Halfway the quintic is at its fastest, 15/8 of the span per rise time, and
+            // the PD law sees e = θ − θ_ref, ė = θ̇ − dθ_ref (θ̇ = 0 here).
+            let rate = 1.875 * (target[1] - start[1]);
+            let tau2 = inst.get_real(&[vr("tau2")]).unwrap()[0];
+            let expected = -80.0 * (-t - got[1]) - 40.0 * (0.0 - rate);
+            assert!((tau2 - expected).abs() < 1e-9, "{tau2} against {expected}");
+        }
+        assert_eq!(inst.do_step(t, h), Fmi2Status::Ok);
+    }
+    assert_eq!(inst.get_real(&reference).unwrap(), target, "from the rise time on, the target itself");
+}

@@ -73,3 +73,13 @@ fn q_filter_is_zero_phase_and_removes_the_nyquist_component() {
     let worst = (1000..3000).map(|i| (values[i] - slow(times[i])).abs()).fold(0.0, f64::max);
     assert!(worst < 2e-2, "filtered profile deviates by {worst}");
 }
+
+#[test]
+fn pd_type_learning_adds_the_position_error_term() {
+    // τ_{k−1} = 25, e = 0.02, ė = −0.3, γp = 40: the D-type value minus 40·0.02.
+    let d_type = ailc(&G, &Robustness::default(), 0.0, 0.02, -0.3, 25.0, 3.0);
+    let pd_type = ailc(&G, &Robustness::default(), 40.0, 0.02, -0.3, 25.0, 3.0);
+    assert!(close(pd_type.tau_ilc, d_type.tau_ilc - 0.8));
+    assert!(close(pd_type.tau0, d_type.tau0 - 0.8));
+    assert_eq!(pd_type.delta_hat, d_type.delta_hat, "the observer is the paper's");
+}
