@@ -170,7 +170,8 @@ fn pd_type_learning_stays_below_the_pd_baseline_on_the_constant_target() {
     with_loop("pd-type", |l, dir| {
         let pd: &dyn Fn(&Instance) = &|ctrl| ok(ctrl.set_boolean(&[c("learning")], &[false]), ctrl, "learning");
         let baseline = l.trial(&dir.join("pd.csv"), pd, PAPER_TASK);
-        let pd_type = |ctrl: &Instance| (1..=3).for_each(|i| set(["gamma_p1", "gamma_p2", "gamma_p3"][i - 1], 300.0)(ctrl));
+        let pd_type =
+            |ctrl: &Instance| (1..=3).for_each(|i| set(["gamma_p1", "gamma_p2", "gamma_p3"][i - 1], 300.0)(ctrl));
         let file = dir.join("memory.csv");
         let trials: Vec<Trial> = (0..15).map(|_| l.trial(&file, &pd_type, PAPER_TASK)).collect();
         let (first, last) = (&trials[0], &trials[14]);
@@ -179,7 +180,14 @@ fn pd_type_learning_stays_below_the_pd_baseline_on_the_constant_target() {
             last.rms[0], last.rms[1], last.rms[2]);
         for t in &trials {
             for j in 0..2 {
-                assert!(t.rms[j] < 0.8 * baseline.rms[j], "joint {}, trial {}: {:?} against {:?}", j + 1, t.number, t, baseline);
+                assert!(
+                    t.rms[j] < 0.8 * baseline.rms[j],
+                    "joint {}, trial {}: {:?} against {:?}",
+                    j + 1,
+                    t.number,
+                    t,
+                    baseline
+                );
             }
         }
         // The paper's D-type law on the same task ends above the baseline.

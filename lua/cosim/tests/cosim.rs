@@ -529,7 +529,9 @@ fn goal_summary(s: &Scratch, trials: &str, stop: &str) -> Vec<std::collections::
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     lines
-        .map(|l| header.iter().zip(l.split(',')).map(|(h, v)| (h.to_string(), v.trim_matches('"').to_string())).collect())
+        .map(|l| {
+            header.iter().zip(l.split(',')).map(|(h, v)| (h.to_string(), v.trim_matches('"').to_string())).collect()
+        })
         .collect()
 }
 

@@ -130,8 +130,9 @@ mod tests {
     fn an_alternation_growing_by_half_per_trial_is_a_burst_a_smooth_ramp_is_not() {
         let e: Vec<Vec<f64>> = (0..4).map(|k| vec![1.0 / (k + 1) as f64; 8]).collect();
         let e: Vec<&[f64]> = e.iter().map(Vec::as_slice).collect();
-        let burst: Vec<Vec<f64>> =
-            (0..4).map(|k| (0..8).map(|j| j as f64 + 1.5f64.powi(k) * if j % 2 == 0 { 1.0 } else { -1.0 }).collect()).collect();
+        let burst: Vec<Vec<f64>> = (0..4)
+            .map(|k| (0..8).map(|j| j as f64 + 1.5f64.powi(k) * if j % 2 == 0 { 1.0 } else { -1.0 }).collect())
+            .collect();
         let burst: Vec<&[f64]> = burst.iter().map(Vec::as_slice).collect();
         let c = convergence(&e, &burst, 3).unwrap();
         assert!((c.burst_growth.unwrap() - 1.5).abs() < 1e-12, "{c:?}");

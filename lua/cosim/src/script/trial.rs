@@ -64,9 +64,11 @@ impl UserData for LuaTrial {
 pub fn convergence_function(lua: &Lua) -> mlua::Result<mlua::Function> {
     lua.create_function(|lua, (trials, error, options): (Table, String, Option<Table>)| {
         let trials: Vec<AnyUserData> = trials.sequence_values().collect::<mlua::Result<_>>()?;
-        let trials: Vec<mlua::UserDataRef<LuaTrial>> = trials.iter().map(|t| t.borrow()).collect::<mlua::Result<_>>()?;
+        let trials: Vec<mlua::UserDataRef<LuaTrial>> =
+            trials.iter().map(|t| t.borrow()).collect::<mlua::Result<_>>()?;
         let command: Option<String> = options.as_ref().map(|o| o.get("command")).transpose()?.flatten();
-        let window: usize = options.as_ref().map(|o| o.get::<Option<usize>>("window")).transpose()?.flatten().unwrap_or(3);
+        let window: usize =
+            options.as_ref().map(|o| o.get::<Option<usize>>("window")).transpose()?.flatten().unwrap_or(3);
         let errors = trials.iter().map(|t| t.column(&error)).collect::<mlua::Result<Vec<_>>>()?;
         let commands = match &command {
             Some(name) => trials.iter().map(|t| t.column(name)).collect::<mlua::Result<Vec<_>>>()?,
