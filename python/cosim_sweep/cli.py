@@ -22,7 +22,7 @@ so a cluster user needs no Python code.
     y = "kd_scale"
     value = "rms_e2"
 
-`--set name=value` overrides a fixed param or, given a JSON list, a grid axis.
+`--set name=value` overrides a fixed param, or a grid axis (a JSON list, or one value).
 """
 
 from __future__ import annotations
@@ -76,8 +76,10 @@ def override(spec: dict[str, Any], settings: list[str]) -> None:
             value = json.loads(text)
         except ValueError:
             value = text
-        if isinstance(value, list) and name in spec.get("grid", {}):
-            spec["grid"][name] = value
+        if name in spec.get("random", {}):
+            raise SystemExit(f"--set {setting}: {name} is a [random] axis; change it in the file")
+        if name in spec.get("grid", {}):
+            spec["grid"][name] = value if isinstance(value, list) else [value]
         else:
             spec.setdefault("params", {})[name] = value
 

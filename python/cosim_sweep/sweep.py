@@ -78,15 +78,29 @@ def find_cosim(cosim: str | os.PathLike | None = None) -> str:
     raise FileNotFoundError("no cosim executable: pass cosim=..., set COSIM_BIN, put cosim on PATH or run `cargo build --release -p cosim`")
 
 
+def _plain(value: Any) -> Any:
+    """numpy scalars (from a DataFrame or np.linspace) as the Python numbers JSON takes."""
+    if hasattr(value, "item"):
+        return value.item()
+    raise TypeError(f"param value {value!r} is not a number, string or boolean")
+
+
 def _command(cosim: str, script: Path, params: Mapping[str, Any], output: Path, args: Sequence[str], *extra: str) -> list[str]:
-    return [cosim, "run", str(script), "--params", json.dumps(dict(params)), "--output", str(output), *extra, *args]
+    params = json.dumps(dict(params), default=_plain)
+    return [cosim, "run", str(script), "--params", params, "--output", str(output), *extra, *map(str, args)]
+
+
+CONTRACT = ("done: ", "done before, not rerun: ", "failed: ", "not done")
 
 
 def _contract_line(stdout: str) -> str:
-    """cosim's own last line ("done: DIR", "done before, not rerun: DIR", "failed:
-    DIR"); the script's prints come before it."""
-    lines = stdout.strip().splitlines()
-    return lines[-1] if lines else ""
+    """cosim's own line ("done: DIR", "done before, not rerun: DIR", "failed: DIR",
+    "not done"), which it prints last: from the rightmost of those on the last line (a
+    script's io.write without a newline shares that line, before it)."""
+    lines = stdout.rstrip("\n").splitlines()
+    last = lines[-1] if lines else ""
+    start = max((last.rfind(prefix) for prefix in CONTRACT), default=-1)
+    return last[start:] if start >= 0 else ""
 
 
 def run_task(
@@ -227,19 +241,27 @@ def join(params: Sequence[Mapping[str, Any]], records: Sequence[Mapping[str, Any
     """Each task's params beside its summary rows, in the order of `params`."""
     frames = []
     for p, r in zip(params, records):
-        rows = pd.DataFrame(index=[0])
+        if set(p) & set(STATUS_COLUMNS):
+            raise ValueError(f"params {sorted(set(p) & set(STATUS_COLUMNS))} have the names of status columns")
+        rows, problem = pd.DataFrame(index=[0]), None
         if r["status"] in ("done", "skipped"):
             try:
                 rows = pd.read_parquet(Path(r["task"]) / summary)
             except (OSError, ValueError) as e:
-                r = {**r, "status": "failed", "error": f"its {summary} cannot be read: {e}"}
-        if set(p) & set(STATUS_COLUMNS):
-            raise ValueError(f"params {sorted(set(p) & set(STATUS_COLUMNS))} have the names of status columns")
-        # A summary that repeats a param keeps one column; one that contradicts it is an error.
-        for name in set(p) & set(rows.columns):
-            if not (rows[name] == p[name]).all():
-                raise ValueError(f"task {r['task']}: its summary column '{name}' differs from the param {name} = {p[name]!r}")
-            rows = rows.drop(columns=name)
+                problem = f"its {summary} cannot be read: {e}"
+            else:
+                clash = sorted(set(rows.columns) & set(STATUS_COLUMNS))
+                # A summary that repeats a param keeps one column; one that contradicts it
+                # marks its task, and the others are gathered.
+                differ = [n for n in set(p) & set(rows.columns) if not (rows[n] == p[n]).all()]
+                if clash:
+                    problem = f"its {summary} has columns named like the status columns: {clash}"
+                elif differ:
+                    problem = f"its {summary} contradicts the params in {sorted(differ)}"
+                else:
+                    rows = rows.drop(columns=sorted(set(p) & set(rows.columns)))
+        if problem:
+            rows, r = pd.DataFrame(index=[0]), {**r, "status": "failed", "error": problem}
         n = len(rows)
         left = pd.DataFrame({k: [v] * n for k, v in p.items()}, index=rows.index)
         right = pd.DataFrame({k: [r.get(k)] * n for k in STATUS_COLUMNS}, index=rows.index)

@@ -5,7 +5,7 @@ set values, initialize, simulate) learns trial after trial; its `oms_reset` (fmi
 without fmi2Terminate) writes no memory, so trial 2 repeats trial 1; one FMI run per
 trial with a fresh instance (OpenModelica, Simulink, libcosim executions) learns; and
 a master that reads the initial outputs in Initialization Mode (OMSimulator does) sees
-the learned command there. Run by `cargo xtask test`."""
+there what it sees after it, the learned memory included. Run by `cargo xtask test`."""
 
 import os
 import tempfile
@@ -44,12 +44,14 @@ def initial_outputs(ctrl):
     return ctrl.real("tau1", "tau2", "tau3", "delta_hat1", "delta_hat2") + ctrl.fmu.getInteger([ctrl.vr["trial"]])
 
 
-def start(plant, ctrl, memory, read_in_initialization=None):
+def start(plant, ctrl, memory, read_in_initialization=None, ctrl_reals=None):
     """Values set after instantiation (OMSimulator applies no start values of its own
     model after it), then initialization; optionally the controller's outputs read in
     Initialization Mode, as OMSimulator reads its initial unknowns."""
     plant.fmu.setBoolean([plant.vr["saturation"]], [False])
     ctrl.fmu.setString([ctrl.vr["memory_file"]], [memory])
+    for name, value in (ctrl_reals or {}).items():
+        ctrl.fmu.setReal([ctrl.vr[name]], [value])
     for u in (plant, ctrl):
         u.fmu.setupExperiment(startTime=0.0, stopTime=STEPS * H)
         u.fmu.enterInitializationMode()
@@ -114,9 +116,12 @@ def test_initial_outputs_read_in_initialization_mode_carry_the_memory():
         memory = os.path.join(tmp, "memory.csv")
         plant, ctrl = Unit(PLANT, "plant"), Unit(CTRL, "ctrl")
         during = []
+        # PD-type learning, so that the memory at t = 0 is not zero (e(0) = −θd; with
+        # the D-type law ė(0) = 0 makes it zero there).
+        pd_type = {"gamma_p1": 5.0, "gamma_p2": 5.0}
         for _ in range(2):
             plant.instantiate(), ctrl.instantiate()
-            start(plant, ctrl, memory, read_in_initialization=during)
+            start(plant, ctrl, memory, read_in_initialization=during, ctrl_reals=pd_type)
             after = initial_outputs(ctrl)
             assert during[-1] == after, "the same initial outputs in Initialization Mode and after it"
             trial(plant, ctrl)
@@ -124,3 +129,4 @@ def test_initial_outputs_read_in_initialization_mode_carry_the_memory():
                 u.fmu.terminate()
                 u.fmu.freeInstance()
         assert [d[-1] for d in during] == [1, 2], "trial 2 is known to be trial 2 in Initialization Mode"
+        assert during[1][:2] != during[0][:2], "and its commands there carry trial 1's memory"

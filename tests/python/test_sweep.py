@@ -129,7 +129,7 @@ def test_a_failing_task_is_reported_with_its_params_while_the_others_finish(clie
     assert list(table["status"]) == ["done", "failed", "done"]
     bad = table.iloc[1]
     assert bad["id"] == 2 and bad["seconds"] == "not a number"
-    assert "slow.lua:6" in bad["error"] and "compare" in bad["error"], bad["error"]
+    assert "slow.lua:8" in bad["error"] and "compare" in bad["error"], bad["error"]
     meta = json.loads((Path(bad["task"]) / "meta.json").read_text())
     assert meta["status"] == "failed" and meta["params"] == tasks[1]
     assert not (Path(bad["task"]) / "_SUCCESS").exists()
@@ -177,7 +177,7 @@ def test_grid_and_random_build_params_lists():
         grid(a=5)
 
 
-def test_the_cli_runs_a_toml_sweep_and_draws_the_heat_map(tmp_path, monkeypatch):
+def test_the_cli_plans_runs_and_gathers_a_toml_sweep_and_draws_the_heat_map(tmp_path, monkeypatch, capsys):
     spec = tmp_path / "spec.toml"
     spec.write_text(f"""
 script = "{GAINS}"
@@ -198,11 +198,20 @@ y = "kd_scale"
 value = "rms_e2"
 """)
     monkeypatch.setenv("COSIM_FMU_DIR", str(FMU_DIR))
+    assert cli_main(["plan", str(spec), "--cosim", COSIM]) == 0
+    assert capsys.readouterr().out.count("to run ") == 4
     assert cli_main(["run", str(spec), "--cosim", COSIM]) == 0
     gathered = pd.read_parquet(tmp_path / "out" / "sweep.parquet")
     assert len(gathered) == 4 * 3 and (gathered["status"] == "done").all()
     png = (tmp_path / "out" / "map.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 5000
+    capsys.readouterr()
+    assert cli_main(["plan", str(spec), "--cosim", COSIM]) == 0
+    assert capsys.readouterr().out.count("done ") == 4
+    # Gathering runs nothing; a grid axis narrowed by --set to one value is one column.
+    assert cli_main(["gather", str(spec), "--cosim", COSIM, "--set", "kd_scale=2"]) == 0
+    narrowed = pd.read_parquet(tmp_path / "out" / "sweep.parquet")
+    assert set(narrowed["kd_scale"]) == {2} and (narrowed["status"] == "skipped").all() and len(narrowed) == 2 * 3
 
 
 def test_the_documented_slurm_recipe_renders_a_job_script():

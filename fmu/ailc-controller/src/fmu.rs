@@ -524,6 +524,8 @@ impl Model for Controller {
             self.load_memory(log)?;
             self.loaded_for = Some(settings);
         }
+        // Parameters may have been set since the last read (they may be, in this mode).
+        self.commands.set(None);
         Ok(())
     }
 

@@ -602,3 +602,21 @@ fn the_shaped_reference_runs_from_the_first_measured_angles_to_the_target() {
     }
     assert_eq!(inst.get_real(&reference).unwrap(), target, "from the rise time on, the target itself");
 }
+
+#[test]
+fn outputs_read_in_initialization_mode_follow_parameters_set_there() {
+    let fmu = testkit::load(&testkit::built_library("ailc-controller"));
+    let inst = Instance::new(&fmu, "init", &guid::<Controller>()).unwrap();
+    assert_eq!(inst.setup(0.0, Some(1.0)), Fmi2Status::Ok);
+    assert_eq!(inst.enter_init(), Fmi2Status::Ok);
+    let tau1 = || inst.get_real(&[vr("tau1")]).unwrap()[0];
+    let before = tau1();
+    // PD-type gain: τ gains −γp e = −5·(0 − 0.1).
+    assert_eq!(inst.set_real(&[vr("gamma_p1")], &[5.0]), Fmi2Status::Ok);
+    assert!((tau1() - (before + 0.5)).abs() < 1e-12, "{} against {before} + 0.5", tau1());
+    // Shaping: the reference starts at θ(0) = 0, so e = 0 and the command too.
+    assert_eq!(inst.set_real(&[vr("reference_rise_time")], &[1.0]), Fmi2Status::Ok);
+    assert_eq!(tau1(), 0.0);
+    assert_eq!(inst.exit_init(), Fmi2Status::Ok);
+    assert_eq!(tau1(), 0.0, "the same after initialization");
+}

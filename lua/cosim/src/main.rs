@@ -217,7 +217,12 @@ fn run_task(args: RunArgs) -> ExitCode {
             }
         };
     }
-    match task::run(&task) {
+    let outcome = task::run(&task);
+    // What the script wrote with io.write sits in C's stdout buffer: out before the
+    // contract line, which must be the last.
+    // SAFETY: fflush(NULL) flushes every C stream.
+    unsafe { libc::fflush(std::ptr::null_mut()) };
+    match outcome {
         Ok(task::Outcome::Done(dir)) => {
             println!("done: {}", dir.display());
             ExitCode::SUCCESS

@@ -53,7 +53,8 @@ fn rows(fields: &[Field]) -> Result<usize, String> {
 pub fn csv(fields: &[Field]) -> Result<String, String> {
     let n = rows(fields)?;
     let mut out = String::with_capacity(n * fields.len() * 20);
-    out.push_str(&fields.iter().map(|f| f.name).collect::<Vec<_>>().join(","));
+    let header: Vec<String> = fields.iter().map(|f| quoted_if_needed(f.name)).collect();
+    out.push_str(&header.join(","));
     out.push('\n');
     // Shortest round-trip decimals by Żmij, several times faster than std's.
     let mut number = zmij::Buffer::new();
@@ -75,6 +76,15 @@ pub fn csv(fields: &[Field]) -> Result<String, String> {
         out.push('\n');
     }
     Ok(out)
+}
+
+/// A header name as CSV needs it: quoted when it holds a comma, a quote or a line break.
+fn quoted_if_needed(name: &str) -> String {
+    if name.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", name.replace('"', "\"\""))
+    } else {
+        name.to_string()
+    }
 }
 
 /// The table as a Parquet file's bytes: one row group, no compression (every reader

@@ -502,7 +502,9 @@ fn parquet_files_hold_the_trial_as_the_csv_does_and_bad_tables_get_clear_errors(
     }
     let bad = [
         ("{ { name = 'a', values = { 1, 2 } }, { name = 'b', values = { 1 } } }", "'b' has 1 values where 'a' has 2"),
-        ("{ { name = 'a', values = { 1, 'x' } } }", "column 'a' mixes numbers and string"),
+        ("{ { name = 'a', values = { 1, 'x' } } }", "column 'a' holds a string"),
+        ("{ { name = 'a', values = { true } } }", "column 'a' holds a boolean"),
+        ("{ a = { 1, 2 } }", "columns are a sequence"),
         ("{ { values = { 1 } } }", "every column needs a name"),
     ];
     for (columns, message) in bad {

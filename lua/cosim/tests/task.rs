@@ -132,3 +132,37 @@ fn two_workers_running_one_task_leave_one_folder() {
     assert_eq!(meta(&dir, &left[0])["params"]["g"], 3.7);
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn a_dry_run_says_whether_the_task_is_done_and_runs_nothing() {
+    let dir = scratch("dry-run");
+    let script = dir.join("task.lua");
+    std::fs::write(
+        &script,
+        "io.write('no newline')\ncosim.write_table('s.csv', { { name = 'x', values = { cosim.params.x } } })\n",
+    )
+    .unwrap();
+    let run = |extra: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_cosim"))
+            .args(["run", script.to_str().unwrap(), "--param", "x=1", "--output", dir.join("out").to_str().unwrap()])
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let before = run(&["--dry-run"]);
+    assert_eq!(before.status.code(), Some(3));
+    assert_eq!(String::from_utf8_lossy(&before.stdout), "not done\n");
+    assert!(!dir.join("out").exists() || std::fs::read_dir(dir.join("out")).unwrap().next().is_none(), "nothing ran");
+    let done = run(&[]);
+    let text = String::from_utf8_lossy(&done.stdout).into_owned();
+    // The script's io.write is flushed before cosim's own line, which ends the output.
+    assert!(done.status.success() && text.starts_with("no newline") && text.ends_with('\n'), "{text}");
+    let folder = text.rsplit("done: ").next().unwrap().trim().to_string();
+    let after = run(&["--dry-run"]);
+    assert_eq!(after.status.code(), Some(0));
+    assert_eq!(String::from_utf8_lossy(&after.stdout).trim(), format!("done: {folder}"));
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(Path::new(&folder).join("meta.json")).unwrap()).unwrap();
+    assert_eq!(meta["args"], serde_json::json!([]));
+    let _ = std::fs::remove_dir_all(dir);
+}

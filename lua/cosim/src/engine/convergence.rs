@@ -37,7 +37,7 @@ pub struct Convergence {
     /// Per pair of consecutive trials: ‖e_{k+1}‖/‖e_k‖ in the 2- and the ∞-norm.
     pub ratio_2: Vec<f64>,
     pub ratio_inf: Vec<f64>,
-    /// Every 2-norm ratio is below 1.
+    /// The 2-norm falls at every trial (or is zero).
     pub monotone: bool,
     /// The geometric mean of the last `window` 2-norm ratios.
     pub asymptotic: f64,
@@ -58,9 +58,15 @@ fn ratios(norms: &[f64]) -> Vec<f64> {
     norms.windows(2).map(|w| if w[0] == 0.0 && w[1] == 0.0 { 1.0 } else { w[1] / w[0] }).collect()
 }
 
-fn geometric_mean_of_last(ratios: &[f64], window: usize) -> f64 {
-    let last = &ratios[ratios.len().saturating_sub(window)..];
-    (last.iter().map(|r| r.ln()).sum::<f64>() / last.len() as f64).exp()
+/// The geometric mean of the last `window` consecutive ratios of `norms`:
+/// (last / first of the window)^(1/window), which a zero in between cannot make NaN.
+fn asymptotic_ratio(norms: &[f64], window: usize) -> f64 {
+    let window = window.min(norms.len() - 1);
+    let (first, last) = (norms[norms.len() - 1 - window], norms[norms.len() - 1]);
+    if first == 0.0 && last == 0.0 {
+        return 1.0;
+    }
+    (last / first).powf(1.0 / window as f64)
 }
 
 fn alternation(u: &[f64]) -> f64 {
@@ -79,13 +85,15 @@ pub fn convergence(errors: &[&[f64]], commands: &[&[f64]], window: usize) -> Res
     if !commands.is_empty() && commands.len() != errors.len() {
         return Err(format!("{} command columns for {} trials", commands.len(), errors.len()));
     }
-    if let Some(k) = errors.iter().chain(commands).position(|c| c.iter().any(|x| !x.is_finite())) {
-        return Err(format!("trial {} holds a value that is not finite", k % errors.len() + 1));
+    for (what, columns) in [("error", errors), ("command", commands)] {
+        if let Some(k) = columns.iter().position(|c| c.iter().any(|x| !x.is_finite())) {
+            return Err(format!("trial {}'s {what} column holds a value that is not finite", k + 1));
+        }
     }
     let rms: Vec<f64> = errors.iter().map(|e| rms(e)).collect();
     let max_abs: Vec<f64> = errors.iter().map(|e| e.iter().fold(0.0, |m: f64, x| m.max(x.abs()))).collect();
     let (ratio_2, ratio_inf) = (ratios(&rms), ratios(&max_abs));
-    let asymptotic = geometric_mean_of_last(&ratio_2, window);
+    let asymptotic = asymptotic_ratio(&rms, window);
     let verdict = if asymptotic < 1.0 - STALL {
         Verdict::Converging
     } else if asymptotic > 1.0 + STALL {
@@ -94,9 +102,10 @@ pub fn convergence(errors: &[&[f64]], commands: &[&[f64]], window: usize) -> Res
         Verdict::Stalled
     };
     let alternation: Vec<f64> = commands.iter().map(|u| alternation(u)).collect();
-    let burst_growth = (!commands.is_empty()).then(|| geometric_mean_of_last(&ratios(&alternation), window));
+    let burst_growth = (!commands.is_empty()).then(|| asymptotic_ratio(&alternation, window));
     Ok(Convergence {
-        monotone: ratio_2.iter().all(|&r| r < 1.0),
+        // Falling at every trial, or already exactly zero.
+        monotone: rms.windows(2).all(|w| w[1] < w[0] || (w[0] == 0.0 && w[1] == 0.0)),
         rms,
         max_abs,
         ratio_2,
@@ -145,6 +154,15 @@ mod tests {
     #[test]
     fn too_few_trials_and_non_finite_values_are_errors() {
         assert!(convergence(&[&[1.0]], &[], 3).unwrap_err().contains("two trials"));
-        assert!(convergence(&[&[1.0], &[f64::NAN]], &[], 3).unwrap_err().contains("trial 2"));
+        assert!(convergence(&[&[1.0], &[f64::NAN]], &[], 3).unwrap_err().contains("trial 2's error column"));
+        let e: [&[f64]; 2] = [&[1.0], &[0.5]];
+        assert!(convergence(&e, &[&[0.0], &[f64::INFINITY]], 3).unwrap_err().contains("trial 2's command column"));
+    }
+
+    #[test]
+    fn an_error_that_reaches_zero_converges_and_stays_monotone() {
+        let e: [&[f64]; 4] = [&[1.0], &[0.5], &[0.0], &[0.0]];
+        let c = convergence(&e, &[], 3).unwrap();
+        assert!(c.monotone && c.verdict == Verdict::Converging && c.asymptotic == 0.0, "{c:?}");
     }
 }

@@ -102,6 +102,11 @@ enum Column {
 pub fn write_table_function(lua: &Lua, output: &Output) -> mlua::Result<mlua::Function> {
     let output = output.clone();
     lua.create_function(move |_, (file, spec): (String, LuaTable)| {
+        if spec.raw_len() == 0 {
+            return Err(runtime(format!(
+                "{file}: columns are a sequence {{ {{ name = ..., values = {{...}} }}, ... }}, with one column or more"
+            )));
+        }
         let mut owned = Vec::new();
         for column in spec.sequence_values::<LuaTable>() {
             let column = column?;
@@ -119,7 +124,7 @@ pub fn write_table_function(lua: &Lua, output: &Output) -> mlua::Result<mlua::Fu
                         mlua::Value::Integer(i) => Ok(*i as f64),
                         mlua::Value::Number(x) => Ok(*x),
                         other => Err(runtime(format!(
-                            "{file}: column '{name}' mixes numbers and {}: a column holds numbers or strings",
+                            "{file}: column '{name}' holds a {}: a column holds numbers or strings, one kind",
                             other.type_name()
                         ))),
                     })

@@ -71,7 +71,8 @@ pub fn exit_with_parent() {
     unsafe {
         let parent = libc::getppid();
         libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL as libc::c_ulong);
-        if libc::getppid() != parent {
+        // Gone before or during the call: re-parented to init (or a subreaper).
+        if parent == 1 || libc::getppid() != parent {
             std::process::exit(1);
         }
     }
@@ -157,6 +158,7 @@ pub fn run(task: &Task) -> Result<Outcome, String> {
         "script": task.script.display().to_string(),
         "script_sha256": hex(&Sha256::digest(&script)),
         "params": Value::Object(task.params.clone()),
+        "args": task.args,
         "fmus": fmus,
         "cosim_version": env!("CARGO_PKG_VERSION"),
         "start_time": started,
