@@ -60,35 +60,35 @@ fn points(memory: &str) -> Vec<Vec<(&'static str, Value)>> {
     vec![moving, shaped, pd_type]
 }
 
-#[test]
-fn initial_unknowns_depend_on_exactly_the_knowns_they_declare() {
+/// Runs `body` with the library and the operating points, a recorded trial in a
+/// scratch folder of its own.
+fn with_points(test: &str, body: impl FnOnce(&Fmu, &[Vec<(&'static str, Value)>])) {
     let fmu = fmu();
-    let dir = std::env::temp_dir().join(format!("ailc-dependencies-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("ailc-dependencies-{test}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let memory = dir.join("memory.csv");
     record_a_trial(&fmu, memory.to_str().unwrap());
-    let observed = observed_initial::<Controller>(
-        &fmu,
-        &points(memory.to_str().unwrap()),
-        &[("memory_file", Value::String(String::new()))],
-    );
+    body(&fmu, &points(memory.to_str().unwrap()));
     let _ = std::fs::remove_dir_all(&dir);
-    assert_eq!(observed, declared::<Controller>(true));
+}
+
+#[test]
+fn initial_unknowns_depend_on_exactly_the_knowns_they_declare() {
+    with_points("initial", |fmu, points| {
+        let observed = observed_initial::<Controller>(fmu, points, &[("memory_file", Value::String(String::new()))]);
+        assert_eq!(observed, declared::<Controller>(true));
+    });
 }
 
 #[test]
 fn outputs_depend_directly_on_exactly_the_inputs_they_declare() {
-    let fmu = fmu();
-    let dir = std::env::temp_dir().join(format!("ailc-dependencies-step-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let memory = dir.join("memory.csv");
-    record_a_trial(&fmu, memory.to_str().unwrap());
-    // At the first communication point (the shaped reference's start still follows
-    // the measured angles) and after 20 steps.
-    let mut observed = observed_stepping::<Controller>(&fmu, &points(memory.to_str().unwrap()), 0, 1e-3);
-    for (output, inputs) in observed_stepping::<Controller>(&fmu, &points(memory.to_str().unwrap()), 20, 1e-3) {
-        observed.entry(output).or_default().extend(inputs);
-    }
-    let _ = std::fs::remove_dir_all(&dir);
-    assert_eq!(observed, declared::<Controller>(false));
+    with_points("stepping", |fmu, points| {
+        // At the first communication point (the shaped reference's start still follows
+        // the measured angles) and after 20 steps.
+        let mut observed = observed_stepping::<Controller>(fmu, points, 0, 1e-3);
+        for (output, inputs) in observed_stepping::<Controller>(fmu, points, 20, 1e-3) {
+            observed.entry(output).or_default().extend(inputs);
+        }
+        assert_eq!(observed, declared::<Controller>(false));
+    });
 }
