@@ -18,8 +18,6 @@ use std::sync::{Arc, Mutex, PoisonError};
 pub struct Controller {
     gains: [JointGains; 3],
     robustness: Robustness,
-    /// γ_p,i of the PD-type learning term (0: the paper's D-type law).
-    gamma_p: [f64; 3],
     /// Rise time of the shaped reference, s (0: track θd and dθd as given).
     reference_rise_time: f64,
     /// The angles at the trial's first communication point, once stepped from it: where
@@ -173,8 +171,8 @@ macro_rules! pd_gain {
             causality: Parameter,
             variability: Fixed,
             kind: Kind::Real {
-                get: |c: &Controller| c.gamma_p[$i],
-                set: Some(|c: &mut Controller, v| c.gamma_p[$i] = v),
+                get: |c: &Controller| c.gains[$i].gamma_p,
+                set: Some(|c: &mut Controller, v| c.gains[$i].gamma_p = v),
                 start: Some(0.0),
                 min: Some(0.0),
                 max: None,
@@ -362,7 +360,7 @@ impl Controller {
             let e = self.theta[i] - theta_ref;
             let e_dot = self.dtheta[i] - dtheta_ref;
             let command = if self.learning {
-                law::ailc(&self.gains[i], &self.robustness, self.gamma_p[i], e, e_dot, tau_prev[i], delta_prev[i])
+                law::ailc(&self.gains[i], &self.robustness, e, e_dot, tau_prev[i], delta_prev[i])
             } else {
                 law::pd(&self.gains[i], e, e_dot)
             };
@@ -490,11 +488,10 @@ impl Model for Controller {
     /// Placeholders for what the table sets: the export layer applies every start
     /// value of the table (the one place they live) before any use.
     fn new() -> Self {
-        let gains = JointGains { kp: 0.0, kd: 0.0, gamma: 0.0, tau_bar: 1.0 };
+        let gains = JointGains { kp: 0.0, kd: 0.0, gamma: 0.0, tau_bar: 1.0, gamma_p: 0.0 };
         Controller {
             gains: [gains; 3],
             robustness: Robustness::default(),
-            gamma_p: [0.0; 3],
             reference_rise_time: 0.0,
             theta0: None,
             learning: true,

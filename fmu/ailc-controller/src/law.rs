@@ -15,6 +15,9 @@ pub struct JointGains {
     pub gamma: f64,
     /// τ̄_i, N m.
     pub tau_bar: f64,
+    /// γ_p,i, N m/rad: the PD-type learning gain (0: the paper's D-type law).
+    #[serde(default)]
+    pub gamma_p: f64,
 }
 
 /// Robustifications an ILC engineer reaches for; `Default` is the paper's law.
@@ -46,18 +49,10 @@ pub struct JointCommand {
 }
 
 /// The AILC law for one joint, given the error, its rate, and the previous trial's
-/// τ_{i,k−1}(t) and δ̂_{i,k−1}(t) at the same trial time. `gamma_p` > 0 makes the
-/// learning PD-type: eqs. (16)–(18) gain − γ_p,i e, which the D-type law lacks (with a
-/// constant target it learns toward ė = 0, not e = 0).
-pub fn ailc(
-    g: &JointGains,
-    r: &Robustness,
-    gamma_p: f64,
-    e: f64,
-    e_dot: f64,
-    tau_prev: f64,
-    delta_prev: f64,
-) -> JointCommand {
+/// τ_{i,k−1}(t) and δ̂_{i,k−1}(t) at the same trial time. γ_p,i > 0 makes the learning
+/// PD-type: eqs. (16)–(18) gain − γ_p,i e, which the D-type law lacks (with a constant
+/// target it learns toward ė = 0, not e = 0).
+pub fn ailc(g: &JointGains, r: &Robustness, e: f64, e_dot: f64, tau_prev: f64, delta_prev: f64) -> JointCommand {
     let keep = 1.0 - r.forgetting;
     let tanh_e_dot = e_dot.tanh();
     // (13)–(15): δ̂_ik = δ̂_i,k−1 + γ_i ė tanh(ė); ė tanh(ė) ≥ 0, so δ̂ never decreases
@@ -67,7 +62,7 @@ pub fn ailc(
         delta_hat = delta_hat.clamp(0.0, bound);
     }
     // (16)–(18): τ_i,k = τ̄_i tanh(τ_i,k−1/τ̄_i) − k_id ė (− γ_p,i e, PD-type).
-    let tau_ilc = keep * g.tau_bar * (tau_prev / g.tau_bar).tanh() - g.kd * e_dot - gamma_p * e;
+    let tau_ilc = keep * g.tau_bar * (tau_prev / g.tau_bar).tanh() - g.kd * e_dot - g.gamma_p * e;
     // (10)–(12): τ_0i,k = τ_i,k − k_ip e − δ̂_ik tanh(ė).
     let tau0 = tau_ilc - g.kp * e - delta_hat * tanh_e_dot;
     JointCommand { tau0, tau_ilc, delta_hat, e, theta_ref: 0.0 }

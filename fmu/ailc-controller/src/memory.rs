@@ -3,6 +3,8 @@
 //!
 //! The file is CSV with a commented header (format version, trial count, gains,
 //! sample count) and a closing `# end` line, so a truncated file is recognised.
+//! Format 2 added the PD-type learning gains γ_p; a format-1 file reads with γ_p = 0,
+//! the law it was recorded with.
 //! Numbers are written in their shortest round-trip form: reading a file back gives
 //! exactly the values written. A file is written only if it can be read back, so a
 //! file that still holds the bytes an instance wrote holds the memory it wrote: the
@@ -22,7 +24,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 const MAGIC: &str = "# AILCController trial memory";
-const FORMAT_VERSION: u32 = 1;
+const FORMAT_VERSION: u32 = 2;
 
 /// Profiles sampled at trial times (strictly increasing).
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -119,6 +121,7 @@ pub fn format(memory: &Memory) -> String {
     let _ = writeln!(out, "# kd: {}", join(g.iter().map(|j| j.kd)));
     let _ = writeln!(out, "# gamma: {}", join(g.iter().map(|j| j.gamma)));
     let _ = writeln!(out, "# tau_bar: {}", join(g.iter().map(|j| j.tau_bar)));
+    let _ = writeln!(out, "# gamma_p: {}", join(g.iter().map(|j| j.gamma_p)));
     let _ = writeln!(out, "# samples: {}", p.len());
     out.push_str("time,tau_ilc1,tau_ilc2,tau_ilc3,delta_hat1,delta_hat2,delta_hat3\n");
     // Shortest round-trip decimals by Żmij: std's formatting made writing the memory
@@ -187,9 +190,10 @@ fn header(lines: &mut Lines) -> Result<Header, String> {
         return Err(not_a_memory_file());
     }
     let (n, version) = lines.field("format")?;
-    if version.trim() != FORMAT_VERSION.to_string() {
-        return Err(format!("line {n}: format version {version}, this controller reads {FORMAT_VERSION}"));
-    }
+    let version: u32 = match version.trim().parse() {
+        Ok(v @ 1..=FORMAT_VERSION) => v,
+        _ => return Err(format!("line {n}: format version {version}, this controller reads 1 to {FORMAT_VERSION}")),
+    };
     let (n, trials) = lines.field("trials")?;
     let trials: u32 = trials.trim().parse().map_err(|_| format!("line {n}: bad trial count '{trials}'"))?;
     let mut triple = |key: &str| -> Result<[f64; 3], String> {
@@ -202,13 +206,20 @@ fn header(lines: &mut Lines) -> Result<Header, String> {
         values.try_into().map_err(|_| format!("line {n}: '{key}' needs three values"))
     };
     let (kp, kd, gamma, tau_bar) = (triple("kp")?, triple("kd")?, triple("gamma")?, triple("tau_bar")?);
+    let gamma_p = if version >= 2 { triple("gamma_p")? } else { [0.0; 3] };
     let (n, samples) = lines.field("samples")?;
     let samples: usize = samples.trim().parse().map_err(|_| format!("line {n}: bad sample count '{samples}'"))?;
     let (n, columns) = lines.next("the column names")?;
     if columns != "time,tau_ilc1,tau_ilc2,tau_ilc3,delta_hat1,delta_hat2,delta_hat3" {
         return Err(format!("line {n}: unexpected columns '{columns}'"));
     }
-    let gains = [0, 1, 2].map(|i| JointGains { kp: kp[i], kd: kd[i], gamma: gamma[i], tau_bar: tau_bar[i] });
+    let gains = [0, 1, 2].map(|i| JointGains {
+        kp: kp[i],
+        kd: kd[i],
+        gamma: gamma[i],
+        tau_bar: tau_bar[i],
+        gamma_p: gamma_p[i],
+    });
     Ok(Header { trials, gains, samples })
 }
 

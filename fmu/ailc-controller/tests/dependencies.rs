@@ -54,8 +54,10 @@ fn points(memory: &str) -> Vec<Vec<(&'static str, Value)>> {
     // The same with reference shaping: the reference starts at the measured angles.
     let mut shaped = moving.clone();
     shaped.push(("reference_rise_time", Value::Real(2.0)));
-    // And with PD-type learning: the learned term then sees the error itself.
-    let mut pd_type = moving.clone();
+    // And with PD-type learning (from no memory: the recorded one is of the D-type law,
+    // which allow_other_gains, perturbed, would turn into an error): the learned term
+    // then sees the error itself.
+    let mut pd_type: Vec<_> = moving.iter().filter(|(n, _)| *n != "memory_file").cloned().collect();
     pd_type.extend([("gamma_p1", Value::Real(5.0)), ("gamma_p2", Value::Real(5.0)), ("gamma_p3", Value::Real(5.0))]);
     vec![moving, shaped, pd_type]
 }

@@ -194,10 +194,18 @@ fn bad_memory_files_are_errors_naming_the_file() {
     assert_eq!(attempt(&good.replacen(",", ",x", 20), &none), Fmi2Status::Error);
     assert_eq!(attempt("something else\n", &none), Fmi2Status::Error);
     assert!(inst.callbacks.logged(&["not an AILCController memory file"]));
-    assert_eq!(attempt(&good.replace("# format: 1", "# format: 7"), &none), Fmi2Status::Error);
+    assert_eq!(attempt(&good.replace("# format: 2", "# format: 7"), &none), Fmi2Status::Error);
     // Other gains: an error unless the user opts in.
     let other_gains = |i: &Instance| assert_eq!(i.set_real(&[vr("kp1")], &[100.0]), Fmi2Status::Ok);
     assert_eq!(attempt(&good, &other_gains), Fmi2Status::Error);
+    // So is another learning law: a PD-type gain is recorded with the memory.
+    let pd_type = |i: &Instance| assert_eq!(i.set_real(&[vr("gamma_p2")], &[5.0]), Fmi2Status::Ok);
+    assert_eq!(attempt(&good, &pd_type), Fmi2Status::Error);
+    // A format-1 file (before γp was recorded) reads as the D-type law it came from.
+    let v1 = good.replace("# format: 2", "# format: 1");
+    let v1: String = v1.lines().filter(|l| !l.starts_with("# gamma_p:")).map(|l| format!("{l}\n")).collect();
+    assert_eq!(attempt(&v1, &none), Fmi2Status::Ok, "{:?}", inst.callbacks.messages());
+    assert_eq!(attempt(&v1, &pd_type), Fmi2Status::Error);
     assert!(inst.callbacks.logged(&["other gains", "allow_other_gains"]));
     let opt_in = |i: &Instance| {
         other_gains(i);
@@ -398,7 +406,7 @@ fn instances_sharing_a_memory_file_are_refused_clearly() {
     b.reset();
     assert_eq!(init_status(&b, &file), Fmi2Status::Error);
     // A standalone write is refused too.
-    let gains = ailc_controller::law::JointGains { kp: 110.0, kd: 60.0, gamma: 10.0, tau_bar: 18.0 };
+    let gains = ailc_controller::law::JointGains { kp: 110.0, kd: 60.0, gamma: 10.0, tau_bar: 18.0, gamma_p: 0.0 };
     let other = memory::Memory { trials: 9, gains: [gains; 3], profile: memory::Profile::default() };
     let error = memory::write(&file, other).unwrap_err();
     assert!(error.contains("another controller instance or process"), "{error}");
@@ -455,7 +463,7 @@ fn a_memory_file_changed_between_trials_is_read_as_it_now_is() {
 fn a_memory_that_could_not_be_read_back_is_not_written() {
     let dir = scratch("unreadable");
     let file = dir.join("memory.csv");
-    let gains = ailc_controller::law::JointGains { kp: 110.0, kd: 60.0, gamma: 10.0, tau_bar: 18.0 };
+    let gains = ailc_controller::law::JointGains { kp: 110.0, kd: 60.0, gamma: 10.0, tau_bar: 18.0, gamma_p: 0.0 };
     let memory_with = |profile| memory::Memory { trials: 1, gains: [gains; 3], profile };
     let mut good = memory::Profile::default();
     good.push(0.0, [1.0; 3], [0.5; 3]);
@@ -501,7 +509,7 @@ fn memory_files_round_trip_exactly() {
             [t * t, 0.1 + t, std::f64::consts::PI * t],
         );
     }
-    let gains = ailc_controller::law::JointGains { kp: 110.0, kd: 60.0, gamma: 10.0, tau_bar: 18.0 };
+    let gains = ailc_controller::law::JointGains { kp: 110.0, kd: 60.0, gamma: 10.0, tau_bar: 18.0, gamma_p: 0.0 };
     let m = memory::Memory { trials: 7, gains: [gains; 3], profile };
     assert_eq!(memory::parse(&memory::format(&m)).unwrap(), m);
 }

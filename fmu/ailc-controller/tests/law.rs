@@ -2,7 +2,7 @@
 
 use ailc_controller::law::{ailc, pd, zero_phase_lowpass, JointGains, Robustness};
 
-const G: JointGains = JointGains { kp: 110.0, kd: 60.0, gamma: 10.0, tau_bar: 18.0 };
+const G: JointGains = JointGains { kp: 110.0, kd: 60.0, gamma: 10.0, tau_bar: 18.0, gamma_p: 0.0 };
 
 fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-12 * b.abs().max(1.0)
@@ -12,7 +12,7 @@ fn close(a: f64, b: f64) -> bool {
 fn first_trial_with_zero_memory() {
     // e = −0.1, ė = 0.5: δ̂ = 10·0.5·tanh(0.5) = 2.310585786300049,
     // τ = 18 tanh(0) − 60·0.5 = −30, τ0 = −30 + 11 − 2.310585786300049·tanh(0.5).
-    let c = ailc(&G, &Robustness::default(), 0.0, -0.1, 0.5, 0.0, 0.0);
+    let c = ailc(&G, &Robustness::default(), -0.1, 0.5, 0.0, 0.0);
     let t = 0.5f64.tanh();
     assert!(close(c.delta_hat, 10.0 * 0.5 * t));
     assert!(close(c.delta_hat, 2.310585786300049));
@@ -26,7 +26,7 @@ fn first_trial_with_zero_memory() {
 #[test]
 fn later_trial_uses_the_previous_profiles() {
     // τ_{k−1} = 25, δ̂_{k−1} = 3, e = 0.02, ė = −0.3.
-    let c = ailc(&G, &Robustness::default(), 0.0, 0.02, -0.3, 25.0, 3.0);
+    let c = ailc(&G, &Robustness::default(), 0.02, -0.3, 25.0, 3.0);
     let th = (-0.3f64).tanh();
     let delta = 3.0 + 10.0 * -0.3 * th;
     let tau = 18.0 * (25.0f64 / 18.0).tanh() - 60.0 * -0.3;
@@ -42,7 +42,7 @@ fn observer_never_decreases_and_the_learned_term_stays_bounded() {
         let e_dot = ((k as f64) * 0.37).sin() * 3.0;
         let prev_delta = k as f64 * 0.01;
         let prev_tau = ((k as f64) * 0.11).cos() * 200.0;
-        let c = ailc(&G, &r, 0.0, 0.0, e_dot, prev_tau, prev_delta);
+        let c = ailc(&G, &r, 0.0, e_dot, prev_tau, prev_delta);
         assert!(c.delta_hat >= prev_delta, "observer decreased");
         let bounded = c.tau_ilc + G.kd * e_dot;
         assert!(bounded.abs() < G.tau_bar, "|τ̄ tanh(τ/τ̄)| = {} ≥ τ̄", bounded.abs());
@@ -54,10 +54,10 @@ fn pd_baseline_and_robustifications() {
     let c = pd(&G, 0.05, -0.2);
     assert!(close(c.tau0, -110.0 * 0.05 + 60.0 * 0.2) && c.tau_ilc == 0.0 && c.delta_hat == 0.0);
     let forget = Robustness { forgetting: 0.25, ..Robustness::default() };
-    let c = ailc(&G, &forget, 0.0, 0.0, 0.0, 10.0, 4.0);
+    let c = ailc(&G, &forget, 0.0, 0.0, 10.0, 4.0);
     assert!(close(c.tau_ilc, 0.75 * 18.0 * (10.0f64 / 18.0).tanh()) && close(c.delta_hat, 3.0));
     let project = Robustness { delta_hat_bound: Some(2.0), ..Robustness::default() };
-    assert_eq!(ailc(&G, &project, 0.0, 0.0, 1.0, 0.0, 5.0).delta_hat, 2.0);
+    assert_eq!(ailc(&G, &project, 0.0, 1.0, 0.0, 5.0).delta_hat, 2.0);
 }
 
 #[test]
@@ -77,8 +77,8 @@ fn q_filter_is_zero_phase_and_removes_the_nyquist_component() {
 #[test]
 fn pd_type_learning_adds_the_position_error_term() {
     // τ_{k−1} = 25, e = 0.02, ė = −0.3, γp = 40: the D-type value minus 40·0.02.
-    let d_type = ailc(&G, &Robustness::default(), 0.0, 0.02, -0.3, 25.0, 3.0);
-    let pd_type = ailc(&G, &Robustness::default(), 40.0, 0.02, -0.3, 25.0, 3.0);
+    let d_type = ailc(&G, &Robustness::default(), 0.02, -0.3, 25.0, 3.0);
+    let pd_type = ailc(&JointGains { gamma_p: 40.0, ..G }, &Robustness::default(), 0.02, -0.3, 25.0, 3.0);
     assert!(close(pd_type.tau_ilc, d_type.tau_ilc - 0.8));
     assert!(close(pd_type.tau0, d_type.tau0 - 0.8));
     assert_eq!(pd_type.delta_hat, d_type.delta_hat, "the observer is the paper's");
