@@ -20,7 +20,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from .sweep import find_cosim, grid, sweep
+from .sweep import find_cosim, grid, local_cluster, sweep
 
 ROOT = Path(__file__).resolve().parents[2]
 SCRIPT = ROOT / "examples" / "sweep_gains.lua"
@@ -57,11 +57,11 @@ def main(argv: list[str]) -> int:
         subprocess.run([cosim, "--output", str(folder()), str(PARALLEL), *args], check=True, capture_output=True)
         return time.perf_counter() - started
 
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import Client
 
     clusters = {}
     for workers in (1, 2):
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0")
+        cluster = local_cluster(workers)
         clusters[workers] = (cluster, Client(cluster))
 
     def dask(workers: int) -> float:

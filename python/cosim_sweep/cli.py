@@ -33,7 +33,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from .sweep import find_cosim, gather, grid, heatmap, is_done, random, sweep
+from .sweep import find_cosim, gather, grid, heatmap, is_done, local_cluster, random, sweep
 
 JOBQUEUE = {
     "slurm": "SLURMCluster",
@@ -111,13 +111,10 @@ def random_axis(name: str, axis: Any):
 
 def cluster_for(cluster_spec: dict[str, Any]):
     """The cluster the spec's [cluster] table names, not yet scaled, and its job count."""
-    from dask.distributed import LocalCluster
-
     spec = dict(cluster_spec)
     kind = spec.pop("kind", "local")
     if kind == "local":
-        workers = int(spec.pop("workers", 0)) or None
-        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0", **spec), 0
+        return local_cluster(int(spec.pop("workers", 0)) or None, **spec), 0
     if kind not in JOBQUEUE:
         raise SystemExit(f"cluster kind '{kind}': use local or one of {sorted(JOBQUEUE)}")
     import dask_jobqueue

@@ -162,14 +162,14 @@ def _describe(params: Mapping[str, Any]) -> str:
     return " ".join(f"{k}={v}" for k, v in params.items())
 
 
-def _local_client(workers: int | None):
-    from dask.distributed import Client, LocalCluster
+def local_cluster(workers: int | None = None, **options: Any):
+    """A LocalCluster of single-threaded worker processes, one per core unless
+    `workers` says: each task is a process of its own anyway."""
+    from dask.distributed import LocalCluster
 
-    # One single-threaded worker process per core: each task is a process of its own anyway.
-    cluster = LocalCluster(
-        n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True, dashboard_address=":0"
+    return LocalCluster(
+        n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True, dashboard_address=":0", **options
     )
-    return Client(cluster), cluster
 
 
 def sweep(
@@ -203,7 +203,10 @@ def sweep(
     script, output, cwd = str(Path(script).resolve()), str(Path(output).resolve()), os.getcwd()
     own = client is None
     if own:
-        client, cluster = _local_client(workers)
+        from dask.distributed import Client
+
+        cluster = local_cluster(workers)
+        client = Client(cluster)
     try:
         futures = [
             client.submit(

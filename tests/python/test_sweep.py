@@ -17,10 +17,10 @@ import pandas as pd
 import polars as pl
 import pyarrow.parquet as pq
 import pytest
-from cosim_sweep import grid, random, sweep
+from cosim_sweep import grid, local_cluster, random, sweep
 from cosim_sweep.cli import cluster_for, load
 from cosim_sweep.cli import main as cli_main
-from dask.distributed import Client, LocalCluster
+from dask.distributed import Client
 
 ROOT = Path(__file__).resolve().parents[2]
 FMU_DIR = Path(os.environ.get("COSIM_FMU_DIR", ROOT / "target" / "fmu"))
@@ -35,7 +35,7 @@ TASKS = [{"trials": 2, "T": 0.2, **p} for p in grid(gamma_scale=[0.5, 2], kd_sca
 
 @pytest.fixture(scope="module")
 def client():
-    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0")
+    cluster = local_cluster(2)
     with Client(cluster) as c:
         yield c
     cluster.close()

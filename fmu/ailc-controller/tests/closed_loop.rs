@@ -8,7 +8,6 @@ use fmi2_export::xml::{guid, index_of};
 use rigid_flex_manipulator::Plant;
 use std::ffi::CString;
 use std::path::Path;
-use testkit::status;
 use testkit::{built_library, Fmu, Instance};
 
 const H: f64 = 2.5e-4;
@@ -66,11 +65,7 @@ impl Loop<'_> {
         ok(ctrl.reset(), ctrl, "controller reset");
         ok(plant.set_boolean(&[p("saturation")], &[false]), plant, "saturation");
         let file = CString::new(memory_file.to_str().unwrap()).unwrap();
-        ok(
-            unsafe { status((ctrl.fmu.functions.fmi2SetString)(ctrl.c, &c("memory_file"), 1, &file.as_ptr())) },
-            ctrl,
-            "memory_file",
-        );
+        ok(ctrl.set_string(&[c("memory_file")], &[file]), ctrl, "memory_file");
         configure(ctrl);
         plant.initialize(0.0, Some(stop));
         ctrl.initialize(0.0, Some(stop));

@@ -8,7 +8,6 @@ use fmi2_export::xml::{guid, index_of};
 use std::ffi::CString;
 use std::path::{Path, PathBuf};
 use testkit::conformance::Subject;
-use testkit::status;
 use testkit::Instance;
 
 fn vr(name: &str) -> u32 {
@@ -43,9 +42,7 @@ fn subject() -> Subject {
 testkit::conformance_tests!(subject);
 
 fn set_string(inst: &Instance, name: &str, value: &str) -> Fmi2Status {
-    let value = CString::new(value).unwrap();
-    let ptr = value.as_ptr();
-    unsafe { status((inst.fmu.functions.fmi2SetString)(inst.c, &vr(name), 1, &ptr)) }
+    inst.set_string(&[vr(name)], &[CString::new(value).unwrap()])
 }
 
 fn trial_number(inst: &Instance) -> i32 {
