@@ -21,20 +21,7 @@
 local M = require("manipulator")
 local trials = tonumber(arg[1]) or 15
 local T = tonumber(arg[2]) or 10
-local pd_type = { gamma_p1 = 300, gamma_p2 = 300, gamma_p3 = 300 }
-local function with(base, extra)
-  local t = {}
-  for k, v in pairs(base) do t[k] = v end
-  for k, v in pairs(extra) do t[k] = v end
-  return t
-end
-local ways = {
-  { name = "paper law", ctrl = {} },
-  { name = "shaping", ctrl = { reference_rise_time = 2 } },
-  { name = "shaping + Q-filter", ctrl = { reference_rise_time = 2, q_filter_cutoff = 20 } },
-  { name = "PD-type", ctrl = pd_type },
-  { name = "PD-type + Q-filter", ctrl = with(pd_type, { q_filter_cutoff = 20 }) },
-}
+local ways = require("laws")
 local recorded = { "ctrl.tau_ilc1", "ctrl.tau_ilc2", "ctrl.tau_ilc3", "ctrl.theta_ref2" }
 
 print(string.format("The paper's task, %d trials of T = %g s, five learning laws (output in %s)", trials, T, cosim.output))

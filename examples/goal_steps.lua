@@ -11,22 +11,14 @@ local M = require("manipulator")
 local trials = tonumber(arg[1]) or 15
 local T = tonumber(arg[2]) or 10
 local steps = { 2.5e-4, 5e-4, 6e-4, 7e-4, 8e-4, 9e-4, 1e-3 }
-local ways = {
-  { name = "PD baseline", learning = false },
-  { name = "paper law" },
-  { name = "shaping", reference_rise_time = 2 },
-  { name = "shaping + Q-filter", reference_rise_time = 2, q_filter_cutoff = 20 },
-  { name = "PD-type", gamma_p = 300 },
-  { name = "PD-type + Q-filter", gamma_p = 300, q_filter_cutoff = 20 },
-}
+local ways = { { name = "PD baseline", learning = false, ctrl = {} } }
+for _, law in ipairs(require("laws")) do ways[#ways + 1] = law end
 
 -- A worker: one law at one step; the first trial that diverged (0: none).
 if cosim.job then
   local way = ways[cosim.job.way]
-  local ctrl = { reference_rise_time = way.reference_rise_time, q_filter_cutoff = way.q_filter_cutoff }
-  for i = 1, 3 do ctrl["gamma_p" .. i] = way.gamma_p end
   local learning = way.learning ~= false
-  local sys = M.closed_loop{ T = T, h = cosim.job.h, learning = learning, ctrl = ctrl, decimation = 8,
+  local sys = M.closed_loop{ T = T, h = cosim.job.h, learning = learning, ctrl = way.ctrl, decimation = 8,
     memory = learning and string.format("%s/memory_%d.csv", cosim.output, cosim.job.id) or nil }
   for k = 1, learning and trials or 1 do
     local ok, trial = pcall(function() return sys:run() end)
