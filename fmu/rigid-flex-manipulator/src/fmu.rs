@@ -2,7 +2,7 @@
 //! its binding to the FMI export layer.
 
 use crate::physics::arm::{Params, MAX_MODES};
-use crate::physics::plant::{saturate, Simulation};
+use crate::physics::plant::{saturate, Integrator, Simulation};
 use fmi2_export::variables::{Causality::*, Dependencies, Kind, Variability::*, STANDARD_LOG_CATEGORIES};
 use fmi2_export::{DefaultExperiment, Experiment, Logger, Model, ModelError, ModelInfo, Unit, Variable};
 use serde::{Deserialize, Serialize};
@@ -28,6 +28,8 @@ pub struct Plant {
     tau0_bar: f64,
     theta0: [f64; 3],
     max_step: f64,
+    /// The time integrator's name (`Integrator::name`), checked at initialization.
+    integrator: String,
     /// Commanded torques τ0i and disturbances d_i, N m.
     tau: [f64; 3],
     d: [f64; 3],
@@ -207,7 +209,7 @@ static VARIABLES: &[Variable<Plant>] = &[
     parameter!("theta3_0", "Initial base angle", Some("rad"), 0.0, None, None, Fixed, theta0[2]),
     parameter!(
         "max_step",
-        "Largest sub-step of the fixed-step RK4 integrator (shorter where the stiffest mode needs it); error falls as its 4th power",
+        "Largest step of the integrator inside a communication step (rk4 also stays below its stability limit); error falls as its 4th power",
         Some("s"),
         DEFAULT_MAX_STEP,
         Some(1e-7),
@@ -258,6 +260,21 @@ static VARIABLES: &[Variable<Plant>] = &[
     output!("tip_z", "Tip position Z, deflection included", Some("m"), |p| p.tip(2), initially ["l1", "l2", "theta1_0", "theta2_0"]),
     output!("energy", "Total energy T + U", Some("J"), |p| p.simulation().energy(),
         initially ["g", "l1", "l2", "m", "rho", "theta1_0", "theta2_0"]),
+    Variable {
+        name: "integrator",
+        description: "Time integrator: gauss (Gauss-Legendre collocation, 2 stages, order 4, implicit: keeps every \
+                      mode's amplitude and the energy at any step) or rk4 (classical Runge-Kutta, explicit: damps \
+                      modes near its stability limit, sub-steps kept below it)",
+        causality: Parameter,
+        variability: Fixed,
+        kind: Kind::String {
+            get: |p: &Plant| &p.integrator,
+            set: Some(|p: &mut Plant, v| p.integrator = v.to_string()),
+            start: Some("gauss"),
+        },
+        dependencies: Dependencies::None,
+        initial_dependencies: Dependencies::None,
+    },
 ];
 
 impl Plant {
@@ -269,8 +286,18 @@ impl Plant {
         }
     }
 
+    /// Before initialization an unknown integrator name is not yet an error: the state
+    /// reported then does not depend on the integrator.
     fn initial_simulation(&self) -> Simulation {
-        Simulation::new(self.params.clone(), self.theta0, self.max_step)
+        let integrator = self.integrator().unwrap_or(Integrator::Gauss);
+        Simulation::with_integrator(self.params.clone(), self.theta0, self.max_step, integrator)
+    }
+
+    fn integrator(&self) -> Result<Integrator, ModelError> {
+        Integrator::from_name(&self.integrator).ok_or_else(|| {
+            let known: Vec<String> = Integrator::ALL.iter().map(|i| format!("\"{}\"", i.name())).collect();
+            ModelError::error(format!("integrator \"{}\" is unknown: use {}", self.integrator, known.join(" or ")))
+        })
     }
 
     fn q(&self, i: usize) -> f64 {
@@ -342,6 +369,7 @@ impl Model for Plant {
             tau0_bar: unset,
             theta0: [unset; 3],
             max_step: unset,
+            integrator: String::new(),
             tau: [unset; 3],
             d: [unset; 3],
             sim: None,
@@ -349,6 +377,7 @@ impl Model for Plant {
     }
 
     fn exit_initialization(&mut self, _experiment: &Experiment, _log: &Logger) -> Result<(), ModelError> {
+        self.integrator()?;
         self.sim = Some(self.initial_simulation());
         Ok(())
     }

@@ -5,7 +5,7 @@ use nalgebra::{DMatrix, SymmetricEigen};
 use rigid_flex_manipulator::fmu::default_params;
 use rigid_flex_manipulator::physics::arm::{Arm, Coordinates, Params};
 use rigid_flex_manipulator::physics::modes::Mode;
-use rigid_flex_manipulator::physics::plant::Simulation;
+use rigid_flex_manipulator::physics::plant::{Integrator, Simulation};
 
 /// Runs `sim` for `duration` in steps of `h` with the joint forces of `force(t)`,
 /// calling `observe` after each step.
@@ -39,8 +39,19 @@ const DEFAULT_STEP: f64 = 2.5e-4;
 /// Largest relative energy drift over 10 s after an excitation, zero input, no damping,
 /// at the default communication step.
 fn energy_drift(params: Params, theta0: [f64; 3], max_step: f64, excitation: fn(f64) -> [f64; 3]) -> f64 {
-    let mut sim = Simulation::new(params, theta0, max_step);
-    let h = DEFAULT_STEP;
+    energy_drift_at(Integrator::Gauss, params, theta0, max_step, DEFAULT_STEP, excitation)
+}
+
+/// The same by a given integrator at communication step `h`.
+fn energy_drift_at(
+    integrator: Integrator,
+    params: Params,
+    theta0: [f64; 3],
+    max_step: f64,
+    h: f64,
+    excitation: fn(f64) -> [f64; 3],
+) -> f64 {
+    let mut sim = Simulation::with_integrator(params, theta0, max_step, integrator);
     // The excitation acts for the first 0.2 s; measure from its end.
     run(&mut sim, 0.2, h, excitation, |_, _| {});
     let e0 = sim.energy();
@@ -167,7 +178,7 @@ fn small_vibration_frequencies_at(arm: &Arm, q: &[f64], held: &[usize]) -> Vec<f
 }
 
 #[test]
-fn the_stable_step_comes_from_the_fastest_vibration_at_any_elbow_angle() {
+fn the_rk4_stable_step_comes_from_the_fastest_vibration_at_any_elbow_angle() {
     // RK4's stability interval on the imaginary axis over the margin the plant keeps.
     let margin = 2.0 * 2f64.sqrt() / 2.5;
     for (n_modes, j2, ei) in [(1, 0.02, 9.0), (4, 0.02, 9.0), (4, 0.001, 90.0), (12, 0.02, 9.0)] {
@@ -188,19 +199,33 @@ fn the_stable_step_comes_from_the_fastest_vibration_at_any_elbow_angle() {
 
 #[test]
 fn long_steps_stay_stable_with_many_stiff_damped_modes() {
-    // 12 modes (fastest ≈ 24 000 rad/s) damped at ζ = 2: the sub-step must follow
-    // the damped modes' eigenvalues, and 0.05 s steps agree with 1 ms steps under
-    // a constant torque (the integrator sees the same held input either way).
+    // 12 modes (fastest ≈ 24 000 rad/s) damped at ζ = 2, under a constant torque, so
+    // that the integrator sees the same held input at any communication step.
     let params = Params { n_modes: 12, zeta: 2.0, ..default_params() };
     let force = [0.8, -0.5, 0.3];
-    let mut coarse = Simulation::new(params.clone(), [0.1, 0.2, 0.0], 0.05);
-    let mut fine = Simulation::new(params, [0.1, 0.2, 0.0], 0.05);
-    run(&mut coarse, 1.0, 0.05, |_| force, |_, _| {});
-    run(&mut fine, 1.0, 1e-3, |_| force, |_, _| {});
-    let difference = coarse.q().iter().zip(fine.q()).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-    println!("after 1 s: max |q(0.05 s steps) - q(1 ms steps)| = {difference:.2e}, |θ1| = {:.3}", coarse.q()[0]);
-    assert!(coarse.q()[0].abs() > 0.1, "the torque must move the arm");
-    assert!(difference < 1e-9, "coarse and fine communication steps differ by {difference:e}");
+    let after_one_second = |integrator, max_step, h| {
+        let mut sim = Simulation::with_integrator(params.clone(), [0.1, 0.2, 0.0], max_step, integrator);
+        run(&mut sim, 1.0, h, |_| force, |_, _| {});
+        sim.q().to_vec()
+    };
+    let difference = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    // RK4's sub-step follows the damped modes' eigenvalues whatever max_step allows;
+    // Gauss–Legendre takes max_step: with the same sub-steps, 0.05 s communication
+    // steps agree with 1 ms ones.
+    for (integrator, max_step) in [(Integrator::Rk4, 0.05), (Integrator::Gauss, 1e-3)] {
+        let (coarse, fine) = (after_one_second(integrator, max_step, 0.05), after_one_second(integrator, max_step, 1e-3));
+        let d = difference(&coarse, &fine);
+        println!("{integrator:?}: after 1 s, max |q(0.05 s steps) - q(1 ms steps)| = {d:.2e}, |θ1| = {:.3}", coarse[0]);
+        assert!(coarse[0].abs() > 0.1, "the torque must move the arm");
+        assert!(d < 1e-9, "coarse and fine communication steps differ by {d:e}");
+    }
+    // Gauss–Legendre in single 0.05 s steps, 1200 times the fastest period: stable,
+    // and as accurate as its order promises for the slow motion.
+    let coarse = after_one_second(Integrator::Gauss, 0.05, 0.05);
+    let fine = after_one_second(Integrator::Gauss, 1e-3, 1e-3);
+    let d = difference(&coarse[..3], &fine[..3]);
+    println!("Gauss in 0.05 s steps: max |θ - θ(1 ms steps)| = {d:.2e}");
+    assert!(d < 1e-4, "0.05 s steps are {d:e} rad off");
 }
 
 #[test]
@@ -282,9 +307,12 @@ fn hub_beam_frequencies_converge_to_the_exact_values() {
 
 #[test]
 fn energy_is_conserved_after_a_torque_pulse() {
-    let drift = energy_drift(default_params(), [0.0; 3], DEFAULT_MAX_STEP, pulse);
-    println!("torque pulse, default settings: |dE|/E = {drift:.3e}");
-    assert!(drift <= 1e-6, "energy drift {drift:e}");
+    // 10 s of free motion at the default settings, at 1 ms and 0.25 ms steps.
+    for (h, bar) in [(1e-3, 1e-8), (DEFAULT_STEP, 1e-10)] {
+        let drift = energy_drift_at(Integrator::Gauss, default_params(), [0.0; 3], DEFAULT_MAX_STEP, h, pulse);
+        println!("torque pulse, default settings, h = {h:e} s: |dE|/E = {drift:.3e}");
+        assert!(drift <= bar, "energy drift {drift:e} above {bar:e}");
+    }
 }
 
 #[test]
@@ -292,7 +320,7 @@ fn energy_is_conserved_falling_under_gravity() {
     let params = Params { g: 9.81, ..default_params() };
     let drift = energy_drift(params, [0.3, 0.5, 0.0], DEFAULT_MAX_STEP, |_| [0.0, 0.0, 0.0]);
     println!("gravity swing, default settings: |dE|/E = {drift:.3e}");
-    assert!(drift <= 1e-6, "energy drift {drift:e}");
+    assert!(drift <= 1e-10, "energy drift {drift:e}");
 }
 
 #[test]
@@ -328,10 +356,10 @@ fn power_balance_with_torques_disturbances_and_damping() {
 }
 
 #[test]
-fn energy_drift_falls_as_the_sub_step_shrinks() {
+fn rk4_energy_drift_falls_as_the_sub_step_shrinks() {
     let mut previous = f64::INFINITY;
     for max_step in [DEFAULT_STEP, 1e-4, 5e-5, 2.5e-5] {
-        let drift = energy_drift(default_params(), [0.0; 3], max_step, pulse);
+        let drift = energy_drift_at(Integrator::Rk4, default_params(), [0.0; 3], max_step, DEFAULT_STEP, pulse);
         println!("max_step {max_step:e} s: |dE|/E = {drift:.3e}");
         assert!(drift < previous, "drift must fall with the sub-step");
         previous = drift;

@@ -69,6 +69,26 @@ pub struct Coordinates<'a> {
     pub qd: &'a [f64],
 }
 
+/// Lagrange's equations of the arm at one state, without the elastic and damping
+/// forces: the mass matrix M (its entries that vary; M_1j = ρ(lc a_j + b_j), M_2j =
+/// ρ b_j, M_jj = ρ l2) and the other generalized forces.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+pub struct Forces {
+    pub m11: f64,
+    pub m12: f64,
+    pub m22: f64,
+    /// l1 cos θ2, m.
+    pub lc: f64,
+    /// I_z = M33, kg m².
+    pub iz: f64,
+    /// On θ1, θ2, θ3: joint torques, Coriolis, centrifugal and gravity forces, N m.
+    pub joint: [f64; 3],
+    /// On mode j: α_a a_j + α_b b_j + β η_j, N.
+    pub alpha_a: f64,
+    pub alpha_b: f64,
+    pub beta: f64,
+}
+
 /// Sums over the modes that every quantity below needs, with the trigonometry.
 struct Kinematics {
     c1: f64,
@@ -122,6 +142,11 @@ impl Arm {
 
     pub fn stiffness(&self) -> &[f64] {
         &self.k
+    }
+
+    /// (a_j, b_j) = (∫φ_j dx, ∫x φ_j dx): how the modes couple to the joints.
+    pub fn modal_integrals(&self) -> (&[f64], &[f64]) {
+        (&self.a, &self.b)
     }
 
     /// Consistency of a deserialized model: derived data must match its parameters.
@@ -250,7 +275,7 @@ impl Arm {
     }
 
     /// D_j = 2ζ ω_j ρ∫φ_j² dx.
-    fn damping(&self, j: usize) -> f64 {
+    pub fn damping(&self, j: usize) -> f64 {
         self.damping_per_omega() * self.omega[j]
     }
 
@@ -259,9 +284,11 @@ impl Arm {
         2.0 * self.params.zeta * self.params.rho * self.params.l2
     }
 
-    /// q̈ from Lagrange's equations M q̈ = Q − Ṁq̇ + ∂T/∂q − ∂U/∂q − Dη̇, where Q are
-    /// the joint torques (generalized forces on θ1, θ2, θ3).
-    pub fn accelerations(&self, c: &Coordinates, torque: [f64; 3], qdd: &mut [f64]) {
+    /// Everything in Lagrange's equations M q̈ = F(q, q̇, Q) − K̃η − D̃η̇ but the elastic
+    /// and damping forces, whose constant stiffness and damping an integrator may want
+    /// to treat apart (they make the equations stiff).
+    #[inline(always)]
+    pub fn forces(&self, c: &Coordinates, torque: [f64; 3]) -> Forces {
         let p = &self.params;
         let (q, qd) = (c.q, c.qd);
         let k = self.kinematics(q, qd);
@@ -269,8 +296,6 @@ impl Arm {
         let (th1d, th2d, th3d) = (qd[0], qd[1], qd[2]);
         let phid = th1d + th2d;
         let rho = p.rho;
-        // M_ηη = ρ l2 I; multiplying by its inverse avoids a division per term.
-        let inv_me = self.inv_modal_mass;
 
         // Vertical plane: Ṁq̇ − ∂T/∂q, with P = ∫x² + ∫ω², Q = l1(cos θ2 ∫x − sin θ2 ∫ω).
         let p_dot = 2.0 * p.l2 * k.eta_eta_dot;
@@ -300,49 +325,73 @@ impl Arm {
         let u_theta1 = p.g * (p.m * p.l1 * k.c1 + rho * (p.l1 * k.c1 * p.l2 + gz_upper));
         let u_theta2 = p.g * rho * gz_upper;
 
-        let f1 = torque[0] - bias1 + th3d2_half * iz_theta1 - u_theta1;
-        let f2 = torque[1] - bias2 + th3d2_half * iz_theta2 - u_theta2;
+        let (m11, m12, m22) = self.planar_mass(&k);
+        Forces {
+            m11,
+            m12,
+            m22,
+            lc: p.l1 * k.c2,
+            iz: self.base_inertia(&k),
+            joint: [
+                torque[0] - bias1 + th3d2_half * iz_theta1 - u_theta1,
+                torque[1] - bias2 + th3d2_half * iz_theta2 - u_theta2,
+                torque[2] - iz_dot * th3d,
+            ],
+            // Centrifugal and Coriolis terms of the plane (ρ l2 φ̇² η_j, −ρ l1 sin θ2 θ̇1² a_j),
+            // of the base rotation (½θ̇3² ∂I_z/∂η_j) and gravity.
+            alpha_a: -rho * p.l1 * k.s2 * th1d * th1d
+                - 2.0 * th3d2_half * rho * k.sphi * p.l1 * k.c1
+                - p.g * rho * k.cphi,
+            alpha_b: -2.0 * th3d2_half * rho * k.sphi * k.cphi,
+            beta: rho * p.l2 * (phid * phid + th3d * th3d * k.sphi * k.sphi),
+        }
+    }
 
-        // The modal equations' right-hand sides, f_j = α_a a_j + α_b b_j + (β − K_j) η_j
-        // − D_j η̇_j: centrifugal and Coriolis terms of the plane (ρ l2 φ̇² η_j,
-        // −ρ l1 sin θ2 θ̇1² a_j), of the base rotation (½θ̇3² ∂I_z/∂η_j) and gravity.
-        let alpha_a =
-            -rho * p.l1 * k.s2 * th1d * th1d - 2.0 * th3d2_half * rho * k.sphi * p.l1 * k.c1 - p.g * rho * k.cphi;
-        let alpha_b = -2.0 * th3d2_half * rho * k.sphi * k.cphi;
-        let beta = rho * p.l2 * (phid * phid + th3d * th3d * k.sphi * k.sphi);
-        // The elastic and damping part of f_j is kept in qdd until θ̈ is known.
-        let (mut a_elastic, mut b_elastic) = (0.0, 0.0);
-        let damping_per_omega = self.damping_per_omega();
-        let modal = q[3..].iter().zip(&qd[3..]).zip(self.k.iter().zip(&self.omega)).zip(self.a.iter().zip(&self.b));
-        for ((((&eta, &eta_dot), (k_j, omega_j)), (a, b)), out) in modal.zip(&mut qdd[3..]) {
-            let e = (beta - k_j) * eta - damping_per_omega * omega_j * eta_dot;
+    /// The elastic and damping force on mode j, −K_j η_j − D_j η̇_j.
+    #[inline(always)]
+    fn elastic_and_damping(&self, j: usize, eta: f64, eta_dot: f64) -> f64 {
+        -self.k[j] * eta - self.damping_per_omega() * self.omega[j] * eta_dot
+    }
+
+    /// q̈ from Lagrange's equations M q̈ = Q − Ṁq̇ + ∂T/∂q − ∂U/∂q − Dη̇, where Q are
+    /// the joint torques (generalized forces on θ1, θ2, θ3).
+    pub fn accelerations(&self, c: &Coordinates, torque: [f64; 3], qdd: &mut [f64]) {
+        let f = self.forces(c, torque);
+        let (q, qd) = (c.q, c.qd);
+        let rho = self.params.rho;
+        // M_ηη = ρ l2 I; multiplying by its inverse avoids a division per term.
+        let inv_me = self.inv_modal_mass;
+        // The modal force without its α terms is kept in qdd until θ̈ is known.
+        let (mut a_rest, mut b_rest) = (0.0, 0.0);
+        let modal = q[3..].iter().zip(&qd[3..]).zip(self.a.iter().zip(&self.b)).enumerate();
+        for ((j, ((&eta, &eta_dot), (a, b))), out) in modal.zip(&mut qdd[3..]) {
+            let e = f.beta * eta + self.elastic_and_damping(j, eta, eta_dot);
             *out = e;
-            a_elastic += a * e;
-            b_elastic += b * e;
+            a_rest += a * e;
+            b_rest += b * e;
         }
         // Σ a_j f_j and Σ b_j f_j.
-        let a_f = alpha_a * self.aa + alpha_b * self.ab + a_elastic;
-        let b_f = alpha_a * self.ab + alpha_b * self.bb + b_elastic;
+        let a_f = f.alpha_a * self.aa + f.alpha_b * self.ab + a_rest;
+        let b_f = f.alpha_a * self.ab + f.alpha_b * self.bb + b_rest;
 
         // The modal rows are eliminated through the diagonal M_ηη (a Schur complement
         // leaves a 2×2 system for θ̈1, θ̈2). With M_1j = ρ(l1 cos θ2 a_j + b_j) and
         // M_2j = ρ b_j its sums over the modes need only Σa², Σab, Σb².
-        let (m11, m12, m22) = self.planar_mass(&k);
-        let lc = p.l1 * k.c2;
+        let lc = f.lc;
         let rho2_me = rho * rho * inv_me;
-        let s11 = m11 - rho2_me * (lc * lc * self.aa + 2.0 * lc * self.ab + self.bb);
-        let s12 = m12 - rho2_me * (lc * self.ab + self.bb);
-        let s22 = m22 - rho2_me * self.bb;
+        let s11 = f.m11 - rho2_me * (lc * lc * self.aa + 2.0 * lc * self.ab + self.bb);
+        let s12 = f.m12 - rho2_me * (lc * self.ab + self.bb);
+        let s22 = f.m22 - rho2_me * self.bb;
         let rho_me = rho * inv_me;
-        let g1 = f1 - rho_me * (lc * a_f + b_f);
-        let g2 = f2 - rho_me * b_f;
+        let g1 = f.joint[0] - rho_me * (lc * a_f + b_f);
+        let g2 = f.joint[1] - rho_me * b_f;
         let inv_det = 1.0 / (s11 * s22 - s12 * s12);
         let th1dd = (g1 * s22 - g2 * s12) * inv_det;
         let th2dd = (s11 * g2 - s12 * g1) * inv_det;
         qdd[0] = th1dd;
         qdd[1] = th2dd;
-        qdd[2] = (torque[2] - iz_dot * th3d) / self.base_inertia(&k);
-        let (alpha_a, alpha_b) = (alpha_a - rho * lc * th1dd, alpha_b - rho * (th1dd + th2dd));
+        qdd[2] = f.joint[2] / f.iz;
+        let (alpha_a, alpha_b) = (f.alpha_a - rho * lc * th1dd, f.alpha_b - rho * (th1dd + th2dd));
         for ((out, a), b) in qdd[3..].iter_mut().zip(&self.a).zip(&self.b) {
             *out = (alpha_a * a + alpha_b * b + *out) * inv_me;
         }

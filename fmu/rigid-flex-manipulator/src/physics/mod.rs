@@ -2,6 +2,7 @@
 //! time integration.
 
 pub mod arm;
+pub mod gauss;
 pub mod modes;
 pub mod ode;
 pub mod plant;

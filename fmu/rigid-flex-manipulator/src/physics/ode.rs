@@ -11,12 +11,16 @@ use serde::{Deserialize, Serialize};
 pub enum OdeError {
     NotFinite { t: f64 },
     TooManySteps { span: f64, steps: f64 },
+    NotConverged { step: f64 },
 }
 
 impl std::fmt::Display for OdeError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             OdeError::NotFinite { t } => write!(f, "the state became non-finite at t = {t} within the step"),
+            OdeError::NotConverged { step } => {
+                write!(f, "the implicit integrator's iteration did not converge even at a step of {step:e} s")
+            }
             OdeError::TooManySteps { span, steps } => {
                 write!(f, "a step of {span} s would need {steps:e} sub-steps; split it into shorter steps")
             }
@@ -26,7 +30,7 @@ impl std::fmt::Display for OdeError {
 
 /// Sub-steps of one call are capped so that a huge step fails at once instead of
 /// running for hours.
-const MAX_SUBSTEPS: f64 = 1e7;
+pub(super) const MAX_SUBSTEPS: f64 = 1e7;
 
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct Rk4 {

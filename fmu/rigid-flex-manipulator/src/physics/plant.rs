@@ -1,6 +1,7 @@
 //! The manipulator in time: state, integrator, and the actuator saturation of eq. (2).
 
 use super::arm::{Arm, Coordinates, Params};
+use super::gauss::GaussLegendre;
 use super::ode::{OdeError, Rk4};
 use serde::{Deserialize, Serialize};
 
@@ -14,12 +15,43 @@ pub fn saturate(tau: f64, bound: f64) -> f64 {
 /// fastest vibration and the elbow angles between those it was sampled at.
 const STABLE_RATE_TIMES_STEP: f64 = 2.5;
 
+/// The time integrators the plant offers (its parameter `integrator`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Integrator {
+    /// Gauss–Legendre collocation, 2 stages, order 4: no numerical damping of any mode.
+    Gauss,
+    /// The classical Runge–Kutta method, order 4, explicit: damps modes near its
+    /// stability limit, which bounds its sub-step.
+    Rk4,
+}
+
+impl Integrator {
+    pub const ALL: [Integrator; 2] = [Integrator::Gauss, Integrator::Rk4];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Integrator::Gauss => "gauss",
+            Integrator::Rk4 => "rk4",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Integrator> {
+        Integrator::ALL.into_iter().find(|i| i.name() == name)
+    }
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+enum Solver {
+    Gauss(GaussLegendre),
+    Rk4(Rk4),
+}
+
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Simulation {
     pub arm: Arm,
     /// (q, q̇) with q = (θ1, θ2, θ3, η_1..η_n).
     y: Vec<f64>,
-    solver: Rk4,
+    solver: Solver,
     /// Largest sub-step asked for, s: the accuracy setting.
     max_step: f64,
     /// The arm's fastest vibration (rad/s), which bounds the stable sub-step.
@@ -31,13 +63,40 @@ pub struct Simulation {
 
 impl Simulation {
     /// At rest with an undeflected beam at the given angles (model.md: every trial
-    /// starts that way); sub-steps no longer than `max_step` (s) and stable.
+    /// starts that way); steps no longer than `max_step` (s), by Gauss–Legendre.
     pub fn new(params: Params, theta0: [f64; 3], max_step: f64) -> Simulation {
+        Simulation::with_integrator(params, theta0, max_step, Integrator::Gauss)
+    }
+
+    /// As `new`, by the given integrator; RK4 also keeps its sub-steps stable.
+    pub fn with_integrator(params: Params, theta0: [f64; 3], max_step: f64, integrator: Integrator) -> Simulation {
         let arm = Arm::new(params);
         let mut y = vec![0.0; 2 * arm.dof()];
         y[..3].copy_from_slice(&theta0);
         let fastest_vibration = arm.fastest_vibration();
-        Simulation { arm, y, solver: Rk4::default(), max_step, fastest_vibration, work: Vec::new() }
+        let solver = match integrator {
+            Integrator::Gauss => Solver::Gauss(GaussLegendre::default()),
+            Integrator::Rk4 => Solver::Rk4(Rk4::default()),
+        };
+        Simulation { arm, y, solver, max_step, fastest_vibration, work: Vec::new() }
+    }
+
+    pub fn integrator(&self) -> Integrator {
+        match self.solver {
+            Solver::Gauss(_) => Integrator::Gauss,
+            Solver::Rk4(_) => Integrator::Rk4,
+        }
+    }
+
+    /// Sets the state (q, q̇), for experiments that start elsewhere than at rest.
+    pub fn set_state(&mut self, q: &[f64], qd: &[f64]) {
+        let dof = self.arm.dof();
+        assert!(q.len() == dof && qd.len() == dof, "a state has {dof} coordinates and as many rates");
+        self.y[..dof].copy_from_slice(q);
+        self.y[dof..].copy_from_slice(qd);
+        if let Solver::Gauss(gauss) = &mut self.solver {
+            gauss.restart();
+        }
     }
 
     pub fn q(&self) -> &[f64] {
@@ -56,14 +115,22 @@ impl Simulation {
         self.arm.energy(&self.coordinates())
     }
 
-    /// Right-hand-side evaluations so far.
+    /// Evaluations of the forces so far (a whole right-hand side for RK4, one stage's
+    /// forces for Gauss–Legendre).
     pub fn evaluations(&self) -> u64 {
-        self.solver.evaluations
+        match &self.solver {
+            Solver::Gauss(gauss) => gauss.evaluations,
+            Solver::Rk4(rk4) => rk4.evaluations,
+        }
     }
 
-    /// The sub-step actually used: `max_step`, or less where stability demands. The
-    /// largest eigenvalue of a mode damped at ratio ζ has modulus ≤ ω(ζ + √(1 + ζ²)).
+    /// The sub-step actually used: `max_step`, or for RK4 less where stability
+    /// demands. The largest eigenvalue of a mode damped at ratio ζ has modulus
+    /// ≤ ω(ζ + √(1 + ζ²)).
     pub fn substep_limit(&self) -> f64 {
+        if let Solver::Gauss(_) = self.solver {
+            return self.max_step;
+        }
         let zeta = self.arm.params.zeta;
         let rate = self.fastest_vibration * (zeta + (1.0 + zeta * zeta).sqrt());
         self.max_step.min(STABLE_RATE_TIMES_STEP / rate)
@@ -78,10 +145,18 @@ impl Simulation {
         y.clear();
         y.extend_from_slice(&self.y);
         let (q, qd) = y.split_at_mut(arm.dof());
-        let accel = |q: &[f64], qd: &[f64], qdd: &mut [f64]| {
-            arm.accelerations(&Coordinates { q, qd }, generalized_force, qdd);
-        };
-        self.solver.integrate(accel, q, qd, h, limit)?;
+        match &mut self.solver {
+            Solver::Gauss(gauss) => gauss.integrate(arm, generalized_force, q, qd, h, limit).inspect_err(|_| {
+                // Its predictor would carry the abandoned sub-steps.
+                gauss.restart();
+            })?,
+            Solver::Rk4(rk4) => {
+                let accel = |q: &[f64], qd: &[f64], qdd: &mut [f64]| {
+                    arm.accelerations(&Coordinates { q, qd }, generalized_force, qdd);
+                };
+                rk4.integrate(accel, q, qd, h, limit)?;
+            }
+        }
         std::mem::swap(&mut self.y, &mut self.work);
         Ok(())
     }
