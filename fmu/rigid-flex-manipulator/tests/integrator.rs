@@ -3,8 +3,13 @@
 //! low modes stay as accurate as with RK4, and RK4 (still an option) shows what these
 //! tests catch.
 
+use fmi2_export::types::Fmi2Status;
+use fmi2_export::xml::{guid, index_of};
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
-use rigid_flex_manipulator::fmu::{default_params, MAX_COMMUNICATION_STEP};
+use rigid_flex_manipulator::fmu::{default_params, DEFAULT_MAX_STEP, MAX_COMMUNICATION_STEP};
+use rigid_flex_manipulator::Plant;
+use std::ffi::CString;
+use testkit::{built_library, Fmu, Instance};
 use rigid_flex_manipulator::physics::arm::{Arm, Params, MAX_MODES};
 use rigid_flex_manipulator::physics::plant::{Integrator, Simulation};
 
@@ -124,7 +129,7 @@ fn low_modes_are_as_accurate_as_with_rk4() {
     for (h, bar) in [(1e-3, 4e-7), (2.5e-4, 7e-8)] {
         let reference = tip_history(Integrator::Gauss, 12, 1e-5, h);
         let error = |integrator| {
-            let run = tip_history(integrator, 4, rigid_flex_manipulator::fmu::DEFAULT_MAX_STEP, h);
+            let run = tip_history(integrator, 4, DEFAULT_MAX_STEP, h);
             run.iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)
         };
         let (gauss, rk4) = (error(Integrator::Gauss), error(Integrator::Rk4));
@@ -132,4 +137,49 @@ fn low_modes_are_as_accurate_as_with_rk4() {
         assert!(gauss <= bar, "tip error {gauss:e} m above {bar:e}");
         assert!(gauss <= rk4 * 1.01, "Gauss–Legendre {gauss:e} m less accurate than RK4 {rk4:e} m");
     }
+}
+
+#[test]
+fn the_integrator_is_chosen_by_name_and_an_unknown_one_is_refused_at_initialization() {
+    // In its own test binary: the conformance tests beside fmi_abi's measure the
+    // process's memory, which a test running alongside would disturb.
+    let fmu = Fmu::load(&built_library("rigid-flex-manipulator")).expect("plant library loads");
+    let vr = |name: &str| index_of::<Plant>(name) as u32;
+    let instance = |name: &str| Instance::new(&fmu, name, &guid::<Plant>()).expect("instantiates");
+    const H: f64 = 1e-3;
+    let name = |s: &str| [CString::new(s).unwrap()];
+    let steps = 300;
+    let mut tips = Vec::new();
+    for integrator in Integrator::ALL {
+        let inst = instance(integrator.name());
+        assert_eq!(inst.set_string(&[vr("integrator")], &name(integrator.name())), Fmi2Status::Ok);
+        inst.initialize(0.0, None);
+        let drive = |i: usize, inst: &Instance| {
+            let t = i as f64 * H;
+            inst.set_real(&[vr("tau1"), vr("tau2"), vr("tau3")], &[2.0 * (5.0 * t).sin(), (3.0 * t).cos(), 0.5]);
+        };
+        let through_the_abi: Vec<f64> = inst.trajectory(0, H, steps, &[vr("w_tip")], &drive).iter().map(|row| row[0]).collect();
+        // The same torques straight into the physics, by that integrator.
+        let mut sim = Simulation::with_integrator(default_params(), [0.0; 3], DEFAULT_MAX_STEP, integrator);
+        let direct: Vec<f64> = (0..steps)
+            .map(|i| {
+                let t = i as f64 * H;
+                sim.advance([2.0 * (5.0 * t).sin(), (3.0 * t).cos(), 0.5], H).unwrap();
+                sim.arm.deflection_at_station(sim.q(), 9)
+            })
+            .collect();
+        // The library and this test are compiled apart: equal up to rounding.
+        let apart = through_the_abi.iter().zip(&direct).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(apart < 1e-15, "{integrator:?} through the C ABI is {apart:e} m from the physics");
+        tips.push(direct);
+    }
+    let difference = tips[0].iter().zip(&tips[1]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    assert!(difference > 1e-9, "the two integrators gave the same tip deflection ({difference:e} m apart)");
+
+    let inst = instance("unknown-integrator");
+    assert_eq!(inst.set_string(&[vr("integrator")], &name("rk5")), Fmi2Status::Ok);
+    inst.setup(0.0, None);
+    inst.enter_init();
+    assert_eq!(inst.exit_init(), Fmi2Status::Error);
+    assert!(inst.callbacks.logged(&["integrator \"rk5\" is unknown", "\"gauss\"", "\"rk4\""]));
 }
