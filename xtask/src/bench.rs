@@ -1,7 +1,9 @@
 //! Benchmarks, printing figures (not timed tests):
-//! - the plant through its C ABI: 10 s simulated at h = 0.25 ms and 1 ms for n_modes
-//!   1..10: wall time (fastest of 5 rounds), real-time factor, cost per communication step and the
-//!   tip-deflection error against a converged run (12 modes, sub-steps of 10 µs);
+//! - the plant through its C ABI, both integrators side by side: 10 s simulated at
+//!   h = 1 ms and 0.25 ms for n_modes 1, 4, 8, 12: wall time (fastest of 5 rounds),
+//!   real-time factor, cost per communication step, the tip-deflection error against a
+//!   converged run (12 modes, steps of 10 µs) and the energy drift over 10 s of free
+//!   motion after a torque pulse;
 //! - the paper campaign through `cosim` against the same FMI calls in a plain Rust loop
 //!   and in a Python fmpy loop, in one run: per-trial times, their ratios, and the
 //!   master's own time per communication step and connection.
@@ -42,11 +44,17 @@ const ROUNDS: usize = 5;
 /// Rounds of the campaign's drivers (the fmpy loop takes most of the time).
 const CAMPAIGN_ROUNDS: usize = 3;
 
-fn simulate(fmu: &Fmu, n_modes: i32, max_step: Option<f64>, h: f64, duration: f64) -> Result<Run, String> {
-    let steps = (duration / h).round() as usize;
-    // Inputs are tabulated beforehand so that only the FMI calls are timed.
-    let inputs: Vec<[f64; 3]> = (0..steps).map(|i| torques(i as f64 * h)).collect();
-    let (input_vrs, tip_vr) = ([vr("tau1"), vr("tau2"), vr("tau3")], [vr("w_tip")]);
+/// The plant's settings for one benchmark run.
+#[derive(Clone, Copy)]
+struct Setup<'a> {
+    integrator: &'a str,
+    n_modes: i32,
+    max_step: Option<f64>,
+    h: f64,
+}
+
+/// An initialized plant instance with `setup`.
+fn plant<'a>(fmu: &'a Fmu, setup: Setup) -> Result<Instance<'a>, String> {
     let inst = Instance::new(fmu, "bench", &guid::<Plant>()).ok_or("instantiation failed")?;
     let check = |s: Fmi2Status, what: &str| {
         if s == Fmi2Status::Ok {
@@ -55,19 +63,59 @@ fn simulate(fmu: &Fmu, n_modes: i32, max_step: Option<f64>, h: f64, duration: f6
             Err(format!("{what}: {s:?} {:?}", inst.callbacks.messages()))
         }
     };
-    check(inst.set_integer(&[vr("n_modes")], &[n_modes]), "n_modes")?;
-    if let Some(step) = max_step {
+    check(inst.set_integer(&[vr("n_modes")], &[setup.n_modes]), "n_modes")?;
+    let name = std::ffi::CString::new(setup.integrator).map_err(|e| e.to_string())?;
+    check(inst.set_string(&[vr("integrator")], &[name]), "integrator")?;
+    if let Some(step) = setup.max_step {
         check(inst.set_real(&[vr("max_step")], &[step]), "max_step")?;
     }
-    inst.initialize(0.0, None);
-    let mut tip = vec![0.0; steps];
+    inst.setup(0.0, None);
+    check(inst.enter_init(), "fmi2EnterInitializationMode")?;
+    check(inst.exit_init(), "fmi2ExitInitializationMode")?;
+    Ok(inst)
+}
+
+/// One communication step of `inst` per row of `inputs` (the torques), from `t0`,
+/// reading the output `read` after each; the values and the time spent in those calls.
+fn drive(
+    inst: &Instance,
+    setup: Setup,
+    t0: f64,
+    inputs: &[[f64; 3]],
+    read: &str,
+) -> Result<(Vec<f64>, f64), String> {
+    let (input_vrs, read_vr) = ([vr("tau1"), vr("tau2"), vr("tau3")], [vr(read)]);
+    let mut values = vec![0.0; inputs.len()];
     let start = Instant::now();
-    for (i, (input, tip)) in inputs.iter().zip(tip.chunks_exact_mut(1)).enumerate() {
+    for (i, (input, value)) in inputs.iter().zip(values.chunks_exact_mut(1)).enumerate() {
         inst.set_real(&input_vrs, input);
-        check(inst.do_step(i as f64 * h, h), "doStep")?;
-        inst.get_real_into(&tip_vr, tip).map_err(|s| format!("getReal: {s:?}"))?;
+        let status = inst.do_step(t0 + i as f64 * setup.h, setup.h);
+        if status != Fmi2Status::Ok {
+            return Err(format!("doStep: {status:?} {:?}", inst.callbacks.messages()));
+        }
+        inst.get_real_into(&read_vr, value).map_err(|s| format!("getReal: {s:?}"))?;
     }
-    Ok(Run { seconds: start.elapsed().as_secs_f64(), tip })
+    Ok((values, start.elapsed().as_secs_f64()))
+}
+
+fn simulate(fmu: &Fmu, setup: Setup, duration: f64) -> Result<Run, String> {
+    let steps = (duration / setup.h).round() as usize;
+    // Inputs are tabulated beforehand so that only the FMI calls are timed.
+    let inputs: Vec<[f64; 3]> = (0..steps).map(|i| torques(i as f64 * setup.h)).collect();
+    let (tip, seconds) = drive(&plant(fmu, setup)?, setup, 0.0, &inputs, "w_tip")?;
+    Ok(Run { seconds, tip })
+}
+
+/// The largest |E(t) − E(0.2 s)|/E over `duration` of free motion after a 0.2 s torque
+/// pulse, no damping, no gravity.
+fn energy_drift(fmu: &Fmu, setup: Setup, duration: f64) -> Result<f64, String> {
+    let inst = plant(fmu, setup)?;
+    let pulse = vec![[1.0, -0.8, 0.6]; (0.2 / setup.h).round() as usize];
+    let (energy, _) = drive(&inst, setup, 0.0, &pulse, "energy")?;
+    let e0 = *energy.last().ok_or("no pulse")?;
+    let free = vec![[0.0; 3]; (duration / setup.h).round() as usize];
+    let (energy, _) = drive(&inst, setup, pulse.len() as f64 * setup.h, &free, "energy")?;
+    Ok(energy.iter().map(|e| (e - e0).abs() / e0).fold(0.0, f64::max))
 }
 
 pub fn run(args: &[String]) -> Result<(), String> {
@@ -156,25 +204,36 @@ fn fmi_calls(quick: bool) -> Result<(), String> {
 fn plant_table(library: &std::path::Path, quick: bool, max_step: Option<f64>) -> Result<(), String> {
     let fmu = Fmu::load(library).map_err(|e| e.to_string())?;
     let duration = if quick { 1.0 } else { 10.0 };
-    let resolutions: Vec<i32> = if quick { vec![1, 4] } else { (1..=10).collect() };
+    let resolutions: Vec<i32> = if quick { vec![1, 4] } else { vec![1, 4, 8, 12] };
+    let integrators = ["gauss", "rk4"];
     let shown = max_step.map_or("default".to_string(), |t| format!("{t:e} s"));
     println!("RigidFlexManipulator3D through its C ABI, {duration} s simulated, max_step {shown}");
-    println!("tip error: max |w_tip - w_tip(converged)| over the run; converged = 12 modes, max_step 1e-5 s");
+    println!("tip error: max |w_tip - w_tip(converged)| over the run; converged = 12 modes, gauss, max_step 1e-5 s");
+    println!("energy drift: max |E - E0|/E0 over {duration} s of free motion after a 0.2 s torque pulse");
     println!("times: fastest of {ROUNDS} rounds over all rows; slow/fast: slowest round over fastest (machine noise)");
+    println!("vs rk4: this row's real-time factor over rk4's at the same h and n_modes, in this run");
     println!(
-        "{:>8} {:>7} {:>10} {:>10} {:>13} {:>12} {:>9}",
-        "h (ms)", "n_modes", "wall (ms)", "x realtime", "ns per step", "tip err (m)", "slow/fast"
+        "{:>6} {:>7} {:>10} {:>9} {:>10} {:>9} {:>7} {:>11} {:>12} {:>9}",
+        "h (ms)", "n_modes", "integrator", "wall (ms)", "x realtime", "ns/step", "vs rk4", "tip err (m)", "energy drift", "slow/fast"
     );
     let step_sizes = [1e-3, 2.5e-4];
-    // (index into step_sizes, h, n_modes)
-    let configurations: Vec<(usize, f64, i32)> =
-        step_sizes.into_iter().enumerate().flat_map(|(k, h)| resolutions.iter().map(move |&n| (k, h, n))).collect();
+    // (index into step_sizes, setup), the integrators of one h and n_modes side by side.
+    let configurations: Vec<(usize, Setup)> = step_sizes
+        .into_iter()
+        .enumerate()
+        .flat_map(|(k, h)| {
+            let resolutions = &resolutions;
+            resolutions.iter().flat_map(move |&n_modes| {
+                integrators.into_iter().map(move |integrator| (k, Setup { integrator, n_modes, max_step, h }))
+            })
+        })
+        .collect();
     let mut fastest = vec![f64::INFINITY; configurations.len()];
     let mut slowest = vec![0.0f64; configurations.len()];
     let mut tips = vec![Vec::new(); configurations.len()];
     for _ in 0..ROUNDS {
-        for (i, &(_, h, n)) in configurations.iter().enumerate() {
-            let r = simulate(&fmu, n, max_step, h, duration)?;
+        for (i, &(_, setup)) in configurations.iter().enumerate() {
+            let r = simulate(&fmu, setup, duration)?;
             fastest[i] = fastest[i].min(r.seconds);
             slowest[i] = slowest[i].max(r.seconds);
             tips[i] = r.tip;
@@ -182,20 +241,31 @@ fn plant_table(library: &std::path::Path, quick: bool, max_step: Option<f64>) ->
     }
     let references = step_sizes
         .iter()
-        .map(|&h| simulate(&fmu, 12, Some(1e-5), h, duration).map(|r| r.tip))
+        .map(|&h| {
+            let converged = Setup { integrator: "gauss", n_modes: 12, max_step: Some(1e-5), h };
+            simulate(&fmu, converged, duration).map(|r| r.tip)
+        })
         .collect::<Result<Vec<_>, _>>()?;
-    for (i, &(k, h, n)) in configurations.iter().enumerate() {
+    for (i, &(k, setup)) in configurations.iter().enumerate() {
         let reference = &references[k];
         let error = tips[i].iter().zip(reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let drift = energy_drift(&fmu, setup, duration)?;
         let seconds = fastest[i];
+        let rk4 = configurations
+            .iter()
+            .position(|(_, s)| s.integrator == "rk4" && s.h == setup.h && s.n_modes == setup.n_modes)
+            .map_or(f64::NAN, |j| fastest[j]);
         println!(
-            "{:>8.2} {:>7} {:>10.2} {:>10.0} {:>13.0} {:>12.2e} {:>9.2}",
-            h * 1e3,
-            n,
+            "{:>6.2} {:>7} {:>10} {:>9.2} {:>10.0} {:>9.0} {:>7.2} {:>11.2e} {:>12.2e} {:>9.2}",
+            setup.h * 1e3,
+            setup.n_modes,
+            setup.integrator,
             seconds * 1e3,
             duration / seconds,
             seconds / tips[i].len() as f64 * 1e9,
+            rk4 / seconds,
             error,
+            drift,
             slowest[i] / seconds
         );
     }
