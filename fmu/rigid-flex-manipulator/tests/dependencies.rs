@@ -34,7 +34,8 @@ fn points() -> Vec<Vec<(&'static str, Value)>> {
 
 #[test]
 fn initial_unknowns_depend_on_exactly_the_knowns_they_declare() {
-    let observed = observed_initial::<Plant>(&fmu(), &points(), &[]);
+    // The integrator changes no initial value.
+    let observed = observed_initial::<Plant>(&fmu(), &points(), &[("integrator", Value::String("rk4".into()))]);
     assert_eq!(observed, declared::<Plant>(true));
 }
 
