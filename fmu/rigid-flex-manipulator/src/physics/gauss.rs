@@ -19,7 +19,7 @@
 //! the previous step's collocation polynomial extended.
 
 use super::arm::{Arm, Coordinates, Forces};
-use super::ode::{OdeError, MAX_SUBSTEPS};
+use super::ode::{equal_steps, finite, OdeError};
 use serde::{Deserialize, Serialize};
 
 /// √3/6.
@@ -114,16 +114,10 @@ impl GaussLegendre {
         span: f64,
         max_step: f64,
     ) -> Result<(), OdeError> {
-        let steps = (span / max_step * (1.0 - 1e-12)).ceil().max(1.0);
-        if steps > MAX_SUBSTEPS {
-            return Err(OdeError::TooManySteps { span, steps });
-        }
-        let h = span / steps;
-        for step in 0..steps as u64 {
+        let (steps, h) = equal_steps(span, max_step)?;
+        for step in 0..steps {
             self.step_or_halve(arm, torque, q, qd, h, 0)?;
-            if !q.iter().chain(qd.iter()).all(|v| v.is_finite()) {
-                return Err(OdeError::NotFinite { t: (step + 1) as f64 * h });
-            }
+            finite(q, qd, (step + 1) as f64 * h)?;
         }
         Ok(())
     }

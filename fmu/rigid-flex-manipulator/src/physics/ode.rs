@@ -30,7 +30,7 @@ impl std::fmt::Display for OdeError {
 
 /// Sub-steps of one call are capped so that a huge step fails at once instead of
 /// running for hours.
-pub(super) const MAX_SUBSTEPS: f64 = 1e7;
+const MAX_SUBSTEPS: f64 = 1e7;
 
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct Rk4 {
@@ -63,24 +63,19 @@ impl Rk4 {
         span: f64,
         max_step: f64,
     ) -> Result<(), OdeError> {
-        // The relative slack keeps a span of exactly k·max_step (up to rounding) at k.
-        let steps = (span / max_step * (1.0 - 1e-12)).ceil().max(1.0);
-        if steps > MAX_SUBSTEPS {
-            return Err(OdeError::TooManySteps { span, steps });
-        }
+        let (steps, h) = equal_steps(span, max_step)?;
         let n = q.len();
         let s = &mut self.scratch;
         if s.q.len() != n {
             s.a.iter_mut().chain(s.v.iter_mut()).for_each(|x| x.resize(n, 0.0));
             s.q.resize(n, 0.0);
         }
-        let h = span / steps;
         // Slices of one length let the loops below run without bounds checks.
         let qd = &mut qd[..n];
         let [a1, a2, a3, a4] = s.a.each_mut().map(|a| &mut a[..n]);
         let [v2, v3, v4] = s.v.each_mut().map(|v| &mut v[..n]);
         let sq = &mut s.q[..n];
-        for step in 0..steps as u64 {
+        for step in 0..steps {
             accel(q, qd, a1);
             stage(sq, v2, q, qd, 0.5 * h, qd, a1);
             accel(sq, v2, a2);
@@ -93,12 +88,30 @@ impl Rk4 {
                 q[i] += sixth * (qd[i] + 2.0 * (v2[i] + v3[i]) + v4[i]);
                 qd[i] += sixth * (a1[i] + 2.0 * (a2[i] + a3[i]) + a4[i]);
             }
-            if !q.iter().chain(qd.iter()).all(|v| v.is_finite()) {
-                return Err(OdeError::NotFinite { t: (step + 1) as f64 * h });
-            }
+            finite(q, qd, (step + 1) as f64 * h)?;
         }
-        self.evaluations += 4 * steps as u64;
+        self.evaluations += 4 * steps;
         Ok(())
+    }
+}
+
+/// The number of equal steps no longer than `max_step` that make up `span`, and their
+/// length.
+pub(super) fn equal_steps(span: f64, max_step: f64) -> Result<(u64, f64), OdeError> {
+    // The relative slack keeps a span of exactly k·max_step (up to rounding) at k.
+    let steps = (span / max_step * (1.0 - 1e-12)).ceil().max(1.0);
+    if steps > MAX_SUBSTEPS {
+        return Err(OdeError::TooManySteps { span, steps });
+    }
+    Ok((steps as u64, span / steps))
+}
+
+/// An error unless the state after the step that ends at `t` (into the span) is finite.
+pub(super) fn finite(q: &[f64], qd: &[f64], t: f64) -> Result<(), OdeError> {
+    if q.iter().chain(qd).all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(OdeError::NotFinite { t })
     }
 }
 
