@@ -397,7 +397,11 @@ impl Model for Plant {
 
     fn check_restored(&self) -> Result<(), String> {
         match &self.sim {
-            Some(sim) if !sim.is_consistent() || sim.arm.params != self.params => {
+            Some(sim)
+                if !sim.is_consistent()
+                    || sim.arm.params != self.params
+                    || self.integrator().ok() != Some(sim.integrator()) =>
+            {
                 Err("restored plant state is inconsistent with its parameters".into())
             }
             _ => Ok(()),

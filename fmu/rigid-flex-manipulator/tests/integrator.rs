@@ -10,7 +10,8 @@ use rigid_flex_manipulator::fmu::{default_params, DEFAULT_MAX_STEP, MAX_COMMUNIC
 use rigid_flex_manipulator::Plant;
 use std::ffi::CString;
 use testkit::{built_library, Fmu, Instance};
-use rigid_flex_manipulator::physics::arm::{Arm, Params, MAX_MODES};
+use rigid_flex_manipulator::physics::arm::{Arm, Coordinates, Params, MAX_MODES};
+use rigid_flex_manipulator::physics::gauss::GaussLegendre;
 use rigid_flex_manipulator::physics::plant::{Integrator, Simulation};
 
 /// The free vibration modes of the arm linearized about a configuration at rest: the
@@ -107,6 +108,129 @@ fn rk4_damps_the_modes_near_its_stability_limit() {
     assert!(loss > 10.0, "RK4 should damp mode 4 at 1 ms steps ({loss:e} per second)");
 }
 
+/// One step of two-stage Gauss collocation for q̈ = accel(q, q̇), written from the
+/// method's tableau alone and solved by Newton's method on all 2(3+n) stage
+/// accelerations with a finite-difference Jacobian: nothing of the integrator's
+/// structured iteration.
+fn collocation_step_by_newton(arm: &Arm, torque: [f64; 3], q: &[f64], qd: &[f64], h: f64) -> (Vec<f64>, Vec<f64>) {
+    let r = 3f64.sqrt() / 6.0;
+    let c = [0.5 - r, 0.5 + r];
+    let a = [[0.25, 0.25 - r], [0.25 + r, 0.25]];
+    let d = q.len();
+    let stage = |x: &DVector<f64>, i: usize| {
+        let xq: Vec<f64> = (0..d)
+            .map(|k| {
+                let ax: f64 = (0..2).map(|j| (0..2).map(|m| a[i][m] * a[m][j]).sum::<f64>() * x[j * d + k]).sum();
+                q[k] + c[i] * h * qd[k] + h * h * ax
+            })
+            .collect();
+        let xv: Vec<f64> = (0..d).map(|k| qd[k] + h * (a[i][0] * x[k] + a[i][1] * x[d + k])).collect();
+        (xq, xv)
+    };
+    let residual = |x: &DVector<f64>| {
+        let mut out = DVector::zeros(2 * d);
+        for i in 0..2 {
+            let (sq, sv) = stage(x, i);
+            let mut acc = vec![0.0; d];
+            arm.accelerations(&Coordinates { q: &sq, qd: &sv }, torque, &mut acc);
+            for k in 0..d {
+                out[i * d + k] = x[i * d + k] - acc[k];
+            }
+        }
+        out
+    };
+    let mut start = vec![0.0; d];
+    arm.accelerations(&Coordinates { q, qd }, torque, &mut start);
+    let mut x = DVector::from_iterator(2 * d, start.iter().chain(&start).copied());
+    for _ in 0..50 {
+        let f = residual(&x);
+        let jacobian = DMatrix::from_fn(2 * d, 2 * d, |row, col| {
+            let e = 1e-6 * x[col].abs().max(1.0);
+            let (mut plus, mut minus) = (x.clone(), x.clone());
+            plus[col] += e;
+            minus[col] -= e;
+            (residual(&plus)[row] - residual(&minus)[row]) / (2.0 * e)
+        });
+        let dx = jacobian.lu().solve(&(-f)).expect("the collocation Jacobian is regular");
+        x += &dx;
+        if dx.amax() <= 1e-15 * x.amax() {
+            break;
+        }
+    }
+    let q1 = (0..d).map(|k| q[k] + h * qd[k] + h * h * 0.5 * ((1.0 - c[0]) * x[k] + (1.0 - c[1]) * x[d + k])).collect();
+    let qd1 = (0..d).map(|k| qd[k] + h * 0.5 * (x[k] + x[d + k])).collect();
+    (q1, qd1)
+}
+
+#[test]
+fn each_step_solves_the_collocation_equations() {
+    // A bent, moving, deflected arm under gravity, torques and damping; every step
+    // from the state the integrator reached, against the dense solve from the same
+    // state, so the predictor's history is exercised too. The iteration is run to
+    // rounding here: what is tested is the equations it solves (its default tolerance
+    // is the energy tests' business).
+    for n_modes in [1, 4, 12] {
+        let arm = Arm::new(Params { n_modes, g: 9.81, zeta: 0.05, ..default_params() });
+        let mut q = vec![0.3, 0.9, 0.2];
+        let mut qd = vec![1.2, -2.0, 0.8];
+        // Each mode with about the same energy, as a torque's response would share it.
+        for (j, omega) in Arm::new(Params { n_modes, ..default_params() }).natural_frequencies().iter().enumerate() {
+            q.push(0.2 / omega * if j % 2 == 0 { 1.0 } else { -1.0 });
+            qd.push(0.2 / (1.0 + j as f64));
+        }
+        let relative = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| (x - y).abs() / y.abs().max(1e-3)).fold(0.0, f64::max);
+        for h in [1e-4, 1e-3, 1e-2] {
+            let mut gauss = GaussLegendre::with_tolerance(1e-15);
+            let (mut gq, mut gqd) = (q.clone(), qd.clone());
+            let mut worst: f64 = 0.0;
+            for i in 0..20 {
+                let torque = [1.0 + (10.0 * i as f64 * h).sin(), -0.5, 0.3];
+                let (rq, rqd) = collocation_step_by_newton(&arm, torque, &gq, &gqd, h);
+                gauss.integrate(&arm, torque, &mut gq, &mut gqd, h, h).expect("integration succeeds");
+                worst = worst.max(relative(&gq, &rq)).max(relative(&gqd, &rqd));
+            }
+            println!("n_modes {n_modes}, h {h:e} s: largest relative difference from the dense solve {worst:.2e} ({} steps)", gauss.steps);
+            assert!(worst <= 1e-11, "n_modes {n_modes}, h {h:e}: {worst:e} from the collocation solution");
+        }
+    }
+}
+
+#[test]
+fn the_error_falls_as_the_fourth_power_of_the_step() {
+    // One mode and smooth torques, so that every frequency is resolved; the angles
+    // after 1 s against RK4 in 1e-5 s steps.
+    let torque = |t: f64| [1.5 * (4.0 * t).sin(), -(6.0 * t).sin(), 0.8 * (3.0 * t).sin()];
+    let params = Params { n_modes: 1, ..default_params() };
+    let angles = |integrator, h: f64| {
+        let mut sim = Simulation::with_integrator(params.clone(), [0.0; 3], h, integrator);
+        for i in 0..(1.0 / h).round() as usize {
+            // The torque is held over 4 ms whatever the step, so every run sees the same input.
+            let held = (i as f64 * h / 4e-3 + 1e-9).floor() * 4e-3;
+            sim.advance(torque(held), h).expect("integration succeeds");
+        }
+        sim.q()[..3].to_vec()
+    };
+    let reference = angles(Integrator::Rk4, 1e-5);
+    let error = |h| angles(Integrator::Gauss, h).iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    let (coarse, fine) = (error(4e-3), error(2e-3));
+    println!("max |θ error| after 1 s: {coarse:.3e} at 4 ms, {fine:.3e} at 2 ms, ratio {:.2}", coarse / fine);
+    assert!((12.0..20.0).contains(&(coarse / fine)), "ratio {} is not that of order 4", coarse / fine);
+}
+
+#[test]
+fn coarse_steps_that_strain_the_iteration_are_halved_not_failed() {
+    // 0.05 s steps of 0.05 s each on a fast-moving arm: steps whose iteration stops
+    // contracting (or meets a NaN) are taken in halves.
+    let mut sim = Simulation::new(default_params(), [0.1, 0.2, 0.0], 0.05);
+    let h = 0.05;
+    for i in 0..200 {
+        let t = i as f64 * h;
+        let torque = [0.8 * (4.0 * t).sin(), -0.5, 0.3 * (3.0 * t).cos()];
+        sim.advance(torque, h).unwrap_or_else(|e| panic!("t = {t}: {e}"));
+    }
+    assert!(sim.q().iter().chain(sim.qd()).all(|v| v.is_finite()));
+}
+
 /// The benchmark's smooth torque profile (xtask bench plant).
 fn torques(t: f64) -> [f64; 3] {
     [1.5 * (4.0 * t).sin(), -1.0 * (6.0 * t).sin(), 0.8 * (3.0 * t).sin()]
@@ -124,10 +248,10 @@ fn tip_history(integrator: Integrator, n_modes: usize, max_step: f64, h: f64) ->
 
 #[test]
 fn low_modes_are_as_accurate_as_with_rk4() {
-    // Against a converged run (12 modes, 1e-5 s steps), 10 s of the benchmark's
-    // torques, default n_modes and max_step.
+    // Against a converged run by the other integrator (12 modes, RK4 in 1e-5 s steps),
+    // 10 s of the benchmark's torques, default n_modes and max_step.
     for (h, bar) in [(1e-3, 4e-7), (2.5e-4, 7e-8)] {
-        let reference = tip_history(Integrator::Gauss, 12, 1e-5, h);
+        let reference = tip_history(Integrator::Rk4, 12, 1e-5, h);
         let error = |integrator| {
             let run = tip_history(integrator, 4, DEFAULT_MAX_STEP, h);
             run.iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)

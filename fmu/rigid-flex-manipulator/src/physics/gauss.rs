@@ -14,11 +14,15 @@
 //! constant for a given step, is eliminated, which leaves a 4×4 system in the
 //! elevation accelerations of both stages (θ̈3 is explicit: M couples it to
 //! nothing). What is left explicit, Coriolis, centrifugal and gravity forces and
-//! the change of M within a step, contracts the iteration by about h²|∂F/∂q| per
-//! iterate (1e-5 at h = 1 ms), so two iterates usually suffice from the predictor,
-//! the previous step's collocation polynomial extended.
+//! the change of M within a step, contracts the iteration by about 1e-4 per iterate
+//! at h = 1 ms and 3e-5 at 0.25 ms. The first iterate comes from the forces of the
+//! last two steps extrapolated (quadratically) to this step's stages with this
+//! step's torques, solved as an iterate is, without evaluating any: it carries the
+//! stiff modal response and a change of the torques exactly. From it one evaluated
+//! iterate (the forces at both stages) usually meets the tolerance, judged by the
+//! contraction rate a recent step measured.
 
-use super::arm::{Arm, Coordinates, Forces};
+use super::arm::{Arm, Coordinates, Forces, Params};
 use super::ode::{equal_steps, finite, OdeError};
 use serde::{Deserialize, Serialize};
 
@@ -33,9 +37,17 @@ const B: [f64; 2] = [0.5, 0.5];
 const B_BAR: [f64; 2] = [0.25 + 0.5 * R, 0.25 - 0.5 * R];
 
 /// The iteration stops when its estimated remaining error, relative to the velocity
-/// change the step could make (|q̇|/h + |q̈| per block), is below this: below the
-/// rounding of the state itself.
-const TOLERANCE: f64 = 1e-12;
+/// change the step could make (|q̇|/h + |q̈| per block), is below this. With it the
+/// energy of 10 s of free motion drifts by 1.9e-11 at 1 ms steps and 1.9e-12 at
+/// 0.25 ms (1e-12 with a linear predictor gave 1.7e-12 and 1.1e-14 at 4 to 4.6 evaluations
+/// per step instead of 2.2 to 2.4), and
+/// every mode's energy holds to 1e-10 per second.
+const TOLERANCE: f64 = 1e-10;
+/// A change this small (relative, as TOLERANCE) is rounding, whatever the rate.
+const ROUNDING: f64 = 100.0 * f64::EPSILON;
+/// Steps that may take their contraction rate from an earlier step's measurement: a
+/// step that iterates twice measures it again.
+const MEASURE_EVERY: u32 = 8;
 /// Iterates before a step is given up and halved.
 const MAX_ITERATIONS: usize = 12;
 /// Halvings of a step whose iteration does not converge.
@@ -47,6 +59,8 @@ pub struct GaussLegendre {
     pub evaluations: u64,
     /// Steps taken so far.
     pub steps: u64,
+    /// The iteration's tolerance instead of TOLERANCE (tests solve to rounding).
+    tolerance: Option<f64>,
     /// What the last step leaves for the next one's predictor. Part of the state, so
     /// that a restored FMU state continues exactly as the original did.
     history: Option<History>,
@@ -59,15 +73,21 @@ struct History {
     /// q̈ at the step's end and its rate of change, from its collocation polynomial.
     end: Vec<f64>,
     rate: Vec<f64>,
-    /// The forces at its two stages without the joint torques, and its length.
+    /// The forces without the joint torques at the last step's two stages and at the
+    /// second stage of the step before, with their times relative to the last step's
+    /// end (s).
     forces: [Forces; 2],
-    h: f64,
+    times: [f64; 2],
+    earlier: Option<(Forces, f64)>,
+    /// The iteration's contraction rate as last measured, and the steps since.
+    contraction: Option<f64>,
+    unmeasured: u32,
 }
 
 #[derive(Clone, Debug, Default)]
 struct Scratch {
-    /// The (h, ζ, n_modes) that `modes` and the sums were computed for.
-    key: (f64, f64, usize),
+    /// The step and the arm that `modes` and the sums were computed for.
+    key: Option<(f64, Params)>,
     modes: Vec<ModeStep>,
     /// Σ_j P_j a_j², Σ_j P_j a_j b_j, Σ_j P_j b_j².
     paa: [[f64; 2]; 2],
@@ -97,6 +117,16 @@ struct ModeStep {
 struct NotConverged;
 
 impl GaussLegendre {
+    /// An integrator whose iteration stops at `tolerance` instead of the default.
+    pub fn with_tolerance(tolerance: f64) -> GaussLegendre {
+        GaussLegendre { tolerance: Some(tolerance), ..GaussLegendre::default() }
+    }
+
+    /// Consistency of a deserialized integrator with `dof` coordinates.
+    pub fn is_consistent(&self, dof: usize) -> bool {
+        self.history.as_ref().is_none_or(|h| h.end.len() == dof && h.rate.len() == dof)
+    }
+
     /// Forgets the predictor: the next step starts from the accelerations at its start
     /// (after the state was set from outside).
     pub fn restart(&mut self) {
@@ -154,7 +184,6 @@ impl GaussLegendre {
         let mut predicted = None;
         match &self.history {
             Some(history) => {
-                let spacing = C[1] - C[0];
                 for i in 0..2 {
                     for ((x, end), rate) in s.x[i].iter_mut().zip(&history.end).zip(&history.rate) {
                         *x = end + rate * C[i] * h;
@@ -162,8 +191,16 @@ impl GaussLegendre {
                 }
                 predicted = Some([0, 1].map(|i| {
                     let [f1, f2] = &history.forces;
-                    let w = (history.h + C[i] * h - C[0] * history.h) / (spacing * history.h);
-                    let mut f = extrapolate(f1, f2, w);
+                    let latest = [(history.times[0], f1), (history.times[1], f2)];
+                    let three;
+                    let nodes: &[(f64, &Forces)] = match &history.earlier {
+                        Some((f0, t0)) => {
+                            three = [(*t0, f0), latest[0], latest[1]];
+                            &three
+                        }
+                        None => &latest,
+                    };
+                    let mut f = extrapolate(nodes, C[i] * h);
                     for (joint, torque) in f.joint.iter_mut().zip(torque) {
                         *joint += torque;
                     }
@@ -177,6 +214,13 @@ impl GaussLegendre {
                 x1.copy_from_slice(x0);
             }
         }
+        // A rate measured lately lets the first iterate be judged on its own.
+        let known_contraction = self
+            .history
+            .as_ref()
+            .and_then(|history| history.contraction.filter(|_| history.unmeasured < MEASURE_EVERY));
+        let mut measured = None;
+        let tolerance = self.tolerance.unwrap_or(TOLERANCE);
         let mut previous_change: Option<f64> = None;
         let mut converged = false;
         let mut forces = None;
@@ -197,16 +241,23 @@ impl GaussLegendre {
             }
             forces = Some(stage_forces);
             // Linear convergence at rate θ leaves an error of θ/(1 − θ) times the change.
-            let estimate = match previous_change {
-                None => change,
-                Some(previous) if change < previous => change / (previous - change) * change,
-                Some(_) => {
-                    // Rounding, not divergence, when the change is already at its level.
-                    converged = change <= 1e3 * TOLERANCE;
+            let estimate = match (previous_change, known_contraction) {
+                (None, Some(rate)) if rate < 1.0 => rate / (1.0 - rate) * change,
+                (None, _) => change,
+                (Some(previous), _) if change < previous => {
+                    measured = Some(change / previous);
+                    change / (previous - change) * change
+                }
+                (Some(_), _) => {
+                    // No longer contracting: converged if the change is rounding, and
+                    // then the iterate before it is as good; otherwise diverging (or
+                    // NaN), and the step is halved.
+                    converged = change <= ROUNDING;
+                    std::mem::swap(&mut s.x, &mut s.next);
                     break;
                 }
             };
-            if estimate <= TOLERANCE {
+            if estimate <= tolerance {
                 converged = true;
                 break;
             }
@@ -227,14 +278,24 @@ impl GaussLegendre {
                 *joint -= torque;
             }
         }
+        // The forces were evaluated at the stages of the step now taken, which ends h later.
+        let times = [(C[0] - 1.0) * h, (C[1] - 1.0) * h];
         let history = self.history.get_or_insert_with(|| History {
             end: vec![0.0; n],
             rate: vec![0.0; n],
             forces,
-            h,
+            times,
+            earlier: None,
+            contraction: None,
+            unmeasured: 0,
         });
+        history.earlier = Some((history.forces[1], history.times[1] - h));
         history.forces = forces;
-        history.h = h;
+        history.times = times;
+        match measured {
+            Some(rate) => (history.contraction, history.unmeasured) = (Some(rate), 0),
+            None => history.unmeasured += 1,
+        }
         let inv_spacing = 1.0 / (C[1] - C[0]);
         let inv_h = 1.0 / h;
         for k in 0..n {
@@ -246,14 +307,13 @@ impl GaussLegendre {
         Ok(())
     }
 
-    /// The per-mode stage blocks for step `h`, when h, ζ or the resolution changed.
+    /// The per-mode stage blocks for step `h`, when h or the arm changed.
     fn prepare(&mut self, arm: &Arm, h: f64, n: usize) {
         let s = &mut self.scratch;
-        let key = (h, arm.params.zeta, n);
-        if s.key == key && s.x[0].len() == n {
+        if s.key.as_ref().is_some_and(|(step, params)| *step == h && *params == arm.params) && s.x[0].len() == n {
             return;
         }
-        s.key = key;
+        s.key = Some((h, arm.params.clone()));
         for v in s.x.iter_mut().chain(&mut s.next).chain(&mut s.q).chain(&mut s.v).chain(&mut s.y) {
             v.resize(n, 0.0);
         }
@@ -366,43 +426,56 @@ impl Scratch {
     }
 
     /// The scale of the step's stage accelerations per block (joints, modes): the
-    /// velocity change the step could make there, |q̇|/h + |q̈|.
+    /// velocity change the step could make there, |q̇|/h + |q̈|, from the current and
+    /// the next iterate (the predictor alone is zero at rest).
     fn scales(&self, qd: &[f64], h: f64) -> [f64; 2] {
         let inv_h = 1.0 / h;
         let block = |range: std::ops::Range<usize>| {
             let largest = |v: &[f64]| v[range.clone()].iter().fold(0.0, |m: f64, x| m.max(x.abs()));
-            largest(qd) * inv_h + largest(&self.x[0]).max(largest(&self.x[1]))
+            let accelerations = self.x.iter().chain(&self.next).map(|x| largest(x)).fold(0.0, f64::max);
+            largest(qd) * inv_h + accelerations
         };
         [block(0..3), block(3..qd.len())]
     }
 
-    /// The largest change from the current iterate to the next, relative to `scales`.
+    /// The largest change from the current iterate to the next, relative to `scales`;
+    /// NaN if any is.
     fn change(&self, scales: [f64; 2]) -> f64 {
         let mut change = [0.0f64; 2];
         for (next, x) in self.next.iter().zip(&self.x) {
             for (k, (next, x)) in next.iter().zip(x).enumerate() {
                 let block = &mut change[usize::from(k >= 3)];
-                *block = block.max((next - x).abs());
+                let d = (next - x).abs();
+                if !(d <= *block) {
+                    *block = d;
+                }
             }
         }
         let relative = |c: f64, s: f64| if c == 0.0 { 0.0 } else { c / s };
-        relative(change[0], scales[0]).max(relative(change[1], scales[1]))
+        let (joints, modes) = (relative(change[0], scales[0]), relative(change[1], scales[1]));
+        if joints.is_nan() || modes.is_nan() { f64::NAN } else { joints.max(modes) }
     }
 }
 
-/// f1 + w (f2 − f1), field by field.
-fn extrapolate(f1: &Forces, f2: &Forces, w: f64) -> Forces {
-    let line = |a: f64, b: f64| a + w * (b - a);
+/// The forces at time `t` from the polynomial through `nodes` (time, forces), field by
+/// field: the Lagrange form over two or three nodes (no more: a higher degree amplifies
+/// the modes' oscillation, which the forces carry).
+fn extrapolate(nodes: &[(f64, &Forces)], t: f64) -> Forces {
+    let mut weights = [0.0; 3];
+    for (a, weight) in weights.iter_mut().enumerate().take(nodes.len()) {
+        *weight = (0..nodes.len()).filter(|&b| b != a).map(|b| (t - nodes[b].0) / (nodes[a].0 - nodes[b].0)).product();
+    }
+    let sum = |field: fn(&Forces) -> f64| nodes.iter().zip(&weights).map(|((_, f), w)| w * field(f)).sum::<f64>();
     Forces {
-        m11: line(f1.m11, f2.m11),
-        m12: line(f1.m12, f2.m12),
-        m22: line(f1.m22, f2.m22),
-        lc: line(f1.lc, f2.lc),
-        iz: line(f1.iz, f2.iz),
-        joint: [0, 1, 2].map(|k| line(f1.joint[k], f2.joint[k])),
-        alpha_a: line(f1.alpha_a, f2.alpha_a),
-        alpha_b: line(f1.alpha_b, f2.alpha_b),
-        beta: line(f1.beta, f2.beta),
+        m11: sum(|f| f.m11),
+        m12: sum(|f| f.m12),
+        m22: sum(|f| f.m22),
+        lc: sum(|f| f.lc),
+        iz: sum(|f| f.iz),
+        joint: [sum(|f| f.joint[0]), sum(|f| f.joint[1]), sum(|f| f.joint[2])],
+        alpha_a: sum(|f| f.alpha_a),
+        alpha_b: sum(|f| f.alpha_b),
+        beta: sum(|f| f.beta),
     }
 }
 

@@ -163,7 +163,12 @@ impl Simulation {
 
     /// Consistency of a deserialized simulation.
     pub fn is_consistent(&self) -> bool {
-        self.arm.is_consistent()
+        let solver = match &self.solver {
+            Solver::Gauss(gauss) => gauss.is_consistent(self.arm.dof()),
+            Solver::Rk4(_) => true,
+        };
+        solver
+            && self.arm.is_consistent()
             && self.y.len() == 2 * self.arm.dof()
             && self.fastest_vibration == self.arm.fastest_vibration()
     }
