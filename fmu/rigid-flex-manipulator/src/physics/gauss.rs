@@ -233,8 +233,8 @@ impl GaussLegendre {
                 [0, 1].map(|i| arm.forces(&Coordinates { q: &s.q[i], qd: &s.v[i] }, torque))
             });
             s.solve(arm.params.rho, &stage_forces, q, qd, h);
-            let scales = *step_scales.get_or_insert_with(|| s.scales(qd, h));
-            let change = s.change(scales);
+            let inverse_scales = *step_scales.get_or_insert_with(|| s.scales(qd, h).map(|s| 1.0 / s));
+            let change = s.change(inverse_scales);
             std::mem::swap(&mut s.x, &mut s.next);
             if from_predictor {
                 continue;
@@ -426,44 +426,60 @@ impl Scratch {
     }
 
     /// The scale of the step's stage accelerations per block (joints, modes): the
-    /// velocity change the step could make there, |q̇|/h + |q̈|, from the current and
-    /// the next iterate (the predictor alone is zero at rest).
+    /// velocity change the step could make there, |q̇|/h + |q̈|, from the first solved
+    /// iterate (the predictor's accelerations are zero at rest, and carry no new input).
     fn scales(&self, qd: &[f64], h: f64) -> [f64; 2] {
         let inv_h = 1.0 / h;
         let block = |range: std::ops::Range<usize>| {
-            let largest = |v: &[f64]| v[range.clone()].iter().fold(0.0, |m: f64, x| m.max(x.abs()));
-            let accelerations = self.x.iter().chain(&self.next).map(|x| largest(x)).fold(0.0, f64::max);
-            largest(qd) * inv_h + accelerations
+            let [next0, next1] = &self.next;
+            let accelerations = largest_magnitude(&next0[range.clone()]).max(largest_magnitude(&next1[range.clone()]));
+            largest_magnitude(&qd[range]) * inv_h + accelerations
         };
         [block(0..3), block(3..qd.len())]
     }
 
-    /// The largest change from the current iterate to the next, relative to `scales`;
-    /// NaN if any is.
-    fn change(&self, scales: [f64; 2]) -> f64 {
+    /// The largest change from the current iterate to the next, relative to the scales
+    /// whose inverses are given; NaN if any is.
+    fn change(&self, inverse_scales: [f64; 2]) -> f64 {
         let mut change = [0.0f64; 2];
         for (next, x) in self.next.iter().zip(&self.x) {
-            for (k, (next, x)) in next.iter().zip(x).enumerate() {
-                let block = &mut change[usize::from(k >= 3)];
-                let d = (next - x).abs();
-                if !(d <= *block) {
-                    *block = d;
+            for (block, range) in [(0, 0..3), (1, 3..x.len())] {
+                for (next, x) in next[range.clone()].iter().zip(&x[range]) {
+                    let d = (next - x).abs();
+                    if !(d <= change[block]) {
+                        change[block] = d;
+                    }
                 }
             }
         }
-        let relative = |c: f64, s: f64| if c == 0.0 { 0.0 } else { c / s };
-        let (joints, modes) = (relative(change[0], scales[0]), relative(change[1], scales[1]));
+        let relative = |c: f64, inverse: f64| if c == 0.0 { 0.0 } else { c * inverse };
+        let (joints, modes) = (relative(change[0], inverse_scales[0]), relative(change[1], inverse_scales[1]));
         if joints.is_nan() || modes.is_nan() { f64::NAN } else { joints.max(modes) }
     }
+}
+
+/// max |v_k| (NaNs ignored: `change` reports them).
+fn largest_magnitude(v: &[f64]) -> f64 {
+    let mut largest = 0.0;
+    for x in v {
+        let magnitude = x.abs();
+        if magnitude > largest {
+            largest = magnitude;
+        }
+    }
+    largest
 }
 
 /// The forces at time `t` from the polynomial through `nodes` (time, forces), field by
 /// field: the Lagrange form over two or three nodes (no more: a higher degree amplifies
 /// the modes' oscillation, which the forces carry).
 fn extrapolate(nodes: &[(f64, &Forces)], t: f64) -> Forces {
+    // One division per node (they cost as much as the rest of the predictor).
     let mut weights = [0.0; 3];
     for (a, weight) in weights.iter_mut().enumerate().take(nodes.len()) {
-        *weight = (0..nodes.len()).filter(|&b| b != a).map(|b| (t - nodes[b].0) / (nodes[a].0 - nodes[b].0)).product();
+        let others = || (0..nodes.len()).filter(|&b| b != a);
+        let denominator: f64 = others().map(|b| nodes[a].0 - nodes[b].0).product();
+        *weight = others().map(|b| t - nodes[b].0).product::<f64>() / denominator;
     }
     let sum = |field: fn(&Forces) -> f64| nodes.iter().zip(&weights).map(|((_, f), w)| w * field(f)).sum::<f64>();
     Forces {
