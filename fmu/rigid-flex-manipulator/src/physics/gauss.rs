@@ -226,19 +226,21 @@ impl GaussLegendre {
         let mut forces = None;
         let mut step_scales = None;
         for _ in 0..MAX_ITERATIONS {
-            s.stages(q, qd, h);
             let from_predictor = predicted.is_some();
+            // The predictor's solve needs only the stage deflections (the forces are given).
+            s.stages(q, qd, h, if from_predictor { 3 } else { 0 }, !from_predictor);
             let stage_forces = predicted.take().unwrap_or_else(|| {
                 self.evaluations += 2;
                 [0, 1].map(|i| arm.forces(&Coordinates { q: &s.q[i], qd: &s.v[i] }, torque))
             });
             s.solve(arm.params.rho, &stage_forces, q, qd, h);
             let inverse_scales = *step_scales.get_or_insert_with(|| s.scales(qd, h).map(|s| 1.0 / s));
-            let change = s.change(inverse_scales);
-            std::mem::swap(&mut s.x, &mut s.next);
             if from_predictor {
+                std::mem::swap(&mut s.x, &mut s.next);
                 continue;
             }
+            let change = s.change(inverse_scales);
+            std::mem::swap(&mut s.x, &mut s.next);
             forces = Some(stage_forces);
             // Linear convergence at rate θ leaves an error of θ/(1 − θ) times the change.
             let estimate = match (previous_change, known_contraction) {
@@ -342,14 +344,21 @@ impl GaussLegendre {
 }
 
 impl Scratch {
-    /// Stage positions and velocities of the current iterate.
-    fn stages(&mut self, q: &[f64], qd: &[f64], h: f64) {
-        let [x0, x1] = &self.x;
+    /// Stage positions of the current iterate from coordinate `from` on, and their
+    /// velocities if `rates`.
+    fn stages(&mut self, q: &[f64], qd: &[f64], h: f64, from: usize, rates: bool) {
+        let n = q.len();
+        let (x0, x1) = (&self.x[0][from..n], &self.x[1][from..n]);
+        let (q, qd) = (&q[from..n], &qd[from..n]);
         for i in 0..2 {
-            let (sq, sv) = (&mut self.q[i], &mut self.v[i]);
-            for (((sq, sv), (q, qd)), (x0, x1)) in sq.iter_mut().zip(sv.iter_mut()).zip(q.iter().zip(qd)).zip(x0.iter().zip(x1)) {
-                *sq = q + h * (C[i] * qd + h * (A_BAR[i][0] * x0 + A_BAR[i][1] * x1));
-                *sv = qd + h * (A[i][0] * x0 + A[i][1] * x1);
+            let (p, v) = ([h * C[i], h * h * A_BAR[i][0], h * h * A_BAR[i][1]], [h * A[i][0], h * A[i][1]]);
+            for (((sq, q), qd), (x0, x1)) in self.q[i][from..n].iter_mut().zip(q).zip(qd).zip(x0.iter().zip(x1)) {
+                *sq = q + (p[0] * qd + (p[1] * x0 + p[2] * x1));
+            }
+            if rates {
+                for ((sv, qd), (x0, x1)) in self.v[i][from..n].iter_mut().zip(qd).zip(x0.iter().zip(x1)) {
+                    *sv = qd + (v[0] * x0 + v[1] * x1);
+                }
             }
         }
     }
