@@ -38,7 +38,7 @@ const B_BAR: [f64; 2] = [0.25 + 0.5 * R, 0.25 - 0.5 * R];
 
 /// The iteration stops when its estimated remaining error, relative to the velocity
 /// change the step could make (|q̇|/h + |q̈| per block), is below this. With it the
-/// energy of 10 s of free motion drifts by 1.9e-11 at 1 ms steps and 1.9e-12 at
+/// energy of 10 s of free motion drifts by 1.8e-11 at 1 ms steps and 1.9e-12 at
 /// 0.25 ms (1e-12 with a linear predictor gave 1.7e-12 and 1.1e-14 at 4 to 4.6 evaluations
 /// per step instead of 2.2 to 2.4), and
 /// every mode's energy holds to 1e-10 per second.
