@@ -39,9 +39,8 @@ const B_BAR: [f64; 2] = [0.25 + 0.5 * R, 0.25 - 0.5 * R];
 /// The iteration stops when its estimated remaining error, relative to the velocity
 /// change the step could make (|q̇|/h + |q̈| per block), is below this. With it the
 /// energy of 10 s of free motion drifts by 1.8e-11 at 1 ms steps and 1.9e-12 at
-/// 0.25 ms (1e-12 with a linear predictor gave 1.7e-12 and 1.1e-14 at 4 to 4.6 evaluations
-/// per step instead of 2.2 to 2.4), and
-/// every mode's energy holds to 1e-10 per second.
+/// 0.25 ms, and every mode's energy holds to 1e-10 per second, at 2.2 to 2.4 force
+/// evaluations per step (1e-12 with a linear predictor: 1.7e-12 and 1.1e-14 at 4 to 4.6).
 const TOLERANCE: f64 = 1e-10;
 /// A change this small (relative, as TOLERANCE) is rounding, whatever the rate.
 const ROUNDING: f64 = 100.0 * f64::EPSILON;
@@ -79,8 +78,9 @@ struct History {
     forces: [Forces; 2],
     times: [f64; 2],
     earlier: Option<(Forces, f64)>,
-    /// The iteration's contraction rate as last measured, and the steps since.
-    contraction: Option<f64>,
+    /// The iteration's contraction rate as last measured and the step it was measured
+    /// at, and the steps since.
+    contraction: Option<(f64, f64)>,
     unmeasured: u32,
 }
 
@@ -214,11 +214,12 @@ impl GaussLegendre {
                 x1.copy_from_slice(x0);
             }
         }
-        // A rate measured lately lets the first iterate be judged on its own.
-        let known_contraction = self
-            .history
-            .as_ref()
-            .and_then(|history| history.contraction.filter(|_| history.unmeasured < MEASURE_EVERY));
+        // A rate measured lately, at a step no shorter (the rate grows with h), lets the
+        // first iterate be judged on its own.
+        let known_contraction = self.history.as_ref().and_then(|history| match history.contraction {
+            Some((rate, at)) if history.unmeasured < MEASURE_EVERY && h <= at => Some(rate),
+            _ => None,
+        });
         let mut measured = None;
         let tolerance = self.tolerance.unwrap_or(TOLERANCE);
         let mut previous_change: Option<f64> = None;
@@ -273,8 +274,6 @@ impl GaussLegendre {
             q[k] += h * (qd[k] + h * (B_BAR[0] * s.x[0][k] + B_BAR[1] * s.x[1][k]));
             qd[k] += h * (B[0] * s.x[0][k] + B[1] * s.x[1][k]);
         }
-        // The collocation polynomial's q̈ is linear between the nodes; extended to the
-        // step's end it predicts the next step's stages.
         for f in &mut forces {
             for (joint, torque) in f.joint.iter_mut().zip(torque) {
                 *joint -= torque;
@@ -282,22 +281,29 @@ impl GaussLegendre {
         }
         // The forces were evaluated at the stages of the step now taken, which ends h later.
         let times = [(C[0] - 1.0) * h, (C[1] - 1.0) * h];
-        let history = self.history.get_or_insert_with(|| History {
-            end: vec![0.0; n],
-            rate: vec![0.0; n],
-            forces,
-            times,
-            earlier: None,
-            contraction: None,
-            unmeasured: 0,
-        });
-        history.earlier = Some((history.forces[1], history.times[1] - h));
-        history.forces = forces;
-        history.times = times;
+        let history = match &mut self.history {
+            Some(history) => {
+                history.earlier = Some((history.forces[1], history.times[1] - h));
+                history.forces = forces;
+                history.times = times;
+                history
+            }
+            None => self.history.insert(History {
+                end: vec![0.0; n],
+                rate: vec![0.0; n],
+                forces,
+                times,
+                earlier: None,
+                contraction: None,
+                unmeasured: 0,
+            }),
+        };
         match measured {
-            Some(rate) => (history.contraction, history.unmeasured) = (Some(rate), 0),
+            Some(rate) => (history.contraction, history.unmeasured) = (Some((rate, h)), 0),
             None => history.unmeasured += 1,
         }
+        // The collocation polynomial's q̈ is linear between the nodes; extended to the
+        // step's end it predicts the next step's stages.
         let inv_spacing = 1.0 / (C[1] - C[0]);
         let inv_h = 1.0 / h;
         for k in 0..n {
