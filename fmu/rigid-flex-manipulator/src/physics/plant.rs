@@ -43,7 +43,8 @@ impl Integrator {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 enum Solver {
     Gauss(GaussLegendre),
-    Rk4(Rk4),
+    /// With the arm's fastest vibration (rad/s), which bounds RK4's stable sub-step.
+    Rk4(Rk4, f64),
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -54,8 +55,6 @@ pub struct Simulation {
     solver: Solver,
     /// Largest sub-step asked for, s: the accuracy setting.
     max_step: f64,
-    /// The arm's fastest vibration (rad/s), which bounds the stable sub-step.
-    fastest_vibration: f64,
     /// Where a step is computed before it is committed (reused, not serialized).
     #[serde(skip)]
     work: Vec<f64>,
@@ -73,18 +72,18 @@ impl Simulation {
         let arm = Arm::new(params);
         let mut y = vec![0.0; 2 * arm.dof()];
         y[..3].copy_from_slice(&theta0);
-        let fastest_vibration = arm.fastest_vibration();
+        // Only RK4 needs the fastest vibration (a power iteration over elbow angles).
         let solver = match integrator {
             Integrator::Gauss => Solver::Gauss(GaussLegendre::default()),
-            Integrator::Rk4 => Solver::Rk4(Rk4::default()),
+            Integrator::Rk4 => Solver::Rk4(Rk4::default(), arm.fastest_vibration()),
         };
-        Simulation { arm, y, solver, max_step, fastest_vibration, work: Vec::new() }
+        Simulation { arm, y, solver, max_step, work: Vec::new() }
     }
 
     pub fn integrator(&self) -> Integrator {
         match self.solver {
             Solver::Gauss(_) => Integrator::Gauss,
-            Solver::Rk4(_) => Integrator::Rk4,
+            Solver::Rk4(..) => Integrator::Rk4,
         }
     }
 
@@ -120,7 +119,7 @@ impl Simulation {
     pub fn evaluations(&self) -> u64 {
         match &self.solver {
             Solver::Gauss(gauss) => gauss.evaluations,
-            Solver::Rk4(rk4) => rk4.evaluations,
+            Solver::Rk4(rk4, _) => rk4.evaluations,
         }
     }
 
@@ -128,11 +127,11 @@ impl Simulation {
     /// demands. The largest eigenvalue of a mode damped at ratio ζ has modulus
     /// ≤ ω(ζ + √(1 + ζ²)).
     pub fn substep_limit(&self) -> f64 {
-        if let Solver::Gauss(_) = self.solver {
+        let Solver::Rk4(_, fastest_vibration) = self.solver else {
             return self.max_step;
-        }
+        };
         let zeta = self.arm.params.zeta;
-        let rate = self.fastest_vibration * (zeta + (1.0 + zeta * zeta).sqrt());
+        let rate = fastest_vibration * (zeta + (1.0 + zeta * zeta).sqrt());
         self.max_step.min(STABLE_RATE_TIMES_STEP / rate)
     }
 
@@ -150,7 +149,7 @@ impl Simulation {
                 // Its predictor would carry the abandoned sub-steps.
                 gauss.restart();
             })?,
-            Solver::Rk4(rk4) => {
+            Solver::Rk4(rk4, _) => {
                 let accel = |q: &[f64], qd: &[f64], qdd: &mut [f64]| {
                     arm.accelerations(&Coordinates { q, qd }, generalized_force, qdd);
                 };
@@ -165,11 +164,8 @@ impl Simulation {
     pub fn is_consistent(&self) -> bool {
         let solver = match &self.solver {
             Solver::Gauss(gauss) => gauss.is_consistent(self.arm.dof()),
-            Solver::Rk4(_) => true,
+            Solver::Rk4(_, fastest_vibration) => *fastest_vibration == self.arm.fastest_vibration(),
         };
-        solver
-            && self.arm.is_consistent()
-            && self.y.len() == 2 * self.arm.dof()
-            && self.fastest_vibration == self.arm.fastest_vibration()
+        solver && self.arm.is_consistent() && self.y.len() == 2 * self.arm.dof()
     }
 }
