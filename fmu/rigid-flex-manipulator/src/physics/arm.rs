@@ -72,7 +72,7 @@ pub struct Coordinates<'a> {
 /// Lagrange's equations of the arm at one state, without the elastic and damping
 /// forces: the mass matrix M (its entries that vary; M_1j = ρ(lc a_j + b_j), M_2j =
 /// ρ b_j, M_jj = ρ l2) and the other generalized forces.
-#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
 pub struct Forces {
     pub m11: f64,
     pub m12: f64,
@@ -142,6 +142,19 @@ impl Arm {
 
     pub fn stiffness(&self) -> &[f64] {
         &self.k
+    }
+
+    /// Each mode's static tip deflection under a unit shoulder acceleration with the
+    /// elbow straight, m per rad/s²: |φ_j(l2)| ρ (l1 |a_j| + |b_j|) / K_j. How much of
+    /// the tip's response a mode can carry, which falls about as (β_j l2)^-5.
+    pub fn static_tip_responses(&self) -> Vec<f64> {
+        let p = &self.params;
+        (0..self.n())
+            .map(|j| {
+                let tip = self.modes[j].shape(p.l2).abs();
+                tip * p.rho * (p.l1 * self.a[j].abs() + self.b[j].abs()) / self.k[j]
+            })
+            .collect()
     }
 
     /// (a_j, b_j) = (∫φ_j dx, ∫x φ_j dx): how the modes couple to the joints.

@@ -1,46 +1,44 @@
-//! Gauss–Legendre collocation with two stages (order 4; Hairer, Lubich & Wanner,
-//! *Geometric Numerical Integration*, II.1.3 and VIII.5), built for the arm.
+//! Gauss–Legendre collocation with s = 2, 3 or 4 stages (order 2s; Hairer, Lubich &
+//! Wanner, *Geometric Numerical Integration*, II.1.3 and VIII.5), built for the arm.
 //!
-//! Why this method: on a linear oscillator its stability function has modulus one
-//! on the whole imaginary axis and it keeps quadratic invariants exactly, so a mode
+//! Why this family: on a linear oscillator the stability function of every Gauss
+//! method is the (s, s) Padé approximant of the exponential, of modulus one on the
+//! whole imaginary axis, and the methods keep quadratic invariants exactly, so a mode
 //! keeps its amplitude and its energy at any step, however far beyond resolution
 //! (RK4 damps a mode with ωh = 2.25 by ×0.58 per step, and is unstable beyond
-//! 2.83). Its phase error is (ωh)⁴/720 of a period per period, a sixth of RK4's.
+//! 2.83). What a step does get wrong is a mode's phase: (ωh)^(2s+1) times a constant
+//! that falls fast with s (1/720, 1/100800, 1/25401600 for s = 2, 3, 4), which is why
+//! the plant picks the number of stages and the sub-step from its modes
+//! (`plant::plan`).
 //!
 //! Why it costs little here: the equations M(q)q̈ = F(q, q̇) − Kη − Dη̇ are stiff only
 //! through the constant, diagonal K and D, and M_ηη = ρ l2 I. The stage equations
 //! are solved by an iteration that treats exactly those terms implicitly and
-//! re-evaluates M and F at each iterate: per mode a 2×2 block over the two stages,
-//! constant for a given step, is eliminated, which leaves a 4×4 system in the
-//! elevation accelerations of both stages (θ̈3 is explicit: M couples it to
+//! re-evaluates M and F at each iterate: per mode an s×s block over the stages,
+//! constant for a given step, is eliminated, which leaves a 2s×2s system in the
+//! elevation accelerations of all stages (θ̈3 is explicit: M couples it to
 //! nothing). What is left explicit, Coriolis, centrifugal and gravity forces and
 //! the change of M within a step, contracts the iteration by about 1e-4 per iterate
-//! at h = 1 ms and 3e-5 at 0.25 ms. The first iterate comes from the forces of the
-//! last two steps extrapolated (quadratically) to this step's stages with this
+//! at h = 1 ms and 3e-5 at 0.25 ms. The first iterate comes from the forces at the
+//! three latest stages extrapolated (quadratically) to this step's stages with this
 //! step's torques, solved as an iterate is, without evaluating any: it carries the
 //! stiff modal response and a change of the torques exactly. From it one evaluated
-//! iterate (the forces at both stages) usually meets the tolerance, judged by the
+//! iterate (the forces at every stage) usually meets the tolerance, judged by the
 //! contraction rate a recent step measured.
 
 use super::arm::{Arm, Coordinates, Forces, Params};
-use super::ode::{equal_steps, finite, OdeError};
+use super::ode::{finite, OdeError};
 use serde::{Deserialize, Serialize};
 
-/// √3/6.
-const R: f64 = 0.288_675_134_594_812_9;
-/// Nodes, Runge–Kutta matrix A and weights b of the method; Ā = A² and b̄_i = b_i(1 − c_i)
-/// are the position coefficients of collocation applied to q̈ = f.
-const C: [f64; 2] = [0.5 - R, 0.5 + R];
-const A: [[f64; 2]; 2] = [[0.25, 0.25 - R], [0.25 + R, 0.25]];
-const A_BAR: [[f64; 2]; 2] = [[1.0 / 24.0, 0.125 - 0.5 * R], [0.125 + 0.5 * R, 1.0 / 24.0]];
-const B: [f64; 2] = [0.5, 0.5];
-const B_BAR: [f64; 2] = [0.25 + 0.5 * R, 0.25 - 0.5 * R];
+/// The most stages offered.
+pub const MAX_STAGES: usize = 4;
+/// Unknowns of the elevation system: θ̈1 and θ̈2 at each stage.
+const MAX_ELEVATION: usize = 2 * MAX_STAGES;
 
 /// The iteration stops when its estimated remaining error, relative to the velocity
 /// change the step could make (|q̇|/h + |q̈| per block), is below this. With it the
 /// energy of 10 s of free motion drifts by 1.8e-11 at 1 ms steps and 1.9e-12 at
-/// 0.25 ms, and every mode's energy holds to 1e-10 per second, at 2.2 to 2.4 force
-/// evaluations per step (1e-12 with a linear predictor: 1.7e-12 and 1.1e-14 at 4 to 4.6).
+/// 0.25 ms (two stages), and every mode's energy holds to 1e-10 per second.
 const TOLERANCE: f64 = 1e-10;
 /// A change this small (relative, as TOLERANCE) is rounding, whatever the rate.
 const ROUNDING: f64 = 100.0 * f64::EPSILON;
@@ -51,6 +49,110 @@ const MEASURE_EVERY: u32 = 8;
 const MAX_ITERATIONS: usize = 12;
 /// Halvings of a step whose iteration does not converge.
 const MAX_HALVINGS: u32 = 12;
+/// Stage forces the predictor extrapolates from (no more: a higher degree amplifies the
+/// modes' oscillation, which the forces carry).
+const PREDICTOR_NODES: usize = 3;
+
+type Square = [[f64; MAX_STAGES]; MAX_STAGES];
+
+/// The coefficients of s-stage Gauss–Legendre collocation: nodes c, Runge–Kutta matrix
+/// A and weights b, and Ā = A², b̄ = bᵀA, the position coefficients of collocation
+/// applied to q̈ = f.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tableau {
+    pub stages: usize,
+    pub c: [f64; MAX_STAGES],
+    pub a: Square,
+    pub b: [f64; MAX_STAGES],
+    pub a_bar: Square,
+    pub b_bar: [f64; MAX_STAGES],
+}
+
+impl Tableau {
+    /// The nodes are the roots of the Legendre polynomial P_s(2c − 1) (Newton's method
+    /// from the usual asymptotic guesses), A and b the integrals of the Lagrange basis
+    /// over them.
+    pub fn gauss(stages: usize) -> Tableau {
+        assert!((1..=MAX_STAGES).contains(&stages), "1 to {MAX_STAGES} stages");
+        let mut c = [0.0; MAX_STAGES];
+        for (i, node) in c.iter_mut().enumerate().take(stages) {
+            let mut x = -(std::f64::consts::PI * (i as f64 + 0.75) / (stages as f64 + 0.5)).cos();
+            for _ in 0..100 {
+                let (p, dp) = legendre(stages, x);
+                let dx = p / dp;
+                x -= dx;
+                if dx.abs() <= 1e-17 {
+                    break;
+                }
+            }
+            *node = 0.5 * (1.0 + x);
+        }
+        let (mut a, mut b) = (Square::default(), [0.0; MAX_STAGES]);
+        for j in 0..stages {
+            // ℓ_j(t) = Π_{m≠j} (t − c_m)/(c_j − c_m), coefficients by ascending power.
+            let mut poly = [0.0; MAX_STAGES];
+            poly[0] = 1.0;
+            for (degree, m) in (0..stages).filter(|&m| m != j).enumerate() {
+                let scale = 1.0 / (c[j] - c[m]);
+                for k in (0..=degree + 1).rev() {
+                    let lower = if k > 0 { poly[k - 1] } else { 0.0 };
+                    poly[k] = (lower - c[m] * poly[k]) * scale;
+                }
+            }
+            let integral = |t: f64| (0..stages).map(|k| poly[k] * t.powi(k as i32 + 1) / (k + 1) as f64).sum::<f64>();
+            b[j] = integral(1.0);
+            for i in 0..stages {
+                a[i][j] = integral(c[i]);
+            }
+        }
+        let (mut a_bar, mut b_bar) = (Square::default(), [0.0; MAX_STAGES]);
+        for i in 0..stages {
+            for j in 0..stages {
+                a_bar[i][j] = (0..stages).map(|k| a[i][k] * a[k][j]).sum();
+                b_bar[j] += b[i] * a[i][j];
+            }
+        }
+        Tableau { stages, c, a, b, a_bar, b_bar }
+    }
+
+    /// The phase the method gives a free undamped oscillator over one step of ωh = z,
+    /// 2 arg P(iz) with P the numerator of the (s, s) Padé approximant of e^z; exact is z.
+    /// Continuous in z up to the step where the mode turns by half a turn or more.
+    pub fn phase(&self, z: f64) -> f64 {
+        let s = self.stages;
+        // P(z) = Σ_k (2s − k)! s! / ((2s)! k! (s − k)!) z^k.
+        let factorial = |n: usize| (1..=n).map(|k| k as f64).product::<f64>();
+        let (mut re, mut im) = (0.0, 0.0);
+        for k in 0..=s {
+            let coefficient = factorial(2 * s - k) * factorial(s) / (factorial(2 * s) * factorial(k) * factorial(s - k));
+            let term = coefficient * z.powi(k as i32);
+            match k % 4 {
+                0 => re += term,
+                1 => im += term,
+                2 => re -= term,
+                _ => im -= term,
+            }
+        }
+        2.0 * im.atan2(re)
+    }
+}
+
+impl Default for Tableau {
+    fn default() -> Tableau {
+        Tableau::gauss(2)
+    }
+}
+
+/// (P_n(x), P_n'(x)) by the three-term recurrence.
+fn legendre(n: usize, x: f64) -> (f64, f64) {
+    let (mut previous, mut p) = (1.0, x);
+    for k in 1..n {
+        let next = ((2 * k + 1) as f64 * x * p - k as f64 * previous) / (k + 1) as f64;
+        previous = p;
+        p = next;
+    }
+    (p, n as f64 * (x * p - previous) / (x * x - 1.0))
+}
 
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct GaussLegendre {
@@ -69,48 +171,47 @@ pub struct GaussLegendre {
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 struct History {
-    /// q̈ at the step's end and its rate of change, from its collocation polynomial.
+    /// q̈ at the step's end and its rate of change, from the collocation polynomial's
+    /// last two nodes.
     end: Vec<f64>,
     rate: Vec<f64>,
-    /// The forces without the joint torques at the last step's two stages and at the
-    /// second stage of the step before, with their times relative to the last step's
-    /// end (s).
-    forces: [Forces; 2],
-    times: [f64; 2],
-    earlier: Option<(Forces, f64)>,
-    /// The iteration's contraction rate as last measured and the step it was measured
-    /// at, and the steps since.
-    contraction: Option<(f64, f64)>,
+    /// The forces without the joint torques at the latest stages, oldest first, with
+    /// their times relative to the last step's end (s).
+    recent: Vec<(f64, Forces)>,
+    /// The iteration's contraction rate as last measured, with the step and the number
+    /// of stages it was measured at, and the steps since.
+    contraction: Option<(f64, f64, usize)>,
     unmeasured: u32,
 }
 
 #[derive(Clone, Debug, Default)]
 struct Scratch {
-    /// The step and the arm that `modes` and the sums were computed for.
-    key: Option<(f64, Params)>,
+    /// The step, the stages and the arm that `modes` and the sums were computed for.
+    key: Option<(f64, usize, Params)>,
+    tableau: Tableau,
     modes: Vec<ModeStep>,
     /// Σ_j P_j a_j², Σ_j P_j a_j b_j, Σ_j P_j b_j².
-    paa: [[f64; 2]; 2],
-    pab: [[f64; 2]; 2],
-    pbb: [[f64; 2]; 2],
+    paa: Square,
+    pab: Square,
+    pbb: Square,
     /// Stage accelerations (current and next iterate), positions and velocities.
-    x: [Vec<f64>; 2],
-    next: [Vec<f64>; 2],
-    q: [Vec<f64>; 2],
-    v: [Vec<f64>; 2],
+    x: [Vec<f64>; MAX_STAGES],
+    next: [Vec<f64>; MAX_STAGES],
+    q: [Vec<f64>; MAX_STAGES],
+    v: [Vec<f64>; MAX_STAGES],
     /// P_j r_j per stage.
-    y: [Vec<f64>; 2],
+    y: [Vec<f64>; MAX_STAGES],
 }
 
 /// One mode's constants for a step: a_j, b_j, K_j, D_j and
-/// P_j = (ρ l2 I + h² K_j Ā + h D_j A)⁻¹ over the two stages.
+/// P_j = (ρ l2 I + h² K_j Ā + h D_j A)⁻¹ over the stages.
 #[derive(Clone, Debug, Default)]
 struct ModeStep {
     a: f64,
     b: f64,
     k: f64,
     d: f64,
-    p: [[f64; 2]; 2],
+    p: Square,
 }
 
 /// Why a step's iteration stopped without converging.
@@ -124,7 +225,12 @@ impl GaussLegendre {
 
     /// Consistency of a deserialized integrator with `dof` coordinates.
     pub fn is_consistent(&self, dof: usize) -> bool {
-        self.history.as_ref().is_none_or(|h| h.end.len() == dof && h.rate.len() == dof)
+        self.history.as_ref().is_none_or(|h| {
+            h.end.len() == dof
+                && h.rate.len() == dof
+                && h.recent.len() <= PREDICTOR_NODES
+                && h.contraction.is_none_or(|(_, _, stages)| (1..=MAX_STAGES).contains(&stages))
+        })
     }
 
     /// Forgets the predictor: the next step starts from the accelerations at its start
@@ -133,8 +239,9 @@ impl GaussLegendre {
         self.history = None;
     }
 
-    /// Integrates the arm over `span` in equal steps no longer than `max_step`, with
+    /// Integrates the arm over `span` in `steps` equal steps of `stages` stages, with
     /// the joint torques held. On failure `q` and `qd` hold a partial result.
+    #[allow(clippy::too_many_arguments)]
     pub fn integrate(
         &mut self,
         arm: &Arm,
@@ -142,11 +249,13 @@ impl GaussLegendre {
         q: &mut [f64],
         qd: &mut [f64],
         span: f64,
-        max_step: f64,
+        steps: u64,
+        stages: usize,
     ) -> Result<(), OdeError> {
-        let (steps, h) = equal_steps(span, max_step)?;
+        assert!((1..=MAX_STAGES).contains(&stages), "1 to {MAX_STAGES} stages");
+        let h = span / steps as f64;
         for step in 0..steps {
-            self.step_or_halve(arm, torque, q, qd, h, 0)?;
+            self.step_or_halve(arm, torque, q, qd, h, stages, 0)?;
             finite(q, qd, (step + 1) as f64 * h)?;
         }
         Ok(())
@@ -154,6 +263,7 @@ impl GaussLegendre {
 
     /// One step of `h`, or two of h/2 where its iteration does not converge (a step
     /// far beyond the arm's slow time scales).
+    #[allow(clippy::too_many_arguments)]
     fn step_or_halve(
         &mut self,
         arm: &Arm,
@@ -161,63 +271,70 @@ impl GaussLegendre {
         q: &mut [f64],
         qd: &mut [f64],
         h: f64,
+        stages: usize,
         halvings: u32,
     ) -> Result<(), OdeError> {
-        match self.step(arm, torque, q, qd, h) {
+        match self.step(arm, torque, q, qd, h, stages) {
             Ok(()) => Ok(()),
             Err(NotConverged) if halvings < MAX_HALVINGS => {
-                self.step_or_halve(arm, torque, q, qd, 0.5 * h, halvings + 1)?;
-                self.step_or_halve(arm, torque, q, qd, 0.5 * h, halvings + 1)
+                self.step_or_halve(arm, torque, q, qd, 0.5 * h, stages, halvings + 1)?;
+                self.step_or_halve(arm, torque, q, qd, 0.5 * h, stages, halvings + 1)
             }
             Err(NotConverged) => Err(OdeError::NotConverged { step: h }),
         }
     }
 
-    fn step(&mut self, arm: &Arm, torque: [f64; 3], q: &mut [f64], qd: &mut [f64], h: f64) -> Result<(), NotConverged> {
+    fn step(
+        &mut self,
+        arm: &Arm,
+        torque: [f64; 3],
+        q: &mut [f64],
+        qd: &mut [f64],
+        h: f64,
+        stages: usize,
+    ) -> Result<(), NotConverged> {
         let n = q.len();
-        self.prepare(arm, h, n);
+        self.prepare(arm, h, n, stages);
         let s = &mut self.scratch;
-        // The predictor: the last step's forces, extrapolated to this step's stages
+        let c = s.tableau.c;
+        // The predictor: the latest stage forces, extrapolated to this step's stages
         // with this step's torques, give a first iterate without evaluating any; it
         // carries the stiff modal response and a change of the torques exactly, which
         // extrapolating accelerations cannot (mode 4 turns by 2.25 rad per 1 ms step).
         let mut predicted = None;
         match &self.history {
             Some(history) => {
-                for i in 0..2 {
+                for i in 0..stages {
                     for ((x, end), rate) in s.x[i].iter_mut().zip(&history.end).zip(&history.rate) {
-                        *x = end + rate * C[i] * h;
+                        *x = end + rate * c[i] * h;
                     }
                 }
-                predicted = Some([0, 1].map(|i| {
-                    let [f1, f2] = &history.forces;
-                    let latest = [(history.times[0], f1), (history.times[1], f2)];
-                    let three;
-                    let nodes: &[(f64, &Forces)] = match &history.earlier {
-                        Some((f0, t0)) => {
-                            three = [(*t0, f0), latest[0], latest[1]];
-                            &three
-                        }
-                        None => &latest,
-                    };
-                    let mut f = extrapolate(nodes, C[i] * h);
+                let mut forces = [Forces::default(); MAX_STAGES];
+                for (i, f) in forces.iter_mut().enumerate().take(stages) {
+                    *f = extrapolate(&history.recent, c[i] * h);
                     for (joint, torque) in f.joint.iter_mut().zip(torque) {
                         *joint += torque;
                     }
-                    f
-                }));
+                }
+                predicted = Some(forces);
             }
             None => {
-                arm.accelerations(&Coordinates { q: &*q, qd: &*qd }, torque, &mut s.x[0]);
+                let (first, rest) = s.x.split_at_mut(1);
+                arm.accelerations(&Coordinates { q: &*q, qd: &*qd }, torque, &mut first[0]);
                 self.evaluations += 1;
-                let [x0, x1] = &mut s.x;
-                x1.copy_from_slice(x0);
+                for x in rest.iter_mut().take(stages - 1) {
+                    x.copy_from_slice(&first[0]);
+                }
             }
         }
-        // A rate measured lately, at a step no shorter (the rate grows with h), lets the
-        // first iterate be judged on its own.
+        // A rate measured lately, at a step no shorter (the rate grows with h) and as
+        // many stages, lets the first iterate be judged on its own.
         let known_contraction = self.history.as_ref().and_then(|history| match history.contraction {
-            Some((rate, at)) if history.unmeasured < MEASURE_EVERY && h <= at => Some(rate),
+            Some((rate, at, measured_stages))
+                if history.unmeasured < MEASURE_EVERY && h <= at && measured_stages == stages =>
+            {
+                Some(rate)
+            }
             _ => None,
         });
         let mut measured = None;
@@ -231,8 +348,12 @@ impl GaussLegendre {
             // The predictor's solve needs only the stage deflections (the forces are given).
             s.stages(q, qd, h, if from_predictor { 3 } else { 0 }, !from_predictor);
             let stage_forces = predicted.take().unwrap_or_else(|| {
-                self.evaluations += 2;
-                [0, 1].map(|i| arm.forces(&Coordinates { q: &s.q[i], qd: &s.v[i] }, torque))
+                self.evaluations += stages as u64;
+                let mut forces = [Forces::default(); MAX_STAGES];
+                for (i, f) in forces.iter_mut().enumerate().take(stages) {
+                    *f = arm.forces(&Coordinates { q: &s.q[i], qd: &s.v[i] }, torque);
+                }
+                forces
             });
             s.solve(arm.params.rho, &stage_forces, q, qd, h);
             let inverse_scales = *step_scales.get_or_insert_with(|| s.scales(qd, h).map(|s| 1.0 / s));
@@ -270,74 +391,86 @@ impl GaussLegendre {
             self.history = None;
             return Err(NotConverged);
         };
+        let (b, b_bar) = (s.tableau.b, s.tableau.b_bar);
         for k in 0..n {
-            q[k] += h * (qd[k] + h * (B_BAR[0] * s.x[0][k] + B_BAR[1] * s.x[1][k]));
-            qd[k] += h * (B[0] * s.x[0][k] + B[1] * s.x[1][k]);
+            let (mut position, mut velocity) = (0.0, 0.0);
+            for i in 0..stages {
+                position += b_bar[i] * s.x[i][k];
+                velocity += b[i] * s.x[i][k];
+            }
+            q[k] += h * (qd[k] + h * position);
+            qd[k] += h * velocity;
         }
-        for f in &mut forces {
+        for f in &mut forces[..stages] {
             for (joint, torque) in f.joint.iter_mut().zip(torque) {
                 *joint -= torque;
             }
         }
+        let history = self.history.get_or_insert_with(|| History {
+            end: vec![0.0; n],
+            rate: vec![0.0; n],
+            recent: Vec::with_capacity(PREDICTOR_NODES + MAX_STAGES),
+            contraction: None,
+            unmeasured: 0,
+        });
         // The forces were evaluated at the stages of the step now taken, which ends h later.
-        let times = [(C[0] - 1.0) * h, (C[1] - 1.0) * h];
-        let history = match &mut self.history {
-            Some(history) => {
-                history.earlier = Some((history.forces[1], history.times[1] - h));
-                history.forces = forces;
-                history.times = times;
-                history
-            }
-            None => self.history.insert(History {
-                end: vec![0.0; n],
-                rate: vec![0.0; n],
-                forces,
-                times,
-                earlier: None,
-                contraction: None,
-                unmeasured: 0,
-            }),
-        };
+        for (time, _) in &mut history.recent {
+            *time -= h;
+        }
+        history.recent.extend((0..stages).map(|i| ((c[i] - 1.0) * h, forces[i])));
+        let surplus = history.recent.len().saturating_sub(PREDICTOR_NODES);
+        history.recent.drain(..surplus);
         match measured {
-            Some(rate) => (history.contraction, history.unmeasured) = (Some((rate, h)), 0),
+            Some(rate) => (history.contraction, history.unmeasured) = (Some((rate, h, stages)), 0),
             None => history.unmeasured += 1,
         }
-        // The collocation polynomial's q̈ is linear between the nodes; extended to the
-        // step's end it predicts the next step's stages.
-        let inv_spacing = 1.0 / (C[1] - C[0]);
+        // The collocation polynomial's q̈ through its last two nodes, extended to the
+        // step's end, predicts the next step's stages.
+        let (last, before) = (stages - 1, stages.saturating_sub(2));
+        let (x_last, x_before) = (&s.x[last], &s.x[before]);
+        let inv_spacing = if stages > 1 { 1.0 / (c[last] - c[before]) } else { 0.0 };
         let inv_h = 1.0 / h;
         for k in 0..n {
-            let slope = (s.x[1][k] - s.x[0][k]) * inv_spacing;
-            history.end[k] = s.x[0][k] + (1.0 - C[0]) * slope;
+            let slope = (x_last[k] - x_before[k]) * inv_spacing;
+            history.end[k] = x_last[k] + (1.0 - c[last]) * slope;
             history.rate[k] = slope * inv_h;
         }
         self.steps += 1;
         Ok(())
     }
 
-    /// The per-mode stage blocks for step `h`, when h or the arm changed.
-    fn prepare(&mut self, arm: &Arm, h: f64, n: usize) {
+    /// The per-mode stage blocks for step `h`, when h, the stages or the arm changed.
+    fn prepare(&mut self, arm: &Arm, h: f64, n: usize, stages: usize) {
         let s = &mut self.scratch;
-        if s.key.as_ref().is_some_and(|(step, params)| *step == h && *params == arm.params) && s.x[0].len() == n {
+        if s.key.as_ref().is_some_and(|(step, count, params)| *step == h && *count == stages && *params == arm.params)
+            && s.x[0].len() == n
+        {
             return;
         }
-        s.key = Some((h, arm.params.clone()));
+        s.key = Some((h, stages, arm.params.clone()));
+        if s.tableau.stages != stages {
+            s.tableau = Tableau::gauss(stages);
+        }
         for v in s.x.iter_mut().chain(&mut s.next).chain(&mut s.q).chain(&mut s.v).chain(&mut s.y) {
             v.resize(n, 0.0);
         }
         let modal_mass = arm.params.rho * arm.params.l2;
         let (a, b) = arm.modal_integrals();
+        let t = &s.tableau;
         (s.paa, s.pab, s.pbb) = Default::default();
         s.modes = (0..arm.n())
             .map(|j| {
                 let (k, d) = (arm.stiffness()[j], arm.damping(j));
-                let m = |r: usize, c: usize| {
-                    let identity = if r == c { modal_mass } else { 0.0 };
-                    identity + h * h * k * A_BAR[r][c] + h * d * A[r][c]
-                };
-                let p = inverse2([[m(0, 0), m(0, 1)], [m(1, 0), m(1, 1)]]);
-                for r in 0..2 {
-                    for c in 0..2 {
+                let mut m = Square::default();
+                for r in 0..stages {
+                    for c in 0..stages {
+                        let identity = if r == c { modal_mass } else { 0.0 };
+                        m[r][c] = identity + h * h * k * t.a_bar[r][c] + h * d * t.a[r][c];
+                    }
+                }
+                let p = invert(m, stages);
+                for r in 0..stages {
+                    for c in 0..stages {
                         s.paa[r][c] += p[r][c] * a[j] * a[j];
                         s.pab[r][c] += p[r][c] * a[j] * b[j];
                         s.pbb[r][c] += p[r][c] * b[j] * b[j];
@@ -354,16 +487,33 @@ impl Scratch {
     /// velocities if `rates`.
     fn stages(&mut self, q: &[f64], qd: &[f64], h: f64, from: usize, rates: bool) {
         let n = q.len();
-        let (x0, x1) = (&self.x[0][from..n], &self.x[1][from..n]);
+        let t = &self.tableau;
+        let stages = t.stages;
         let (q, qd) = (&q[from..n], &qd[from..n]);
-        for i in 0..2 {
-            let (p, v) = ([h * C[i], h * h * A_BAR[i][0], h * h * A_BAR[i][1]], [h * A[i][0], h * A[i][1]]);
-            for (((sq, q), qd), (x0, x1)) in self.q[i][from..n].iter_mut().zip(q).zip(qd).zip(x0.iter().zip(x1)) {
-                *sq = q + (p[0] * qd + (p[1] * x0 + p[2] * x1));
+        for i in 0..stages {
+            let mut weights = [0.0; MAX_STAGES];
+            for (k, w) in weights.iter_mut().enumerate().take(stages) {
+                *w = h * h * t.a_bar[i][k];
+            }
+            let sq = &mut self.q[i][from..n];
+            for (k, (sq, (q, qd))) in sq.iter_mut().zip(q.iter().zip(qd)).enumerate() {
+                let mut sum = 0.0;
+                for (x, w) in self.x.iter().zip(&weights).take(stages) {
+                    sum += w * x[from + k];
+                }
+                *sq = q + (h * t.c[i] * qd + sum);
             }
             if rates {
-                for ((sv, qd), (x0, x1)) in self.v[i][from..n].iter_mut().zip(qd).zip(x0.iter().zip(x1)) {
-                    *sv = qd + (v[0] * x0 + v[1] * x1);
+                for (k, w) in weights.iter_mut().enumerate().take(stages) {
+                    *w = h * t.a[i][k];
+                }
+                let sv = &mut self.v[i][from..n];
+                for (k, (sv, qd)) in sv.iter_mut().zip(qd).enumerate() {
+                    let mut sum = 0.0;
+                    for (x, w) in self.x.iter().zip(&weights).take(stages) {
+                        sum += w * x[from + k];
+                    }
+                    *sv = qd + sum;
                 }
             }
         }
@@ -372,71 +522,81 @@ impl Scratch {
     /// The next iterate of the stage accelerations, `next`, from the forces at the
     /// current one: the stage equations M(Q_i) X_i = F_i − K(q + c_i h q̇ + h² Σ ā_ik X_k)
     /// − D(q̇ + h Σ a_ik X_k) with M and F frozen at the current iterate.
-    fn solve(&mut self, rho: f64, forces: &[Forces; 2], q: &[f64], qd: &[f64], h: f64) {
+    fn solve(&mut self, rho: f64, forces: &[Forces; MAX_STAGES], q: &[f64], qd: &[f64], h: f64) {
+        let stages = self.tableau.stages;
+        let c = self.tableau.c;
         // y_j = P_j r_j, r_ij the modal stage forces without the implicit terms.
-        let mut sum_ay = [0.0; 2];
-        let mut sum_by = [0.0; 2];
-        let [f0, f1] = forces;
-        let (ch0, ch1) = (C[0] * h, C[1] * h);
-        {
-            let [y0, y1] = &mut self.y;
-            let [q0, q1] = &self.q;
-            let stage_modes = q0[3..].iter().zip(&q1[3..]).zip(y0[3..].iter_mut().zip(&mut y1[3..]));
-            for ((m, (eta, eta_dot)), ((q0, q1), (y0, y1))) in
-                self.modes.iter().zip(q[3..].iter().zip(&qd[3..])).zip(stage_modes)
-            {
-                let held = -m.k * eta - m.d * eta_dot;
-                let r0 = f0.alpha_a * m.a + f0.alpha_b * m.b + f0.beta * q0 + held - m.k * ch0 * eta_dot;
-                let r1 = f1.alpha_a * m.a + f1.alpha_b * m.b + f1.beta * q1 + held - m.k * ch1 * eta_dot;
-                *y0 = m.p[0][0] * r0 + m.p[0][1] * r1;
-                *y1 = m.p[1][0] * r0 + m.p[1][1] * r1;
-                sum_ay[0] += m.a * *y0;
-                sum_ay[1] += m.a * *y1;
-                sum_by[0] += m.b * *y0;
-                sum_by[1] += m.b * *y1;
+        let mut sum_ay = [0.0; MAX_STAGES];
+        let mut sum_by = [0.0; MAX_STAGES];
+        for (j, m) in self.modes.iter().enumerate() {
+            let (eta, eta_dot) = (q[3 + j], qd[3 + j]);
+            let held = -m.k * eta - m.d * eta_dot;
+            let mut r = [0.0; MAX_STAGES];
+            for i in 0..stages {
+                let f = &forces[i];
+                r[i] = f.alpha_a * m.a + f.alpha_b * m.b + f.beta * self.q[i][3 + j] + held - m.k * c[i] * h * eta_dot;
+            }
+            for i in 0..stages {
+                let mut y = 0.0;
+                for k in 0..stages {
+                    y += m.p[i][k] * r[k];
+                }
+                self.y[i][3 + j] = y;
+                sum_ay[i] += m.a * y;
+                sum_by[i] += m.b * y;
             }
         }
-        // The 4×4 Schur complement in z = (θ̈1, θ̈2 at stage 1, θ̈1, θ̈2 at stage 2), as
-        // 2×2 blocks s[i][k] coupling stage i's rows to stage k's accelerations.
+        // The 2s×2s Schur complement in z = (θ̈1, θ̈2 at each stage): row 2i + r is
+        // stage i's equation of θ_(r+1), column 2k + c stage k's acceleration of θ_(c+1).
         let rho2 = rho * rho;
-        let mut s = [[[[0.0; 2]; 2]; 2]; 2];
-        let mut rhs = [[0.0; 2]; 2];
-        for i in 0..2 {
+        let size = 2 * stages;
+        let mut s = [[0.0; MAX_ELEVATION]; MAX_ELEVATION];
+        let mut rhs = [0.0; MAX_ELEVATION];
+        for i in 0..stages {
             let li = forces[i].lc;
-            for k in 0..2 {
+            for k in 0..stages {
                 let lk = forces[k].lc;
                 let (paa, pab, pbb) = (self.paa[i][k], self.pab[i][k], self.pbb[i][k]);
-                s[i][k] = [
-                    [-rho2 * (li * lk * paa + (li + lk) * pab + pbb), -rho2 * (li * pab + pbb)],
-                    [-rho2 * (lk * pab + pbb), -rho2 * pbb],
-                ];
+                s[2 * i][2 * k] = -rho2 * (li * lk * paa + (li + lk) * pab + pbb);
+                s[2 * i][2 * k + 1] = -rho2 * (li * pab + pbb);
+                s[2 * i + 1][2 * k] = -rho2 * (lk * pab + pbb);
+                s[2 * i + 1][2 * k + 1] = -rho2 * pbb;
             }
             let f = &forces[i];
-            s[i][i][0][0] += f.m11;
-            s[i][i][0][1] += f.m12;
-            s[i][i][1][0] += f.m12;
-            s[i][i][1][1] += f.m22;
-            rhs[i] = [f.joint[0] - rho * (f.lc * sum_ay[i] + sum_by[i]), f.joint[1] - rho * sum_by[i]];
+            s[2 * i][2 * i] += f.m11;
+            s[2 * i][2 * i + 1] += f.m12;
+            s[2 * i + 1][2 * i] += f.m12;
+            s[2 * i + 1][2 * i + 1] += f.m22;
+            rhs[2 * i] = f.joint[0] - rho * (f.lc * sum_ay[i] + sum_by[i]);
+            rhs[2 * i + 1] = f.joint[1] - rho * sum_by[i];
         }
-        let z = solve_blocks(&s, &rhs);
+        let z = solve_dense(&mut s, rhs, size);
         // η̈_ij = y_ij − Σ_k P_j[i][k] (a_j γ_k + b_j δ_k), with the coupling of mode j to
         // stage k's elevation accelerations.
-        let gamma = [0, 1].map(|k| rho * forces[k].lc * z[k][0]);
-        let delta = [0, 1].map(|k| rho * (z[k][0] + z[k][1]));
-        let [n0, n1] = &mut self.next;
-        for (i, next) in [&mut *n0, &mut *n1].into_iter().enumerate() {
-            next[0] = z[i][0];
-            next[1] = z[i][1];
+        let mut gamma = [0.0; MAX_STAGES];
+        let mut delta = [0.0; MAX_STAGES];
+        for k in 0..stages {
+            gamma[k] = rho * forces[k].lc * z[2 * k];
+            delta[k] = rho * (z[2 * k] + z[2 * k + 1]);
+        }
+        for i in 0..stages {
+            let next = &mut self.next[i];
+            next[0] = z[2 * i];
+            next[1] = z[2 * i + 1];
             next[2] = forces[i].joint[2] / forces[i].iz;
         }
-        let [y0, y1] = &self.y;
-        for ((m, (n0, n1)), (y0, y1)) in
-            self.modes.iter().zip(n0[3..].iter_mut().zip(&mut n1[3..])).zip(y0[3..].iter().zip(&y1[3..]))
-        {
-            let g0 = m.a * gamma[0] + m.b * delta[0];
-            let g1 = m.a * gamma[1] + m.b * delta[1];
-            *n0 = y0 - (m.p[0][0] * g0 + m.p[0][1] * g1);
-            *n1 = y1 - (m.p[1][0] * g0 + m.p[1][1] * g1);
+        for (j, m) in self.modes.iter().enumerate() {
+            let mut g = [0.0; MAX_STAGES];
+            for k in 0..stages {
+                g[k] = m.a * gamma[k] + m.b * delta[k];
+            }
+            for i in 0..stages {
+                let mut coupled = 0.0;
+                for k in 0..stages {
+                    coupled += m.p[i][k] * g[k];
+                }
+                self.next[i][3 + j] = self.y[i][3 + j] - coupled;
+            }
         }
     }
 
@@ -445,9 +605,10 @@ impl Scratch {
     /// iterate (the predictor's accelerations are zero at rest, and carry no new input).
     fn scales(&self, qd: &[f64], h: f64) -> [f64; 2] {
         let inv_h = 1.0 / h;
+        let stages = self.tableau.stages;
         let block = |range: std::ops::Range<usize>| {
-            let [next0, next1] = &self.next;
-            let accelerations = largest_magnitude(&next0[range.clone()]).max(largest_magnitude(&next1[range.clone()]));
+            let accelerations =
+                self.next[..stages].iter().map(|next| largest_magnitude(&next[range.clone()])).fold(0.0, f64::max);
             largest_magnitude(&qd[range]) * inv_h + accelerations
         };
         [block(0..3), block(3..qd.len())]
@@ -456,8 +617,9 @@ impl Scratch {
     /// The largest change from the current iterate to the next, relative to the scales
     /// whose inverses are given; NaN if any is.
     fn change(&self, inverse_scales: [f64; 2]) -> f64 {
+        let stages = self.tableau.stages;
         let mut change = [0.0f64; 2];
-        for (next, x) in self.next.iter().zip(&self.x) {
+        for (next, x) in self.next.iter().zip(&self.x).take(stages) {
             for (block, range) in [(0, 0..3), (1, 3..x.len())] {
                 for (next, x) in next[range.clone()].iter().zip(&x[range]) {
                     let d = (next - x).abs();
@@ -490,11 +652,10 @@ fn largest_magnitude(v: &[f64]) -> f64 {
 }
 
 /// The forces at time `t` from the polynomial through `nodes` (time, forces), field by
-/// field: the Lagrange form over two or three nodes (no more: a higher degree amplifies
-/// the modes' oscillation, which the forces carry).
-fn extrapolate(nodes: &[(f64, &Forces)], t: f64) -> Forces {
+/// field, in the Lagrange form.
+fn extrapolate(nodes: &[(f64, Forces)], t: f64) -> Forces {
     // One division per node (they cost as much as the rest of the predictor).
-    let mut weights = [0.0; 3];
+    let mut weights = [0.0; PREDICTOR_NODES];
     for (a, weight) in weights.iter_mut().enumerate().take(nodes.len()) {
         let others = || (0..nodes.len()).filter(|&b| b != a);
         let denominator: f64 = others().map(|b| nodes[a].0 - nodes[b].0).product();
@@ -514,33 +675,57 @@ fn extrapolate(nodes: &[(f64, &Forces)], t: f64) -> Forces {
     }
 }
 
-type Matrix2 = [[f64; 2]; 2];
-
-fn inverse2(m: Matrix2) -> Matrix2 {
-    let inv_det = 1.0 / (m[0][0] * m[1][1] - m[0][1] * m[1][0]);
-    [[m[1][1] * inv_det, -m[0][1] * inv_det], [-m[1][0] * inv_det, m[0][0] * inv_det]]
+/// The inverse of the leading `size`×`size` block of `m`, by Gauss–Jordan elimination
+/// with partial pivoting.
+fn invert(mut m: Square, size: usize) -> Square {
+    let mut inverse = Square::default();
+    for (i, row) in inverse.iter_mut().enumerate().take(size) {
+        row[i] = 1.0;
+    }
+    for col in 0..size {
+        let pivot = (col..size).max_by(|&a, &b| m[a][col].abs().total_cmp(&m[b][col].abs())).unwrap_or(col);
+        m.swap(col, pivot);
+        inverse.swap(col, pivot);
+        let inv_pivot = 1.0 / m[col][col];
+        for k in 0..size {
+            m[col][k] *= inv_pivot;
+            inverse[col][k] *= inv_pivot;
+        }
+        for row in (0..size).filter(|&r| r != col) {
+            let factor = m[row][col];
+            for k in 0..size {
+                m[row][k] -= factor * m[col][k];
+                inverse[row][k] -= factor * inverse[col][k];
+            }
+        }
+    }
+    inverse
 }
 
-fn product2(a: &Matrix2, b: &Matrix2) -> Matrix2 {
-    [0, 1].map(|r| [0, 1].map(|c| a[r][0] * b[0][c] + a[r][1] * b[1][c]))
-}
-
-fn apply2(a: &Matrix2, x: &[f64; 2]) -> [f64; 2] {
-    [a[0][0] * x[0] + a[0][1] * x[1], a[1][0] * x[0] + a[1][1] * x[1]]
-}
-
-/// Solves [[S00, S01], [S10, S11]] z = r in 2×2 blocks through the Schur complement of
-/// S00. No pivoting: S00 is the first stage's mass matrix less a part of the beam's, which
-/// stays positive definite.
-fn solve_blocks(s: &[[Matrix2; 2]; 2], r: &[[f64; 2]; 2]) -> [[f64; 2]; 2] {
-    let inv00 = inverse2(s[0][0]);
-    let (inv00_s01, inv00_r0) = (product2(&inv00, &s[0][1]), apply2(&inv00, &r[0]));
-    let coupling = product2(&s[1][0], &inv00_s01);
-    let schur = [0, 1].map(|a| [0, 1].map(|b| s[1][1][a][b] - coupling[a][b]));
-    let reduced = apply2(&s[1][0], &inv00_r0);
-    let z1 = apply2(&inverse2(schur), &[r[1][0] - reduced[0], r[1][1] - reduced[1]]);
-    let back = apply2(&inv00_s01, &z1);
-    [[inv00_r0[0] - back[0], inv00_r0[1] - back[1]], z1]
+/// Solves the leading `size`×`size` system s z = r by Gaussian elimination. No
+/// pivoting: s is the stages' mass matrices less a part of the beam's, which stay
+/// positive definite, and its diagonal dominates.
+fn solve_dense(s: &mut [[f64; MAX_ELEVATION]; MAX_ELEVATION], mut r: [f64; MAX_ELEVATION], size: usize) -> [f64; MAX_ELEVATION] {
+    for col in 0..size {
+        let inv_pivot = 1.0 / s[col][col];
+        for row in col + 1..size {
+            let factor = s[row][col] * inv_pivot;
+            if factor != 0.0 {
+                for k in col + 1..size {
+                    s[row][k] -= factor * s[col][k];
+                }
+                r[row] -= factor * r[col];
+            }
+        }
+    }
+    for col in (0..size).rev() {
+        let mut sum = r[col];
+        for k in col + 1..size {
+            sum -= s[col][k] * r[k];
+        }
+        r[col] = sum / s[col][col];
+    }
+    r
 }
 
 #[cfg(test)]
@@ -548,39 +733,53 @@ mod tests {
     use super::*;
 
     #[test]
-    fn coefficients_are_those_of_two_stage_gauss_collocation() {
-        // Nodes are the roots of the shifted Legendre polynomial 6c² − 6c + 1.
-        for c in C {
-            assert!((6.0 * c * c - 6.0 * c + 1.0).abs() < 1e-15);
-        }
-        // Collocation: Σ_j a_ij c_j^(k−1) = c_i^k / k for k = 1, 2; Ā = A².
-        for i in 0..2 {
-            for k in 1..=2 {
-                let lhs: f64 = (0..2).map(|j| A[i][j] * C[j].powi(k - 1)).sum();
-                assert!((lhs - C[i].powi(k) / k as f64).abs() < 1e-15);
+    fn tableaus_are_those_of_gauss_collocation() {
+        for stages in 1..=MAX_STAGES {
+            let t = Tableau::gauss(stages);
+            let (s, c) = (stages, t.c);
+            // Collocation: Σ_j a_ij c_j^(k−1) = c_i^k / k and Σ_j b_j c_j^(k−1) = 1/k for
+            // k = 1..s; the quadrature is exact to degree 2s − 1.
+            for i in 0..s {
+                for k in 1..=s {
+                    let lhs: f64 = (0..s).map(|j| t.a[i][j] * c[j].powi(k as i32 - 1)).sum();
+                    assert!((lhs - c[i].powi(k as i32) / k as f64).abs() < 1e-14, "s {s}: A row {i}, k {k}");
+                }
+                assert!((t.b_bar[i] - t.b[i] * (1.0 - c[i])).abs() < 1e-14);
             }
-            for j in 0..2 {
-                let square: f64 = (0..2).map(|k| A[i][k] * A[k][j]).sum();
-                assert!((square - A_BAR[i][j]).abs() < 1e-15);
+            for k in 1..=2 * s {
+                let quadrature: f64 = (0..s).map(|j| t.b[j] * c[j].powi(k as i32 - 1)).sum();
+                assert!((quadrature - 1.0 / k as f64).abs() < 1e-14, "s {s}: quadrature of degree {}", k - 1);
             }
-            assert!((B_BAR[i] - B[i] * (1.0 - C[i])).abs() < 1e-15);
+            // The phase of the (s, s) Padé approximant: z − phase ≈ z^(2s+1) · s!⁴ /
+            // ((2s)!² (2s+1)) ... checked against the leading term numerically.
+            let z = 0.01;
+            assert!((t.phase(z) - z).abs() < z.powi(2 * s as i32 + 1), "s {s}");
         }
+        let r = 3f64.sqrt() / 6.0;
+        let two = Tableau::gauss(2);
+        assert!((two.c[0] - (0.5 - r)).abs() < 1e-16 && (two.a[0][1] - (0.25 - r)).abs() < 1e-16);
     }
 
     #[test]
-    fn block_solve_solves() {
-        let s = [
-            [[[2.0, 0.5], [0.3, 1.5]], [[0.2, -0.4], [0.1, 0.3]]],
-            [[[0.5, 0.1], [-0.2, 0.4]], [[3.0, 1.0], [0.5, 2.0]]],
-        ];
-        let z = [[1.0, -2.0], [0.5, 3.0]];
-        let r = [0, 1]
-            .map(|i| [0, 1].map(|a| (0..2).map(|k| s[i][k][a][0] * z[k][0] + s[i][k][a][1] * z[k][1]).sum::<f64>()));
-        let solved = solve_blocks(&s, &r);
-        for i in 0..2 {
-            for a in 0..2 {
-                assert!((solved[i][a] - z[i][a]).abs() < 1e-14, "{solved:?}");
+    fn dense_solves_solve() {
+        let s = [[4.0, 0.5, 0.2, -0.4], [0.3, 3.5, 0.1, 0.3], [0.5, 0.1, 3.0, 1.0], [-0.2, 0.4, 0.5, 2.0]];
+        let z = [1.0, -2.0, 0.5, 3.0];
+        let mut m = [[0.0; MAX_ELEVATION]; MAX_ELEVATION];
+        let mut r = [0.0; MAX_ELEVATION];
+        let mut square = Square::default();
+        for i in 0..4 {
+            for k in 0..4 {
+                m[i][k] = s[i][k];
+                square[i][k] = s[i][k];
+                r[i] += s[i][k] * z[k];
             }
+        }
+        let solved = solve_dense(&mut m, r, 4);
+        let inverse = invert(square, 4);
+        for i in 0..4 {
+            assert!((solved[i] - z[i]).abs() < 1e-14, "{solved:?}");
+            let back: f64 = (0..4).map(|k| inverse[i][k] * r[k]).sum();
+            assert!((back - z[i]).abs() < 1e-14);
         }
     }
 }

@@ -51,7 +51,7 @@ struct Scratch {
 
 impl Rk4 {
     /// Integrates the second-order system q̈ = accel(q, q̇) over `span` in place, in
-    /// equal sub-steps no longer than `max_step`. This is RK4 on y = (q, q̇), with the
+    /// `steps` equal sub-steps. This is RK4 on y = (q, q̇), with the
     /// position rows of each stage derivative being that stage's velocity, so they
     /// are read from the stage instead of copied. On failure `q` and `qd` hold a
     /// partial result; the caller keeps its own copy.
@@ -61,9 +61,9 @@ impl Rk4 {
         q: &mut [f64],
         qd: &mut [f64],
         span: f64,
-        max_step: f64,
+        steps: u64,
     ) -> Result<(), OdeError> {
-        let (steps, h) = equal_steps(span, max_step)?;
+        let h = span / steps as f64;
         let n = q.len();
         let s = &mut self.scratch;
         if s.q.len() != n {

@@ -1,9 +1,10 @@
 //! The manipulator in time: state, integrator, and the actuator saturation of eq. (2).
 
 use super::arm::{Arm, Coordinates, Params};
-use super::gauss::GaussLegendre;
-use super::ode::{OdeError, Rk4};
+use super::gauss::{GaussLegendre, Tableau, MAX_STAGES};
+use super::ode::{equal_steps, OdeError, Rk4};
 use serde::{Deserialize, Serialize};
+use std::cell::Cell;
 
 /// τ̄0 · sat(τ/τ̄0, 1), paper eq. (2), N m.
 pub fn saturate(tau: f64, bound: f64) -> f64 {
@@ -18,7 +19,8 @@ const STABLE_RATE_TIMES_STEP: f64 = 2.5;
 /// The time integrators the plant offers (its parameter `integrator`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Integrator {
-    /// Gauss–Legendre collocation, 2 stages, order 4: no numerical damping of any mode.
+    /// Gauss–Legendre collocation, 2 to 4 stages (order 4 to 8), chosen with the
+    /// sub-step from the modes: no numerical damping of any mode.
     Gauss,
     /// The classical Runge–Kutta method, order 4, explicit: damps modes near its
     /// stability limit, which bounds its sub-step.
@@ -49,22 +51,43 @@ enum Solver {
     Rk4(Rk4, f64),
 }
 
+/// `max_step` that leaves the sub-step (and for Gauss–Legendre the number of stages)
+/// to the plant.
+pub const AUTOMATIC: f64 = 0.0;
+
+/// RK4's largest sub-step when it is left to the plant, s (the default of earlier
+/// releases): its stability limit is the other bound.
+const RK4_AUTOMATIC_STEP: f64 = 1e-3;
+
+/// How one communication step is integrated: `steps` equal sub-steps of `stages`
+/// stages (RK4 has four, always).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Plan {
+    pub steps: u64,
+    pub stages: usize,
+}
+
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Simulation {
     pub arm: Arm,
     /// (q, q̇) with q = (θ1, θ2, θ3, η_1..η_n).
     y: Vec<f64>,
     solver: Solver,
-    /// Largest sub-step asked for, s: the accuracy setting.
+    /// Largest sub-step asked for, s, or `AUTOMATIC`.
     max_step: f64,
     /// Where a step is computed before it is committed (reused, not serialized).
     #[serde(skip)]
     work: Vec<f64>,
+    /// The last communication step planned and its plan (planning takes longer than
+    /// a step).
+    #[serde(skip)]
+    planned: Cell<Option<(f64, Plan)>>,
 }
 
 impl Simulation {
     /// At rest with an undeflected beam at the given angles (model.md: every trial
-    /// starts that way); steps no longer than `max_step` (s), by Gauss–Legendre.
+    /// starts that way); steps no longer than `max_step` (s, or `AUTOMATIC`), by
+    /// Gauss–Legendre.
     pub fn new(params: Params, theta0: [f64; 3], max_step: f64) -> Simulation {
         Simulation::with_integrator(params, theta0, max_step, Integrator::Gauss)
     }
@@ -79,7 +102,7 @@ impl Simulation {
             Integrator::Gauss => Solver::Gauss(GaussLegendre::default()),
             Integrator::Rk4 => Solver::Rk4(Rk4::default(), arm.fastest_vibration()),
         };
-        Simulation { arm, y, solver, max_step, work: Vec::new() }
+        Simulation { arm, y, solver, max_step, work: Vec::new(), planned: Cell::new(None) }
     }
 
     pub fn integrator(&self) -> Integrator {
@@ -125,37 +148,61 @@ impl Simulation {
         }
     }
 
-    /// The sub-step actually used: `max_step`, or for RK4 less where stability
-    /// demands. The largest eigenvalue of a mode damped at ratio ζ has modulus
-    /// ≤ ω(ζ + √(1 + ζ²)).
-    pub fn substep_limit(&self) -> f64 {
-        let Solver::Rk4(_, fastest_vibration) = self.solver else {
-            return self.max_step;
-        };
-        let zeta = self.arm.params.zeta;
-        let rate = fastest_vibration * (zeta + (1.0 + zeta * zeta).sqrt());
-        self.max_step.min(STABLE_RATE_TIMES_STEP / rate)
+    /// How a communication step of `span` is integrated: for RK4, equal sub-steps no
+    /// longer than `max_step` (1 ms if automatic) nor its stability limit; for
+    /// Gauss–Legendre, the plan `gauss_plan` chooses, with sub-steps no longer than an
+    /// explicit `max_step`. The largest eigenvalue of a mode damped at ratio ζ has
+    /// modulus ≤ ω(ζ + √(1 + ζ²)).
+    pub fn plan(&self, span: f64) -> Result<Plan, OdeError> {
+        if let Some((planned_span, plan)) = self.planned.get() {
+            if planned_span == span {
+                return Ok(plan);
+            }
+        }
+        let plan = self.plan_anew(span)?;
+        self.planned.set(Some((span, plan)));
+        Ok(plan)
+    }
+
+    fn plan_anew(&self, span: f64) -> Result<Plan, OdeError> {
+        let explicit = (self.max_step != AUTOMATIC).then_some(self.max_step);
+        match self.solver {
+            Solver::Rk4(_, fastest_vibration) => {
+                let zeta = self.arm.params.zeta;
+                let rate = fastest_vibration * (zeta + (1.0 + zeta * zeta).sqrt());
+                let limit = explicit.unwrap_or(RK4_AUTOMATIC_STEP).min(STABLE_RATE_TIMES_STEP / rate);
+                Ok(Plan { steps: equal_steps(span, limit)?.0, stages: 4 })
+            }
+            Solver::Gauss(_) => gauss_plan(&self.arm, span, explicit),
+        }
     }
 
     /// Advances by `h` with the generalized joint forces held. On failure the state
     /// is left as it was.
     pub fn advance(&mut self, generalized_force: [f64; 3], h: f64) -> Result<(), OdeError> {
-        let limit = self.substep_limit();
+        let plan = self.plan(h)?;
+        self.advance_as(generalized_force, h, plan)
+    }
+
+    /// As `advance`, by the given plan (for studies of the integrators).
+    pub fn advance_as(&mut self, generalized_force: [f64; 3], h: f64, plan: Plan) -> Result<(), OdeError> {
         let arm = &self.arm;
         let y = &mut self.work;
         y.clear();
         y.extend_from_slice(&self.y);
         let (q, qd) = y.split_at_mut(arm.dof());
         match &mut self.solver {
-            Solver::Gauss(gauss) => gauss.integrate(arm, generalized_force, q, qd, h, limit).inspect_err(|_| {
-                // Its predictor would carry the abandoned sub-steps.
-                gauss.restart();
-            })?,
+            Solver::Gauss(gauss) => gauss
+                .integrate(arm, generalized_force, q, qd, h, plan.steps, plan.stages)
+                .inspect_err(|_| {
+                    // Its predictor would carry the abandoned sub-steps.
+                    gauss.restart();
+                })?,
             Solver::Rk4(rk4, _) => {
                 let accel = |q: &[f64], qd: &[f64], qdd: &mut [f64]| {
                     arm.accelerations(&Coordinates { q, qd }, generalized_force, qdd);
                 };
-                rk4.integrate(accel, q, qd, h, limit)?;
+                rk4.integrate(accel, q, qd, h, plan.steps)?;
             }
         }
         std::mem::swap(&mut self.y, &mut self.work);
@@ -170,4 +217,84 @@ impl Simulation {
         };
         solver && self.arm.is_consistent() && self.y.len() == 2 * self.arm.dof()
     }
+}
+
+/// The error the automatic plan allows: the estimate of `phase_error_estimate`, relative
+/// to the first mode's static tip response. On the committed test input (tip deflections
+/// up to 28 mm) the tip error is about 5e-3 m times the estimate, so this bound keeps it
+/// near 2.5e-7 m, a quarter of the accuracy bar of 1e-6 m.
+const ALLOWED_ESTIMATE: f64 = 5e-5;
+/// The span over which a mode's phase error is taken to accumulate, s (a trial of the
+/// paper's campaign).
+const PHASE_HORIZON: f64 = 10.0;
+/// Force evaluations a step costs besides its stages (the measured average of the
+/// second iterate that every eighth step takes, and the predictor's work).
+const STEP_OVERHEAD: f64 = 0.5;
+/// Stages the plan chooses among.
+const PLANNED_STAGES: std::ops::RangeInclusive<usize> = 2..=MAX_STAGES;
+
+/// An estimate of the tip error of `stages`-stage Gauss–Legendre in sub-steps of `h`,
+/// relative to the first mode's static tip response: Σ_j (w_j/w_1) · min(2, T·e_j),
+/// with w_j a mode's static tip response (`Arm::static_tip_responses`), e_j the
+/// method's phase error per second on the free mode (`Tableau::phase`, at the
+/// clamped-free frequency), T = PHASE_HORIZON, and 2 the most a mode's amplitude can
+/// be off by, once its phase is lost (a mode that turns by half a turn or more per
+/// sub-step is lost).
+fn phase_error_estimate(tableau: &Tableau, frequencies: &[f64], responses: &[f64], h: f64) -> f64 {
+    let first = responses.first().copied().unwrap_or(1.0);
+    frequencies
+        .iter()
+        .zip(responses)
+        .map(|(omega, w)| {
+            let z = omega * h;
+            let lost = if z < std::f64::consts::PI { PHASE_HORIZON * (z - tableau.phase(z)).abs() / h } else { 2.0 };
+            w / first * lost.min(2.0)
+        })
+        .sum()
+}
+
+/// Gauss–Legendre's plan for a communication step of `span`. Automatic (no
+/// `max_step`): the cheapest number of stages and of equal sub-steps, in force
+/// evaluations, whose `phase_error_estimate` is within ALLOWED_ESTIMATE. With a
+/// `max_step`: sub-steps no longer than it, by the fewest stages that meet the same
+/// estimate there, or the most stages if none does.
+pub fn gauss_plan(arm: &Arm, span: f64, max_step: Option<f64>) -> Result<Plan, OdeError> {
+    let fewest = match max_step {
+        Some(step) => equal_steps(span, step)?.0,
+        None => 1,
+    };
+    let frequencies = arm.natural_frequencies();
+    let responses = arm.static_tip_responses();
+    let meets = |tableau: &Tableau, steps: u64| {
+        phase_error_estimate(tableau, frequencies, &responses, span / steps as f64) <= ALLOWED_ESTIMATE
+    };
+    let tableaus: Vec<Tableau> = PLANNED_STAGES.map(Tableau::gauss).collect();
+    if max_step.is_some() {
+        let stages = tableaus.iter().find(|t| meets(t, fewest)).map_or(MAX_STAGES, |t| t.stages);
+        return Ok(Plan { steps: fewest, stages });
+    }
+    let mut best: Option<(f64, Plan)> = None;
+    for tableau in &tableaus {
+        // The estimate falls as the sub-steps shorten: the fewest that meet it, by
+        // doubling and then bisection.
+        let mut enough = fewest;
+        while !meets(tableau, enough) {
+            enough *= 2;
+            equal_steps(span, span / enough as f64)?;
+        }
+        let mut short = enough / 2;
+        while enough - short > 1 {
+            let middle = short + (enough - short) / 2;
+            if meets(tableau, middle) {
+                enough = middle;
+            } else {
+                short = middle;
+            }
+        }
+        let cost = enough as f64 * (tableau.stages as f64 + STEP_OVERHEAD);
+        if best.as_ref().is_none_or(|(least, _)| cost < *least) {
+            best = Some((cost, Plan { steps: enough, stages: tableau.stages }));
+        }
+    }
+    Ok(best.expect("stages to choose from").1)
 }
