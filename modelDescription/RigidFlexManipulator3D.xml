@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RigidFlexManipulator3D" guid="{c23ef4d2-906c-05bc-3262-cfcd62055a57}" description="3D two-link rigid-flexible manipulator (Zhang et al., Actuators 2022): rigid shoulder link, Euler-Bernoulli flexible forearm with assumed modes, rotating base; energy-consistent equations of motion" author="rigid-flex-ailc contributors" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RigidFlexManipulator3D" guid="{b209979e-731a-9093-35a5-577da92b995e}" description="3D two-link rigid-flexible manipulator (Zhang et al., Actuators 2022): rigid shoulder link, Euler-Bernoulli flexible forearm with assumed modes, rotating base; energy-consistent equations of motion" author="rigid-flex-ailc contributors" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RigidFlexManipulator3D" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -108,8 +108,8 @@
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
     <!-- index 17 -->
-    <ScalarVariable name="max_step" valueReference="16" description="Largest step of the integrator inside a communication step (rk4 also stays below its stability limit); error falls as its 4th power" causality="parameter" variability="fixed">
-      <Real unit="s" min="1e-7" max="0.05" start="0.001"/>
+    <ScalarVariable name="max_step" valueReference="16" description="Largest integrator sub-step inside a communication step; 0 (the default) is automatic: gauss chooses its stages and sub-steps from the modes, rk4 takes at most 1 ms; rk4 always stays below its stability limit" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0" max="0.05" start="0.0"/>
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable name="tau1" valueReference="17" description="Commanded shoulder torque tau01" causality="input" variability="continuous">
@@ -232,7 +232,7 @@
       <Real unit="J"/>
     </ScalarVariable>
     <!-- index 48 -->
-    <ScalarVariable name="integrator" valueReference="47" description="Time integrator: gauss (Gauss-Legendre collocation, 2 stages, order 4, implicit: keeps every mode's amplitude and the energy at any step) or rk4 (classical Runge-Kutta, explicit: damps modes near its stability limit, sub-steps kept below it)" causality="parameter" variability="fixed">
+    <ScalarVariable name="integrator" valueReference="47" description="Time integrator: gauss (Gauss-Legendre collocation, 2 to 4 stages, order 4 to 8, implicit: keeps every mode's amplitude and the energy at any step; stages and sub-steps chosen from the modes) or rk4 (classical Runge-Kutta, explicit: damps modes near its stability limit, sub-steps kept below it)" causality="parameter" variability="fixed">
       <String start="gauss"/>
     </ScalarVariable>
   </ModelVariables>

@@ -8,8 +8,8 @@ use fmi2_export::{DefaultExperiment, Experiment, Logger, Model, ModelError, Mode
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 
-/// Default largest integrator sub-step, s (the parameter `max_step`).
-pub const DEFAULT_MAX_STEP: f64 = 1e-3;
+/// Default of the parameter `max_step`: the plant plans its sub-steps itself.
+pub const DEFAULT_MAX_STEP: f64 = crate::physics::plant::AUTOMATIC;
 
 /// The longest communication step the plant takes, s: beyond it one fmi2DoStep could
 /// be seconds of work that no master can cancel.
@@ -209,10 +209,10 @@ static VARIABLES: &[Variable<Plant>] = &[
     parameter!("theta3_0", "Initial base angle", Some("rad"), 0.0, None, None, Fixed, theta0[2]),
     parameter!(
         "max_step",
-        "Largest step of the integrator inside a communication step (rk4 also stays below its stability limit); error falls as its 4th power",
+        "Largest integrator sub-step inside a communication step; 0 (the default) is automatic: gauss chooses its stages and sub-steps from the modes, rk4 takes at most 1 ms; rk4 always stays below its stability limit",
         Some("s"),
         DEFAULT_MAX_STEP,
-        Some(1e-7),
+        Some(0.0),
         Some(0.05),
         Fixed,
         max_step
@@ -262,9 +262,10 @@ static VARIABLES: &[Variable<Plant>] = &[
         initially ["g", "l1", "l2", "m", "rho", "theta1_0", "theta2_0"]),
     Variable {
         name: "integrator",
-        description: "Time integrator: gauss (Gauss-Legendre collocation, 2 stages, order 4, implicit: keeps every \
-                      mode's amplitude and the energy at any step) or rk4 (classical Runge-Kutta, explicit: damps \
-                      modes near its stability limit, sub-steps kept below it)",
+        description: "Time integrator: gauss (Gauss-Legendre collocation, 2 to 4 stages, order 4 to 8, implicit: \
+                      keeps every mode's amplitude and the energy at any step; stages and sub-steps chosen from the \
+                      modes) or rk4 (classical Runge-Kutta, explicit: damps modes near its stability limit, sub-steps \
+                      kept below it)",
         causality: Parameter,
         variability: Fixed,
         kind: Kind::String {

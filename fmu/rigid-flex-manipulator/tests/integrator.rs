@@ -8,8 +8,8 @@ use fmi2_export::xml::{guid, index_of};
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use rigid_flex_manipulator::fmu::{default_params, DEFAULT_MAX_STEP, MAX_COMMUNICATION_STEP};
 use rigid_flex_manipulator::physics::arm::{Arm, Coordinates, Params, MAX_MODES};
-use rigid_flex_manipulator::physics::gauss::GaussLegendre;
-use rigid_flex_manipulator::physics::plant::{Integrator, Simulation};
+use rigid_flex_manipulator::physics::gauss::{GaussLegendre, MAX_STAGES};
+use rigid_flex_manipulator::physics::plant::{Integrator, Plan, Simulation, AUTOMATIC};
 use rigid_flex_manipulator::Plant;
 use std::ffi::CString;
 use testkit::{built_library, Fmu, Instance};
@@ -51,14 +51,21 @@ impl LinearModes {
 }
 
 /// The largest relative change of mode k's energy per second of free vibration, from
-/// a displacement along that mode alone, in communication steps of `h` with max_step
-/// = h. About the stretched-out arm the mass matrix varies only to second order in
+/// a displacement along that mode alone, in communication steps of `h`, by the
+/// integrator's own plan or by `plan`. About the stretched-out arm the mass matrix varies only to second order in
 /// the motion, so at this amplitude the vibration is linear to about 1e-12 and what
 /// changes the energy is the integrator.
-fn modal_energy_change_per_second(integrator: Integrator, n_modes: usize, k: usize, h: f64, duration: f64) -> f64 {
+fn modal_energy_change_per_second(
+    integrator: Integrator,
+    n_modes: usize,
+    k: usize,
+    h: f64,
+    duration: f64,
+    plan: Option<Plan>,
+) -> f64 {
     let params = Params { n_modes, ..default_params() };
     let q0 = [0.0; 3];
-    let mut sim = Simulation::with_integrator(params, q0, h, integrator);
+    let mut sim = Simulation::with_integrator(params, q0, AUTOMATIC, integrator);
     let mut at = vec![0.0; sim.arm.dof()];
     at[..3].copy_from_slice(&q0);
     let modes = LinearModes::new(&sim.arm, &at);
@@ -69,7 +76,11 @@ fn modal_energy_change_per_second(integrator: Integrator, n_modes: usize, k: usi
     let e0 = modes.energy(k, sim.q(), sim.qd());
     let mut worst: f64 = 0.0;
     for _ in 0..(duration / h).round() as usize {
-        sim.advance([0.0; 3], h).expect("integration succeeds");
+        match plan {
+            Some(plan) => sim.advance_as([0.0; 3], h, plan),
+            None => sim.advance([0.0; 3], h),
+        }
+        .expect("integration succeeds");
         worst = worst.max((modes.energy(k, sim.q(), sim.qd()) - e0).abs() / e0);
     }
     worst / duration
@@ -79,18 +90,28 @@ fn modal_energy_change_per_second(integrator: Integrator, n_modes: usize, k: usi
 fn no_mode_loses_energy_to_the_integrator_at_any_step_or_resolution() {
     let steps = [1e-5, 1e-4, 1e-3, 1e-2, MAX_COMMUNICATION_STEP];
     let mut worst: (f64, String) = (0.0, String::new());
+    // The plan the plant makes, and at 4 and 12 modes every number of stages in one
+    // step per communication step.
+    let single_steps = (2..=MAX_STAGES).map(|stages| Some(Plan { steps: 1, stages }));
     for n_modes in 1..=MAX_MODES {
         // The lowest and the highest mode everywhere; all of them at 12 modes.
         let modes: Vec<usize> = if n_modes == MAX_MODES { (0..n_modes).collect() } else { vec![0, n_modes - 1] };
+        let plans: Vec<Option<Plan>> = match n_modes {
+            4 | MAX_MODES => std::iter::once(None).chain(single_steps.clone()).collect(),
+            _ => vec![None],
+        };
         for &k in &modes {
             for h in steps {
-                // At least a second, or 5000 steps at the finest step.
-                let duration = if h < 1e-4 { 5000.0 * h } else { 1.0 };
-                let change = modal_energy_change_per_second(Integrator::Gauss, n_modes, k, h, duration);
-                if change > worst.0 {
-                    worst = (change, format!("n_modes {n_modes}, mode {}, h {h:e} s", k + 1));
+                for &plan in &plans {
+                    // At least a second, or 5000 steps at the finest step.
+                    let duration = if h < 1e-4 { 5000.0 * h } else { 1.0 };
+                    let change = modal_energy_change_per_second(Integrator::Gauss, n_modes, k, h, duration, plan);
+                    let case = format!("n_modes {n_modes}, mode {}, h {h:e} s, plan {plan:?}", k + 1);
+                    if change > worst.0 {
+                        worst = (change, case.clone());
+                    }
+                    assert!(change <= 1e-9, "{case}: {change:e} per second");
                 }
-                assert!(change <= 1e-9, "n_modes {n_modes}, mode {}, h {h:e} s: {change:e} per second", k + 1);
             }
         }
     }
@@ -103,33 +124,61 @@ fn rk4_damps_the_modes_near_its_stability_limit() {
     // modes (ωh ≈ 2.3) down by far more than the bar.
     let modes = LinearModes::new(&Arm::new(default_params()), &[0.0; 7]);
     println!("modes with joints free: ω = {:.1?} rad/s", modes.omega);
-    let loss = modal_energy_change_per_second(Integrator::Rk4, 4, 3, 1e-3, 0.01);
+    let loss = modal_energy_change_per_second(Integrator::Rk4, 4, 3, 1e-3, 0.01, None);
     println!("RK4, 1 ms steps: mode 4 changes its energy by {loss:.3e} (relative) per second");
     assert!(loss > 10.0, "RK4 should damp mode 4 at 1 ms steps ({loss:e} per second)");
 }
 
-/// One step of two-stage Gauss collocation for q̈ = accel(q, q̇), written from the
-/// method's tableau alone and solved by Newton's method on all 2(3+n) stage
+/// The s-stage Gauss collocation tableau from its definition alone: the nodes in
+/// closed form (roots of the shifted Legendre polynomial), A and b from the collocation
+/// conditions Σ_j a_ij c_j^(k−1) = c_i^k/k and Σ_j b_j c_j^(k−1) = 1/k, k = 1..s.
+fn gauss_tableau(stages: usize) -> (Vec<f64>, DMatrix<f64>, DVector<f64>) {
+    let half = |offsets: &[f64]| offsets.iter().map(|x| 0.5 + 0.5 * x).collect::<Vec<f64>>();
+    let c = match stages {
+        2 => half(&[-1.0 / 3f64.sqrt(), 1.0 / 3f64.sqrt()]),
+        3 => half(&[-(0.6f64).sqrt(), 0.0, (0.6f64).sqrt()]),
+        4 => {
+            let (inner, outer) = ((3.0 / 7.0 - 2.0 / 7.0 * 1.2f64.sqrt()).sqrt(), (3.0 / 7.0 + 2.0 / 7.0 * 1.2f64.sqrt()).sqrt());
+            half(&[-outer, -inner, inner, outer])
+        }
+        _ => panic!("no closed form for {stages} stages here"),
+    };
+    let vandermonde = DMatrix::from_fn(stages, stages, |k, j| c[j].powi(k as i32));
+    let lu = vandermonde.lu();
+    let a = DMatrix::from_fn(stages, stages, |i, j| {
+        let rhs = DVector::from_fn(stages, |k, _| c[i].powi(k as i32 + 1) / (k + 1) as f64);
+        lu.solve(&rhs).expect("distinct nodes")[j]
+    });
+    let b = lu.solve(&DVector::from_fn(stages, |k, _| 1.0 / (k + 1) as f64)).expect("distinct nodes");
+    (c, a, b)
+}
+
+/// One step of s-stage Gauss collocation for q̈ = accel(q, q̇), written from the
+/// method's tableau alone and solved by Newton's method on all s(3+n) stage
 /// accelerations with a finite-difference Jacobian: nothing of the integrator's
 /// structured iteration.
-fn collocation_step_by_newton(arm: &Arm, torque: [f64; 3], q: &[f64], qd: &[f64], h: f64) -> (Vec<f64>, Vec<f64>) {
-    let r = 3f64.sqrt() / 6.0;
-    let c = [0.5 - r, 0.5 + r];
-    let a = [[0.25, 0.25 - r], [0.25 + r, 0.25]];
+fn collocation_step_by_newton(
+    arm: &Arm,
+    torque: [f64; 3],
+    q: &[f64],
+    qd: &[f64],
+    h: f64,
+    stages: usize,
+) -> (Vec<f64>, Vec<f64>) {
+    let (c, a, b) = gauss_tableau(stages);
+    let a_bar = &a * &a;
+    let b_bar = a.transpose() * &b;
     let d = q.len();
     let stage = |x: &DVector<f64>, i: usize| {
         let xq: Vec<f64> = (0..d)
-            .map(|k| {
-                let ax: f64 = (0..2).map(|j| (0..2).map(|m| a[i][m] * a[m][j]).sum::<f64>() * x[j * d + k]).sum();
-                q[k] + c[i] * h * qd[k] + h * h * ax
-            })
+            .map(|k| q[k] + c[i] * h * qd[k] + h * h * (0..stages).map(|j| a_bar[(i, j)] * x[j * d + k]).sum::<f64>())
             .collect();
-        let xv: Vec<f64> = (0..d).map(|k| qd[k] + h * (a[i][0] * x[k] + a[i][1] * x[d + k])).collect();
+        let xv: Vec<f64> = (0..d).map(|k| qd[k] + h * (0..stages).map(|j| a[(i, j)] * x[j * d + k]).sum::<f64>()).collect();
         (xq, xv)
     };
     let residual = |x: &DVector<f64>| {
-        let mut out = DVector::zeros(2 * d);
-        for i in 0..2 {
+        let mut out = DVector::zeros(stages * d);
+        for i in 0..stages {
             let (sq, sv) = stage(x, i);
             let mut acc = vec![0.0; d];
             arm.accelerations(&Coordinates { q: &sq, qd: &sv }, torque, &mut acc);
@@ -141,10 +190,10 @@ fn collocation_step_by_newton(arm: &Arm, torque: [f64; 3], q: &[f64], qd: &[f64]
     };
     let mut start = vec![0.0; d];
     arm.accelerations(&Coordinates { q, qd }, torque, &mut start);
-    let mut x = DVector::from_iterator(2 * d, start.iter().chain(&start).copied());
+    let mut x = DVector::from_iterator(stages * d, (0..stages).flat_map(|_| start.iter().copied()));
     for _ in 0..50 {
         let f = residual(&x);
-        let jacobian = DMatrix::from_fn(2 * d, 2 * d, |row, col| {
+        let jacobian = DMatrix::from_fn(stages * d, stages * d, |row, col| {
             let e = 1e-6 * x[col].abs().max(1.0);
             let (mut plus, mut minus) = (x.clone(), x.clone());
             plus[col] += e;
@@ -157,8 +206,8 @@ fn collocation_step_by_newton(arm: &Arm, torque: [f64; 3], q: &[f64], qd: &[f64]
             break;
         }
     }
-    let q1 = (0..d).map(|k| q[k] + h * qd[k] + h * h * 0.5 * ((1.0 - c[0]) * x[k] + (1.0 - c[1]) * x[d + k])).collect();
-    let qd1 = (0..d).map(|k| qd[k] + h * 0.5 * (x[k] + x[d + k])).collect();
+    let q1 = (0..d).map(|k| q[k] + h * qd[k] + h * h * (0..stages).map(|j| b_bar[j] * x[j * d + k]).sum::<f64>()).collect();
+    let qd1 = (0..d).map(|k| qd[k] + h * (0..stages).map(|j| b[j] * x[j * d + k]).sum::<f64>()).collect();
     (q1, qd1)
 }
 
@@ -180,45 +229,59 @@ fn each_step_solves_the_collocation_equations() {
         }
         let relative =
             |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| (x - y).abs() / y.abs().max(1e-3)).fold(0.0, f64::max);
-        for h in [1e-4, 1e-3, 1e-2] {
+        for (h, stages) in [1e-4, 1e-3, 1e-2].into_iter().flat_map(|h| (2..=MAX_STAGES).map(move |s| (h, s))) {
             let mut gauss = GaussLegendre::with_tolerance(1e-15);
             let (mut gq, mut gqd) = (q.clone(), qd.clone());
             let mut worst: f64 = 0.0;
             for i in 0..20 {
                 let torque = [1.0 + (10.0 * i as f64 * h).sin(), -0.5, 0.3];
-                let (rq, rqd) = collocation_step_by_newton(&arm, torque, &gq, &gqd, h);
-                gauss.integrate(&arm, torque, &mut gq, &mut gqd, h, h).expect("integration succeeds");
+                let (rq, rqd) = collocation_step_by_newton(&arm, torque, &gq, &gqd, h, stages);
+                gauss.integrate(&arm, torque, &mut gq, &mut gqd, h, 1, stages).expect("integration succeeds");
                 worst = worst.max(relative(&gq, &rq)).max(relative(&gqd, &rqd));
             }
             println!(
-                "n_modes {n_modes}, h {h:e} s: largest relative difference from the dense solve {worst:.2e} ({} steps)",
+                "n_modes {n_modes}, h {h:e} s, {stages} stages: largest relative difference from the dense solve \
+                 {worst:.2e} ({} steps)",
                 gauss.steps
             );
-            assert!(worst <= 1e-11, "n_modes {n_modes}, h {h:e}: {worst:e} from the collocation solution");
+            assert!(worst <= 1e-11, "n_modes {n_modes}, h {h:e}, {stages} stages: {worst:e} from the collocation solution");
         }
     }
 }
 
 #[test]
-fn the_error_falls_as_the_fourth_power_of_the_step() {
+fn the_error_falls_as_the_order_of_each_stage_count() {
     // One mode and smooth torques, so that every frequency is resolved; the angles
-    // after 1 s against RK4 in 1e-5 s steps.
+    // after 1 s against RK4 in 1e-5 s steps, the iteration solved to rounding. s
+    // stages have order 2s: halving the step divides the error by 2^(2s).
     let torque = |t: f64| [1.5 * (4.0 * t).sin(), -(6.0 * t).sin(), 0.8 * (3.0 * t).sin()];
     let params = Params { n_modes: 1, ..default_params() };
-    let angles = |integrator, h: f64| {
-        let mut sim = Simulation::with_integrator(params.clone(), [0.0; 3], h, integrator);
-        for i in 0..(1.0 / h).round() as usize {
-            // The torque is held over 4 ms whatever the step, so every run sees the same input.
-            let held = (i as f64 * h / 4e-3 + 1e-9).floor() * 4e-3;
-            sim.advance(torque(held), h).expect("integration succeeds");
-        }
-        sim.q()[..3].to_vec()
-    };
-    let reference = angles(Integrator::Rk4, 1e-5);
-    let error = |h| angles(Integrator::Gauss, h).iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-    let (coarse, fine) = (error(4e-3), error(2e-3));
-    println!("max |θ error| after 1 s: {coarse:.3e} at 4 ms, {fine:.3e} at 2 ms, ratio {:.2}", coarse / fine);
-    assert!((12.0..20.0).contains(&(coarse / fine)), "ratio {} is not that of order 4", coarse / fine);
+    // The torque is held over 20 ms whatever the step, so every run sees the same input.
+    const HOLD: f64 = 20e-3;
+    let held = |i: usize, h: f64| torque((i as f64 * h / HOLD + 1e-9).floor() * HOLD);
+    let mut reference = Simulation::with_integrator(params.clone(), [0.0; 3], 1e-5, Integrator::Rk4);
+    for i in 0..100_000 {
+        reference.advance(held(i, 1e-5), 1e-5).expect("integration succeeds");
+    }
+    let arm = Arm::new(params);
+    for (stages, coarse_step) in [(2, 4e-3), (3, 1e-2), (4, 2e-2)] {
+        let error = |h: f64| {
+            let mut gauss = GaussLegendre::with_tolerance(1e-15);
+            let (mut q, mut qd) = (vec![0.0; arm.dof()], vec![0.0; arm.dof()]);
+            for i in 0..(1.0 / h).round() as usize {
+                gauss.integrate(&arm, held(i, h), &mut q, &mut qd, h, 1, stages).expect("integration succeeds");
+            }
+            q[..3].iter().zip(reference.q()).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)
+        };
+        let (coarse, fine) = (error(coarse_step), error(coarse_step / 2.0));
+        let (ratio, expected) = (coarse / fine, 2f64.powi(2 * stages as i32));
+        println!(
+            "{stages} stages: max |θ error| after 1 s: {coarse:.3e} at {coarse_step:e} s, {fine:.3e} at half, \
+             ratio {ratio:.1} (order {}: {expected})",
+            2 * stages
+        );
+        assert!(ratio > 0.75 * expected && ratio < 1.25 * expected, "{stages} stages: ratio {ratio} is not 2^{}", 2 * stages);
+    }
 }
 
 #[test]
@@ -235,36 +298,54 @@ fn coarse_steps_that_strain_the_iteration_are_halved_not_failed() {
     assert!(sim.q().iter().chain(sim.qd()).all(|v| v.is_finite()));
 }
 
-/// The benchmark's smooth torque profile (xtask bench plant).
-fn torques(t: f64) -> [f64; 3] {
-    [1.5 * (4.0 * t).sin(), -(6.0 * t).sin(), 0.8 * (3.0 * t).sin()]
-}
-
-fn tip_history(integrator: Integrator, n_modes: usize, max_step: f64, h: f64) -> Vec<f64> {
+/// The angles and the tip deflection after every communication step of `h` under the
+/// test input (the committed torque table and the paper's disturbances), 5 s.
+fn test_input_response(integrator: Integrator, n_modes: usize, max_step: f64, h: f64) -> Vec<[f64; 4]> {
+    let table = testkit::torque_table();
     let mut sim = Simulation::with_integrator(Params { n_modes, ..default_params() }, [0.0; 3], max_step, integrator);
-    (0..(10.0 / h).round() as usize)
+    let saturated = |tau: f64| tau.clamp(-6.0, 6.0);
+    (0..(5.0 / h).round() as usize)
         .map(|i| {
-            sim.advance(torques(i as f64 * h), h).expect("integration succeeds");
-            sim.arm.deflection_at_station(sim.q(), 9)
+            let (tau, d) = testkit::test_input(&table, i, h);
+            sim.advance([0, 1, 2].map(|k| saturated(tau[k]) + d[k]), h).expect("integration succeeds");
+            let q = sim.q();
+            [q[0], q[1], q[2], sim.arm.deflection_at_station(q, 9)]
         })
         .collect()
 }
 
+/// The largest tip and angle differences between two responses, m and rad.
+fn largest_differences(a: &[[f64; 4]], b: &[[f64; 4]]) -> (f64, f64) {
+    a.iter().zip(b).fold((0.0, 0.0), |(tip, angle): (f64, f64), (x, y)| {
+        let angles = (0..3).map(|k| (x[k] - y[k]).abs()).fold(0.0, f64::max);
+        (tip.max((x[3] - y[3]).abs()), angle.max(angles))
+    })
+}
+
 #[test]
-fn low_modes_are_as_accurate_as_with_rk4() {
-    // Against a converged run by the other integrator (12 modes, RK4 in 1e-5 s steps),
-    // 10 s of the benchmark's torques, default n_modes and max_step.
-    for (h, bar) in [(1e-3, 4e-7), (2.5e-4, 7e-8)] {
-        let reference = tip_history(Integrator::Rk4, 12, 1e-5, h);
-        let error = |integrator| {
-            let run = tip_history(integrator, 4, DEFAULT_MAX_STEP, h);
-            run.iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)
-        };
-        let (gauss, rk4) = (error(Integrator::Gauss), error(Integrator::Rk4));
-        println!("h {h:e} s: max tip error Gauss–Legendre {gauss:.3e} m, RK4 {rk4:.3e} m");
-        assert!(gauss <= bar, "tip error {gauss:e} m above {bar:e}");
-        assert!(gauss <= rk4 * 1.01, "Gauss–Legendre {gauss:e} m less accurate than RK4 {rk4:e} m");
+fn the_default_is_within_a_micrometre_and_a_microradian_on_the_test_input() {
+    // Against the same model by RK4 in 1e-5 s steps, at the communication steps of the
+    // benchmark and every resolution it shows. RK4 at its own defaults misses the bar
+    // at 4 modes and 1 ms, which is what the bar is for.
+    let mut worst: (f64, f64) = (0.0, 0.0);
+    for h in [1e-3, 2.5e-4] {
+        for n_modes in [1, 4, 8, 12] {
+            let reference = test_input_response(Integrator::Rk4, n_modes, 1e-5, h);
+            let peak = reference.iter().map(|r| r[3].abs()).fold(0.0, f64::max);
+            let (tip, angle) = largest_differences(&test_input_response(Integrator::Gauss, n_modes, DEFAULT_MAX_STEP, h), &reference);
+            let plan = Simulation::new(Params { n_modes, ..default_params() }, [0.0; 3], DEFAULT_MAX_STEP).plan(h).unwrap();
+            println!(
+                "h {h:e} s, {n_modes:2} modes ({plan:?}): tip {tip:.2e} m, angles {angle:.2e} rad (peak tip {peak:.1e} m)"
+            );
+            assert!(peak > 0.01, "the test input must bend the beam (peak {peak:e} m)");
+            assert!(tip <= 1e-6 && angle <= 1e-6, "h {h:e}, {n_modes} modes: tip {tip:e} m, angles {angle:e} rad");
+            worst = (worst.0.max(tip), worst.1.max(angle));
+        }
     }
+    let reference = test_input_response(Integrator::Rk4, 4, 1e-5, 1e-3);
+    let (tip, _) = largest_differences(&test_input_response(Integrator::Rk4, 4, DEFAULT_MAX_STEP, 1e-3), &reference);
+    println!("worst: tip {:.2e} m, angles {:.2e} rad; RK4 at its defaults, 4 modes, 1 ms: tip {tip:.2e} m", worst.0, worst.1);
+    assert!(tip > 1e-6, "RK4 at 1 ms should miss the bar at 4 modes ({tip:e} m)");
 }
 
 #[test]

@@ -368,6 +368,32 @@ pub fn disturbance(i: usize, t: f64) -> f64 {
     ][i]
 }
 
+/// The plant's test input (fmu/rigid-flex-manipulator/tests/data/torque_table.csv):
+/// commanded torques tau1..tau3 in rows of `TORQUE_TABLE_STEP`, each held until the next.
+pub fn torque_table() -> Vec<[f64; 3]> {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../rigid-flex-manipulator/tests/data/torque_table.csv");
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    text.lines()
+        .filter(|line| !line.starts_with('#') && !line.starts_with("time"))
+        .map(|line| {
+            let fields: Vec<f64> = line.split(',').map(|v| v.parse().expect("a number")).collect();
+            [fields[1], fields[2], fields[3]]
+        })
+        .collect()
+}
+
+/// The spacing of the torque table's rows, s.
+pub const TORQUE_TABLE_STEP: f64 = 1e-3;
+
+/// The test input at communication point `i` of steps `h`: the torque table's row then
+/// in force and the paper's disturbances at that time, as a master holds them over the
+/// step.
+pub fn test_input(table: &[[f64; 3]], i: usize, h: f64) -> ([f64; 3], [f64; 3]) {
+    let t = i as f64 * h;
+    let row = ((t / TORQUE_TABLE_STEP) * (1.0 + 1e-12)).floor() as usize;
+    (table[row.min(table.len() - 1)], [0, 1, 2].map(|k| disturbance(k, t)))
+}
+
 /// What a plain loop records: "plant.<name>" and "ctrl.<name>" outputs (Real), in this
 /// order after the time, at the start and at every `decimation`-th communication point
 /// and the last.

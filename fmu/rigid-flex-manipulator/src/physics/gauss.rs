@@ -42,6 +42,8 @@ const MAX_ELEVATION: usize = 2 * MAX_STAGES;
 const TOLERANCE: f64 = 1e-10;
 /// A change this small (relative, as TOLERANCE) is rounding, whatever the rate.
 const ROUNDING: f64 = 100.0 * f64::EPSILON;
+/// The smallest change whose ratio to the next measures the contraction rate.
+const MEASURABLE: f64 = 1000.0 * ROUNDING;
 /// Steps that may take their contraction rate from an earlier step's measurement: a
 /// step that iterates twice measures it again.
 const MEASURE_EVERY: u32 = 8;
@@ -369,7 +371,10 @@ impl GaussLegendre {
                 (None, Some(rate)) if rate < 1.0 => rate / (1.0 - rate) * change,
                 (None, _) => change,
                 (Some(previous), _) if change < previous => {
-                    measured = Some(change / previous);
+                    // A ratio of changes near rounding is no measure of the rate.
+                    if previous > MEASURABLE {
+                        measured = Some(change / previous);
+                    }
                     change / (previous - change) * change
                 }
                 (Some(_), _) => {
@@ -750,10 +755,13 @@ mod tests {
                 let quadrature: f64 = (0..s).map(|j| t.b[j] * c[j].powi(k as i32 - 1)).sum();
                 assert!((quadrature - 1.0 / k as f64).abs() < 1e-14, "s {s}: quadrature of degree {}", k - 1);
             }
-            // The phase of the (s, s) Padé approximant: z − phase ≈ z^(2s+1) · s!⁴ /
-            // ((2s)!² (2s+1)) ... checked against the leading term numerically.
-            let z = 0.01;
-            assert!((t.phase(z) - z).abs() < z.powi(2 * s as i32 + 1), "s {s}");
+            // The phase error of the (s, s) Padé approximant on the imaginary axis leads
+            // with s!² / ((2s)! (2s+1)!) z^(2s+1): 1/720, 1/100800, 1/25401600.
+            let factorial = |n: usize| (1..=n).map(|k| k as f64).product::<f64>();
+            let z: f64 = 0.5;
+            let leading = factorial(s).powi(2) / (factorial(2 * s) * factorial(2 * s + 1)) * z.powi(2 * s as i32 + 1);
+            let error = z - t.phase(z);
+            assert!((error / leading - 1.0).abs() < 0.05, "s {s}: phase error {error:e}, leading term {leading:e}");
         }
         let r = 3f64.sqrt() / 6.0;
         let two = Tableau::gauss(2);
