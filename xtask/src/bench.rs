@@ -1,9 +1,11 @@
 //! Benchmarks, printing figures (not timed tests):
-//! - the plant through its C ABI, both integrators side by side: 10 s simulated at
-//!   h = 1 ms and 0.25 ms for n_modes 1, 4, 8, 12: wall time (fastest of 5 rounds),
-//!   real-time factor, cost per communication step, the tip-deflection error against a
-//!   converged run (12 modes, steps of 10 µs) and the energy drift over 10 s of free
-//!   motion after a torque pulse;
+//! - the plant through its C ABI, both integrators side by side on the test input
+//!   (the committed torque table and the paper's disturbances, 5 s) at h = 1 ms and
+//!   0.25 ms for n_modes 1, 4, 8, 12: the plan, wall time (fastest of 5 rounds),
+//!   real-time factor, cost per communication step, callgrind's instructions per step
+//!   of the whole host process (where valgrind exists), the tip and angle errors
+//!   against RK4 in 1e-5 s steps at the same n_modes, and the energy drift over 10 s of
+//!   free motion after a torque pulse;
 //! - the paper campaign through `cosim` against the same FMI calls in a plain Rust loop
 //!   and in a Python fmpy loop, in one run: per-trial times, their ratios, and the
 //!   master's own time per communication step and connection;
@@ -28,14 +30,16 @@ fn vr(name: &str) -> u32 {
     index_of::<Plant>(name) as u32
 }
 
-/// The torque profile of the benchmark: smooth, bending the beam by a few mm.
-fn torques(t: f64) -> [f64; 3] {
-    [1.5 * (4.0 * t).sin(), -(6.0 * t).sin(), 0.8 * (3.0 * t).sin()]
-}
-
-struct Run {
-    seconds: f64,
-    tip: Vec<f64>,
+/// The test input at every communication point of `steps` of `h`: the committed torque
+/// table and the paper's disturbances, as (tau1..3, d1..3).
+fn test_input(h: f64, steps: usize) -> Vec<[f64; 6]> {
+    let table = testkit::torque_table();
+    (0..steps)
+        .map(|i| {
+            let (tau, d) = testkit::test_input(&table, i, h);
+            [tau[0], tau[1], tau[2], d[0], d[1], d[2]]
+        })
+        .collect()
 }
 
 /// Rounds over every configuration; each keeps its fastest round, the one least
@@ -76,44 +80,124 @@ fn plant<'a>(fmu: &'a Fmu, setup: Setup) -> Result<Instance<'a>, String> {
     Ok(inst)
 }
 
-/// One communication step of `inst` per row of `inputs` (the torques), from `t0`,
-/// reading the output `read` after each; the values and the time spent in those calls.
-fn drive(inst: &Instance, setup: Setup, t0: f64, inputs: &[[f64; 3]], read: &str) -> Result<(Vec<f64>, f64), String> {
-    let (input_vrs, read_vr) = ([vr("tau1"), vr("tau2"), vr("tau3")], [vr(read)]);
-    let mut values = vec![0.0; inputs.len()];
+/// One communication step of `inst` per row of `inputs` (tau1..3, d1..3), from `t0`,
+/// reading the outputs `read` after each; their values row by row, and the time spent
+/// in those calls.
+fn drive(
+    inst: &Instance,
+    setup: Setup,
+    t0: f64,
+    inputs: &[[f64; 6]],
+    read: &[&str],
+) -> Result<(Vec<f64>, f64), String> {
+    let input_vrs = ["tau1", "tau2", "tau3", "d1", "d2", "d3"].map(vr);
+    let read_vrs: Vec<u32> = read.iter().map(|name| vr(name)).collect();
+    let mut values = vec![0.0; inputs.len() * read.len()];
     let start = Instant::now();
-    for (i, (input, value)) in inputs.iter().zip(values.chunks_exact_mut(1)).enumerate() {
+    for (i, (input, row)) in inputs.iter().zip(values.chunks_exact_mut(read.len())).enumerate() {
         inst.set_real(&input_vrs, input);
         let status = inst.do_step(t0 + i as f64 * setup.h, setup.h);
         if status != Fmi2Status::Ok {
             return Err(format!("doStep: {status:?} {:?}", inst.callbacks.messages()));
         }
-        inst.get_real_into(&read_vr, value).map_err(|s| format!("getReal: {s:?}"))?;
+        inst.get_real_into(&read_vrs, row).map_err(|s| format!("getReal: {s:?}"))?;
     }
     Ok((values, start.elapsed().as_secs_f64()))
 }
 
+/// What the benchmark reads after each step: the angles and the tip deflection.
+const READ: [&str; 4] = ["theta1", "theta2", "theta3", "w_tip"];
+
+/// `duration` of the test input; the wall time of its FMI calls and the rows of READ.
 fn simulate(fmu: &Fmu, setup: Setup, duration: f64) -> Result<Run, String> {
-    let steps = (duration / setup.h).round() as usize;
     // Inputs are tabulated beforehand so that only the FMI calls are timed.
-    let inputs: Vec<[f64; 3]> = (0..steps).map(|i| torques(i as f64 * setup.h)).collect();
-    let (tip, seconds) = drive(&plant(fmu, setup)?, setup, 0.0, &inputs, "w_tip")?;
-    Ok(Run { seconds, tip })
+    let inputs = test_input(setup.h, (duration / setup.h).round() as usize);
+    let (rows, seconds) = drive(&plant(fmu, setup)?, setup, 0.0, &inputs, &READ)?;
+    Ok(Run { seconds, rows })
+}
+
+struct Run {
+    seconds: f64,
+    rows: Vec<f64>,
 }
 
 /// The largest |E(t) − E(0.2 s)|/E over `duration` of free motion after a 0.2 s torque
 /// pulse, no damping, no gravity.
 fn energy_drift(fmu: &Fmu, setup: Setup, duration: f64) -> Result<f64, String> {
     let inst = plant(fmu, setup)?;
-    let pulse = vec![[1.0, -0.8, 0.6]; (0.2 / setup.h).round() as usize];
-    let (energy, _) = drive(&inst, setup, 0.0, &pulse, "energy")?;
+    let pulse = vec![[1.0, -0.8, 0.6, 0.0, 0.0, 0.0]; (0.2 / setup.h).round() as usize];
+    let (energy, _) = drive(&inst, setup, 0.0, &pulse, &["energy"])?;
     let e0 = *energy.last().ok_or("no pulse")?;
-    let free = vec![[0.0; 3]; (duration / setup.h).round() as usize];
-    let (energy, _) = drive(&inst, setup, pulse.len() as f64 * setup.h, &free, "energy")?;
+    let free = vec![[0.0; 6]; (duration / setup.h).round() as usize];
+    let (energy, _) = drive(&inst, setup, pulse.len() as f64 * setup.h, &free, &["energy"])?;
     Ok(energy.iter().map(|e| (e - e0).abs() / e0).fold(0.0, f64::max))
 }
 
+/// `cargo xtask bench __host INTEGRATOR N_MODES H SECONDS [MAX_STEP]`: the plant alone
+/// through its C ABI on the test input, for callgrind to count (`instructions_per_step`).
+fn host(args: &[String]) -> Result<(), String> {
+    let number = |i: usize| {
+        args.get(i).and_then(|v| v.parse::<f64>().ok()).ok_or("__host INTEGRATOR N_MODES H SECONDS [MAX_STEP]")
+    };
+    let integrator = args.first().ok_or("__host needs an integrator")?;
+    let setup = Setup { integrator, n_modes: number(1)? as i32, max_step: number(4).ok(), h: number(2)? };
+    let fmu = Fmu::load(&library()).map_err(|e| e.to_string())?;
+    simulate(&fmu, setup, number(3)?).map(|_| ())
+}
+
+fn library() -> std::path::PathBuf {
+    crate::root().join("target/release/librigid_flex_manipulator.so")
+}
+
+/// Instructions per communication step of the whole host process (`host`) under
+/// callgrind: the count for 2T less the count for T, over the steps of T, so that
+/// loading, instantiation and the input table cancel. None without valgrind.
+fn instructions_per_step(setup: Setup, seconds: f64) -> Result<Option<f64>, String> {
+    if std::process::Command::new("valgrind").arg("--version").output().is_err() {
+        return Ok(None);
+    }
+    let exe = std::env::current_exe().map_err(|e| e.to_string())?;
+    let scratch = crate::root().join("target/bench");
+    std::fs::create_dir_all(&scratch).map_err(|e| e.to_string())?;
+    let count = |span: f64| -> Result<f64, String> {
+        let out = scratch.join("callgrind.out");
+        let mut args = vec![
+            "--tool=callgrind".to_string(),
+            format!("--callgrind-out-file={}", out.display()),
+            exe.display().to_string(),
+            "bench".into(),
+            "__host".into(),
+            setup.integrator.into(),
+            setup.n_modes.to_string(),
+            setup.h.to_string(),
+            span.to_string(),
+        ];
+        if let Some(step) = setup.max_step {
+            args.push(step.to_string());
+        }
+        let status = std::process::Command::new("valgrind")
+            .args(&args)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .status()
+            .map_err(|e| e.to_string())?;
+        if !status.success() {
+            return Err(format!("valgrind {} failed ({status})", args.join(" ")));
+        }
+        let text = std::fs::read_to_string(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+        text.lines()
+            .find_map(|line| line.strip_prefix("summary:").or_else(|| line.strip_prefix("totals:")))
+            .and_then(|v| v.trim().parse::<f64>().ok())
+            .ok_or_else(|| format!("{}: no instruction total", out.display()))
+    };
+    let steps = (seconds / setup.h).round();
+    Ok(Some((count(2.0 * seconds)? - count(seconds)?) / steps))
+}
+
 pub fn run(args: &[String]) -> Result<(), String> {
+    if args.first().map(String::as_str) == Some("__host") {
+        return host(&args[1..]);
+    }
     let quick = args.iter().any(|a| a == "--quick");
     let max_step = match args.iter().position(|a| a == "--max-step") {
         Some(i) => Some(
@@ -123,13 +207,12 @@ pub fn run(args: &[String]) -> Result<(), String> {
         ),
         None => None,
     };
-    let library = crate::root().join("target/release/librigid_flex_manipulator.so");
     crate::run(&crate::cargo(), &["build", "--release", "-p", "rigid-flex-manipulator"])?;
     // `plant` or `campaign` alone runs only that part.
     let only = |part: &str| args.iter().any(|a| a == part);
     let all = !only("plant") && !only("fmi") && !only("campaign") && !only("sweep");
     if all || only("plant") {
-        plant_table(&library, quick, max_step)?;
+        plant_table(quick, max_step)?;
     }
     if all || only("fmi") {
         fmi_calls(quick)?;
@@ -196,79 +279,106 @@ fn fmi_calls(quick: bool) -> Result<(), String> {
     Ok(())
 }
 
-fn plant_table(library: &std::path::Path, quick: bool, max_step: Option<f64>) -> Result<(), String> {
-    let fmu = Fmu::load(library).map_err(|e| e.to_string())?;
-    let duration = if quick { 1.0 } else { 10.0 };
+fn plant_table(quick: bool, max_step: Option<f64>) -> Result<(), String> {
+    use rigid_flex_manipulator::fmu::{default_params, DEFAULT_MAX_STEP};
+    use rigid_flex_manipulator::physics::arm::Params;
+    use rigid_flex_manipulator::physics::plant::{Integrator, Simulation};
+    let fmu = Fmu::load(&library()).map_err(|e| e.to_string())?;
+    let (duration, energy_span, counted) = if quick { (0.5, 1.0, 0.05) } else { (5.0, 10.0, 1.0) };
     let resolutions: Vec<i32> = if quick { vec![1, 4] } else { vec![1, 4, 8, 12] };
     let integrators = ["gauss", "rk4"];
-    let shown = max_step.map_or("default".to_string(), |t| format!("{t:e} s"));
-    println!("RigidFlexManipulator3D through its C ABI, {duration} s simulated, max_step {shown}");
-    println!("tip error: max |w_tip - w_tip(converged)| over the run; converged = 12 modes, gauss, max_step 1e-5 s");
-    println!("energy drift: max |E - E0|/E0 over {duration} s of free motion after a 0.2 s torque pulse");
+    let shown = max_step.map_or("default (automatic)".to_string(), |t| format!("{t:e} s"));
+    println!("RigidFlexManipulator3D through its C ABI, max_step {shown}");
+    println!("test input: the torque table of fmu/rigid-flex-manipulator/tests/data and the paper's disturbances, {duration} s");
+    println!("plan: stages x sub-steps per communication step (rk4: 4 stages)");
+    println!("errors: max |w_tip - ref| (m) and max |theta - ref| (rad) over the test input; ref = rk4, max_step 1e-5 s, same n_modes");
+    println!("energy drift: max |E - E0|/E0 over {energy_span} s of free motion after a 0.2 s torque pulse");
     println!("times: fastest of {ROUNDS} rounds over all rows; slow/fast: slowest round over fastest (machine noise)");
     println!("vs rk4: this row's real-time factor over rk4's at the same h and n_modes, in this run");
     println!(
-        "{:>6} {:>7} {:>10} {:>9} {:>10} {:>9} {:>7} {:>11} {:>12} {:>9}",
+        "instr/step: callgrind, the whole host process ({} s of the test input less {counted} s, over its steps)",
+        2.0 * counted
+    );
+    println!(
+        "{:>6} {:>7} {:>10} {:>5} {:>9} {:>10} {:>8} {:>7} {:>10} {:>9} {:>10} {:>10} {:>12} {:>9}",
         "h (ms)",
         "n_modes",
         "integrator",
+        "plan",
         "wall (ms)",
         "x realtime",
         "ns/step",
         "vs rk4",
-        "tip err (m)",
+        "instr/step",
+        "instr/rk4",
+        "tip err",
+        "angle err",
         "energy drift",
         "slow/fast"
     );
     let step_sizes = [1e-3, 2.5e-4];
-    // (index into step_sizes, setup), the integrators of one h and n_modes side by side.
-    let configurations: Vec<(usize, Setup)> = step_sizes
+    // The integrators of one h and n_modes side by side.
+    let configurations: Vec<Setup> = step_sizes
         .into_iter()
-        .enumerate()
-        .flat_map(|(k, h)| {
+        .flat_map(|h| {
             let resolutions = &resolutions;
             resolutions.iter().flat_map(move |&n_modes| {
-                integrators.into_iter().map(move |integrator| (k, Setup { integrator, n_modes, max_step, h }))
+                integrators.into_iter().map(move |integrator| Setup { integrator, n_modes, max_step, h })
             })
         })
         .collect();
     let mut fastest = vec![f64::INFINITY; configurations.len()];
     let mut slowest = vec![0.0f64; configurations.len()];
-    let mut tips = vec![Vec::new(); configurations.len()];
+    let mut rows = vec![Vec::new(); configurations.len()];
     for _ in 0..ROUNDS {
-        for (i, &(_, setup)) in configurations.iter().enumerate() {
+        for (i, &setup) in configurations.iter().enumerate() {
             let r = simulate(&fmu, setup, duration)?;
             fastest[i] = fastest[i].min(r.seconds);
             slowest[i] = slowest[i].max(r.seconds);
-            tips[i] = r.tip;
+            rows[i] = r.rows;
         }
     }
-    let references = step_sizes
-        .iter()
-        .map(|&h| {
-            let converged = Setup { integrator: "gauss", n_modes: 12, max_step: Some(1e-5), h };
-            simulate(&fmu, converged, duration).map(|r| r.tip)
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    for (i, &(k, setup)) in configurations.iter().enumerate() {
-        let reference = &references[k];
-        let error = tips[i].iter().zip(reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-        let drift = energy_drift(&fmu, setup, duration)?;
+    let rk4_of = |setup: &Setup| {
+        configurations.iter().position(|s| s.integrator == "rk4" && s.h == setup.h && s.n_modes == setup.n_modes)
+    };
+    let mut instructions = vec![None; configurations.len()];
+    for (i, &setup) in configurations.iter().enumerate() {
+        instructions[i] = instructions_per_step(setup, counted)?;
+    }
+    for (i, &setup) in configurations.iter().enumerate() {
+        let reference = simulate(&fmu, Setup { integrator: "rk4", max_step: Some(1e-5), ..setup }, duration)?.rows;
+        let (mut tip, mut angle) = (0.0f64, 0.0f64);
+        for (row, reference) in rows[i].chunks_exact(READ.len()).zip(reference.chunks_exact(READ.len())) {
+            (0..3).for_each(|k| angle = angle.max((row[k] - reference[k]).abs()));
+            tip = tip.max((row[3] - reference[3]).abs());
+        }
+        let drift = energy_drift(&fmu, setup, energy_span)?;
         let seconds = fastest[i];
-        let rk4 = configurations
-            .iter()
-            .position(|(_, s)| s.integrator == "rk4" && s.h == setup.h && s.n_modes == setup.n_modes)
-            .map_or(f64::NAN, |j| fastest[j]);
+        let rk4 = rk4_of(&setup);
+        let vs_rk4 = rk4.map_or(f64::NAN, |j| fastest[j] / seconds);
+        let counted = |k: usize| instructions[k].unwrap_or(f64::NAN);
+        let instructions_vs_rk4 = rk4.map_or(f64::NAN, |j| counted(i) / counted(j));
+        let integrator = Integrator::from_name(setup.integrator).ok_or("unknown integrator")?;
+        let params = Params { n_modes: setup.n_modes as usize, ..default_params() };
+        let plan =
+            Simulation::with_integrator(params, [0.0; 3], setup.max_step.unwrap_or(DEFAULT_MAX_STEP), integrator)
+                .plan(setup.h)
+                .map_err(|e| e.to_string())?;
+        let steps = rows[i].len() / READ.len();
         println!(
-            "{:>6.2} {:>7} {:>10} {:>9.2} {:>10.0} {:>9.0} {:>7.2} {:>11.2e} {:>12.2e} {:>9.2}",
+            "{:>6.2} {:>7} {:>10} {:>5} {:>9.2} {:>10.0} {:>8.0} {:>7.2} {:>10.0} {:>9.2} {:>10.2e} {:>10.2e} {:>12.2e} {:>9.2}",
             setup.h * 1e3,
             setup.n_modes,
             setup.integrator,
+            format!("{}x{}", plan.stages, plan.steps),
             seconds * 1e3,
             duration / seconds,
-            seconds / tips[i].len() as f64 * 1e9,
-            rk4 / seconds,
-            error,
+            seconds / steps as f64 * 1e9,
+            vs_rk4,
+            counted(i),
+            instructions_vs_rk4,
+            tip,
+            angle,
             drift,
             slowest[i] / seconds
         );

@@ -138,7 +138,8 @@ fn gauss_tableau(stages: usize) -> (Vec<f64>, DMatrix<f64>, DVector<f64>) {
         2 => half(&[-1.0 / 3f64.sqrt(), 1.0 / 3f64.sqrt()]),
         3 => half(&[-(0.6f64).sqrt(), 0.0, (0.6f64).sqrt()]),
         4 => {
-            let (inner, outer) = ((3.0 / 7.0 - 2.0 / 7.0 * 1.2f64.sqrt()).sqrt(), (3.0 / 7.0 + 2.0 / 7.0 * 1.2f64.sqrt()).sqrt());
+            let (inner, outer) =
+                ((3.0 / 7.0 - 2.0 / 7.0 * 1.2f64.sqrt()).sqrt(), (3.0 / 7.0 + 2.0 / 7.0 * 1.2f64.sqrt()).sqrt());
             half(&[-outer, -inner, inner, outer])
         }
         _ => panic!("no closed form for {stages} stages here"),
@@ -173,7 +174,8 @@ fn collocation_step_by_newton(
         let xq: Vec<f64> = (0..d)
             .map(|k| q[k] + c[i] * h * qd[k] + h * h * (0..stages).map(|j| a_bar[(i, j)] * x[j * d + k]).sum::<f64>())
             .collect();
-        let xv: Vec<f64> = (0..d).map(|k| qd[k] + h * (0..stages).map(|j| a[(i, j)] * x[j * d + k]).sum::<f64>()).collect();
+        let xv: Vec<f64> =
+            (0..d).map(|k| qd[k] + h * (0..stages).map(|j| a[(i, j)] * x[j * d + k]).sum::<f64>()).collect();
         (xq, xv)
     };
     let residual = |x: &DVector<f64>| {
@@ -206,7 +208,8 @@ fn collocation_step_by_newton(
             break;
         }
     }
-    let q1 = (0..d).map(|k| q[k] + h * qd[k] + h * h * (0..stages).map(|j| b_bar[j] * x[j * d + k]).sum::<f64>()).collect();
+    let q1 =
+        (0..d).map(|k| q[k] + h * qd[k] + h * h * (0..stages).map(|j| b_bar[j] * x[j * d + k]).sum::<f64>()).collect();
     let qd1 = (0..d).map(|k| qd[k] + h * (0..stages).map(|j| b[j] * x[j * d + k]).sum::<f64>()).collect();
     (q1, qd1)
 }
@@ -244,7 +247,10 @@ fn each_step_solves_the_collocation_equations() {
                  {worst:.2e} ({} steps)",
                 gauss.steps
             );
-            assert!(worst <= 1e-11, "n_modes {n_modes}, h {h:e}, {stages} stages: {worst:e} from the collocation solution");
+            assert!(
+                worst <= 1e-11,
+                "n_modes {n_modes}, h {h:e}, {stages} stages: {worst:e} from the collocation solution"
+            );
         }
     }
 }
@@ -280,7 +286,11 @@ fn the_error_falls_as_the_order_of_each_stage_count() {
              ratio {ratio:.1} (order {}: {expected})",
             2 * stages
         );
-        assert!(ratio > 0.75 * expected && ratio < 1.25 * expected, "{stages} stages: ratio {ratio} is not 2^{}", 2 * stages);
+        assert!(
+            ratio > 0.75 * expected && ratio < 1.25 * expected,
+            "{stages} stages: ratio {ratio} is not 2^{}",
+            2 * stages
+        );
     }
 }
 
@@ -332,8 +342,10 @@ fn the_default_is_within_a_micrometre_and_a_microradian_on_the_test_input() {
         for n_modes in [1, 4, 8, 12] {
             let reference = test_input_response(Integrator::Rk4, n_modes, 1e-5, h);
             let peak = reference.iter().map(|r| r[3].abs()).fold(0.0, f64::max);
-            let (tip, angle) = largest_differences(&test_input_response(Integrator::Gauss, n_modes, DEFAULT_MAX_STEP, h), &reference);
-            let plan = Simulation::new(Params { n_modes, ..default_params() }, [0.0; 3], DEFAULT_MAX_STEP).plan(h).unwrap();
+            let (tip, angle) =
+                largest_differences(&test_input_response(Integrator::Gauss, n_modes, DEFAULT_MAX_STEP, h), &reference);
+            let plan =
+                Simulation::new(Params { n_modes, ..default_params() }, [0.0; 3], DEFAULT_MAX_STEP).plan(h).unwrap();
             println!(
                 "h {h:e} s, {n_modes:2} modes ({plan:?}): tip {tip:.2e} m, angles {angle:.2e} rad (peak tip {peak:.1e} m)"
             );
@@ -344,7 +356,10 @@ fn the_default_is_within_a_micrometre_and_a_microradian_on_the_test_input() {
     }
     let reference = test_input_response(Integrator::Rk4, 4, 1e-5, 1e-3);
     let (tip, _) = largest_differences(&test_input_response(Integrator::Rk4, 4, DEFAULT_MAX_STEP, 1e-3), &reference);
-    println!("worst: tip {:.2e} m, angles {:.2e} rad; RK4 at its defaults, 4 modes, 1 ms: tip {tip:.2e} m", worst.0, worst.1);
+    println!(
+        "worst: tip {:.2e} m, angles {:.2e} rad; RK4 at its defaults, 4 modes, 1 ms: tip {tip:.2e} m",
+        worst.0, worst.1
+    );
     assert!(tip > 1e-6, "RK4 at 1 ms should miss the bar at 4 modes ({tip:e} m)");
 }
 

@@ -89,6 +89,23 @@ pub struct Forces {
     pub beta: f64,
 }
 
+impl Forces {
+    /// self += w · other, field by field (the integrator's predictor extrapolates them).
+    pub fn add_scaled(&mut self, w: f64, other: &Forces) {
+        self.m11 += w * other.m11;
+        self.m12 += w * other.m12;
+        self.m22 += w * other.m22;
+        self.lc += w * other.lc;
+        self.iz += w * other.iz;
+        for (joint, other) in self.joint.iter_mut().zip(other.joint) {
+            *joint += w * other;
+        }
+        self.alpha_a += w * other.alpha_a;
+        self.alpha_b += w * other.alpha_b;
+        self.beta += w * other.beta;
+    }
+}
+
 /// Sums over the modes that every quantity below needs, with the trigonometry.
 struct Kinematics {
     c1: f64,

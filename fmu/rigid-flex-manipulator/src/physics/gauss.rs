@@ -28,6 +28,7 @@
 
 use super::arm::{Arm, Coordinates, Forces, Params};
 use super::ode::{finite, OdeError};
+use super::plant::SAME_STEP;
 use serde::{Deserialize, Serialize};
 
 /// The most stages offered.
@@ -126,7 +127,8 @@ impl Tableau {
         let factorial = |n: usize| (1..=n).map(|k| k as f64).product::<f64>();
         let (mut re, mut im) = (0.0, 0.0);
         for k in 0..=s {
-            let coefficient = factorial(2 * s - k) * factorial(s) / (factorial(2 * s) * factorial(k) * factorial(s - k));
+            let coefficient =
+                factorial(2 * s - k) * factorial(s) / (factorial(2 * s) * factorial(k) * factorial(s - k));
             let term = coefficient * z.powi(k as i32);
             match k % 4 {
                 0 => re += term,
@@ -167,6 +169,9 @@ pub struct GaussLegendre {
     /// What the last step leaves for the next one's predictor. Part of the state, so
     /// that a restored FMU state continues exactly as the original did.
     history: Option<History>,
+    /// The step the per-mode blocks are built for, which serves every step within
+    /// SAME_STEP of it. Part of the state for the same reason.
+    blocks_step: Option<f64>,
     #[serde(skip)]
     scratch: Scratch,
 }
@@ -196,14 +201,21 @@ struct Scratch {
     paa: Square,
     pab: Square,
     pbb: Square,
-    /// Stage accelerations (current and next iterate), positions and velocities.
-    x: [Vec<f64>; MAX_STAGES],
-    next: [Vec<f64>; MAX_STAGES],
+    /// Per coordinate, its accelerations at the stages, of the current iterate and of
+    /// the next.
+    x: Vec<Stages>,
+    next: Vec<Stages>,
+    /// Per stage, the positions and velocities of every coordinate (contiguous, as the
+    /// forces read them), and the accelerations at the step's start.
     q: [Vec<f64>; MAX_STAGES],
     v: [Vec<f64>; MAX_STAGES],
-    /// P_j r_j per stage.
-    y: [Vec<f64>; MAX_STAGES],
+    start: Vec<f64>,
+    /// Per mode, P_j r_j by stage.
+    y: Vec<Stages>,
 }
+
+/// One value per stage (the first `stages` used).
+type Stages = [f64; MAX_STAGES];
 
 /// One mode's constants for a step: a_j, b_j, K_j, D_j and
 /// P_j = (ρ l2 I + h² K_j Ā + h D_j A)⁻¹ over the stages.
@@ -227,12 +239,13 @@ impl GaussLegendre {
 
     /// Consistency of a deserialized integrator with `dof` coordinates.
     pub fn is_consistent(&self, dof: usize) -> bool {
-        self.history.as_ref().is_none_or(|h| {
-            h.end.len() == dof
-                && h.rate.len() == dof
-                && h.recent.len() <= PREDICTOR_NODES
-                && h.contraction.is_none_or(|(_, _, stages)| (1..=MAX_STAGES).contains(&stages))
-        })
+        self.blocks_step.is_none_or(|step| step.is_finite() && step > 0.0)
+            && self.history.as_ref().is_none_or(|h| {
+                h.end.len() == dof
+                    && h.rate.len() == dof
+                    && h.recent.len() <= PREDICTOR_NODES
+                    && h.contraction.is_none_or(|(_, _, stages)| (1..=MAX_STAGES).contains(&stages))
+            })
     }
 
     /// Forgets the predictor: the next step starts from the accelerations at its start
@@ -295,10 +308,28 @@ impl GaussLegendre {
         h: f64,
         stages: usize,
     ) -> Result<(), NotConverged> {
+        // One copy of the step per number of stages, so that every loop over the stages
+        // has a known length (unrolled, without bounds checks).
+        match stages {
+            1 => self.step_of::<1>(arm, torque, q, qd, h),
+            2 => self.step_of::<2>(arm, torque, q, qd, h),
+            3 => self.step_of::<3>(arm, torque, q, qd, h),
+            _ => self.step_of::<MAX_STAGES>(arm, torque, q, qd, h),
+        }
+    }
+
+    fn step_of<const S: usize>(
+        &mut self,
+        arm: &Arm,
+        torque: [f64; 3],
+        q: &mut [f64],
+        qd: &mut [f64],
+        h: f64,
+    ) -> Result<(), NotConverged> {
         let n = q.len();
-        self.prepare(arm, h, n, stages);
+        self.prepare(arm, h, n, S);
         let s = &mut self.scratch;
-        let c = s.tableau.c;
+        let c: [f64; S] = std::array::from_fn(|i| s.tableau.c[i]);
         // The predictor: the latest stage forces, extrapolated to this step's stages
         // with this step's torques, give a first iterate without evaluating any; it
         // carries the stiff modal response and a change of the torques exactly, which
@@ -306,26 +337,24 @@ impl GaussLegendre {
         let mut predicted = None;
         match &self.history {
             Some(history) => {
-                for i in 0..stages {
-                    for ((x, end), rate) in s.x[i].iter_mut().zip(&history.end).zip(&history.rate) {
-                        *x = end + rate * c[i] * h;
+                for ((x, end), rate) in s.x.iter_mut().zip(&history.end).zip(&history.rate) {
+                    for i in 0..S {
+                        x[i] = end + rate * c[i] * h;
                     }
                 }
-                let mut forces = [Forces::default(); MAX_STAGES];
-                for (i, f) in forces.iter_mut().enumerate().take(stages) {
-                    *f = extrapolate(&history.recent, c[i] * h);
+                predicted = Some(std::array::from_fn::<Forces, S, _>(|i| {
+                    let mut f = extrapolate(&history.recent, c[i] * h);
                     for (joint, torque) in f.joint.iter_mut().zip(torque) {
                         *joint += torque;
                     }
-                }
-                predicted = Some(forces);
+                    f
+                }));
             }
             None => {
-                let (first, rest) = s.x.split_at_mut(1);
-                arm.accelerations(&Coordinates { q: &*q, qd: &*qd }, torque, &mut first[0]);
+                arm.accelerations(&Coordinates { q: &*q, qd: &*qd }, torque, &mut s.start);
                 self.evaluations += 1;
-                for x in rest.iter_mut().take(stages - 1) {
-                    x.copy_from_slice(&first[0]);
+                for (x, start) in s.x.iter_mut().zip(&s.start) {
+                    *x = [*start; MAX_STAGES];
                 }
             }
         }
@@ -333,7 +362,7 @@ impl GaussLegendre {
         // many stages, lets the first iterate be judged on its own.
         let known_contraction = self.history.as_ref().and_then(|history| match history.contraction {
             Some((rate, at, measured_stages))
-                if history.unmeasured < MEASURE_EVERY && h <= at && measured_stages == stages =>
+                if history.unmeasured < MEASURE_EVERY && h <= at && measured_stages == S =>
             {
                 Some(rate)
             }
@@ -348,23 +377,18 @@ impl GaussLegendre {
         for _ in 0..MAX_ITERATIONS {
             let from_predictor = predicted.is_some();
             // The predictor's solve needs only the stage deflections (the forces are given).
-            s.stages(q, qd, h, if from_predictor { 3 } else { 0 }, !from_predictor);
+            s.stages::<S>(q, qd, h, if from_predictor { 3 } else { 0 }, !from_predictor);
             let stage_forces = predicted.take().unwrap_or_else(|| {
-                self.evaluations += stages as u64;
-                let mut forces = [Forces::default(); MAX_STAGES];
-                for (i, f) in forces.iter_mut().enumerate().take(stages) {
-                    *f = arm.forces(&Coordinates { q: &s.q[i], qd: &s.v[i] }, torque);
-                }
-                forces
+                self.evaluations += S as u64;
+                std::array::from_fn(|i| arm.forces(&Coordinates { q: &s.q[i], qd: &s.v[i] }, torque))
             });
-            s.solve(arm.params.rho, &stage_forces, q, qd, h);
-            let inverse_scales = *step_scales.get_or_insert_with(|| s.scales(qd, h).map(|s| 1.0 / s));
+            s.solve::<S>(arm.params.rho, &stage_forces, q, qd, h);
+            let inverse_scales = *step_scales.get_or_insert_with(|| s.scales::<S>(qd, h).map(|s| 1.0 / s));
+            std::mem::swap(&mut s.x, &mut s.next);
             if from_predictor {
-                std::mem::swap(&mut s.x, &mut s.next);
                 continue;
             }
-            let change = s.change(inverse_scales);
-            std::mem::swap(&mut s.x, &mut s.next);
+            let change = s.change::<S>(inverse_scales);
             forces = Some(stage_forces);
             // Linear convergence at rate θ leaves an error of θ/(1 − θ) times the change.
             let estimate = match (previous_change, known_contraction) {
@@ -396,17 +420,18 @@ impl GaussLegendre {
             self.history = None;
             return Err(NotConverged);
         };
-        let (b, b_bar) = (s.tableau.b, s.tableau.b_bar);
-        for k in 0..n {
+        let t = &s.tableau;
+        let (b, b_bar): ([f64; S], [f64; S]) = (std::array::from_fn(|i| t.b[i]), std::array::from_fn(|i| t.b_bar[i]));
+        for ((q, qd), x) in q.iter_mut().zip(qd.iter_mut()).zip(&s.x) {
             let (mut position, mut velocity) = (0.0, 0.0);
-            for i in 0..stages {
-                position += b_bar[i] * s.x[i][k];
-                velocity += b[i] * s.x[i][k];
+            for i in 0..S {
+                position += b_bar[i] * x[i];
+                velocity += b[i] * x[i];
             }
-            q[k] += h * (qd[k] + h * position);
-            qd[k] += h * velocity;
+            *q += h * (*qd + h * position);
+            *qd += h * velocity;
         }
-        for f in &mut forces[..stages] {
+        for f in &mut forces {
             for (joint, torque) in f.joint.iter_mut().zip(torque) {
                 *joint -= torque;
             }
@@ -422,23 +447,22 @@ impl GaussLegendre {
         for (time, _) in &mut history.recent {
             *time -= h;
         }
-        history.recent.extend((0..stages).map(|i| ((c[i] - 1.0) * h, forces[i])));
+        history.recent.extend((0..S).map(|i| ((c[i] - 1.0) * h, forces[i])));
         let surplus = history.recent.len().saturating_sub(PREDICTOR_NODES);
         history.recent.drain(..surplus);
         match measured {
-            Some(rate) => (history.contraction, history.unmeasured) = (Some((rate, h, stages)), 0),
+            Some(rate) => (history.contraction, history.unmeasured) = (Some((rate, h, S)), 0),
             None => history.unmeasured += 1,
         }
         // The collocation polynomial's q̈ through its last two nodes, extended to the
         // step's end, predicts the next step's stages.
-        let (last, before) = (stages - 1, stages.saturating_sub(2));
-        let (x_last, x_before) = (&s.x[last], &s.x[before]);
-        let inv_spacing = if stages > 1 { 1.0 / (c[last] - c[before]) } else { 0.0 };
+        let (last, before) = (S - 1, S.saturating_sub(2));
+        let inv_spacing = if S > 1 { 1.0 / (c[last] - c[before]) } else { 0.0 };
         let inv_h = 1.0 / h;
-        for k in 0..n {
-            let slope = (x_last[k] - x_before[k]) * inv_spacing;
-            history.end[k] = x_last[k] + (1.0 - c[last]) * slope;
-            history.rate[k] = slope * inv_h;
+        for ((end, rate), x) in history.end.iter_mut().zip(history.rate.iter_mut()).zip(&s.x) {
+            let slope = (x[last] - x[before]) * inv_spacing;
+            *end = x[last] + (1.0 - c[last]) * slope;
+            *rate = slope * inv_h;
         }
         self.steps += 1;
         Ok(())
@@ -446,9 +470,16 @@ impl GaussLegendre {
 
     /// The per-mode stage blocks for step `h`, when h, the stages or the arm changed.
     fn prepare(&mut self, arm: &Arm, h: f64, n: usize, stages: usize) {
+        // Steps of one size differ in their last bits; the blocks of either solve the
+        // other's stage equations to well within the iteration's tolerance.
+        let h = match self.blocks_step {
+            Some(step) if (step - h).abs() <= SAME_STEP * h => step,
+            _ => h,
+        };
+        self.blocks_step = Some(h);
         let s = &mut self.scratch;
         if s.key.as_ref().is_some_and(|(step, count, params)| *step == h && *count == stages && *params == arm.params)
-            && s.x[0].len() == n
+            && s.x.len() == n
         {
             return;
         }
@@ -456,9 +487,14 @@ impl GaussLegendre {
         if s.tableau.stages != stages {
             s.tableau = Tableau::gauss(stages);
         }
-        for v in s.x.iter_mut().chain(&mut s.next).chain(&mut s.q).chain(&mut s.v).chain(&mut s.y) {
+        for v in s.q.iter_mut().chain(&mut s.v) {
             v.resize(n, 0.0);
         }
+        s.start.resize(n, 0.0);
+        for v in [&mut s.x, &mut s.next] {
+            v.resize(n, [0.0; MAX_STAGES]);
+        }
+        s.y.resize(arm.n(), [0.0; MAX_STAGES]);
         let modal_mass = arm.params.rho * arm.params.l2;
         let (a, b) = arm.modal_integrals();
         let t = &s.tableau;
@@ -490,33 +526,26 @@ impl GaussLegendre {
 impl Scratch {
     /// Stage positions of the current iterate from coordinate `from` on, and their
     /// velocities if `rates`.
-    fn stages(&mut self, q: &[f64], qd: &[f64], h: f64, from: usize, rates: bool) {
-        let n = q.len();
+    fn stages<const S: usize>(&mut self, q: &[f64], qd: &[f64], h: f64, from: usize, rates: bool) {
         let t = &self.tableau;
-        let stages = t.stages;
-        let (q, qd) = (&q[from..n], &qd[from..n]);
-        for i in 0..stages {
-            let mut weights = [0.0; MAX_STAGES];
-            for (k, w) in weights.iter_mut().enumerate().take(stages) {
-                *w = h * h * t.a_bar[i][k];
-            }
-            let sq = &mut self.q[i][from..n];
-            for (k, (sq, (q, qd))) in sq.iter_mut().zip(q.iter().zip(qd)).enumerate() {
+        let x = &self.x[from..];
+        let (q, qd) = (&q[from..], &qd[from..]);
+        for i in 0..S {
+            let position: [f64; S] = std::array::from_fn(|m| h * h * t.a_bar[i][m]);
+            let offset = h * t.c[i];
+            for ((sq, x), (q, qd)) in self.q[i][from..].iter_mut().zip(x).zip(q.iter().zip(qd)) {
                 let mut sum = 0.0;
-                for (x, w) in self.x.iter().zip(&weights).take(stages) {
-                    sum += w * x[from + k];
+                for m in 0..S {
+                    sum += position[m] * x[m];
                 }
-                *sq = q + (h * t.c[i] * qd + sum);
+                *sq = q + (offset * qd + sum);
             }
             if rates {
-                for (k, w) in weights.iter_mut().enumerate().take(stages) {
-                    *w = h * t.a[i][k];
-                }
-                let sv = &mut self.v[i][from..n];
-                for (k, (sv, qd)) in sv.iter_mut().zip(qd).enumerate() {
+                let velocity: [f64; S] = std::array::from_fn(|m| h * t.a[i][m]);
+                for ((sv, x), qd) in self.v[i][from..].iter_mut().zip(x).zip(qd) {
                     let mut sum = 0.0;
-                    for (x, w) in self.x.iter().zip(&weights).take(stages) {
-                        sum += w * x[from + k];
+                    for m in 0..S {
+                        sum += velocity[m] * x[m];
                     }
                     *sv = qd + sum;
                 }
@@ -527,39 +556,37 @@ impl Scratch {
     /// The next iterate of the stage accelerations, `next`, from the forces at the
     /// current one: the stage equations M(Q_i) X_i = F_i − K(q + c_i h q̇ + h² Σ ā_ik X_k)
     /// − D(q̇ + h Σ a_ik X_k) with M and F frozen at the current iterate.
-    fn solve(&mut self, rho: f64, forces: &[Forces; MAX_STAGES], q: &[f64], qd: &[f64], h: f64) {
-        let stages = self.tableau.stages;
-        let c = self.tableau.c;
+    fn solve<const S: usize>(&mut self, rho: f64, forces: &[Forces; S], q: &[f64], qd: &[f64], h: f64) {
+        let offsets: [f64; S] = std::array::from_fn(|i| self.tableau.c[i] * h);
         // y_j = P_j r_j, r_ij the modal stage forces without the implicit terms.
-        let mut sum_ay = [0.0; MAX_STAGES];
-        let mut sum_by = [0.0; MAX_STAGES];
-        for (j, m) in self.modes.iter().enumerate() {
-            let (eta, eta_dot) = (q[3 + j], qd[3 + j]);
+        let mut sum_ay = [0.0; S];
+        let mut sum_by = [0.0; S];
+        let stage_q: [&[f64]; S] = std::array::from_fn(|i| &self.q[i][3..]);
+        let modal = q[3..].iter().zip(&qd[3..]).enumerate();
+        for ((m, y), (j, (&eta, &eta_dot))) in self.modes.iter().zip(&mut self.y).zip(modal) {
             let held = -m.k * eta - m.d * eta_dot;
-            let mut r = [0.0; MAX_STAGES];
-            for i in 0..stages {
+            let r: [f64; S] = std::array::from_fn(|i| {
                 let f = &forces[i];
-                r[i] = f.alpha_a * m.a + f.alpha_b * m.b + f.beta * self.q[i][3 + j] + held - m.k * c[i] * h * eta_dot;
-            }
-            for i in 0..stages {
-                let mut y = 0.0;
-                for k in 0..stages {
-                    y += m.p[i][k] * r[k];
+                f.alpha_a * m.a + f.alpha_b * m.b + f.beta * stage_q[i][j] + held - m.k * offsets[i] * eta_dot
+            });
+            for i in 0..S {
+                let mut value = 0.0;
+                for k in 0..S {
+                    value += m.p[i][k] * r[k];
                 }
-                self.y[i][3 + j] = y;
-                sum_ay[i] += m.a * y;
-                sum_by[i] += m.b * y;
+                y[i] = value;
+                sum_ay[i] += m.a * value;
+                sum_by[i] += m.b * value;
             }
         }
         // The 2s×2s Schur complement in z = (θ̈1, θ̈2 at each stage): row 2i + r is
         // stage i's equation of θ_(r+1), column 2k + c stage k's acceleration of θ_(c+1).
         let rho2 = rho * rho;
-        let size = 2 * stages;
         let mut s = [[0.0; MAX_ELEVATION]; MAX_ELEVATION];
         let mut rhs = [0.0; MAX_ELEVATION];
-        for i in 0..stages {
+        for i in 0..S {
             let li = forces[i].lc;
-            for k in 0..stages {
+            for k in 0..S {
                 let lk = forces[k].lc;
                 let (paa, pab, pbb) = (self.paa[i][k], self.pab[i][k], self.pbb[i][k]);
                 s[2 * i][2 * k] = -rho2 * (li * lk * paa + (li + lk) * pab + pbb);
@@ -575,32 +602,24 @@ impl Scratch {
             rhs[2 * i] = f.joint[0] - rho * (f.lc * sum_ay[i] + sum_by[i]);
             rhs[2 * i + 1] = f.joint[1] - rho * sum_by[i];
         }
-        let z = solve_dense(&mut s, rhs, size);
+        let z = solve_dense::<S>(&mut s, rhs);
         // η̈_ij = y_ij − Σ_k P_j[i][k] (a_j γ_k + b_j δ_k), with the coupling of mode j to
         // stage k's elevation accelerations.
-        let mut gamma = [0.0; MAX_STAGES];
-        let mut delta = [0.0; MAX_STAGES];
-        for k in 0..stages {
-            gamma[k] = rho * forces[k].lc * z[2 * k];
-            delta[k] = rho * (z[2 * k] + z[2 * k + 1]);
+        let gamma: [f64; S] = std::array::from_fn(|k| rho * forces[k].lc * z[2 * k]);
+        let delta: [f64; S] = std::array::from_fn(|k| rho * (z[2 * k] + z[2 * k + 1]));
+        for i in 0..S {
+            self.next[0][i] = z[2 * i];
+            self.next[1][i] = z[2 * i + 1];
+            self.next[2][i] = forces[i].joint[2] / forces[i].iz;
         }
-        for i in 0..stages {
-            let next = &mut self.next[i];
-            next[0] = z[2 * i];
-            next[1] = z[2 * i + 1];
-            next[2] = forces[i].joint[2] / forces[i].iz;
-        }
-        for (j, m) in self.modes.iter().enumerate() {
-            let mut g = [0.0; MAX_STAGES];
-            for k in 0..stages {
-                g[k] = m.a * gamma[k] + m.b * delta[k];
-            }
-            for i in 0..stages {
+        for ((m, y), next) in self.modes.iter().zip(&self.y).zip(&mut self.next[3..]) {
+            let g: [f64; S] = std::array::from_fn(|k| m.a * gamma[k] + m.b * delta[k]);
+            for i in 0..S {
                 let mut coupled = 0.0;
-                for k in 0..stages {
+                for k in 0..S {
                     coupled += m.p[i][k] * g[k];
                 }
-                self.next[i][3 + j] = self.y[i][3 + j] - coupled;
+                next[i] = y[i] - coupled;
             }
         }
     }
@@ -608,29 +627,25 @@ impl Scratch {
     /// The scale of the step's stage accelerations per block (joints, modes): the
     /// velocity change the step could make there, |q̇|/h + |q̈|, from the first solved
     /// iterate (the predictor's accelerations are zero at rest, and carry no new input).
-    fn scales(&self, qd: &[f64], h: f64) -> [f64; 2] {
+    fn scales<const S: usize>(&self, qd: &[f64], h: f64) -> [f64; 2] {
         let inv_h = 1.0 / h;
-        let stages = self.tableau.stages;
         let block = |range: std::ops::Range<usize>| {
-            let accelerations =
-                self.next[..stages].iter().map(|next| largest_magnitude(&next[range.clone()])).fold(0.0, f64::max);
+            let accelerations = self.next[range.clone()].iter().map(|x| largest_magnitude(&x[..S])).fold(0.0, f64::max);
             largest_magnitude(&qd[range]) * inv_h + accelerations
         };
         [block(0..3), block(3..qd.len())]
     }
 
-    /// The largest change from the current iterate to the next, relative to the scales
-    /// whose inverses are given; NaN if any is.
-    fn change(&self, inverse_scales: [f64; 2]) -> f64 {
-        let stages = self.tableau.stages;
+    /// The largest change from the current iterate (`next`, after the swap) to the next
+    /// (`x`), relative to the scales whose inverses are given; NaN if any is.
+    fn change<const S: usize>(&self, inverse_scales: [f64; 2]) -> f64 {
         let mut change = [0.0f64; 2];
-        for (next, x) in self.next.iter().zip(&self.x).take(stages) {
-            for (block, range) in [(0, 0..3), (1, 3..x.len())] {
-                for (next, x) in next[range.clone()].iter().zip(&x[range]) {
-                    let d = (next - x).abs();
-                    if !(d <= change[block]) {
-                        change[block] = d;
-                    }
+        for (k, (x, previous)) in self.x.iter().zip(&self.next).enumerate() {
+            let block = usize::from(k >= 3);
+            for i in 0..S {
+                let d = (x[i] - previous[i]).abs();
+                if !(d <= change[block]) {
+                    change[block] = d;
                 }
             }
         }
@@ -659,25 +674,18 @@ fn largest_magnitude(v: &[f64]) -> f64 {
 /// The forces at time `t` from the polynomial through `nodes` (time, forces), field by
 /// field, in the Lagrange form.
 fn extrapolate(nodes: &[(f64, Forces)], t: f64) -> Forces {
-    // One division per node (they cost as much as the rest of the predictor).
-    let mut weights = [0.0; PREDICTOR_NODES];
-    for (a, weight) in weights.iter_mut().enumerate().take(nodes.len()) {
-        let others = || (0..nodes.len()).filter(|&b| b != a);
-        let denominator: f64 = others().map(|b| nodes[a].0 - nodes[b].0).product();
-        *weight = others().map(|b| t - nodes[b].0).product::<f64>() / denominator;
+    let mut f = Forces::default();
+    for (a, (at, node)) in nodes.iter().enumerate() {
+        let (mut numerator, mut denominator) = (1.0, 1.0);
+        for (b, (other, _)) in nodes.iter().enumerate() {
+            if b != a {
+                numerator *= t - other;
+                denominator *= at - other;
+            }
+        }
+        f.add_scaled(numerator / denominator, node);
     }
-    let sum = |field: fn(&Forces) -> f64| nodes.iter().zip(&weights).map(|((_, f), w)| w * field(f)).sum::<f64>();
-    Forces {
-        m11: sum(|f| f.m11),
-        m12: sum(|f| f.m12),
-        m22: sum(|f| f.m22),
-        lc: sum(|f| f.lc),
-        iz: sum(|f| f.iz),
-        joint: [sum(|f| f.joint[0]), sum(|f| f.joint[1]), sum(|f| f.joint[2])],
-        alpha_a: sum(|f| f.alpha_a),
-        alpha_b: sum(|f| f.alpha_b),
-        beta: sum(|f| f.beta),
-    }
+    f
 }
 
 /// The inverse of the leading `size`×`size` block of `m`, by Gauss–Jordan elimination
@@ -707,20 +715,25 @@ fn invert(mut m: Square, size: usize) -> Square {
     inverse
 }
 
-/// Solves the leading `size`×`size` system s z = r by Gaussian elimination. No
-/// pivoting: s is the stages' mass matrices less a part of the beam's, which stay
-/// positive definite, and its diagonal dominates.
-fn solve_dense(s: &mut [[f64; MAX_ELEVATION]; MAX_ELEVATION], mut r: [f64; MAX_ELEVATION], size: usize) -> [f64; MAX_ELEVATION] {
+/// Solves the leading 2S×2S system s z = r by Gaussian elimination. No pivoting: s
+/// is the stages' mass matrices less a part of the beam's, which stay positive
+/// definite, and its diagonal dominates.
+fn solve_dense<const S: usize>(
+    s: &mut [[f64; MAX_ELEVATION]; MAX_ELEVATION],
+    mut r: [f64; MAX_ELEVATION],
+) -> [f64; MAX_ELEVATION] {
+    let size = 2 * S;
     for col in 0..size {
         let inv_pivot = 1.0 / s[col][col];
+        let pivot_row = s[col];
         for row in col + 1..size {
             let factor = s[row][col] * inv_pivot;
-            if factor != 0.0 {
-                for k in col + 1..size {
-                    s[row][k] -= factor * s[col][k];
-                }
-                r[row] -= factor * r[col];
+            // Whole rows (the columns left of the pivot are zero in both): a loop of
+            // fixed length, which the compiler unrolls and vectorizes.
+            for (entry, pivot) in s[row].iter_mut().zip(&pivot_row) {
+                *entry -= factor * pivot;
             }
+            r[row] -= factor * r[col];
         }
     }
     for col in (0..size).rev() {
@@ -782,7 +795,7 @@ mod tests {
                 r[i] += s[i][k] * z[k];
             }
         }
-        let solved = solve_dense(&mut m, r, 4);
+        let solved = solve_dense::<2>(&mut m, r);
         let inverse = invert(square, 4);
         for i in 0..4 {
             assert!((solved[i] - z[i]).abs() < 1e-14, "{solved:?}");

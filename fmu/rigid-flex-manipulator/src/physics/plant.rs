@@ -51,6 +51,10 @@ enum Solver {
     Rk4(Rk4, f64),
 }
 
+/// Steps whose lengths differ by less than this (relative) are taken as one size:
+/// communication steps of one size reach the plant as t + h − t.
+pub const SAME_STEP: f64 = 1e-10;
+
 /// `max_step` that leaves the sub-step (and for Gauss–Legendre the number of stages)
 /// to the plant.
 pub const AUTOMATIC: f64 = 0.0;
@@ -154,8 +158,10 @@ impl Simulation {
     /// explicit `max_step`. The largest eigenvalue of a mode damped at ratio ζ has
     /// modulus ≤ ω(ζ + √(1 + ζ²)).
     pub fn plan(&self, span: f64) -> Result<Plan, OdeError> {
+        // A master's steps of one size differ in their last bits (t + h − t), and a
+        // plan is the same for them.
         if let Some((planned_span, plan)) = self.planned.get() {
-            if planned_span == span {
+            if (planned_span - span).abs() <= SAME_STEP * span {
                 return Ok(plan);
             }
         }
@@ -192,12 +198,12 @@ impl Simulation {
         y.extend_from_slice(&self.y);
         let (q, qd) = y.split_at_mut(arm.dof());
         match &mut self.solver {
-            Solver::Gauss(gauss) => gauss
-                .integrate(arm, generalized_force, q, qd, h, plan.steps, plan.stages)
-                .inspect_err(|_| {
+            Solver::Gauss(gauss) => {
+                gauss.integrate(arm, generalized_force, q, qd, h, plan.steps, plan.stages).inspect_err(|_| {
                     // Its predictor would carry the abandoned sub-steps.
                     gauss.restart();
-                })?,
+                })?
+            }
             Solver::Rk4(rk4, _) => {
                 let accel = |q: &[f64], qd: &[f64], qdd: &mut [f64]| {
                     arm.accelerations(&Coordinates { q, qd }, generalized_force, qdd);
