@@ -2,14 +2,18 @@
 //! its binding to the FMI export layer.
 
 use crate::physics::arm::{Params, MAX_MODES};
-use crate::physics::plant::{saturate, Integrator, Simulation};
+use crate::physics::plant::{saturate, Integrator, Simulation, AUTOMATIC};
 use fmi2_export::variables::{Causality::*, Dependencies, Kind, Variability::*, STANDARD_LOG_CATEGORIES};
 use fmi2_export::{DefaultExperiment, Experiment, Logger, Model, ModelError, ModelInfo, Unit, Variable};
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 
 /// Default of the parameter `max_step`: the plant plans its sub-steps itself.
-pub const DEFAULT_MAX_STEP: f64 = crate::physics::plant::AUTOMATIC;
+pub const DEFAULT_MAX_STEP: f64 = AUTOMATIC;
+
+/// The shortest explicit `max_step`, s: shorter sub-steps would take minutes per second
+/// simulated.
+const SHORTEST_MAX_STEP: f64 = 1e-7;
 
 /// The longest communication step the plant takes, s: beyond it one fmi2DoStep could
 /// be seconds of work that no master can cancel.
@@ -209,7 +213,7 @@ static VARIABLES: &[Variable<Plant>] = &[
     parameter!("theta3_0", "Initial base angle", Some("rad"), 0.0, None, None, Fixed, theta0[2]),
     parameter!(
         "max_step",
-        "Largest integrator sub-step inside a communication step; 0 (the default) is automatic: gauss chooses its stages and sub-steps from the modes, rk4 takes at most 1 ms; rk4 always stays below its stability limit",
+        "Largest integrator sub-step inside a communication step: 0 (the default) is automatic, gauss choosing its stages and sub-steps from the modes and rk4 taking at most 1 ms; otherwise at least 1e-7 s; rk4 always stays below its stability limit",
         Some("s"),
         DEFAULT_MAX_STEP,
         Some(0.0),
@@ -379,6 +383,12 @@ impl Model for Plant {
 
     fn exit_initialization(&mut self, _experiment: &Experiment, _log: &Logger) -> Result<(), ModelError> {
         self.integrator()?;
+        if self.max_step != AUTOMATIC && self.max_step < SHORTEST_MAX_STEP {
+            return Err(ModelError::error(format!(
+                "max_step = {} s: use 0 (automatic) or a sub-step of at least {SHORTEST_MAX_STEP} s",
+                self.max_step
+            )));
+        }
         self.sim = Some(self.initial_simulation());
         Ok(())
     }

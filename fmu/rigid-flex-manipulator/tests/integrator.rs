@@ -401,6 +401,14 @@ fn the_integrator_is_chosen_by_name_and_an_unknown_one_is_refused_at_initializat
     let difference = tips[0].iter().zip(&tips[1]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
     assert!(difference > 1e-9, "the two integrators gave the same tip deflection ({difference:e} m apart)");
 
+    // max_step is 0 (automatic) or at least 1e-7 s; between them, refused by name.
+    let inst = instance("tiny-max-step");
+    assert_eq!(inst.set_real(&[vr("max_step")], &[1e-9]), Fmi2Status::Ok);
+    inst.setup(0.0, None);
+    inst.enter_init();
+    assert_eq!(inst.exit_init(), Fmi2Status::Error);
+    assert!(inst.callbacks.logged(&["max_step = 0.000000001 s", "0 (automatic)"]));
+
     let inst = instance("unknown-integrator");
     assert_eq!(inst.set_string(&[vr("integrator")], &name("rk5")), Fmi2Status::Ok);
     inst.setup(0.0, None);
