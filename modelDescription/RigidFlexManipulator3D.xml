@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RigidFlexManipulator3D" guid="{82bed9c9-0973-ab72-cddd-e148e87d76d8}" description="3D two-link rigid-flexible manipulator (Zhang et al., Actuators 2022): rigid shoulder link, Euler-Bernoulli flexible forearm with assumed modes, rotating base; energy-consistent equations of motion" author="rigid-flex-ailc contributors" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RigidFlexManipulator3D" guid="{0d0b048c-ce9f-7520-3334-f00319a0ae05}" description="3D two-link rigid-flexible manipulator (Zhang et al., Actuators 2022): rigid shoulder link, Euler-Bernoulli flexible forearm with assumed modes, rotating base; energy-consistent equations of motion" author="rigid-flex-ailc contributors" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RigidFlexManipulator3D" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -235,6 +235,138 @@
     <ScalarVariable name="integrator" valueReference="47" description="Time integrator: gauss (Gauss-Legendre collocation, 2 to 4 stages, order 4 to 8, implicit: keeps every mode's amplitude and the energy at any step; stages and sub-steps chosen from the modes) or rk4 (classical Runge-Kutta, explicit: damps modes near its stability limit, sub-steps kept below it)" causality="parameter" variability="fixed">
       <String start="gauss"/>
     </ScalarVariable>
+    <!-- index 49 -->
+    <ScalarVariable name="elbow_x" valueReference="48" description="Elbow position X" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 50 -->
+    <ScalarVariable name="elbow_y" valueReference="49" description="Elbow position Y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 51 -->
+    <ScalarVariable name="elbow_z" valueReference="50" description="Elbow position Z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 52 -->
+    <ScalarVariable name="x_01" valueReference="51" description="Station at 0.1 l2 (that of w_01): X, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 53 -->
+    <ScalarVariable name="y_01" valueReference="52" description="Station at 0.1 l2 (that of w_01): Y, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 54 -->
+    <ScalarVariable name="z_01" valueReference="53" description="Station at 0.1 l2 (that of w_01): Z, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 55 -->
+    <ScalarVariable name="x_02" valueReference="54" description="Station at 0.2 l2 (that of w_02): X, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable name="y_02" valueReference="55" description="Station at 0.2 l2 (that of w_02): Y, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable name="z_02" valueReference="56" description="Station at 0.2 l2 (that of w_02): Z, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable name="x_03" valueReference="57" description="Station at 0.3 l2 (that of w_03): X, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="y_03" valueReference="58" description="Station at 0.3 l2 (that of w_03): Y, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="z_03" valueReference="59" description="Station at 0.3 l2 (that of w_03): Z, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 61 -->
+    <ScalarVariable name="x_04" valueReference="60" description="Station at 0.4 l2 (that of w_04): X, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 62 -->
+    <ScalarVariable name="y_04" valueReference="61" description="Station at 0.4 l2 (that of w_04): Y, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 63 -->
+    <ScalarVariable name="z_04" valueReference="62" description="Station at 0.4 l2 (that of w_04): Z, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 64 -->
+    <ScalarVariable name="x_05" valueReference="63" description="Station at 0.5 l2 (that of w_05): X, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 65 -->
+    <ScalarVariable name="y_05" valueReference="64" description="Station at 0.5 l2 (that of w_05): Y, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 66 -->
+    <ScalarVariable name="z_05" valueReference="65" description="Station at 0.5 l2 (that of w_05): Z, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 67 -->
+    <ScalarVariable name="x_06" valueReference="66" description="Station at 0.6 l2 (that of w_06): X, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 68 -->
+    <ScalarVariable name="y_06" valueReference="67" description="Station at 0.6 l2 (that of w_06): Y, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 69 -->
+    <ScalarVariable name="z_06" valueReference="68" description="Station at 0.6 l2 (that of w_06): Z, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 70 -->
+    <ScalarVariable name="x_07" valueReference="69" description="Station at 0.7 l2 (that of w_07): X, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 71 -->
+    <ScalarVariable name="y_07" valueReference="70" description="Station at 0.7 l2 (that of w_07): Y, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 72 -->
+    <ScalarVariable name="z_07" valueReference="71" description="Station at 0.7 l2 (that of w_07): Z, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 73 -->
+    <ScalarVariable name="x_08" valueReference="72" description="Station at 0.8 l2 (that of w_08): X, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 74 -->
+    <ScalarVariable name="y_08" valueReference="73" description="Station at 0.8 l2 (that of w_08): Y, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 75 -->
+    <ScalarVariable name="z_08" valueReference="74" description="Station at 0.8 l2 (that of w_08): Z, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 76 -->
+    <ScalarVariable name="x_09" valueReference="75" description="Station at 0.9 l2 (that of w_09): X, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 77 -->
+    <ScalarVariable name="y_09" valueReference="76" description="Station at 0.9 l2 (that of w_09): Y, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 78 -->
+    <ScalarVariable name="z_09" valueReference="77" description="Station at 0.9 l2 (that of w_09): Z, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 79 -->
+    <ScalarVariable name="x_10" valueReference="78" description="Station at 1 l2 (that of w_10): X, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 80 -->
+    <ScalarVariable name="y_10" valueReference="79" description="Station at 1 l2 (that of w_10): Y, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 81 -->
+    <ScalarVariable name="z_10" valueReference="80" description="Station at 1 l2 (that of w_10): Z, deflection included" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -262,6 +394,39 @@
       <Unknown index="45" dependencies=""/>
       <Unknown index="46" dependencies=""/>
       <Unknown index="47" dependencies=""/>
+      <Unknown index="49" dependencies=""/>
+      <Unknown index="50" dependencies=""/>
+      <Unknown index="51" dependencies=""/>
+      <Unknown index="52" dependencies=""/>
+      <Unknown index="53" dependencies=""/>
+      <Unknown index="54" dependencies=""/>
+      <Unknown index="55" dependencies=""/>
+      <Unknown index="56" dependencies=""/>
+      <Unknown index="57" dependencies=""/>
+      <Unknown index="58" dependencies=""/>
+      <Unknown index="59" dependencies=""/>
+      <Unknown index="60" dependencies=""/>
+      <Unknown index="61" dependencies=""/>
+      <Unknown index="62" dependencies=""/>
+      <Unknown index="63" dependencies=""/>
+      <Unknown index="64" dependencies=""/>
+      <Unknown index="65" dependencies=""/>
+      <Unknown index="66" dependencies=""/>
+      <Unknown index="67" dependencies=""/>
+      <Unknown index="68" dependencies=""/>
+      <Unknown index="69" dependencies=""/>
+      <Unknown index="70" dependencies=""/>
+      <Unknown index="71" dependencies=""/>
+      <Unknown index="72" dependencies=""/>
+      <Unknown index="73" dependencies=""/>
+      <Unknown index="74" dependencies=""/>
+      <Unknown index="75" dependencies=""/>
+      <Unknown index="76" dependencies=""/>
+      <Unknown index="77" dependencies=""/>
+      <Unknown index="78" dependencies=""/>
+      <Unknown index="79" dependencies=""/>
+      <Unknown index="80" dependencies=""/>
+      <Unknown index="81" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="24" dependencies="14" dependenciesKind="dependent"/>
@@ -288,6 +453,39 @@
       <Unknown index="45" dependencies="4 5 14 15 16" dependenciesKind="dependent dependent dependent dependent dependent"/>
       <Unknown index="46" dependencies="4 5 14 15" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="47" dependencies="4 5 6 7 9 14 15" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="49" dependencies="4 14 16" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="50" dependencies="4 14 16" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="51" dependencies="4 14" dependenciesKind="dependent dependent"/>
+      <Unknown index="52" dependencies="4 5 14 15 16" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="53" dependencies="4 5 14 15 16" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="54" dependencies="4 5 14 15" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="55" dependencies="4 5 14 15 16" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="56" dependencies="4 5 14 15 16" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="57" dependencies="4 5 14 15" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="58" dependencies="4 5 14 15 16" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="59" dependencies="4 5 14 15 16" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="60" dependencies="4 5 14 15" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="61" dependencies="4 5 14 15 16" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="62" dependencies="4 5 14 15 16" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="63" dependencies="4 5 14 15" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="64" dependencies="4 5 14 15 16" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="65" dependencies="4 5 14 15 16" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="66" dependencies="4 5 14 15" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="67" dependencies="4 5 14 15 16" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="68" dependencies="4 5 14 15 16" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="69" dependencies="4 5 14 15" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="70" dependencies="4 5 14 15 16" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="71" dependencies="4 5 14 15 16" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="72" dependencies="4 5 14 15" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="73" dependencies="4 5 14 15 16" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="74" dependencies="4 5 14 15 16" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="75" dependencies="4 5 14 15" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="76" dependencies="4 5 14 15 16" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="77" dependencies="4 5 14 15 16" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="78" dependencies="4 5 14 15" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="79" dependencies="4 5 14 15 16" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="80" dependencies="4 5 14 15 16" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="81" dependencies="4 5 14 15" dependenciesKind="dependent dependent dependent dependent"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -98,6 +98,17 @@ macro_rules! output {
     };
 }
 
+/// A position output of the arm's kinematics, from the state alone: axis 0, 1, 2 =
+/// X, Y, Z; Z does not depend on the base angle.
+macro_rules! position {
+    ($name:literal, $desc:literal, $get:expr, 2) => {
+        output!($name, $desc, Some("m"), $get, initially ["l1", "l2", "theta1_0", "theta2_0"])
+    };
+    ($name:literal, $desc:literal, $get:expr, $axis:literal) => {
+        output!($name, $desc, Some("m"), $get, initially ["l1", "l2", "theta1_0", "theta2_0", "theta3_0"])
+    };
+}
+
 macro_rules! input {
     ($name:literal, $desc:literal, $array:ident, $i:literal) => {
         Variable {
@@ -280,6 +291,39 @@ static VARIABLES: &[Variable<Plant>] = &[
         dependencies: Dependencies::None,
         initial_dependencies: Dependencies::None,
     },
+    output!("elbow_x", "Elbow position X", Some("m"), |p| p.elbow(0), initially ["l1", "theta1_0", "theta3_0"]),
+    output!("elbow_y", "Elbow position Y", Some("m"), |p| p.elbow(1), initially ["l1", "theta1_0", "theta3_0"]),
+    output!("elbow_z", "Elbow position Z", Some("m"), |p| p.elbow(2), initially ["l1", "theta1_0"]),
+    position!("x_01", "Station at 0.1 l2 (that of w_01): X, deflection included", |p| p.station(0, 0), 0),
+    position!("y_01", "Station at 0.1 l2 (that of w_01): Y, deflection included", |p| p.station(0, 1), 1),
+    position!("z_01", "Station at 0.1 l2 (that of w_01): Z, deflection included", |p| p.station(0, 2), 2),
+    position!("x_02", "Station at 0.2 l2 (that of w_02): X, deflection included", |p| p.station(1, 0), 0),
+    position!("y_02", "Station at 0.2 l2 (that of w_02): Y, deflection included", |p| p.station(1, 1), 1),
+    position!("z_02", "Station at 0.2 l2 (that of w_02): Z, deflection included", |p| p.station(1, 2), 2),
+    position!("x_03", "Station at 0.3 l2 (that of w_03): X, deflection included", |p| p.station(2, 0), 0),
+    position!("y_03", "Station at 0.3 l2 (that of w_03): Y, deflection included", |p| p.station(2, 1), 1),
+    position!("z_03", "Station at 0.3 l2 (that of w_03): Z, deflection included", |p| p.station(2, 2), 2),
+    position!("x_04", "Station at 0.4 l2 (that of w_04): X, deflection included", |p| p.station(3, 0), 0),
+    position!("y_04", "Station at 0.4 l2 (that of w_04): Y, deflection included", |p| p.station(3, 1), 1),
+    position!("z_04", "Station at 0.4 l2 (that of w_04): Z, deflection included", |p| p.station(3, 2), 2),
+    position!("x_05", "Station at 0.5 l2 (that of w_05): X, deflection included", |p| p.station(4, 0), 0),
+    position!("y_05", "Station at 0.5 l2 (that of w_05): Y, deflection included", |p| p.station(4, 1), 1),
+    position!("z_05", "Station at 0.5 l2 (that of w_05): Z, deflection included", |p| p.station(4, 2), 2),
+    position!("x_06", "Station at 0.6 l2 (that of w_06): X, deflection included", |p| p.station(5, 0), 0),
+    position!("y_06", "Station at 0.6 l2 (that of w_06): Y, deflection included", |p| p.station(5, 1), 1),
+    position!("z_06", "Station at 0.6 l2 (that of w_06): Z, deflection included", |p| p.station(5, 2), 2),
+    position!("x_07", "Station at 0.7 l2 (that of w_07): X, deflection included", |p| p.station(6, 0), 0),
+    position!("y_07", "Station at 0.7 l2 (that of w_07): Y, deflection included", |p| p.station(6, 1), 1),
+    position!("z_07", "Station at 0.7 l2 (that of w_07): Z, deflection included", |p| p.station(6, 2), 2),
+    position!("x_08", "Station at 0.8 l2 (that of w_08): X, deflection included", |p| p.station(7, 0), 0),
+    position!("y_08", "Station at 0.8 l2 (that of w_08): Y, deflection included", |p| p.station(7, 1), 1),
+    position!("z_08", "Station at 0.8 l2 (that of w_08): Z, deflection included", |p| p.station(7, 2), 2),
+    position!("x_09", "Station at 0.9 l2 (that of w_09): X, deflection included", |p| p.station(8, 0), 0),
+    position!("y_09", "Station at 0.9 l2 (that of w_09): Y, deflection included", |p| p.station(8, 1), 1),
+    position!("z_09", "Station at 0.9 l2 (that of w_09): Z, deflection included", |p| p.station(8, 2), 2),
+    position!("x_10", "Station at 1 l2 (that of w_10): X, deflection included", |p| p.station(9, 0), 0),
+    position!("y_10", "Station at 1 l2 (that of w_10): Y, deflection included", |p| p.station(9, 1), 1),
+    position!("z_10", "Station at 1 l2 (that of w_10): Z, deflection included", |p| p.station(9, 2), 2),
 ];
 
 impl Plant {
@@ -317,6 +361,18 @@ impl Plant {
     /// undeflected).
     fn deflection_at(&self, station: usize) -> f64 {
         self.sim.as_ref().map_or(0.0, |s| s.arm.deflection_at_station(s.q(), station))
+    }
+
+    /// Station k (0-based, that of w_NN) position along `axis`, m.
+    fn station(&self, k: usize, axis: usize) -> f64 {
+        let sim = self.simulation();
+        sim.arm.station_position(sim.q(), k)[axis]
+    }
+
+    /// The elbow's position along `axis`, m: the flexible link's root.
+    fn elbow(&self, axis: usize) -> f64 {
+        let sim = self.simulation();
+        sim.arm.beam_point(sim.q(), 0.0, 0.0)[axis]
     }
 
     fn tip(&self, axis: usize) -> f64 {

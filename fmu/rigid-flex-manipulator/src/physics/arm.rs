@@ -479,10 +479,22 @@ impl Arm {
 
     /// Tip position in the fixed frame (origin at the shoulder, Z the base axis), m.
     pub fn tip_position(&self, q: &[f64], w_tip: f64) -> [f64; 3] {
+        self.beam_point(q, self.params.l2, w_tip)
+    }
+
+    /// Position of the beam's point at `x` along the flexible link, deflected by `w`, in
+    /// the fixed frame, m; x = 0 is the elbow.
+    pub fn beam_point(&self, q: &[f64], x: f64, w: f64) -> [f64; 3] {
         let p = &self.params;
         let phi = q[0] + q[1];
-        let r = p.l1 * q[0].cos() + p.l2 * phi.cos() - w_tip * phi.sin();
-        let z = p.l1 * q[0].sin() + p.l2 * phi.sin() + w_tip * phi.cos();
+        let r = p.l1 * q[0].cos() + x * phi.cos() - w * phi.sin();
+        let z = p.l1 * q[0].sin() + x * phi.sin() + w * phi.cos();
         [r * q[2].cos(), r * q[2].sin(), z]
+    }
+
+    /// Position of station k = 0..9 (at (k+1)/10 · l2, the stations of
+    /// `deflection_at_station`) in the fixed frame, m.
+    pub fn station_position(&self, q: &[f64], k: usize) -> [f64; 3] {
+        self.beam_point(q, (k + 1) as f64 / 10.0 * self.params.l2, self.deflection_at_station(q, k))
     }
 }
