@@ -384,12 +384,17 @@ fn the_integrator_is_chosen_by_name_and_an_unknown_one_is_refused_at_initializat
         };
         let through_the_abi: Vec<f64> =
             inst.trajectory(0, H, steps, &[vr("w_tip")], &drive).iter().map(|row| row[0]).collect();
-        // The same torques straight into the physics, by that integrator.
+        // The same torques straight into the physics, by that integrator, over the
+        // spans the export layer passes: from where the last step ended to t + h, as the
+        // trajectory's master gives t = i·h.
         let mut sim = Simulation::with_integrator(default_params(), [0.0; 3], DEFAULT_MAX_STEP, integrator);
+        let mut ended = 0.0;
         let direct: Vec<f64> = (0..steps)
             .map(|i| {
                 let t = i as f64 * H;
-                sim.advance([2.0 * (5.0 * t).sin(), (3.0 * t).cos(), 0.5], H).unwrap();
+                let end = t + H;
+                sim.advance([2.0 * (5.0 * t).sin(), (3.0 * t).cos(), 0.5], end - ended).unwrap();
+                ended = end;
                 sim.arm.deflection_at_station(sim.q(), 9)
             })
             .collect();

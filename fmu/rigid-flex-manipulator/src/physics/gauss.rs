@@ -37,17 +37,19 @@ pub const MAX_STAGES: usize = 4;
 const MAX_ELEVATION: usize = 2 * MAX_STAGES;
 
 /// The iteration stops when its estimated remaining error, relative to the velocity
-/// change the step could make (|q̇|/h + |q̈| per block), is below this. With it the
-/// energy of 10 s of free motion drifts by 1.8e-11 at 1 ms steps and 1.9e-12 at
-/// 0.25 ms (two stages), and every mode's energy holds to 1e-10 per second.
-const TOLERANCE: f64 = 1e-10;
+/// change the step could make (|q̇|/h + |q̈| per block), is below this. With it, at the
+/// default plans, the energy of 10 s of free motion after a pulse changes by 1.4e-11 at
+/// 1 ms steps and 3.9e-14 at 0.25 ms, and every mode's energy holds to 9e-11 per
+/// second; 1e-10 (the earlier value) changed those figures little (9.1e-12, 3.3e-14,
+/// 9e-11) for 18 % more instructions per 4-stage step, from more second iterates.
+const TOLERANCE: f64 = 1e-9;
 /// A change this small (relative, as TOLERANCE) is rounding, whatever the rate.
 const ROUNDING: f64 = 100.0 * f64::EPSILON;
 /// The smallest change whose ratio to the next measures the contraction rate.
 const MEASURABLE: f64 = 1000.0 * ROUNDING;
 /// Steps that may take their contraction rate from an earlier step's measurement: a
 /// step that iterates twice measures it again.
-const MEASURE_EVERY: u32 = 8;
+const MEASURE_EVERY: u32 = 16;
 /// Iterates before a step is given up and halved.
 const MAX_ITERATIONS: usize = 12;
 /// Halvings of a step whose iteration does not converge.
@@ -55,6 +57,7 @@ const MAX_HALVINGS: u32 = 12;
 /// Stage forces the predictor extrapolates from (no more: a higher degree amplifies the
 /// modes' oscillation, which the forces carry).
 const PREDICTOR_NODES: usize = 3;
+
 
 type Square = [[f64; MAX_STAGES]; MAX_STAGES];
 
@@ -197,7 +200,8 @@ struct Scratch {
     key: Option<(f64, usize, Params)>,
     tableau: Tableau,
     modes: Vec<ModeStep>,
-    /// Σ_j P_j a_j², Σ_j P_j a_j b_j, Σ_j P_j b_j².
+    /// −ρ² Σ_j P_j a_j², −ρ² Σ_j P_j a_j b_j, −ρ² Σ_j P_j b_j²: the modes' share of the
+    /// elevation system.
     paa: Square,
     pab: Square,
     pbb: Square,
@@ -510,11 +514,12 @@ impl GaussLegendre {
                     }
                 }
                 let p = invert(m, stages);
+                let minus_rho2 = -arm.params.rho * arm.params.rho;
                 for r in 0..stages {
                     for c in 0..stages {
-                        s.paa[r][c] += p[r][c] * a[j] * a[j];
-                        s.pab[r][c] += p[r][c] * a[j] * b[j];
-                        s.pbb[r][c] += p[r][c] * b[j] * b[j];
+                        s.paa[r][c] += minus_rho2 * p[r][c] * a[j] * a[j];
+                        s.pab[r][c] += minus_rho2 * p[r][c] * a[j] * b[j];
+                        s.pbb[r][c] += minus_rho2 * p[r][c] * b[j] * b[j];
                     }
                 }
                 ModeStep { a: a[j], b: b[j], k, d, p }
@@ -581,7 +586,6 @@ impl Scratch {
         }
         // The 2s×2s Schur complement in z = (θ̈1, θ̈2 at each stage): row 2i + r is
         // stage i's equation of θ_(r+1), column 2k + c stage k's acceleration of θ_(c+1).
-        let rho2 = rho * rho;
         let mut s = [[0.0; MAX_ELEVATION]; MAX_ELEVATION];
         let mut rhs = [0.0; MAX_ELEVATION];
         for i in 0..S {
@@ -589,10 +593,11 @@ impl Scratch {
             for k in 0..S {
                 let lk = forces[k].lc;
                 let (paa, pab, pbb) = (self.paa[i][k], self.pab[i][k], self.pbb[i][k]);
-                s[2 * i][2 * k] = -rho2 * (li * lk * paa + (li + lk) * pab + pbb);
-                s[2 * i][2 * k + 1] = -rho2 * (li * pab + pbb);
-                s[2 * i + 1][2 * k] = -rho2 * (lk * pab + pbb);
-                s[2 * i + 1][2 * k + 1] = -rho2 * pbb;
+                let (upper, lower) = (li * pab + pbb, lk * pab + pbb);
+                s[2 * i][2 * k] = li * (lk * paa + pab) + lower;
+                s[2 * i][2 * k + 1] = upper;
+                s[2 * i + 1][2 * k] = lower;
+                s[2 * i + 1][2 * k + 1] = pbb;
             }
             let f = &forces[i];
             s[2 * i][2 * i] += f.m11;
@@ -639,16 +644,20 @@ impl Scratch {
     /// The largest change from the current iterate (`next`, after the swap) to the next
     /// (`x`), relative to the scales whose inverses are given; NaN if any is.
     fn change<const S: usize>(&self, inverse_scales: [f64; 2]) -> f64 {
-        let mut change = [0.0f64; 2];
-        for (k, (x, previous)) in self.x.iter().zip(&self.next).enumerate() {
-            let block = usize::from(k >= 3);
-            for i in 0..S {
-                let d = (x[i] - previous[i]).abs();
-                if !(d <= change[block]) {
-                    change[block] = d;
+        let largest = |x: &[Stages], previous: &[Stages]| {
+            let mut change = 0.0f64;
+            for (x, previous) in x.iter().zip(previous) {
+                for i in 0..S {
+                    let d = (x[i] - previous[i]).abs();
+                    if !(d <= change) {
+                        change = d;
+                    }
                 }
             }
-        }
+            change
+        };
+        let ((joints, modes), (previous_joints, previous_modes)) = (self.x.split_at(3), self.next.split_at(3));
+        let change = [largest(joints, previous_joints), largest(modes, previous_modes)];
         let relative = |c: f64, inverse: f64| if c == 0.0 { 0.0 } else { c * inverse };
         let (joints, modes) = (relative(change[0], inverse_scales[0]), relative(change[1], inverse_scales[1]));
         if joints.is_nan() || modes.is_nan() {
