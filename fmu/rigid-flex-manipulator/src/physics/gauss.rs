@@ -9,7 +9,7 @@
 //! 2.83). What a step does get wrong is a mode's phase: (ωh)^(2s+1) times a constant
 //! that falls fast with s (1/720, 1/100800, 1/25401600 for s = 2, 3, 4), which is why
 //! the plant picks the number of stages and the sub-step from its modes
-//! (`plant::plan`).
+//! (`plant::gauss_plan`).
 //!
 //! Why it costs little here: the equations M(q)q̈ = F(q, q̇) − Kη − Dη̇ are stiff only
 //! through the constant, diagonal K and D, and M_ηη = ρ l2 I. The stage equations
