@@ -421,3 +421,36 @@ fn the_integrator_is_chosen_by_name_and_an_unknown_one_is_refused_at_initializat
     assert_eq!(inst.exit_init(), Fmi2Status::Error);
     assert!(inst.callbacks.logged(&["integrator \"rk5\" is unknown", "\"gauss\"", "\"rk4\""]));
 }
+
+#[test]
+fn the_plan_is_the_one_documented_and_an_explicit_max_step_caps_its_sub_steps() {
+    let plan = |n_modes: usize, max_step: f64, h: f64| {
+        Simulation::new(Params { n_modes, ..default_params() }, [0.0; 3], max_step).plan(h).expect("a plan")
+    };
+    let stages_and_steps = |p: Plan| (p.stages, p.steps);
+    // The table of docs/model.md, "The automatic plan".
+    for (n_modes, at_1ms, at_quarter) in
+        [(1, (2, 1), (2, 1)), (4, (4, 1), (3, 1)), (8, (4, 2), (3, 1)), (12, (4, 2), (3, 1))]
+    {
+        let got = (
+            stages_and_steps(plan(n_modes, DEFAULT_MAX_STEP, 1e-3)),
+            stages_and_steps(plan(n_modes, DEFAULT_MAX_STEP, 2.5e-4)),
+        );
+        assert_eq!(got, (at_1ms, at_quarter), "{n_modes} modes: (stages, sub-steps) at 1 ms and 0.25 ms");
+    }
+    // An explicit max_step: sub-steps no longer than it, by the fewest stages that meet
+    // the estimate there (4 modes: 2 stages fall short at 0.25 ms sub-steps), 4 if none do.
+    assert_eq!(stages_and_steps(plan(4, 2.5e-4, 1e-3)), (3, 4));
+    assert_eq!(stages_and_steps(plan(4, 1e-5, 1e-3)), (2, 100));
+    assert_eq!(stages_and_steps(plan(12, 0.05, 0.05)), (MAX_STAGES, 1));
+    // A step of a communication step's size but for its last bits has the same plan.
+    assert_eq!(plan(4, DEFAULT_MAX_STEP, (5.0 + 1e-3) - 5.0), plan(4, DEFAULT_MAX_STEP, 1e-3));
+    // RK4 when automatic: 1 ms sub-steps within its stability limit.
+    let rk4 = |n_modes: usize, h: f64| {
+        Simulation::with_integrator(Params { n_modes, ..default_params() }, [0.0; 3], DEFAULT_MAX_STEP, Integrator::Rk4)
+            .plan(h)
+            .expect("a plan")
+            .steps
+    };
+    assert_eq!((rk4(4, 1e-3), rk4(4, 2e-3), rk4(12, 1e-3)), (1, 2, 10));
+}

@@ -45,10 +45,19 @@ fn stations_lie_on_the_links_at_rest_and_end_at_the_tip_in_motion() {
         let expected = point((k + 1) as f64 / 10.0 * l2);
         for axis in 0..3 {
             let got = at_rest[3 * k + axis];
-            assert!((got - expected[axis]).abs() < 1e-15, "station {} axis {axis}: {got} against {}", k + 1, expected[axis]);
+            assert!(
+                (got - expected[axis]).abs() < 1e-15,
+                "station {} axis {axis}: {got} against {}",
+                k + 1,
+                expected[axis]
+            );
         }
         let from_elbow: f64 = (0..3).map(|a| (at_rest[3 * k + a] - elbow[a]).powi(2)).sum::<f64>().sqrt();
-        assert!((from_elbow - (k + 1) as f64 / 10.0 * l2).abs() < 1e-15, "station {} is {from_elbow} m from the elbow", k + 1);
+        assert!(
+            (from_elbow - (k + 1) as f64 / 10.0 * l2).abs() < 1e-15,
+            "station {} is {from_elbow} m from the elbow",
+            k + 1
+        );
     }
     // In motion the beam bends: the last station is the tip, and each station's offset
     // from the straight line is its deflection w_NN, normal to the link in its plane.

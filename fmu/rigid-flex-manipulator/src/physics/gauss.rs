@@ -58,7 +58,6 @@ const MAX_HALVINGS: u32 = 12;
 /// modes' oscillation, which the forces carry).
 const PREDICTOR_NODES: usize = 3;
 
-
 type Square = [[f64; MAX_STAGES]; MAX_STAGES];
 
 /// The coefficients of s-stage Gauss–Legendre collocation: nodes c, Runge–Kutta matrix
