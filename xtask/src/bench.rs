@@ -356,8 +356,8 @@ fn plant_table(quick: bool, max_step: Option<f64>) -> Result<(), String> {
         let seconds = fastest[i];
         let rk4 = rk4_of(&setup);
         let vs_rk4 = rk4.map_or(f64::NAN, |j| fastest[j] / seconds);
-        let counted = |k: usize| instructions[k].unwrap_or(f64::NAN);
-        let instructions_vs_rk4 = rk4.map_or(f64::NAN, |j| counted(i) / counted(j));
+        let instructions_of = |k: usize| instructions[k].unwrap_or(f64::NAN);
+        let instructions_vs_rk4 = rk4.map_or(f64::NAN, |j| instructions_of(i) / instructions_of(j));
         let integrator = Integrator::from_name(setup.integrator).ok_or("unknown integrator")?;
         let params = Params { n_modes: setup.n_modes as usize, ..default_params() };
         let plan =
@@ -375,7 +375,7 @@ fn plant_table(quick: bool, max_step: Option<f64>) -> Result<(), String> {
             duration / seconds,
             seconds / steps as f64 * 1e9,
             vs_rk4,
-            counted(i),
+            instructions_of(i),
             instructions_vs_rk4,
             tip,
             angle,

@@ -375,9 +375,9 @@ impl Plant {
         sim.arm.beam_point(sim.q(), 0.0, 0.0)[axis]
     }
 
+    /// The tip is station 10.
     fn tip(&self, axis: usize) -> f64 {
-        let sim = self.simulation();
-        sim.arm.tip_position(sim.q(), self.deflection_at(9))[axis]
+        self.station(9, axis)
     }
 
     fn tau_sat(&self, i: usize) -> f64 {

@@ -477,13 +477,8 @@ impl Arm {
         self.modes.iter().enumerate().map(|(j, mode)| mode.shape(x) * q[3 + j]).sum()
     }
 
-    /// Tip position in the fixed frame (origin at the shoulder, Z the base axis), m.
-    pub fn tip_position(&self, q: &[f64], w_tip: f64) -> [f64; 3] {
-        self.beam_point(q, self.params.l2, w_tip)
-    }
-
     /// Position of the beam's point at `x` along the flexible link, deflected by `w`, in
-    /// the fixed frame, m; x = 0 is the elbow.
+    /// the fixed frame (origin at the shoulder, Z the base axis), m; x = 0 is the elbow.
     pub fn beam_point(&self, q: &[f64], x: f64, w: f64) -> [f64; 3] {
         let p = &self.params;
         let phi = q[0] + q[1];

@@ -28,7 +28,7 @@
 
 use super::arm::{Arm, Coordinates, Forces, Params};
 use super::ode::{finite, OdeError};
-use super::plant::SAME_STEP;
+use super::plant::same_step;
 use serde::{Deserialize, Serialize};
 
 /// The most stages offered.
@@ -171,8 +171,8 @@ pub struct GaussLegendre {
     /// What the last step leaves for the next one's predictor. Part of the state, so
     /// that a restored FMU state continues exactly as the original did.
     history: Option<History>,
-    /// The step the per-mode blocks are built for, which serves every step within
-    /// SAME_STEP of it. Part of the state for the same reason.
+    /// The step the per-mode blocks are built for, which serves every step of its size
+    /// (`plant::same_step`). Part of the state for the same reason.
     blocks_step: Option<f64>,
     #[serde(skip)]
     scratch: Scratch,
@@ -476,7 +476,7 @@ impl GaussLegendre {
         // Steps of one size differ in their last bits; the blocks of either solve the
         // other's stage equations to well within the iteration's tolerance.
         let h = match self.blocks_step {
-            Some(step) if (step - h).abs() <= SAME_STEP * h => step,
+            Some(step) if same_step(step, h) => step,
             _ => h,
         };
         self.blocks_step = Some(h);

@@ -53,7 +53,12 @@ enum Solver {
 
 /// Steps whose lengths differ by less than this (relative) are taken as one size:
 /// communication steps of one size reach the plant as t + h − t.
-pub const SAME_STEP: f64 = 1e-10;
+const SAME_STEP: f64 = 1e-10;
+
+/// Whether a step of `h` is one of `size`'s (see SAME_STEP).
+pub fn same_step(size: f64, h: f64) -> bool {
+    (size - h).abs() <= SAME_STEP * h
+}
 
 /// `max_step` that leaves the sub-step (and for Gauss–Legendre the number of stages)
 /// to the plant.
@@ -161,7 +166,7 @@ impl Simulation {
         // A master's steps of one size differ in their last bits (t + h − t), and a
         // plan is the same for them.
         if let Some((planned_span, plan)) = self.planned.get() {
-            if (planned_span - span).abs() <= SAME_STEP * span {
+            if same_step(planned_span, span) {
                 return Ok(plan);
             }
         }
@@ -234,7 +239,7 @@ const ALLOWED_ESTIMATE: f64 = 5e-5;
 /// paper's campaign).
 const PHASE_HORIZON: f64 = 10.0;
 /// Force evaluations a step costs besides its stages (the measured average of the
-/// second iterate that every eighth step takes, and the predictor's work).
+/// second iterates some steps take, and the predictor's work).
 const STEP_OVERHEAD: f64 = 0.5;
 /// Stages the plan chooses among.
 const PLANNED_STAGES: std::ops::RangeInclusive<usize> = 2..=MAX_STAGES;
@@ -286,6 +291,7 @@ pub fn gauss_plan(arm: &Arm, span: f64, max_step: Option<f64>) -> Result<Plan, O
         let mut enough = fewest;
         while !meets(tableau, enough) {
             enough *= 2;
+            // Refused past the sub-step cap, as an explicit max_step that short is.
             equal_steps(span, span / enough as f64)?;
         }
         let mut short = enough / 2;
