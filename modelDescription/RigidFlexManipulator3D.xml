@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RigidFlexManipulator3D" guid="{0d0b048c-ce9f-7520-3334-f00319a0ae05}" description="3D two-link rigid-flexible manipulator (Zhang et al., Actuators 2022): rigid shoulder link, Euler-Bernoulli flexible forearm with assumed modes, rotating base; energy-consistent equations of motion" author="rigid-flex-ailc contributors" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RigidFlexManipulator3D" guid="{3ddfebb3-56d4-a835-5dcb-4e3fc5a876e0}" description="3D two-link rigid-flexible manipulator (Zhang et al., Actuators 2022): rigid shoulder link, Euler-Bernoulli flexible forearm with assumed modes, rotating base; energy-consistent equations of motion" author="rigid-flex-ailc contributors" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <ModelExchange modelIdentifier="RigidFlexManipulator3D" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="RigidFlexManipulator3D" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -34,6 +35,12 @@
     </Unit>
     <Unit name="s">
       <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -108,7 +115,7 @@
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
     <!-- index 17 -->
-    <ScalarVariable name="max_step" valueReference="16" description="Largest integrator sub-step inside a communication step: 0 (the default) is automatic, gauss choosing its stages and sub-steps from the modes and rk4 taking at most 1 ms; otherwise at least 1e-7 s; rk4 always stays below its stability limit" causality="parameter" variability="fixed">
+    <ScalarVariable name="max_step" valueReference="16" description="Largest integrator sub-step inside a communication step: 0 (the default) is automatic, gauss choosing its stages and sub-steps from the modes and rk4 taking at most 1 ms; otherwise at least 1e-7 s; rk4 always stays below its stability limit. Co-Simulation only: in Model Exchange the master's solver integrates" causality="parameter" variability="fixed">
       <Real unit="s" min="0.0" max="0.05" start="0.0"/>
     </ScalarVariable>
     <!-- index 18 -->
@@ -232,7 +239,7 @@
       <Real unit="J"/>
     </ScalarVariable>
     <!-- index 48 -->
-    <ScalarVariable name="integrator" valueReference="47" description="Time integrator: gauss (Gauss-Legendre collocation, 2 to 4 stages, order 4 to 8, implicit: keeps every mode's amplitude and the energy at any step; stages and sub-steps chosen from the modes) or rk4 (classical Runge-Kutta, explicit: damps modes near its stability limit, sub-steps kept below it)" causality="parameter" variability="fixed">
+    <ScalarVariable name="integrator" valueReference="47" description="Time integrator: gauss (Gauss-Legendre collocation, 2 to 4 stages, order 4 to 8, implicit: keeps every mode's amplitude and the energy at any step; stages and sub-steps chosen from the modes) or rk4 (classical Runge-Kutta, explicit: damps modes near its stability limit, sub-steps kept below it). Co-Simulation only: in Model Exchange the master's solver integrates" causality="parameter" variability="fixed">
       <String start="gauss"/>
     </ScalarVariable>
     <!-- index 49 -->
@@ -367,6 +374,222 @@
     <ScalarVariable name="z_10" valueReference="80" description="Station at 1 l2 (that of w_10): Z, deflection included" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
+    <!-- index 82 -->
+    <ScalarVariable name="eta_01" valueReference="81" description="Modal coordinate 1 of the flexible link (0 beyond n_modes)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m" nominal="1e-5"/>
+    </ScalarVariable>
+    <!-- index 83 -->
+    <ScalarVariable name="eta_02" valueReference="82" description="Modal coordinate 2 of the flexible link (0 beyond n_modes)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m" nominal="1e-5"/>
+    </ScalarVariable>
+    <!-- index 84 -->
+    <ScalarVariable name="eta_03" valueReference="83" description="Modal coordinate 3 of the flexible link (0 beyond n_modes)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m" nominal="1e-5"/>
+    </ScalarVariable>
+    <!-- index 85 -->
+    <ScalarVariable name="eta_04" valueReference="84" description="Modal coordinate 4 of the flexible link (0 beyond n_modes)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m" nominal="1e-5"/>
+    </ScalarVariable>
+    <!-- index 86 -->
+    <ScalarVariable name="eta_05" valueReference="85" description="Modal coordinate 5 of the flexible link (0 beyond n_modes)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m" nominal="1e-5"/>
+    </ScalarVariable>
+    <!-- index 87 -->
+    <ScalarVariable name="eta_06" valueReference="86" description="Modal coordinate 6 of the flexible link (0 beyond n_modes)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m" nominal="1e-5"/>
+    </ScalarVariable>
+    <!-- index 88 -->
+    <ScalarVariable name="eta_07" valueReference="87" description="Modal coordinate 7 of the flexible link (0 beyond n_modes)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m" nominal="1e-5"/>
+    </ScalarVariable>
+    <!-- index 89 -->
+    <ScalarVariable name="eta_08" valueReference="88" description="Modal coordinate 8 of the flexible link (0 beyond n_modes)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m" nominal="1e-5"/>
+    </ScalarVariable>
+    <!-- index 90 -->
+    <ScalarVariable name="eta_09" valueReference="89" description="Modal coordinate 9 of the flexible link (0 beyond n_modes)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m" nominal="1e-5"/>
+    </ScalarVariable>
+    <!-- index 91 -->
+    <ScalarVariable name="eta_10" valueReference="90" description="Modal coordinate 10 of the flexible link (0 beyond n_modes)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m" nominal="1e-5"/>
+    </ScalarVariable>
+    <!-- index 92 -->
+    <ScalarVariable name="eta_11" valueReference="91" description="Modal coordinate 11 of the flexible link (0 beyond n_modes)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m" nominal="1e-5"/>
+    </ScalarVariable>
+    <!-- index 93 -->
+    <ScalarVariable name="eta_12" valueReference="92" description="Modal coordinate 12 of the flexible link (0 beyond n_modes)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m" nominal="1e-5"/>
+    </ScalarVariable>
+    <!-- index 94 -->
+    <ScalarVariable name="deta_01" valueReference="93" description="Modal rate 1 of the flexible link (0 beyond n_modes)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" nominal="0.001"/>
+    </ScalarVariable>
+    <!-- index 95 -->
+    <ScalarVariable name="deta_02" valueReference="94" description="Modal rate 2 of the flexible link (0 beyond n_modes)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" nominal="0.001"/>
+    </ScalarVariable>
+    <!-- index 96 -->
+    <ScalarVariable name="deta_03" valueReference="95" description="Modal rate 3 of the flexible link (0 beyond n_modes)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" nominal="0.001"/>
+    </ScalarVariable>
+    <!-- index 97 -->
+    <ScalarVariable name="deta_04" valueReference="96" description="Modal rate 4 of the flexible link (0 beyond n_modes)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" nominal="0.001"/>
+    </ScalarVariable>
+    <!-- index 98 -->
+    <ScalarVariable name="deta_05" valueReference="97" description="Modal rate 5 of the flexible link (0 beyond n_modes)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" nominal="0.001"/>
+    </ScalarVariable>
+    <!-- index 99 -->
+    <ScalarVariable name="deta_06" valueReference="98" description="Modal rate 6 of the flexible link (0 beyond n_modes)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" nominal="0.001"/>
+    </ScalarVariable>
+    <!-- index 100 -->
+    <ScalarVariable name="deta_07" valueReference="99" description="Modal rate 7 of the flexible link (0 beyond n_modes)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" nominal="0.001"/>
+    </ScalarVariable>
+    <!-- index 101 -->
+    <ScalarVariable name="deta_08" valueReference="100" description="Modal rate 8 of the flexible link (0 beyond n_modes)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" nominal="0.001"/>
+    </ScalarVariable>
+    <!-- index 102 -->
+    <ScalarVariable name="deta_09" valueReference="101" description="Modal rate 9 of the flexible link (0 beyond n_modes)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" nominal="0.001"/>
+    </ScalarVariable>
+    <!-- index 103 -->
+    <ScalarVariable name="deta_10" valueReference="102" description="Modal rate 10 of the flexible link (0 beyond n_modes)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" nominal="0.001"/>
+    </ScalarVariable>
+    <!-- index 104 -->
+    <ScalarVariable name="deta_11" valueReference="103" description="Modal rate 11 of the flexible link (0 beyond n_modes)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" nominal="0.001"/>
+    </ScalarVariable>
+    <!-- index 105 -->
+    <ScalarVariable name="deta_12" valueReference="104" description="Modal rate 12 of the flexible link (0 beyond n_modes)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" nominal="0.001"/>
+    </ScalarVariable>
+    <!-- index 106 -->
+    <ScalarVariable name="der(theta1)" valueReference="105" description="Time derivative of theta1 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="24"/>
+    </ScalarVariable>
+    <!-- index 107 -->
+    <ScalarVariable name="der(theta2)" valueReference="106" description="Time derivative of theta2 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="25"/>
+    </ScalarVariable>
+    <!-- index 108 -->
+    <ScalarVariable name="der(theta3)" valueReference="107" description="Time derivative of theta3 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="26"/>
+    </ScalarVariable>
+    <!-- index 109 -->
+    <ScalarVariable name="der(eta_01)" valueReference="108" description="Time derivative of eta_01 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" derivative="82"/>
+    </ScalarVariable>
+    <!-- index 110 -->
+    <ScalarVariable name="der(eta_02)" valueReference="109" description="Time derivative of eta_02 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" derivative="83"/>
+    </ScalarVariable>
+    <!-- index 111 -->
+    <ScalarVariable name="der(eta_03)" valueReference="110" description="Time derivative of eta_03 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" derivative="84"/>
+    </ScalarVariable>
+    <!-- index 112 -->
+    <ScalarVariable name="der(eta_04)" valueReference="111" description="Time derivative of eta_04 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" derivative="85"/>
+    </ScalarVariable>
+    <!-- index 113 -->
+    <ScalarVariable name="der(eta_05)" valueReference="112" description="Time derivative of eta_05 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" derivative="86"/>
+    </ScalarVariable>
+    <!-- index 114 -->
+    <ScalarVariable name="der(eta_06)" valueReference="113" description="Time derivative of eta_06 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" derivative="87"/>
+    </ScalarVariable>
+    <!-- index 115 -->
+    <ScalarVariable name="der(eta_07)" valueReference="114" description="Time derivative of eta_07 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" derivative="88"/>
+    </ScalarVariable>
+    <!-- index 116 -->
+    <ScalarVariable name="der(eta_08)" valueReference="115" description="Time derivative of eta_08 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" derivative="89"/>
+    </ScalarVariable>
+    <!-- index 117 -->
+    <ScalarVariable name="der(eta_09)" valueReference="116" description="Time derivative of eta_09 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" derivative="90"/>
+    </ScalarVariable>
+    <!-- index 118 -->
+    <ScalarVariable name="der(eta_10)" valueReference="117" description="Time derivative of eta_10 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" derivative="91"/>
+    </ScalarVariable>
+    <!-- index 119 -->
+    <ScalarVariable name="der(eta_11)" valueReference="118" description="Time derivative of eta_11 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" derivative="92"/>
+    </ScalarVariable>
+    <!-- index 120 -->
+    <ScalarVariable name="der(eta_12)" valueReference="119" description="Time derivative of eta_12 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" derivative="93"/>
+    </ScalarVariable>
+    <!-- index 121 -->
+    <ScalarVariable name="der(dtheta1)" valueReference="120" description="Time derivative of dtheta1 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="27"/>
+    </ScalarVariable>
+    <!-- index 122 -->
+    <ScalarVariable name="der(dtheta2)" valueReference="121" description="Time derivative of dtheta2 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="28"/>
+    </ScalarVariable>
+    <!-- index 123 -->
+    <ScalarVariable name="der(dtheta3)" valueReference="122" description="Time derivative of dtheta3 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="29"/>
+    </ScalarVariable>
+    <!-- index 124 -->
+    <ScalarVariable name="der(deta_01)" valueReference="123" description="Time derivative of deta_01 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s2" derivative="94"/>
+    </ScalarVariable>
+    <!-- index 125 -->
+    <ScalarVariable name="der(deta_02)" valueReference="124" description="Time derivative of deta_02 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s2" derivative="95"/>
+    </ScalarVariable>
+    <!-- index 126 -->
+    <ScalarVariable name="der(deta_03)" valueReference="125" description="Time derivative of deta_03 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s2" derivative="96"/>
+    </ScalarVariable>
+    <!-- index 127 -->
+    <ScalarVariable name="der(deta_04)" valueReference="126" description="Time derivative of deta_04 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s2" derivative="97"/>
+    </ScalarVariable>
+    <!-- index 128 -->
+    <ScalarVariable name="der(deta_05)" valueReference="127" description="Time derivative of deta_05 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s2" derivative="98"/>
+    </ScalarVariable>
+    <!-- index 129 -->
+    <ScalarVariable name="der(deta_06)" valueReference="128" description="Time derivative of deta_06 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s2" derivative="99"/>
+    </ScalarVariable>
+    <!-- index 130 -->
+    <ScalarVariable name="der(deta_07)" valueReference="129" description="Time derivative of deta_07 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s2" derivative="100"/>
+    </ScalarVariable>
+    <!-- index 131 -->
+    <ScalarVariable name="der(deta_08)" valueReference="130" description="Time derivative of deta_08 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s2" derivative="101"/>
+    </ScalarVariable>
+    <!-- index 132 -->
+    <ScalarVariable name="der(deta_09)" valueReference="131" description="Time derivative of deta_09 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s2" derivative="102"/>
+    </ScalarVariable>
+    <!-- index 133 -->
+    <ScalarVariable name="der(deta_10)" valueReference="132" description="Time derivative of deta_10 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s2" derivative="103"/>
+    </ScalarVariable>
+    <!-- index 134 -->
+    <ScalarVariable name="der(deta_11)" valueReference="133" description="Time derivative of deta_11 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s2" derivative="104"/>
+    </ScalarVariable>
+    <!-- index 135 -->
+    <ScalarVariable name="der(deta_12)" valueReference="134" description="Time derivative of deta_12 (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s2" derivative="105"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -379,55 +602,87 @@
       <Unknown index="30" dependencies="18" dependenciesKind="dependent"/>
       <Unknown index="31" dependencies="19" dependenciesKind="dependent"/>
       <Unknown index="32" dependencies="20" dependenciesKind="dependent"/>
-      <Unknown index="33" dependencies=""/>
-      <Unknown index="34" dependencies=""/>
-      <Unknown index="35" dependencies=""/>
-      <Unknown index="36" dependencies=""/>
-      <Unknown index="37" dependencies=""/>
-      <Unknown index="38" dependencies=""/>
-      <Unknown index="39" dependencies=""/>
-      <Unknown index="40" dependencies=""/>
-      <Unknown index="41" dependencies=""/>
-      <Unknown index="42" dependencies=""/>
-      <Unknown index="43" dependencies=""/>
-      <Unknown index="44" dependencies=""/>
-      <Unknown index="45" dependencies=""/>
-      <Unknown index="46" dependencies=""/>
-      <Unknown index="47" dependencies=""/>
-      <Unknown index="49" dependencies=""/>
-      <Unknown index="50" dependencies=""/>
-      <Unknown index="51" dependencies=""/>
-      <Unknown index="52" dependencies=""/>
-      <Unknown index="53" dependencies=""/>
-      <Unknown index="54" dependencies=""/>
-      <Unknown index="55" dependencies=""/>
-      <Unknown index="56" dependencies=""/>
-      <Unknown index="57" dependencies=""/>
-      <Unknown index="58" dependencies=""/>
-      <Unknown index="59" dependencies=""/>
-      <Unknown index="60" dependencies=""/>
-      <Unknown index="61" dependencies=""/>
-      <Unknown index="62" dependencies=""/>
-      <Unknown index="63" dependencies=""/>
-      <Unknown index="64" dependencies=""/>
-      <Unknown index="65" dependencies=""/>
-      <Unknown index="66" dependencies=""/>
-      <Unknown index="67" dependencies=""/>
-      <Unknown index="68" dependencies=""/>
-      <Unknown index="69" dependencies=""/>
-      <Unknown index="70" dependencies=""/>
-      <Unknown index="71" dependencies=""/>
-      <Unknown index="72" dependencies=""/>
-      <Unknown index="73" dependencies=""/>
-      <Unknown index="74" dependencies=""/>
-      <Unknown index="75" dependencies=""/>
-      <Unknown index="76" dependencies=""/>
-      <Unknown index="77" dependencies=""/>
-      <Unknown index="78" dependencies=""/>
-      <Unknown index="79" dependencies=""/>
-      <Unknown index="80" dependencies=""/>
-      <Unknown index="81" dependencies=""/>
+      <Unknown index="33" dependencies="82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="34" dependencies="82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="35" dependencies="82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="36" dependencies="82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="37" dependencies="82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="38" dependencies="82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="39" dependencies="82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="40" dependencies="82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="41" dependencies="82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="42" dependencies="82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="43" dependencies="82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="44" dependencies="24 25 26 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="45" dependencies="24 25 26 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="46" dependencies="24 25 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="47" dependencies="24 25 27 28 29 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 100 101 102 103 104 105" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="49" dependencies="24 26" dependenciesKind="dependent dependent"/>
+      <Unknown index="50" dependencies="24 26" dependenciesKind="dependent dependent"/>
+      <Unknown index="51" dependencies="24" dependenciesKind="dependent"/>
+      <Unknown index="52" dependencies="24 25 26 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="53" dependencies="24 25 26 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="54" dependencies="24 25 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="55" dependencies="24 25 26 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="56" dependencies="24 25 26 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="57" dependencies="24 25 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="58" dependencies="24 25 26 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="59" dependencies="24 25 26 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="60" dependencies="24 25 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="61" dependencies="24 25 26 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="62" dependencies="24 25 26 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="63" dependencies="24 25 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="64" dependencies="24 25 26 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="65" dependencies="24 25 26 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="66" dependencies="24 25 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="67" dependencies="24 25 26 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="68" dependencies="24 25 26 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="69" dependencies="24 25 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="70" dependencies="24 25 26 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="71" dependencies="24 25 26 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="72" dependencies="24 25 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="73" dependencies="24 25 26 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="74" dependencies="24 25 26 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="75" dependencies="24 25 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="76" dependencies="24 25 26 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="77" dependencies="24 25 26 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="78" dependencies="24 25 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="79" dependencies="24 25 26 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="80" dependencies="24 25 26 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="81" dependencies="24 25 82 83 84 85 86 87 88 89 90 91 92 93" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="106" dependencies="27" dependenciesKind="dependent"/>
+      <Unknown index="107" dependencies="28" dependenciesKind="dependent"/>
+      <Unknown index="108" dependencies="29" dependenciesKind="dependent"/>
+      <Unknown index="109" dependencies="94" dependenciesKind="dependent"/>
+      <Unknown index="110" dependencies="95" dependenciesKind="dependent"/>
+      <Unknown index="111" dependencies="96" dependenciesKind="dependent"/>
+      <Unknown index="112" dependencies="97" dependenciesKind="dependent"/>
+      <Unknown index="113" dependencies="98" dependenciesKind="dependent"/>
+      <Unknown index="114" dependencies="99" dependenciesKind="dependent"/>
+      <Unknown index="115" dependencies="100" dependenciesKind="dependent"/>
+      <Unknown index="116" dependencies="101" dependenciesKind="dependent"/>
+      <Unknown index="117" dependencies="102" dependenciesKind="dependent"/>
+      <Unknown index="118" dependencies="103" dependenciesKind="dependent"/>
+      <Unknown index="119" dependencies="104" dependenciesKind="dependent"/>
+      <Unknown index="120" dependencies="105" dependenciesKind="dependent"/>
+      <Unknown index="121" dependencies="18 19 21 22 24 25 27 28 29 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 100 101 102 103 104 105" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="122" dependencies="18 19 21 22 24 25 27 28 29 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 100 101 102 103 104 105" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="123" dependencies="20 23 24 25 27 28 29 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 100 101 102 103 104 105" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="124" dependencies="18 19 21 22 24 25 27 28 29 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 100 101 102 103 104 105" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="125" dependencies="18 19 21 22 24 25 27 28 29 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 100 101 102 103 104 105" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="126" dependencies="18 19 21 22 24 25 27 28 29 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 100 101 102 103 104 105" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="127" dependencies="18 19 21 22 24 25 27 28 29 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 100 101 102 103 104 105" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="128" dependencies="18 19 21 22 24 25 27 28 29 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 100 101 102 103 104 105" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="129" dependencies="18 19 21 22 24 25 27 28 29 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 100 101 102 103 104 105" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="130" dependencies="18 19 21 22 24 25 27 28 29 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 100 101 102 103 104 105" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="131" dependencies="18 19 21 22 24 25 27 28 29 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 100 101 102 103 104 105" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="132" dependencies="18 19 21 22 24 25 27 28 29 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 100 101 102 103 104 105" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="133" dependencies="18 19 21 22 24 25 27 28 29 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 100 101 102 103 104 105" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="134" dependencies="18 19 21 22 24 25 27 28 29 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 100 101 102 103 104 105" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="135" dependencies="18 19 21 22 24 25 27 28 29 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 100 101 102 103 104 105" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="24" dependencies="14" dependenciesKind="dependent"/>
       <Unknown index="25" dependencies="15" dependenciesKind="dependent"/>
@@ -486,6 +741,60 @@
       <Unknown index="79" dependencies="4 5 14 15 16" dependenciesKind="dependent dependent dependent dependent dependent"/>
       <Unknown index="80" dependencies="4 5 14 15 16" dependenciesKind="dependent dependent dependent dependent dependent"/>
       <Unknown index="81" dependencies="4 5 14 15" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="82" dependencies=""/>
+      <Unknown index="83" dependencies=""/>
+      <Unknown index="84" dependencies=""/>
+      <Unknown index="85" dependencies=""/>
+      <Unknown index="86" dependencies=""/>
+      <Unknown index="87" dependencies=""/>
+      <Unknown index="88" dependencies=""/>
+      <Unknown index="89" dependencies=""/>
+      <Unknown index="90" dependencies=""/>
+      <Unknown index="91" dependencies=""/>
+      <Unknown index="92" dependencies=""/>
+      <Unknown index="93" dependencies=""/>
+      <Unknown index="94" dependencies=""/>
+      <Unknown index="95" dependencies=""/>
+      <Unknown index="96" dependencies=""/>
+      <Unknown index="97" dependencies=""/>
+      <Unknown index="98" dependencies=""/>
+      <Unknown index="99" dependencies=""/>
+      <Unknown index="100" dependencies=""/>
+      <Unknown index="101" dependencies=""/>
+      <Unknown index="102" dependencies=""/>
+      <Unknown index="103" dependencies=""/>
+      <Unknown index="104" dependencies=""/>
+      <Unknown index="105" dependencies=""/>
+      <Unknown index="106" dependencies=""/>
+      <Unknown index="107" dependencies=""/>
+      <Unknown index="108" dependencies=""/>
+      <Unknown index="109" dependencies=""/>
+      <Unknown index="110" dependencies=""/>
+      <Unknown index="111" dependencies=""/>
+      <Unknown index="112" dependencies=""/>
+      <Unknown index="113" dependencies=""/>
+      <Unknown index="114" dependencies=""/>
+      <Unknown index="115" dependencies=""/>
+      <Unknown index="116" dependencies=""/>
+      <Unknown index="117" dependencies=""/>
+      <Unknown index="118" dependencies=""/>
+      <Unknown index="119" dependencies=""/>
+      <Unknown index="120" dependencies=""/>
+      <Unknown index="121" dependencies="1 2 4 5 6 7 9 11 12 13 14 15 18 19 21 22" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="122" dependencies="1 2 4 5 6 7 9 11 12 13 14 15 18 19 21 22" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="123" dependencies="3 4 5 6 7 12 13 14 15 20 23" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="124" dependencies="1 2 4 5 6 7 9 11 12 13 14 15 18 19 21 22" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="125" dependencies="1 2 4 5 6 7 9 11 12 13 14 15 18 19 21 22" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="126" dependencies="1 2 4 5 6 7 9 11 12 13 14 15 18 19 21 22" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="127" dependencies="1 2 4 5 6 7 9 11 12 13 14 15 18 19 21 22" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="128" dependencies="1 2 4 5 6 7 9 11 12 13 14 15 18 19 21 22" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="129" dependencies="1 2 4 5 6 7 9 11 12 13 14 15 18 19 21 22" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="130" dependencies="1 2 4 5 6 7 9 11 12 13 14 15 18 19 21 22" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="131" dependencies="1 2 4 5 6 7 9 11 12 13 14 15 18 19 21 22" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="132" dependencies="1 2 4 5 6 7 9 11 12 13 14 15 18 19 21 22" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="133" dependencies="1 2 4 5 6 7 9 11 12 13 14 15 18 19 21 22" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="134" dependencies="1 2 4 5 6 7 9 11 12 13 14 15 18 19 21 22" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="135" dependencies="1 2 4 5 6 7 9 11 12 13 14 15 18 19 21 22" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

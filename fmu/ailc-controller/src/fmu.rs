@@ -8,7 +8,7 @@
 use crate::law::{self, JointCommand, JointGains, Robustness};
 use crate::memory::{self, Memory, Profile};
 use fmi2_export::variables::{Causality::*, Dependencies, Kind, Variability::*, STANDARD_LOG_CATEGORIES};
-use fmi2_export::{DefaultExperiment, Experiment, Logger, Model, ModelError, ModelInfo, Unit, Variable};
+use fmi2_export::{DefaultExperiment, Experiment, Logger, Model, ModelError, ModelInfo, Stepped, Unit, Variable};
 use serde::{Deserialize, Serialize};
 use std::cell::Cell;
 use std::path::{Path, PathBuf};
@@ -94,6 +94,8 @@ macro_rules! gain {
                 min: POSITIVE,
                 max: None,
                 unit: $unit,
+                nominal: None,
+                derivative: None,
             },
             dependencies: Dependencies::None,
             initial_dependencies: Dependencies::None,
@@ -118,6 +120,8 @@ macro_rules! input {
                 min: None,
                 max: None,
                 unit: $unit,
+                nominal: None,
+                derivative: None,
             },
             dependencies: Dependencies::None,
             initial_dependencies: Dependencies::None,
@@ -141,6 +145,8 @@ macro_rules! output {
                 min: None,
                 max: None,
                 unit: $unit,
+                nominal: None,
+                derivative: None,
             },
             dependencies: Dependencies::On(&[$($dep),*]),
             initial_dependencies: Dependencies::On(&[$($known),*]),
@@ -155,7 +161,16 @@ macro_rules! option {
             description: $desc,
             causality: Parameter,
             variability: Fixed,
-            kind: Kind::Real { get: $get, set: Some($set), start: Some(0.0), min: Some(0.0), max: $max, unit: $unit },
+            kind: Kind::Real {
+                get: $get,
+                set: Some($set),
+                start: Some(0.0),
+                min: Some(0.0),
+                max: $max,
+                unit: $unit,
+                nominal: None,
+                derivative: None,
+            },
             dependencies: Dependencies::None,
             initial_dependencies: Dependencies::None,
         }
@@ -177,6 +192,8 @@ macro_rules! pd_gain {
                 min: Some(0.0),
                 max: None,
                 unit: Some("N.m/rad"),
+                nominal: None,
+                derivative: None,
             },
             dependencies: Dependencies::None,
             initial_dependencies: Dependencies::None,
@@ -479,6 +496,8 @@ impl Model for Controller {
         units: UNITS,
         log_categories: STANDARD_LOG_CATEGORIES,
         can_handle_variable_step: true,
+        // A sampled law by design: it has no continuous state for a solver to integrate.
+        model_exchange: false,
     };
 
     fn variables() -> &'static [Variable<Self>] {
@@ -535,24 +554,6 @@ impl Model for Controller {
         self.load_memory(log)
     }
 
-    fn do_step(&mut self, t: f64, h: f64, _log: &Logger) -> Result<(), ModelError> {
-        if self.learning {
-            if self.record.is_empty() {
-                // The trial's samples at this step size (growing by doubling copied the
-                // record several times a trial); a hint only, bounded.
-                let expected = self.stop_time.map_or(0.0, |stop| ((stop - t) / h).ceil() + 1.0);
-                self.record.reserve(expected.clamp(0.0, MAX_RESERVED_SAMPLES) as usize);
-            }
-            let c = [0, 1, 2].map(|i| self.command(i));
-            self.record.push(t - self.start_time, c.map(|c| c.tau_ilc), c.map(|c| c.delta_hat));
-        }
-        // The shaped reference starts from the angles of the first communication point.
-        self.theta0.get_or_insert(self.theta);
-        self.trial_time = t + h - self.start_time;
-        self.commands.set(None);
-        Ok(())
-    }
-
     fn carry_over_reset(&mut self, previous: Self) {
         drop(previous.take_lock());
         self.written = previous.written;
@@ -585,6 +586,26 @@ impl Model for Controller {
                 self.trials_in_memory
             ));
         }
+        Ok(())
+    }
+}
+
+impl Stepped for Controller {
+    fn do_step(&mut self, t: f64, h: f64, _log: &Logger) -> Result<(), ModelError> {
+        if self.learning {
+            if self.record.is_empty() {
+                // The trial's samples at this step size (growing by doubling copied the
+                // record several times a trial); a hint only, bounded.
+                let expected = self.stop_time.map_or(0.0, |stop| ((stop - t) / h).ceil() + 1.0);
+                self.record.reserve(expected.clamp(0.0, MAX_RESERVED_SAMPLES) as usize);
+            }
+            let c = [0, 1, 2].map(|i| self.command(i));
+            self.record.push(t - self.start_time, c.map(|c| c.tau_ilc), c.map(|c| c.delta_hat));
+        }
+        // The shaped reference starts from the angles of the first communication point.
+        self.theta0.get_or_insert(self.theta);
+        self.trial_time = t + h - self.start_time;
+        self.commands.set(None);
         Ok(())
     }
 }

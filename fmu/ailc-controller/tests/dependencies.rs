@@ -8,7 +8,7 @@ use ailc_controller::Controller;
 use fmi2_export::types::Fmi2Status;
 use fmi2_export::xml::{guid, index_of};
 use std::ffi::CString;
-use testkit::dependencies::{declared, observed_initial, observed_stepping, Value};
+use testkit::dependencies::{assert_agree, declared, observed_initial, observed_stepping, Value};
 use testkit::{built_library, Fmu, Instance};
 
 fn fmu() -> Fmu {
@@ -78,7 +78,7 @@ fn with_points(test: &str, body: impl FnOnce(&Fmu, &[Vec<(&'static str, Value)>]
 fn initial_unknowns_depend_on_exactly_the_knowns_they_declare() {
     with_points("initial", |fmu, points| {
         let observed = observed_initial::<Controller>(fmu, points, &[("memory_file", Value::String(String::new()))]);
-        assert_eq!(observed, declared::<Controller>(true));
+        assert_agree(&observed, &declared::<Controller>(true));
     });
 }
 
@@ -91,6 +91,6 @@ fn outputs_depend_directly_on_exactly_the_inputs_they_declare() {
         for (output, inputs) in observed_stepping::<Controller>(fmu, points, 20, 1e-3) {
             observed.entry(output).or_default().extend(inputs);
         }
-        assert_eq!(observed, declared::<Controller>(false));
+        assert_agree(&observed, &declared::<Controller>(false));
     });
 }

@@ -625,3 +625,15 @@ fn outputs_read_in_initialization_mode_follow_parameters_set_there() {
     assert_eq!(inst.exit_init(), Fmi2Status::Ok);
     assert_eq!(tau1(), 0.0, "the same after initialization");
 }
+
+#[test]
+fn the_controller_offers_co_simulation_only() {
+    let fmu = testkit::load(&testkit::built_library("ailc-controller"));
+    let guid = guid::<Controller>();
+    let refused = Instance::new_model_exchange(&fmu, "controller", &guid);
+    assert!(refused.is_none());
+    // Its Model Exchange symbols exist (every binary exports them all) and refuse.
+    let cs = Instance::new(&fmu, "controller", &guid).unwrap();
+    assert_eq!(cs.nominals(0), Err(Fmi2Status::Error));
+    assert!(cs.callbacks.logged(&["fmi2GetNominalsOfContinuousStates", "Co-Simulation only"]));
+}

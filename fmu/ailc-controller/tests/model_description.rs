@@ -76,5 +76,5 @@ fn every_interface_name_is_present_with_its_causality() {
 fn commands_and_errors_feed_through_from_the_measurements() {
     // tau, tau_ilc, delta_hat, e and theta_ref of each joint: 15 outputs with direct
     // dependencies.
-    assert_eq!(feedthrough_lines(SHIPPED).len(), 15);
+    assert_eq!(feedthrough_lines::<Controller>(SHIPPED).len(), 15);
 }

@@ -7,11 +7,11 @@
 //! so nothing is lost; a failed computation moves the instance to the Error state.
 
 pub use crate::instance::allowed as masks;
-use crate::instance::{allowed, c_string, fresh_model, Instance, Logger, State, INSTANCE_MAGIC};
+use crate::instance::{allowed, c_string, fresh_model, Instance, Interface, Logger, State, INSTANCE_MAGIC};
 use crate::snapshot::{self, Snapshot};
 use crate::types::*;
 use crate::variables::{Causality, Kind, Variability, Variable, LOG_CALLS, LOG_ERROR, LOG_WARNING};
-use crate::{xml, Experiment, Model, ModelError};
+use crate::{xml, Experiment, Model, ModelError, Stepped};
 use std::ffi::CStr;
 use std::os::raw::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -46,7 +46,7 @@ fn category_of(status: Fmi2Status) -> &'static str {
     }
 }
 
-unsafe fn with_instance<M: Model>(
+pub(crate) unsafe fn with_instance<M: Model>(
     c: Fmi2Component,
     function: &str,
     mask: u32,
@@ -80,11 +80,11 @@ unsafe fn with_instance<M: Model>(
     }
 }
 
-fn err<T>(message: impl Into<String>) -> Result<T, ModelError> {
+pub(crate) fn err<T>(message: impl Into<String>) -> Result<T, ModelError> {
     Err(ModelError::error(message))
 }
 
-fn non_null<T>(p: *const T, function: &str, argument: &str) -> Result<(), ModelError> {
+pub(crate) fn non_null<T>(p: *const T, function: &str, argument: &str) -> Result<(), ModelError> {
     if p.is_null() {
         err(format!("{argument} is NULL (in {function})"))
     } else {
@@ -93,7 +93,7 @@ fn non_null<T>(p: *const T, function: &str, argument: &str) -> Result<(), ModelE
 }
 
 /// A slice from a C array; NULL is accepted only for an empty array.
-unsafe fn c_slice<'a, T>(p: *const T, n: usize, argument: &str) -> Result<&'a [T], ModelError> {
+pub(crate) unsafe fn c_slice<'a, T>(p: *const T, n: usize, argument: &str) -> Result<&'a [T], ModelError> {
     if n == 0 {
         return Ok(&[]);
     }
@@ -103,7 +103,7 @@ unsafe fn c_slice<'a, T>(p: *const T, n: usize, argument: &str) -> Result<&'a [T
     Ok(std::slice::from_raw_parts(p, n))
 }
 
-unsafe fn c_slice_mut<'a, T>(p: *mut T, n: usize, argument: &str) -> Result<&'a mut [T], ModelError> {
+pub(crate) unsafe fn c_slice_mut<'a, T>(p: *mut T, n: usize, argument: &str) -> Result<&'a mut [T], ModelError> {
     if n == 0 {
         return Ok(&mut []);
     }
@@ -156,13 +156,22 @@ pub unsafe fn instantiate<M: Model>(
             logger.error("fmi2Instantiate: instanceName must be a non-empty string");
             return None;
         }
-        if fmu_type != FMI2_CO_SIMULATION {
-            logger.error(&format!(
-                "fmi2Instantiate: fmuType {fmu_type} is not supported; {} implements Co-Simulation only (fmi2CoSimulation = 1)",
-                M::INFO.model_identifier
-            ));
-            return None;
-        }
+        let interface = match fmu_type {
+            FMI2_CO_SIMULATION => Interface::CoSimulation,
+            FMI2_MODEL_EXCHANGE if M::INFO.model_exchange => Interface::ModelExchange,
+            _ => {
+                let offered = if M::INFO.model_exchange {
+                    "Model Exchange (fmi2ModelExchange = 0) and Co-Simulation (fmi2CoSimulation = 1)"
+                } else {
+                    "Co-Simulation only (fmi2CoSimulation = 1)"
+                };
+                logger.error(&format!(
+                    "fmi2Instantiate: fmuType {fmu_type} is not supported; {} implements {offered}",
+                    M::INFO.model_identifier
+                ));
+                return None;
+            }
+        };
         let guid = xml::guid::<M>();
         let given = if fmu_guid.is_null() { None } else { CStr::from_ptr(fmu_guid).to_str().ok() };
         if given != Some(guid.as_str()) {
@@ -172,7 +181,7 @@ pub unsafe fn instantiate<M: Model>(
             ));
             return None;
         }
-        let inst = Box::new(Instance::<M>::new(logger, logging_on, guid));
+        let inst = Box::new(Instance::<M>::new(logger, logging_on, guid, interface));
         Some(Box::into_raw(inst) as Fmi2Component)
     });
     created.ok().flatten().unwrap_or(ptr::null_mut())
@@ -243,7 +252,10 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status
         // The model validates before it changes anything, so a rejected parameter
         // set leaves the instance in Initialization Mode to be corrected.
         inst.model.exit_initialization(&inst.experiment, &inst.logger)?;
-        inst.state = State::StepComplete;
+        inst.state = match inst.interface {
+            Interface::CoSimulation => State::StepComplete,
+            Interface::ModelExchange => State::EventMode,
+        };
         Ok(Fmi2Status::Ok)
     })
 }
@@ -451,30 +463,38 @@ fn bad_reference<M: Model, T: ScalarType>(vr: Fmi2ValueReference, found: Option<
 }
 
 /// The standard's rules (FMI 2.0, 3.2.3 and 4.2.4) for which variables may be set now.
+/// In Continuous-Time Mode only continuous inputs change (a tunable parameter or a
+/// discrete input waits for Event Mode, where the solver expects discontinuities).
 #[inline]
 fn check_settable<M>(v: &Variable<M>, state: State) -> Result<(), String> {
+    let input = v.causality == Causality::Input;
+    let tunable = v.causality == Causality::Parameter && v.variability == Variability::Tunable;
     let ok = v.is_settable()
         && match state {
-            State::Instantiated | State::InitializationMode => {
-                matches!(v.causality, Causality::Parameter | Causality::Input)
-            }
-            _ => {
-                v.causality == Causality::Input
-                    || (v.causality == Causality::Parameter && v.variability == Variability::Tunable)
-            }
+            State::Instantiated | State::InitializationMode => input || v.causality == Causality::Parameter,
+            State::ContinuousTimeMode => input && v.variability == Variability::Continuous,
+            _ => input || tunable,
         };
     if ok {
         Ok(())
     } else {
-        Err(not_settable(v))
+        Err(not_settable(v, state))
     }
 }
 
 #[cold]
 #[inline(never)]
-fn not_settable<M>(v: &Variable<M>) -> String {
+fn not_settable<M>(v: &Variable<M>, state: State) -> String {
     if !v.is_settable() {
         return format!("'{}' has causality {} and cannot be set", v.name, v.causality.xml());
+    }
+    if state == State::ContinuousTimeMode {
+        return format!(
+            "'{}' is a {} {}; in Continuous-Time Mode only continuous inputs are set (call fmi2EnterEventMode first)",
+            v.name,
+            v.variability.xml(),
+            v.causality.xml()
+        );
     }
     format!(
         "'{}' is a {} {}; it can only be set before fmi2ExitInitializationMode",
@@ -583,7 +603,7 @@ pub unsafe fn get_string<M: Model>(
 
 /// # Safety
 /// As for [`instance`].
-pub unsafe fn do_step<M: Model>(
+pub unsafe fn do_step<M: Stepped>(
     c: Fmi2Component,
     current_communication_point: Fmi2Real,
     communication_step_size: Fmi2Real,
@@ -736,6 +756,13 @@ pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState
 pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
     with_instance::<M>(c, "fmi2SetFMUstate", allowed::FMU_STATE, move |inst| {
         let snapshot = owned_state(inst, state)?.clone();
+        if !inst.interface.holds(snapshot.state) {
+            return err(format!(
+                "the FMU state was taken in {}, a state of another interface than this instance's {:?}",
+                snapshot.state.name(),
+                inst.interface
+            ));
+        }
         inst.state = snapshot.state;
         inst.time = snapshot.time;
         inst.experiment = snapshot.experiment;

@@ -1,9 +1,102 @@
-//! [`export_fmi2!`]: binds the generic bodies of [`crate::api`] to the C symbols of
-//! the FMI 2.0 common and Co-Simulation interfaces for one model type.
+//! [`export_fmi2!`]: binds the generic bodies of [`crate::api`] and
+//! [`crate::model_exchange`] to the C symbols of the FMI 2.0 common, Co-Simulation
+//! and (with `ModelExchange`) Model Exchange interfaces for one model type.
 
+/// `export_fmi2!(M)` exports a Co-Simulation FMU; `export_fmi2!(M, ModelExchange)`
+/// one that is also Model Exchange. Either checks at compile time that
+/// `M::INFO.model_exchange` says the same.
 #[macro_export]
 macro_rules! export_fmi2 {
     ($model:ty) => {
+        const _: () = assert!(
+            !<$model as $crate::Model>::INFO.model_exchange,
+            "INFO.model_exchange is true: export with export_fmi2!(M, ModelExchange)"
+        );
+        $crate::export_fmi2!(@common $model);
+        $crate::export_fmi2!(@model_exchange $model, refused);
+    };
+    ($model:ty, ModelExchange) => {
+        const _: () = assert!(
+            <$model as $crate::Model>::INFO.model_exchange,
+            "INFO.model_exchange is false, but the model is exported as Model Exchange"
+        );
+        $crate::export_fmi2!(@common $model);
+        $crate::export_fmi2!(@model_exchange $model, offered);
+    };
+    // The Model Exchange functions, bound to `$me`: the module of their bodies, or
+    // `refused`'s, which log and return fmi2Error (every binary exports every fmi2
+    // function, as FMI 3.0 requires and the Reference FMUs do, so two of our FMUs
+    // linked into one program define the same symbols).
+    (@model_exchange $model:ty, $me:ident) => {
+        const _: () = {
+            use $crate::model_exchange::$me as me;
+            use $crate::types::*;
+            type M = $model;
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterEventMode(c: Fmi2Component) -> Fmi2Status {
+                me::enter_event_mode::<M>(c)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2NewDiscreteStates(c: Fmi2Component, info: *mut Fmi2EventInfo) -> Fmi2Status {
+                me::new_discrete_states::<M>(c, info)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: Fmi2Component) -> Fmi2Status {
+                me::enter_continuous_time_mode::<M>(c)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+                c: Fmi2Component,
+                no_set_fmu_state_prior: Fmi2Boolean,
+                enter_event_mode: *mut Fmi2Boolean,
+                terminate_simulation: *mut Fmi2Boolean,
+            ) -> Fmi2Status {
+                me::completed_integrator_step::<M>(c, no_set_fmu_state_prior, enter_event_mode, terminate_simulation)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetTime(c: Fmi2Component, time: Fmi2Real) -> Fmi2Status {
+                me::set_time::<M>(c, time)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetContinuousStates(
+                c: Fmi2Component,
+                x: *const Fmi2Real,
+                nx: usize,
+            ) -> Fmi2Status {
+                me::set_continuous_states::<M>(c, x, nx)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetDerivatives(c: Fmi2Component, dx: *mut Fmi2Real, nx: usize) -> Fmi2Status {
+                me::get_derivatives::<M>(c, dx, nx)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetEventIndicators(
+                c: Fmi2Component,
+                z: *mut Fmi2Real,
+                ni: usize,
+            ) -> Fmi2Status {
+                me::get_event_indicators::<M>(c, z, ni)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetContinuousStates(
+                c: Fmi2Component,
+                x: *mut Fmi2Real,
+                nx: usize,
+            ) -> Fmi2Status {
+                me::get_continuous_states::<M>(c, x, nx)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+                c: Fmi2Component,
+                x_nominal: *mut Fmi2Real,
+                nx: usize,
+            ) -> Fmi2Status {
+                me::get_nominals_of_continuous_states::<M>(c, x_nominal, nx)
+            }
+        };
+    };
+    (@common $model:ty) => {
         const _: () = {
             use std::os::raw::c_char;
             use $crate::api;

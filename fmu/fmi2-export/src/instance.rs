@@ -8,8 +8,10 @@ use std::ffi::CString;
 
 pub use fmi2::State;
 
-/// The standard's table of allowed states per function (FMI 2.0, section 4.2.4),
-/// as masks over [`State`].
+/// The standard's tables of allowed states per function (FMI 2.0, §4.2.4 for
+/// Co-Simulation, §3.2.3 for Model Exchange), as masks over [`State`]. An instance
+/// lives in the states of one interface, so a function of both has one mask: the
+/// union of its two columns.
 pub mod allowed {
     use super::State::*;
     const fn m(states: &[super::State]) -> u32 {
@@ -24,6 +26,8 @@ pub mod allowed {
     pub const SET_DEBUG_LOGGING: u32 = m(&[
         Instantiated,
         InitializationMode,
+        EventMode,
+        ContinuousTimeMode,
         StepComplete,
         StepInProgress,
         StepFailed,
@@ -31,15 +35,34 @@ pub mod allowed {
         Terminated,
         Error,
     ]);
-    pub const FREE_INSTANCE: u32 =
-        m(&[Instantiated, InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error]);
+    pub const FREE_INSTANCE: u32 = m(&[
+        Instantiated,
+        InitializationMode,
+        EventMode,
+        ContinuousTimeMode,
+        StepComplete,
+        StepFailed,
+        StepCanceled,
+        Terminated,
+        Error,
+    ]);
     pub const SETUP_EXPERIMENT: u32 = m(&[Instantiated]);
     pub const ENTER_INITIALIZATION_MODE: u32 = m(&[Instantiated]);
     pub const EXIT_INITIALIZATION_MODE: u32 = m(&[InitializationMode]);
-    pub const TERMINATE: u32 = m(&[StepComplete, StepFailed]);
+    pub const TERMINATE: u32 = m(&[EventMode, ContinuousTimeMode, StepComplete, StepFailed]);
     pub const RESET: u32 = FREE_INSTANCE;
-    pub const GET_VALUE: u32 = m(&[InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error]);
-    pub const SET_VALUE: u32 = m(&[Instantiated, InitializationMode, StepComplete]);
+    pub const GET_VALUE: u32 = m(&[
+        InitializationMode,
+        EventMode,
+        ContinuousTimeMode,
+        StepComplete,
+        StepFailed,
+        StepCanceled,
+        Terminated,
+        Error,
+    ]);
+    /// Which variables may be set in each of these states is checked per variable.
+    pub const SET_VALUE: u32 = m(&[Instantiated, InitializationMode, EventMode, ContinuousTimeMode, StepComplete]);
     pub const FMU_STATE: u32 = FREE_INSTANCE;
     pub const DIRECTIONAL_DERIVATIVE: u32 = GET_VALUE;
     pub const SET_REAL_INPUT_DERIVATIVES: u32 = m(&[Instantiated, InitializationMode, StepComplete]);
@@ -47,6 +70,34 @@ pub mod allowed {
     pub const DO_STEP: u32 = m(&[StepComplete]);
     pub const CANCEL_STEP: u32 = m(&[StepInProgress]);
     pub const GET_STATUS: u32 = m(&[StepComplete, StepInProgress, StepFailed, Terminated]);
+    pub const ENTER_EVENT_MODE: u32 = m(&[EventMode, ContinuousTimeMode]);
+    pub const NEW_DISCRETE_STATES: u32 = m(&[EventMode]);
+    pub const ENTER_CONTINUOUS_TIME_MODE: u32 = m(&[EventMode]);
+    pub const COMPLETED_INTEGRATOR_STEP: u32 = m(&[ContinuousTimeMode]);
+    pub const SET_TIME: u32 = m(&[EventMode, ContinuousTimeMode]);
+    pub const SET_CONTINUOUS_STATES: u32 = m(&[ContinuousTimeMode]);
+    pub const GET_EVENT_INDICATORS: u32 = m(&[InitializationMode, EventMode, ContinuousTimeMode, Terminated, Error]);
+    pub const GET_CONTINUOUS_STATES: u32 = GET_EVENT_INDICATORS;
+    pub const GET_DERIVATIVES: u32 = m(&[EventMode, ContinuousTimeMode, Terminated, Error]);
+    pub const GET_NOMINALS: u32 = m(&[Instantiated, EventMode, ContinuousTimeMode, Terminated, Error]);
+}
+
+/// The interface an instance was instantiated for (fmi2Instantiate's fmuType).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Interface {
+    ModelExchange,
+    CoSimulation,
+}
+
+impl Interface {
+    /// The states of the interface's state machine an FMU state may hold.
+    pub fn holds(self, state: State) -> bool {
+        use State::*;
+        match self {
+            Interface::ModelExchange => !matches!(state, StepComplete | StepInProgress | StepFailed | StepCanceled),
+            Interface::CoSimulation => !matches!(state, EventMode | ContinuousTimeMode),
+        }
+    }
 }
 
 /// The host's logger with the instance name and the enabled categories, copied at
@@ -151,6 +202,7 @@ pub struct Instance<M: Model> {
     pub(crate) logger: Logger,
     pub(crate) logging_on_at_instantiation: bool,
     pub(crate) guid: String,
+    pub(crate) interface: Interface,
     pub(crate) state: State,
     pub(crate) model: M,
     pub(crate) experiment: Experiment,
@@ -162,12 +214,13 @@ pub struct Instance<M: Model> {
 }
 
 impl<M: Model> Instance<M> {
-    pub(crate) fn new(logger: Logger, logging_on: bool, guid: String) -> Self {
+    pub(crate) fn new(logger: Logger, logging_on: bool, guid: String, interface: Interface) -> Self {
         Instance {
             magic: INSTANCE_MAGIC,
             logger,
             logging_on_at_instantiation: logging_on,
             guid,
+            interface,
             state: State::Instantiated,
             model: fresh_model::<M>(),
             experiment: Experiment { start_time: 0.0, stop_time: None, tolerance: None },

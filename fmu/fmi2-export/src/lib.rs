@@ -1,14 +1,16 @@
-//! A model-agnostic FMI 2.0 Co-Simulation export layer.
+//! A model-agnostic FMI 2.0 export layer, Co-Simulation and Model Exchange.
 //!
-//! A model implements [`Model`] (its variable table, initialization and one
-//! communication step) and calls [`export_fmi2!`] once; the layer supplies every
-//! `fmi2*` function of the common and Co-Simulation interfaces with the standard's
-//! calling-sequence state machine, argument checks, logging, FMU state handling and
+//! A model implements [`Model`] (its variable table and initialization), [`Stepped`]
+//! (one communication step) and, to be offered as Model Exchange too, [`Continuous`]
+//! (its state vector and derivatives), then calls [`export_fmi2!`] once; the layer
+//! supplies every `fmi2*` function of the interfaces it offers with the standard's
+//! calling-sequence state machines, argument checks, logging, FMU state handling and
 //! panic containment. It knows nothing about any physics.
 
 pub mod api;
 mod export;
 mod instance;
+pub mod model_exchange;
 mod snapshot;
 /// The standard's C types and enumerations, shared with the importer.
 pub use fmi2 as types;
@@ -32,6 +34,10 @@ pub struct ModelInfo {
     pub units: &'static [Unit],
     pub log_categories: &'static [LogCategory],
     pub can_handle_variable_step: bool,
+    /// Whether the FMU offers Model Exchange beside Co-Simulation: the model then
+    /// implements [`Continuous`] and is exported with `export_fmi2!(M, ModelExchange)`,
+    /// which checks this at compile time.
+    pub model_exchange: bool,
 }
 
 pub struct DefaultExperiment {
@@ -88,9 +94,6 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
         Ok(())
     }
 
-    /// Advance from `t` by `h` (h > 0) with the inputs held.
-    fn do_step(&mut self, t: f64, h: f64, log: &Logger) -> Result<(), ModelError>;
-
     /// fmi2Terminate.
     fn terminate(&mut self, _log: &Logger) -> Result<(), ModelError> {
         Ok(())
@@ -100,14 +103,38 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// state (a cache whose use cannot change any result) may be carried over here.
     fn carry_over_reset(&mut self, _previous: Self) {}
 
+    /// Checks a model restored from serialized bytes for internal consistency.
+    fn check_restored(&self) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+/// A model driven in communication steps (Co-Simulation).
+pub trait Stepped: Model {
+    /// Advance from `t` by `h` (h > 0) with the inputs held.
+    fn do_step(&mut self, t: f64, h: f64, log: &Logger) -> Result<(), ModelError>;
+
     /// Whether the model takes a communication step of `h` (> 0) s; a refusal is an
     /// argument error (fmi2Error, nothing changes), not a failed computation.
     fn check_step(&self, _h: f64) -> Result<(), String> {
         Ok(())
     }
+}
 
-    /// Checks a model restored from serialized bytes for internal consistency.
-    fn check_restored(&self) -> Result<(), String> {
-        Ok(())
-    }
+/// A model whose continuous state a solver integrates (Model Exchange). The state
+/// vector is the one the table declares: the variables that the derivatives name
+/// (`Kind::Real`'s `derivative`), in the order of those derivatives in the table,
+/// which is also the order of ModelStructure/Derivatives. It has no event
+/// indicators: whatever is discontinuous in the model changes only with the inputs,
+/// which are constant between the solver's updates.
+pub trait Continuous: Model {
+    /// The continuous state, one value per state variable (`x.len()` is their count);
+    /// also before initialization ends, when a master reads the initial state.
+    fn states(&self, x: &mut [f64]);
+
+    /// Sets the continuous state (finite values, checked by the layer).
+    fn set_states(&mut self, x: &[f64]);
+
+    /// The state's time derivatives at time `t` with the inputs as set.
+    fn derivatives(&self, t: f64, dx: &mut [f64]) -> Result<(), ModelError>;
 }

@@ -13,6 +13,11 @@ pub enum Kind<M> {
         min: Option<f64>,
         max: Option<f64>,
         unit: Option<&'static str>,
+        /// The magnitude a solver scales the variable's error by (a state's absolute
+        /// tolerance is relative to it).
+        nominal: Option<f64>,
+        /// For a state derivative: the name of the state it is the derivative of.
+        derivative: Option<&'static str>,
     },
     Integer {
         get: fn(&M) -> i32,
@@ -33,8 +38,8 @@ pub enum Kind<M> {
     },
 }
 
-/// What an output depends on (ModelStructure `dependencies`): inputs while stepping,
-/// inputs and parameters at initialization.
+/// What an unknown depends on (ModelStructure `dependencies`): inputs and continuous
+/// states while stepping or integrating, inputs and parameters at initialization.
 #[derive(Clone, Copy, Debug)]
 pub enum Dependencies {
     /// On none of them (the state only): `dependencies=""`.
@@ -49,11 +54,14 @@ pub struct Variable<M> {
     pub causality: Causality,
     pub variability: Variability,
     pub kind: Kind<M>,
-    /// Only meaningful for outputs: the inputs it depends on directly while stepping
-    /// (ModelStructure/Outputs).
+    /// Only meaningful for outputs and state derivatives: the inputs and continuous
+    /// states it depends on directly while stepping or integrating
+    /// (ModelStructure/Outputs and /Derivatives).
     pub dependencies: Dependencies,
-    /// Only meaningful for outputs: the knowns (inputs and parameters) its value at the
-    /// end of initialization depends on (ModelStructure/InitialUnknowns).
+    /// Only meaningful for initial unknowns (outputs, calculated parameters, states
+    /// and derivatives computed at initialization): the knowns (inputs and
+    /// parameters) its value at the end of initialization depends on
+    /// (ModelStructure/InitialUnknowns).
     pub initial_dependencies: Dependencies,
 }
 
@@ -64,6 +72,14 @@ impl<M> Variable<M> {
             Kind::Integer { .. } => "Integer",
             Kind::Boolean { .. } => "Boolean",
             Kind::String { .. } => "String",
+        }
+    }
+
+    /// The state this variable is the derivative of, for a state derivative.
+    pub fn derivative_of(&self) -> Option<&'static str> {
+        match self.kind {
+            Kind::Real { derivative, .. } => derivative,
+            _ => None,
         }
     }
 

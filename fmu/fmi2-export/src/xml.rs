@@ -68,6 +68,17 @@ fn document<M: Model>() -> String {
         escape(info.version),
         env!("CARGO_PKG_VERSION"),
     );
+    if info.model_exchange {
+        // No event indicators, no discrete states: a step never needs the call.
+        let _ = writeln!(
+            x,
+            "  <ModelExchange modelIdentifier=\"{}\" needsExecutionTool=\"false\" \
+             completedIntegratorStepNotNeeded=\"true\" canBeInstantiatedOnlyOncePerProcess=\"false\" \
+             canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" \
+             canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"false\"/>",
+            escape(info.model_identifier),
+        );
+    }
     let _ = writeln!(
         x,
         "  <CoSimulation modelIdentifier=\"{}\" needsExecutionTool=\"false\" \
@@ -119,13 +130,26 @@ fn document<M: Model>() -> String {
         }
         x.push_str("    </Outputs>\n");
     }
-    // Outputs and calculated parameters are computed (initial="calculated"), so each is
-    // an initial unknown, with the knowns (inputs, parameters) its initial value
-    // depends on.
+    let derivatives: Vec<(usize, &Variable<M>)> = crate::model_exchange::derivatives::<M>().collect();
+    if !derivatives.is_empty() {
+        x.push_str("    <Derivatives>\n");
+        for (i, v) in &derivatives {
+            x.push_str(&unknown::<M>(*i, v.dependencies));
+        }
+        x.push_str("    </Derivatives>\n");
+    }
+    // Outputs, calculated parameters, continuous states and their derivatives are
+    // computed (initial="calculated"), so each is an initial unknown (§2.2.8), with
+    // the knowns (inputs, parameters) its initial value depends on.
+    let states: Vec<&str> = crate::model_exchange::states::<M>().map(|v| v.name).collect();
     let initial_unknowns: Vec<(usize, &Variable<M>)> = vars
         .iter()
         .enumerate()
-        .filter(|(_, v)| matches!(v.causality, Causality::Output | Causality::CalculatedParameter))
+        .filter(|(_, v)| {
+            matches!(v.causality, Causality::Output | Causality::CalculatedParameter)
+                || v.derivative_of().is_some()
+                || states.contains(&v.name)
+        })
         .collect();
     if !initial_unknowns.is_empty() {
         x.push_str("    <InitialUnknowns>\n");
@@ -164,7 +188,7 @@ pub fn index_of<M: Model>(name: &str) -> usize {
         .unwrap_or_else(|| panic!("{}: no variable named {name}", M::INFO.model_identifier))
 }
 
-fn scalar_variable<M>(vr: usize, v: &Variable<M>) -> String {
+fn scalar_variable<M: Model>(vr: usize, v: &Variable<M>) -> String {
     let computed = matches!(v.causality, Causality::Output | Causality::CalculatedParameter | Causality::Local);
     let initial = if computed && !v.has_start() { " initial=\"calculated\"" } else { "" };
     let mut x = format!(
@@ -175,7 +199,7 @@ fn scalar_variable<M>(vr: usize, v: &Variable<M>) -> String {
         v.variability.xml(),
     );
     let body = match &v.kind {
-        Kind::Real { start, min, max, unit, .. } => {
+        Kind::Real { start, min, max, unit, nominal, derivative, .. } => {
             let mut a = String::new();
             if let Some(u) = unit {
                 let _ = write!(a, " unit=\"{}\"", escape(u));
@@ -186,8 +210,14 @@ fn scalar_variable<M>(vr: usize, v: &Variable<M>) -> String {
             if let Some(m) = max {
                 let _ = write!(a, " max=\"{}\"", real(*m));
             }
+            if let Some(n) = nominal {
+                let _ = write!(a, " nominal=\"{}\"", real(*n));
+            }
             if let Some(s) = start {
                 let _ = write!(a, " start=\"{}\"", real(*s));
+            }
+            if let Some(state) = derivative {
+                let _ = write!(a, " derivative=\"{}\"", index_of::<M>(state) + 1);
             }
             format!("<Real{a}/>")
         }

@@ -1,5 +1,6 @@
 //! An FMU's shared library, opened with dlopen, with every FMI 2.0 function of the
-//! common and Co-Simulation interfaces bound. Statuses arrive as C ints (a foreign
+//! common and Co-Simulation interfaces bound, and those of Model Exchange where the
+//! library exports them all. Statuses arrive as C ints (a foreign
 //! FMU may return any value) and are converted by [`Status::from_code`]; the types are
 //! the vocabulary crate's (`fmi2`), under the shorter names an importer reads.
 
@@ -65,6 +66,21 @@ pub struct Functions {
     pub fmi2GetStringStatus: unsafe extern "C" fn(Component, c_int, *mut FmiString) -> c_int,
 }
 
+/// The Model Exchange functions, named as in the standard.
+#[allow(non_snake_case)]
+pub struct ModelExchangeFunctions {
+    pub fmi2EnterEventMode: unsafe extern "C" fn(Component) -> c_int,
+    pub fmi2NewDiscreteStates: unsafe extern "C" fn(Component, *mut fmi2::Fmi2EventInfo) -> c_int,
+    pub fmi2EnterContinuousTimeMode: unsafe extern "C" fn(Component) -> c_int,
+    pub fmi2CompletedIntegratorStep: unsafe extern "C" fn(Component, Boolean, *mut Boolean, *mut Boolean) -> c_int,
+    pub fmi2SetTime: unsafe extern "C" fn(Component, f64) -> c_int,
+    pub fmi2SetContinuousStates: unsafe extern "C" fn(Component, *const f64, usize) -> c_int,
+    pub fmi2GetDerivatives: unsafe extern "C" fn(Component, *mut f64, usize) -> c_int,
+    pub fmi2GetEventIndicators: unsafe extern "C" fn(Component, *mut f64, usize) -> c_int,
+    pub fmi2GetContinuousStates: unsafe extern "C" fn(Component, *mut f64, usize) -> c_int,
+    pub fmi2GetNominalsOfContinuousStates: unsafe extern "C" fn(Component, *mut f64, usize) -> c_int,
+}
+
 /// The names of every function [`Functions`] binds, for reports of what is missing.
 pub const FUNCTION_NAMES: &[&str] = &[
     "fmi2GetTypesPlatform",
@@ -106,6 +122,7 @@ pub const FUNCTION_NAMES: &[&str] = &[
 /// An open library with its functions bound; closed when dropped.
 pub struct Binary {
     functions: Functions,
+    model_exchange: Option<ModelExchangeFunctions>,
     pub path: std::path::PathBuf,
     // Last, and held for its Drop: the functions point into it.
     _library: Library,
@@ -118,10 +135,10 @@ unsafe impl Send for Binary {}
 // SAFETY: the Binary is never changed after loading; calling its functions is unsafe and the callers keep the FMI rules.
 unsafe impl Sync for Binary {}
 
-/// Binds every field of [`Functions`] by its name.
+/// Binds every field of a struct of functions by its name.
 macro_rules! bind {
-    ($library:expr, $path:expr, $($name:ident),+ $(,)?) => {
-        Functions {
+    ($functions:ident, $library:expr, $path:expr, $($name:ident),+ $(,)?) => {
+        $functions {
             // SAFETY: each field's type is the C signature the standard gives the
             // function of that name (fmi2FunctionTypes.h), and the pointers are only
             // used while the library lives (the Binary holds both).
@@ -157,7 +174,8 @@ impl Binary {
     pub fn load(path: &Path) -> Result<Binary> {
         let library = open(path)?;
         let functions = Self::bind(&library, path)?;
-        Ok(Binary { functions, path: path.to_path_buf(), _library: library })
+        let model_exchange = Self::bind_model_exchange(&library, path).ok();
+        Ok(Binary { functions, model_exchange, path: path.to_path_buf(), _library: library })
     }
 
     /// The bound functions (calling one is unsafe: the caller vouches for its arguments).
@@ -165,8 +183,32 @@ impl Binary {
         &self.functions
     }
 
+    /// The Model Exchange functions, if the library exports all of them.
+    pub fn model_exchange(&self) -> Option<&ModelExchangeFunctions> {
+        self.model_exchange.as_ref()
+    }
+
+    fn bind_model_exchange(library: &Library, path: &Path) -> Result<ModelExchangeFunctions> {
+        Ok(bind!(
+            ModelExchangeFunctions,
+            library,
+            path,
+            fmi2EnterEventMode,
+            fmi2NewDiscreteStates,
+            fmi2EnterContinuousTimeMode,
+            fmi2CompletedIntegratorStep,
+            fmi2SetTime,
+            fmi2SetContinuousStates,
+            fmi2GetDerivatives,
+            fmi2GetEventIndicators,
+            fmi2GetContinuousStates,
+            fmi2GetNominalsOfContinuousStates,
+        ))
+    }
+
     fn bind(library: &Library, path: &Path) -> Result<Functions> {
         Ok(bind!(
+            Functions,
             library,
             path,
             fmi2GetTypesPlatform,

@@ -7,7 +7,8 @@
 //!   may return any int;
 //! - the modelDescription enumerations [`Causality`], [`Variability`], [`Initial`] and
 //!   the variable [`Type`], each with its XML spelling;
-//! - the calling-sequence [`State`]s of the Co-Simulation state machine (FMI 2.0 §4.2.4).
+//! - the calling-sequence [`State`]s of the Co-Simulation and Model Exchange state
+//!   machines (FMI 2.0 §4.2.4, §3.2.3).
 
 use serde::{Deserialize, Serialize};
 use std::os::raw::{c_char, c_int, c_uint, c_void};
@@ -91,6 +92,18 @@ pub type Fmi2CallbackAllocateMemory = unsafe extern "C" fn(usize, usize) -> *mut
 pub type Fmi2CallbackFreeMemory = unsafe extern "C" fn(*mut c_void);
 pub type Fmi2StepFinished = unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2Status);
 
+/// `fmi2EventInfo`, filled by fmi2NewDiscreteStates (Model Exchange).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Fmi2EventInfo {
+    pub new_discrete_states_needed: Fmi2Boolean,
+    pub terminate_simulation: Fmi2Boolean,
+    pub nominals_of_continuous_states_changed: Fmi2Boolean,
+    pub values_of_continuous_states_changed: Fmi2Boolean,
+    pub next_event_time_defined: Fmi2Boolean,
+    pub next_event_time: Fmi2Real,
+}
+
 #[repr(C)]
 #[derive(Clone, Copy)]
 pub struct Fmi2CallbackFunctions {
@@ -159,8 +172,8 @@ impl Type {
     }
 }
 
-/// The calling-sequence states of the FMI 2.0 Co-Simulation state machine
-/// (§4.2.4), as bits so the standard's table of allowed states per function is a mask.
+/// The calling-sequence states of the FMI 2.0 Co-Simulation (§4.2.4) and Model
+/// Exchange (§3.2.3) state machines, as bits so the standard's table of allowed states per function is a mask.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum State {
     Instantiated = 1 << 0,
@@ -172,6 +185,10 @@ pub enum State {
     Terminated = 1 << 6,
     Error = 1 << 7,
     Fatal = 1 << 8,
+    // Model Exchange (§3.2.3); last, so serialized states of the variants above keep
+    // their encoding.
+    EventMode = 1 << 9,
+    ContinuousTimeMode = 1 << 10,
 }
 
 impl State {
@@ -191,6 +208,8 @@ impl State {
             State::Terminated => "Terminated",
             State::Error => "Error",
             State::Fatal => "Fatal",
+            State::EventMode => "Event Mode",
+            State::ContinuousTimeMode => "Continuous-Time Mode",
         }
     }
 }

@@ -4,7 +4,9 @@
 use crate::physics::arm::{Params, MAX_MODES};
 use crate::physics::plant::{saturate, Integrator, Simulation, AUTOMATIC};
 use fmi2_export::variables::{Causality::*, Dependencies, Kind, Variability::*, STANDARD_LOG_CATEGORIES};
-use fmi2_export::{DefaultExperiment, Experiment, Logger, Model, ModelError, ModelInfo, Unit, Variable};
+use fmi2_export::{
+    Continuous, DefaultExperiment, Experiment, Logger, Model, ModelError, ModelInfo, Stepped, Unit, Variable,
+};
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 
@@ -53,7 +55,76 @@ const UNITS: &[Unit] = &[
     Unit::new("m/s2", 0, 1, -2, 0),
     Unit::new("J", 1, 2, -2, 0),
     Unit::new("s", 0, 0, 1, 0),
+    Unit::new("m/s", 0, 1, -1, 0),
+    Unit::new("rad/s2", 0, 0, -2, 1),
 ];
+
+// What the unknowns depend on while integrating (ModelStructure/Outputs and
+// /Derivatives): continuous states and inputs. θ3 enters nothing but the positions (the
+// base angle is cyclic), and the base's equation is decoupled from the others' torques.
+
+/// The modal coordinates: the deflections.
+const MODES: &[&str] = &[
+    "eta_01", "eta_02", "eta_03", "eta_04", "eta_05", "eta_06", "eta_07", "eta_08", "eta_09", "eta_10", "eta_11",
+    "eta_12",
+];
+/// A position in space: the arm's angles and deflection.
+const POSITION: &[&str] = &[
+    "theta1", "theta2", "theta3", "eta_01", "eta_02", "eta_03", "eta_04", "eta_05", "eta_06", "eta_07", "eta_08",
+    "eta_09", "eta_10", "eta_11", "eta_12",
+];
+/// A height: the base angle turns about Z and does not change it.
+const HEIGHT: &[&str] = &[
+    "theta1", "theta2", "eta_01", "eta_02", "eta_03", "eta_04", "eta_05", "eta_06", "eta_07", "eta_08", "eta_09",
+    "eta_10", "eta_11", "eta_12",
+];
+const ENERGY: &[&str] = &[
+    "theta1", "theta2", "eta_01", "eta_02", "eta_03", "eta_04", "eta_05", "eta_06", "eta_07", "eta_08", "eta_09",
+    "eta_10", "eta_11", "eta_12", "dtheta1", "dtheta2", "dtheta3", "deta_01", "deta_02", "deta_03", "deta_04",
+    "deta_05", "deta_06", "deta_07", "deta_08", "deta_09", "deta_10", "deta_11", "deta_12",
+];
+/// θ̈1, θ̈2 and the modal accelerations: the mass matrix, the velocity terms, the
+/// elastic and damping forces, gravity and the shoulder and elbow torques.
+const ARM_ACCELERATION: &[&str] = &[
+    "theta1", "theta2", "eta_01", "eta_02", "eta_03", "eta_04", "eta_05", "eta_06", "eta_07", "eta_08", "eta_09",
+    "eta_10", "eta_11", "eta_12", "dtheta1", "dtheta2", "dtheta3", "deta_01", "deta_02", "deta_03", "deta_04",
+    "deta_05", "deta_06", "deta_07", "deta_08", "deta_09", "deta_10", "deta_11", "deta_12", "tau1", "tau2", "d1", "d2",
+];
+/// θ̈3 = (τ3 + d3 − İz θ̇3)/Iz.
+const BASE_ACCELERATION: &[&str] = &[
+    "theta1", "theta2", "eta_01", "eta_02", "eta_03", "eta_04", "eta_05", "eta_06", "eta_07", "eta_08", "eta_09",
+    "eta_10", "eta_11", "eta_12", "dtheta1", "dtheta2", "dtheta3", "deta_01", "deta_02", "deta_03", "deta_04",
+    "deta_05", "deta_06", "deta_07", "deta_08", "deta_09", "deta_10", "deta_11", "deta_12", "tau3", "d3",
+];
+
+// What the initial derivatives depend on (ModelStructure/InitialUnknowns): the arm
+// starts at rest and undeflected, so only the torques, gravity and the mass matrix
+// move them.
+const INITIAL_ARM_ACCELERATION: &[&str] = &[
+    "J1",
+    "J2",
+    "l1",
+    "l2",
+    "m",
+    "rho",
+    "g",
+    "n_modes",
+    "saturation",
+    "tau0_bar",
+    "theta1_0",
+    "theta2_0",
+    "tau1",
+    "tau2",
+    "d1",
+    "d2",
+];
+const INITIAL_BASE_ACCELERATION: &[&str] =
+    &["J3", "l1", "l2", "m", "rho", "saturation", "tau0_bar", "theta1_0", "theta2_0", "tau3", "d3"];
+
+/// The state vector of Model Exchange: (θ1..3, η_1..η_12, θ̇1..3, η̇_1..η̇_12), the
+/// coordinates q and their rates for the largest beam; the rates start at `RATES`.
+const STATES: usize = 2 * RATES;
+const RATES: usize = 3 + MAX_MODES;
 
 /// Smallest value accepted where physics demands a strictly positive one.
 const POSITIVE: Option<f64> = Some(1e-12);
@@ -72,6 +143,8 @@ macro_rules! parameter {
                 min: $min,
                 max: $max,
                 unit: $unit,
+                nominal: None,
+                derivative: None,
             },
             dependencies: Dependencies::None,
             initial_dependencies: Dependencies::None,
@@ -79,21 +152,74 @@ macro_rules! parameter {
     };
 }
 
-/// An output; `initially [...]` lists the knowns its initial value depends on (none:
-/// it starts at zero whatever the parameters).
+/// An output; `on` names the states and inputs it depends on (none: it is a state
+/// itself), `initially [...]` the knowns its initial value depends on (none: it starts
+/// at zero whatever the parameters).
 macro_rules! output {
     ($name:literal, $desc:literal, $unit:expr, $get:expr) => {
         output!($name, $desc, $unit, $get, initially [])
     };
     ($name:literal, $desc:literal, $unit:expr, $get:expr, initially [$($known:literal),*]) => {
+        output!($name, $desc, $unit, $get, on Dependencies::None, initially [$($known),*])
+    };
+    ($name:literal, $desc:literal, $unit:expr, $get:expr, on $on:expr, initially [$($known:literal),*]) => {
         Variable {
             name: $name,
             description: $desc,
             causality: Output,
             variability: Continuous,
-            kind: Kind::Real { get: $get, set: None, start: None, min: None, max: None, unit: $unit },
-            dependencies: Dependencies::None,
+            kind: Kind::Real { get: $get, set: None, start: None, min: None, max: None, unit: $unit, nominal: None, derivative: None },
+            dependencies: $on,
             initial_dependencies: Dependencies::On(&[$($known),*]),
+        }
+    };
+}
+
+/// A modal coordinate or rate, a continuous state (`k` its place in the state vector).
+macro_rules! modal_state {
+    ($name:literal, $desc:literal, $unit:literal, $nominal:expr, $k:expr) => {
+        Variable {
+            name: $name,
+            description: $desc,
+            causality: Local,
+            variability: Continuous,
+            kind: Kind::Real {
+                get: |p: &Plant| p.state($k),
+                set: None,
+                start: None,
+                min: None,
+                max: None,
+                unit: Some($unit),
+                nominal: Some($nominal),
+                derivative: None,
+            },
+            dependencies: Dependencies::None,
+            initial_dependencies: Dependencies::None,
+        }
+    };
+}
+
+/// The derivative of the state `k` of the state vector; `on` names the states and
+/// inputs it depends on, `initially` the knowns its initial value depends on.
+macro_rules! derivative {
+    ($state:literal, $unit:literal, $k:expr, on $on:expr, initially $initially:expr) => {
+        Variable {
+            name: concat!("der(", $state, ")"),
+            description: concat!("Time derivative of ", $state, " (Model Exchange)"),
+            causality: Local,
+            variability: Continuous,
+            kind: Kind::Real {
+                get: |p: &Plant| p.derivative($k),
+                set: None,
+                start: None,
+                min: None,
+                max: None,
+                unit: Some($unit),
+                nominal: None,
+                derivative: Some($state),
+            },
+            dependencies: $on,
+            initial_dependencies: $initially,
         }
     };
 }
@@ -102,10 +228,11 @@ macro_rules! output {
 /// X, Y, Z; Z does not depend on the base angle.
 macro_rules! position {
     ($name:literal, $desc:literal, $get:expr, 2) => {
-        output!($name, $desc, Some("m"), $get, initially ["l1", "l2", "theta1_0", "theta2_0"])
+        output!($name, $desc, Some("m"), $get, on Dependencies::On(HEIGHT), initially ["l1", "l2", "theta1_0", "theta2_0"])
     };
     ($name:literal, $desc:literal, $get:expr, $axis:literal) => {
-        output!($name, $desc, Some("m"), $get, initially ["l1", "l2", "theta1_0", "theta2_0", "theta3_0"])
+        output!($name, $desc, Some("m"), $get, on Dependencies::On(POSITION),
+            initially ["l1", "l2", "theta1_0", "theta2_0", "theta3_0"])
     };
 }
 
@@ -123,6 +250,8 @@ macro_rules! input {
                 min: None,
                 max: None,
                 unit: Some("N.m"),
+                nominal: None,
+                derivative: None,
             },
             dependencies: Dependencies::None,
             initial_dependencies: Dependencies::None,
@@ -156,6 +285,8 @@ static VARIABLES: &[Variable<Plant>] = &[
             min: None,
             max: None,
             unit: Some("m/s2"),
+            nominal: None,
+            derivative: None,
         },
         dependencies: Dependencies::None,
         initial_dependencies: Dependencies::None,
@@ -177,6 +308,8 @@ static VARIABLES: &[Variable<Plant>] = &[
             min: Some(0.0),
             max: Some(10.0),
             unit: None,
+            nominal: None,
+            derivative: None,
         },
         dependencies: Dependencies::None,
         initial_dependencies: Dependencies::None,
@@ -224,7 +357,7 @@ static VARIABLES: &[Variable<Plant>] = &[
     parameter!("theta3_0", "Initial base angle", Some("rad"), 0.0, None, None, Fixed, theta0[2]),
     parameter!(
         "max_step",
-        "Largest integrator sub-step inside a communication step: 0 (the default) is automatic, gauss choosing its stages and sub-steps from the modes and rk4 taking at most 1 ms; otherwise at least 1e-7 s; rk4 always stays below its stability limit",
+        "Largest integrator sub-step inside a communication step: 0 (the default) is automatic, gauss choosing its stages and sub-steps from the modes and rk4 taking at most 1 ms; otherwise at least 1e-7 s; rk4 always stays below its stability limit. Co-Simulation only: in Model Exchange the master's solver integrates",
         Some("s"),
         DEFAULT_MAX_STEP,
         Some(0.0),
@@ -259,28 +392,28 @@ static VARIABLES: &[Variable<Plant>] = &[
         initial_dependencies: Dependencies::On(&["saturation", "tau0_bar", "tau3"]),
         ..output!("tau_sat3", "Base torque after saturation, d excluded", Some("N.m"), |p| p.tau_sat(2))
     },
-    output!("w_tip", "Tip deflection w(l2, t)", Some("m"), |p| p.deflection_at(9)),
-    output!("w_01", "Deflection at 0.1 l2", Some("m"), |p| p.deflection_at(0)),
-    output!("w_02", "Deflection at 0.2 l2", Some("m"), |p| p.deflection_at(1)),
-    output!("w_03", "Deflection at 0.3 l2", Some("m"), |p| p.deflection_at(2)),
-    output!("w_04", "Deflection at 0.4 l2", Some("m"), |p| p.deflection_at(3)),
-    output!("w_05", "Deflection at 0.5 l2", Some("m"), |p| p.deflection_at(4)),
-    output!("w_06", "Deflection at 0.6 l2", Some("m"), |p| p.deflection_at(5)),
-    output!("w_07", "Deflection at 0.7 l2", Some("m"), |p| p.deflection_at(6)),
-    output!("w_08", "Deflection at 0.8 l2", Some("m"), |p| p.deflection_at(7)),
-    output!("w_09", "Deflection at 0.9 l2", Some("m"), |p| p.deflection_at(8)),
-    output!("w_10", "Deflection at l2 (same as w_tip)", Some("m"), |p| p.deflection_at(9)),
-    output!("tip_x", "Tip position X, deflection included", Some("m"), |p| p.tip(0), initially ["l1", "l2", "theta1_0", "theta2_0", "theta3_0"]),
-    output!("tip_y", "Tip position Y, deflection included", Some("m"), |p| p.tip(1), initially ["l1", "l2", "theta1_0", "theta2_0", "theta3_0"]),
-    output!("tip_z", "Tip position Z, deflection included", Some("m"), |p| p.tip(2), initially ["l1", "l2", "theta1_0", "theta2_0"]),
-    output!("energy", "Total energy T + U", Some("J"), |p| p.simulation().energy(),
+    output!("w_tip", "Tip deflection w(l2, t)", Some("m"), |p| p.deflection_at(9), on Dependencies::On(MODES), initially []),
+    output!("w_01", "Deflection at 0.1 l2", Some("m"), |p| p.deflection_at(0), on Dependencies::On(MODES), initially []),
+    output!("w_02", "Deflection at 0.2 l2", Some("m"), |p| p.deflection_at(1), on Dependencies::On(MODES), initially []),
+    output!("w_03", "Deflection at 0.3 l2", Some("m"), |p| p.deflection_at(2), on Dependencies::On(MODES), initially []),
+    output!("w_04", "Deflection at 0.4 l2", Some("m"), |p| p.deflection_at(3), on Dependencies::On(MODES), initially []),
+    output!("w_05", "Deflection at 0.5 l2", Some("m"), |p| p.deflection_at(4), on Dependencies::On(MODES), initially []),
+    output!("w_06", "Deflection at 0.6 l2", Some("m"), |p| p.deflection_at(5), on Dependencies::On(MODES), initially []),
+    output!("w_07", "Deflection at 0.7 l2", Some("m"), |p| p.deflection_at(6), on Dependencies::On(MODES), initially []),
+    output!("w_08", "Deflection at 0.8 l2", Some("m"), |p| p.deflection_at(7), on Dependencies::On(MODES), initially []),
+    output!("w_09", "Deflection at 0.9 l2", Some("m"), |p| p.deflection_at(8), on Dependencies::On(MODES), initially []),
+    output!("w_10", "Deflection at l2 (same as w_tip)", Some("m"), |p| p.deflection_at(9), on Dependencies::On(MODES), initially []),
+    position!("tip_x", "Tip position X, deflection included", |p| p.tip(0), 0),
+    position!("tip_y", "Tip position Y, deflection included", |p| p.tip(1), 1),
+    position!("tip_z", "Tip position Z, deflection included", |p| p.tip(2), 2),
+    output!("energy", "Total energy T + U", Some("J"), |p| p.simulation().energy(), on Dependencies::On(ENERGY),
         initially ["g", "l1", "l2", "m", "rho", "theta1_0", "theta2_0"]),
     Variable {
         name: "integrator",
         description: "Time integrator: gauss (Gauss-Legendre collocation, 2 to 4 stages, order 4 to 8, implicit: \
                       keeps every mode's amplitude and the energy at any step; stages and sub-steps chosen from the \
                       modes) or rk4 (classical Runge-Kutta, explicit: damps modes near its stability limit, sub-steps \
-                      kept below it)",
+                      kept below it). Co-Simulation only: in Model Exchange the master's solver integrates",
         causality: Parameter,
         variability: Fixed,
         kind: Kind::String {
@@ -291,9 +424,12 @@ static VARIABLES: &[Variable<Plant>] = &[
         dependencies: Dependencies::None,
         initial_dependencies: Dependencies::None,
     },
-    output!("elbow_x", "Elbow position X", Some("m"), |p| p.elbow(0), initially ["l1", "theta1_0", "theta3_0"]),
-    output!("elbow_y", "Elbow position Y", Some("m"), |p| p.elbow(1), initially ["l1", "theta1_0", "theta3_0"]),
-    output!("elbow_z", "Elbow position Z", Some("m"), |p| p.elbow(2), initially ["l1", "theta1_0"]),
+    output!("elbow_x", "Elbow position X", Some("m"), |p| p.elbow(0), on Dependencies::On(&["theta1", "theta3"]),
+        initially ["l1", "theta1_0", "theta3_0"]),
+    output!("elbow_y", "Elbow position Y", Some("m"), |p| p.elbow(1), on Dependencies::On(&["theta1", "theta3"]),
+        initially ["l1", "theta1_0", "theta3_0"]),
+    output!("elbow_z", "Elbow position Z", Some("m"), |p| p.elbow(2), on Dependencies::On(&["theta1"]),
+        initially ["l1", "theta1_0"]),
     position!("x_01", "Station at 0.1 l2 (that of w_01): X, deflection included", |p| p.station(0, 0), 0),
     position!("y_01", "Station at 0.1 l2 (that of w_01): Y, deflection included", |p| p.station(0, 1), 1),
     position!("z_01", "Station at 0.1 l2 (that of w_01): Z, deflection included", |p| p.station(0, 2), 2),
@@ -324,6 +460,60 @@ static VARIABLES: &[Variable<Plant>] = &[
     position!("x_10", "Station at 1 l2 (that of w_10): X, deflection included", |p| p.station(9, 0), 0),
     position!("y_10", "Station at 1 l2 (that of w_10): Y, deflection included", |p| p.station(9, 1), 1),
     position!("z_10", "Station at 1 l2 (that of w_10): Z, deflection included", |p| p.station(9, 2), 2),
+    modal_state!("eta_01", "Modal coordinate 1 of the flexible link (0 beyond n_modes)", "m", 1e-5, 3),
+    modal_state!("eta_02", "Modal coordinate 2 of the flexible link (0 beyond n_modes)", "m", 1e-5, 4),
+    modal_state!("eta_03", "Modal coordinate 3 of the flexible link (0 beyond n_modes)", "m", 1e-5, 5),
+    modal_state!("eta_04", "Modal coordinate 4 of the flexible link (0 beyond n_modes)", "m", 1e-5, 6),
+    modal_state!("eta_05", "Modal coordinate 5 of the flexible link (0 beyond n_modes)", "m", 1e-5, 7),
+    modal_state!("eta_06", "Modal coordinate 6 of the flexible link (0 beyond n_modes)", "m", 1e-5, 8),
+    modal_state!("eta_07", "Modal coordinate 7 of the flexible link (0 beyond n_modes)", "m", 1e-5, 9),
+    modal_state!("eta_08", "Modal coordinate 8 of the flexible link (0 beyond n_modes)", "m", 1e-5, 10),
+    modal_state!("eta_09", "Modal coordinate 9 of the flexible link (0 beyond n_modes)", "m", 1e-5, 11),
+    modal_state!("eta_10", "Modal coordinate 10 of the flexible link (0 beyond n_modes)", "m", 1e-5, 12),
+    modal_state!("eta_11", "Modal coordinate 11 of the flexible link (0 beyond n_modes)", "m", 1e-5, 13),
+    modal_state!("eta_12", "Modal coordinate 12 of the flexible link (0 beyond n_modes)", "m", 1e-5, 14),
+    modal_state!("deta_01", "Modal rate 1 of the flexible link (0 beyond n_modes)", "m/s", 1e-3, 18),
+    modal_state!("deta_02", "Modal rate 2 of the flexible link (0 beyond n_modes)", "m/s", 1e-3, 19),
+    modal_state!("deta_03", "Modal rate 3 of the flexible link (0 beyond n_modes)", "m/s", 1e-3, 20),
+    modal_state!("deta_04", "Modal rate 4 of the flexible link (0 beyond n_modes)", "m/s", 1e-3, 21),
+    modal_state!("deta_05", "Modal rate 5 of the flexible link (0 beyond n_modes)", "m/s", 1e-3, 22),
+    modal_state!("deta_06", "Modal rate 6 of the flexible link (0 beyond n_modes)", "m/s", 1e-3, 23),
+    modal_state!("deta_07", "Modal rate 7 of the flexible link (0 beyond n_modes)", "m/s", 1e-3, 24),
+    modal_state!("deta_08", "Modal rate 8 of the flexible link (0 beyond n_modes)", "m/s", 1e-3, 25),
+    modal_state!("deta_09", "Modal rate 9 of the flexible link (0 beyond n_modes)", "m/s", 1e-3, 26),
+    modal_state!("deta_10", "Modal rate 10 of the flexible link (0 beyond n_modes)", "m/s", 1e-3, 27),
+    modal_state!("deta_11", "Modal rate 11 of the flexible link (0 beyond n_modes)", "m/s", 1e-3, 28),
+    modal_state!("deta_12", "Modal rate 12 of the flexible link (0 beyond n_modes)", "m/s", 1e-3, 29),
+    derivative!("theta1", "rad/s", 0, on Dependencies::On(&["dtheta1"]), initially Dependencies::None),
+    derivative!("theta2", "rad/s", 1, on Dependencies::On(&["dtheta2"]), initially Dependencies::None),
+    derivative!("theta3", "rad/s", 2, on Dependencies::On(&["dtheta3"]), initially Dependencies::None),
+    derivative!("eta_01", "m/s", 3, on Dependencies::On(&["deta_01"]), initially Dependencies::None),
+    derivative!("eta_02", "m/s", 4, on Dependencies::On(&["deta_02"]), initially Dependencies::None),
+    derivative!("eta_03", "m/s", 5, on Dependencies::On(&["deta_03"]), initially Dependencies::None),
+    derivative!("eta_04", "m/s", 6, on Dependencies::On(&["deta_04"]), initially Dependencies::None),
+    derivative!("eta_05", "m/s", 7, on Dependencies::On(&["deta_05"]), initially Dependencies::None),
+    derivative!("eta_06", "m/s", 8, on Dependencies::On(&["deta_06"]), initially Dependencies::None),
+    derivative!("eta_07", "m/s", 9, on Dependencies::On(&["deta_07"]), initially Dependencies::None),
+    derivative!("eta_08", "m/s", 10, on Dependencies::On(&["deta_08"]), initially Dependencies::None),
+    derivative!("eta_09", "m/s", 11, on Dependencies::On(&["deta_09"]), initially Dependencies::None),
+    derivative!("eta_10", "m/s", 12, on Dependencies::On(&["deta_10"]), initially Dependencies::None),
+    derivative!("eta_11", "m/s", 13, on Dependencies::On(&["deta_11"]), initially Dependencies::None),
+    derivative!("eta_12", "m/s", 14, on Dependencies::On(&["deta_12"]), initially Dependencies::None),
+    derivative!("dtheta1", "rad/s2", 15, on Dependencies::On(ARM_ACCELERATION), initially Dependencies::On(INITIAL_ARM_ACCELERATION)),
+    derivative!("dtheta2", "rad/s2", 16, on Dependencies::On(ARM_ACCELERATION), initially Dependencies::On(INITIAL_ARM_ACCELERATION)),
+    derivative!("dtheta3", "rad/s2", 17, on Dependencies::On(BASE_ACCELERATION), initially Dependencies::On(INITIAL_BASE_ACCELERATION)),
+    derivative!("deta_01", "m/s2", 18, on Dependencies::On(ARM_ACCELERATION), initially Dependencies::On(INITIAL_ARM_ACCELERATION)),
+    derivative!("deta_02", "m/s2", 19, on Dependencies::On(ARM_ACCELERATION), initially Dependencies::On(INITIAL_ARM_ACCELERATION)),
+    derivative!("deta_03", "m/s2", 20, on Dependencies::On(ARM_ACCELERATION), initially Dependencies::On(INITIAL_ARM_ACCELERATION)),
+    derivative!("deta_04", "m/s2", 21, on Dependencies::On(ARM_ACCELERATION), initially Dependencies::On(INITIAL_ARM_ACCELERATION)),
+    derivative!("deta_05", "m/s2", 22, on Dependencies::On(ARM_ACCELERATION), initially Dependencies::On(INITIAL_ARM_ACCELERATION)),
+    derivative!("deta_06", "m/s2", 23, on Dependencies::On(ARM_ACCELERATION), initially Dependencies::On(INITIAL_ARM_ACCELERATION)),
+    derivative!("deta_07", "m/s2", 24, on Dependencies::On(ARM_ACCELERATION), initially Dependencies::On(INITIAL_ARM_ACCELERATION)),
+    derivative!("deta_08", "m/s2", 25, on Dependencies::On(ARM_ACCELERATION), initially Dependencies::On(INITIAL_ARM_ACCELERATION)),
+    derivative!("deta_09", "m/s2", 26, on Dependencies::On(ARM_ACCELERATION), initially Dependencies::On(INITIAL_ARM_ACCELERATION)),
+    derivative!("deta_10", "m/s2", 27, on Dependencies::On(ARM_ACCELERATION), initially Dependencies::On(INITIAL_ARM_ACCELERATION)),
+    derivative!("deta_11", "m/s2", 28, on Dependencies::On(ARM_ACCELERATION), initially Dependencies::On(INITIAL_ARM_ACCELERATION)),
+    derivative!("deta_12", "m/s2", 29, on Dependencies::On(ARM_ACCELERATION), initially Dependencies::On(INITIAL_ARM_ACCELERATION)),
 ];
 
 impl Plant {
@@ -380,6 +570,28 @@ impl Plant {
         self.station(9, axis)
     }
 
+    /// The state vector's element `k` (zero for modes beyond n_modes).
+    fn state(&self, k: usize) -> f64 {
+        let mut x = [0.0; STATES];
+        self.states(&mut x);
+        x[k]
+    }
+
+    /// The state derivative's element `k`, for reading one by its variable: the
+    /// derivatives are computed together.
+    fn derivative(&self, k: usize) -> f64 {
+        let mut dx = [0.0; STATES];
+        match self.derivatives(0.0, &mut dx) {
+            Ok(()) => dx[k],
+            Err(_) => f64::NAN,
+        }
+    }
+
+    /// The torques that drive the joints: saturated commands plus disturbances.
+    fn generalized_force(&self) -> [f64; 3] {
+        [0, 1, 2].map(|i| self.tau_sat(i) + self.d[i])
+    }
+
     fn tau_sat(&self, i: usize) -> f64 {
         if self.saturation {
             saturate(self.tau[i], self.tau0_bar)
@@ -402,6 +614,7 @@ impl Model for Plant {
         units: UNITS,
         log_categories: STANDARD_LOG_CATEGORIES,
         can_handle_variable_step: true,
+        model_exchange: true,
     };
 
     fn variables() -> &'static [Variable<Self>] {
@@ -449,19 +662,6 @@ impl Model for Plant {
         Ok(())
     }
 
-    fn do_step(&mut self, _t: f64, h: f64, _log: &Logger) -> Result<(), ModelError> {
-        let force = [0, 1, 2].map(|i| self.tau_sat(i) + self.d[i]);
-        let sim = self.sim.as_mut().ok_or_else(|| ModelError::error("not initialized"))?;
-        sim.advance(force, h).map_err(|e| ModelError::error(e.to_string()))
-    }
-
-    fn check_step(&self, h: f64) -> Result<(), String> {
-        if h > MAX_COMMUNICATION_STEP * (1.0 + 1e-12) {
-            return Err(format!("the plant takes communication steps up to {MAX_COMMUNICATION_STEP} s"));
-        }
-        Ok(())
-    }
-
     fn check_restored(&self) -> Result<(), String> {
         match &self.sim {
             Some(sim)
@@ -473,5 +673,49 @@ impl Model for Plant {
             }
             _ => Ok(()),
         }
+    }
+}
+
+impl Stepped for Plant {
+    fn do_step(&mut self, _t: f64, h: f64, _log: &Logger) -> Result<(), ModelError> {
+        let force = self.generalized_force();
+        let sim = self.sim.as_mut().ok_or_else(|| ModelError::error("not initialized"))?;
+        sim.advance(force, h).map_err(|e| ModelError::error(e.to_string()))
+    }
+
+    fn check_step(&self, h: f64) -> Result<(), String> {
+        if h > MAX_COMMUNICATION_STEP * (1.0 + 1e-12) {
+            return Err(format!("the plant takes communication steps up to {MAX_COMMUNICATION_STEP} s"));
+        }
+        Ok(())
+    }
+}
+
+/// The same `Arm::accelerations` the Co-Simulation step integrates, with the same
+/// saturated torques; the modes beyond n_modes are zero and stay so.
+impl Continuous for Plant {
+    fn states(&self, x: &mut [f64]) {
+        let sim = self.simulation();
+        let dof = sim.arm.dof();
+        x.fill(0.0);
+        x[..dof].copy_from_slice(sim.q());
+        x[RATES..RATES + dof].copy_from_slice(sim.qd());
+    }
+
+    fn set_states(&mut self, x: &[f64]) {
+        // Only called once initialized (in Continuous-Time Mode).
+        if let Some(sim) = &mut self.sim {
+            let dof = sim.arm.dof();
+            sim.set_state(&x[..dof], &x[RATES..RATES + dof]);
+        }
+    }
+
+    fn derivatives(&self, _t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
+        let sim = self.simulation();
+        let dof = sim.arm.dof();
+        dx.fill(0.0);
+        dx[..dof].copy_from_slice(sim.qd());
+        sim.arm.accelerations(&sim.coordinates(), self.generalized_force(), &mut dx[RATES..RATES + dof]);
+        Ok(())
     }
 }

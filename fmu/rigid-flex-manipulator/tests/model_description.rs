@@ -48,5 +48,5 @@ fn every_interface_name_is_present_with_its_causality() {
 
 #[test]
 fn only_the_saturated_torques_feed_through() {
-    assert_eq!(feedthrough_lines(SHIPPED).len(), 3, "{:?}", feedthrough_lines(SHIPPED));
+    assert_eq!(feedthrough_lines::<Plant>(SHIPPED).len(), 3, "{:?}", feedthrough_lines::<Plant>(SHIPPED));
 }

@@ -140,8 +140,9 @@ pub fn instantiation_refusals(s: &Subject) {
     };
     assert!(instantiate(&name, FMI2_CO_SIMULATION, &wrong, callbacks.functions()).is_null());
     assert!(callbacks.logged(&["GUID", "does not match"]));
-    assert!(instantiate(&name, FMI2_MODEL_EXCHANGE, &guid, callbacks.functions()).is_null());
-    assert!(callbacks.logged(&["fmuType 0 is not supported"]));
+    // An fmuType outside the enumeration (Model Exchange is each FMU's own test).
+    assert!(instantiate(&name, 7, &guid, callbacks.functions()).is_null());
+    assert!(callbacks.logged(&["fmuType 7 is not supported"]));
     assert!(instantiate(&CString::new("").unwrap(), FMI2_CO_SIMULATION, &guid, callbacks.functions()).is_null());
     assert!(instantiate(&name, FMI2_CO_SIMULATION, &guid, ptr::null()).is_null());
     let no_logger = CallbackFunctions { logger: None, ..*callbacks.functions() };

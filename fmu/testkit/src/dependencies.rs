@@ -3,7 +3,10 @@
 //! - at initialization, every known (input or parameter) is perturbed in turn before
 //!   initialization, and the initial unknowns (outputs) that change depend on it;
 //! - while stepping, after a few steps every input is perturbed and the outputs that
-//!   change at once depend on it directly.
+//!   change at once depend on it directly;
+//! - while integrating (Model Exchange), at a given state every continuous state and
+//!   every input is perturbed in turn, and the outputs and state derivatives that
+//!   change depend on it.
 //!
 //! A result is the union over several operating points, since a dependency can be
 //! dormant at one (a saturated torque does not move with its command; gravity's share
@@ -26,24 +29,70 @@ pub enum Value {
     String(String),
 }
 
+/// Knowns set before initialization, and the continuous state to perturb around.
+pub type StatePoint<'a> = (Vec<(&'a str, Value)>, Vec<f64>);
+
 /// Unknown name → the names of the knowns it depends on.
 pub type Map = BTreeMap<String, BTreeSet<String>>;
 
+/// Asserts that the observed dependencies are the declared ones, listing only the
+/// unknowns where they differ.
+pub fn assert_agree(observed: &Map, declared: &Map) {
+    let differences: Vec<String> = declared
+        .keys()
+        .chain(observed.keys())
+        .collect::<BTreeSet<_>>()
+        .into_iter()
+        .filter(|k| observed.get(*k) != declared.get(*k))
+        .map(|k| format!("{k}: observed {:?}, declared {:?}", observed.get(k), declared.get(k)))
+        .collect();
+    assert!(differences.is_empty(), "dependencies differ:\n{}", differences.join("\n"));
+}
+
 /// The dependencies the table declares: at initialization (`initial`) or of the
-/// Outputs while stepping.
+/// Outputs on the inputs while stepping.
 pub fn declared<M: Model>(initial: bool) -> Map {
+    if initial {
+        return initial_unknowns::<M>().map(|(_, v)| (v.name.to_string(), names(v.initial_dependencies))).collect();
+    }
+    let inputs = knowns::<M>(false);
     M::variables()
         .iter()
         .filter(|v| v.causality == Causality::Output)
         .map(|v| {
-            let deps = if initial { v.initial_dependencies } else { v.dependencies };
-            let names = match deps {
-                Dependencies::None => BTreeSet::new(),
-                Dependencies::On(names) => names.iter().map(|n| n.to_string()).collect(),
-            };
-            (v.name.to_string(), names)
+            let on_inputs = names(v.dependencies).into_iter().filter(|n| inputs.contains(&n.as_str())).collect();
+            (v.name.to_string(), on_inputs)
         })
         .collect()
+}
+
+/// The initial unknowns of ModelStructure (§2.2.8): outputs, calculated parameters,
+/// continuous states and state derivatives (all calculated in our tables).
+fn initial_unknowns<M: Model>() -> impl Iterator<Item = (usize, &'static fmi2_export::Variable<M>)> {
+    let states: Vec<&str> = fmi2_export::model_exchange::states::<M>().map(|v| v.name).collect();
+    M::variables().iter().enumerate().filter(move |(_, v)| {
+        matches!(v.causality, Causality::Output | Causality::CalculatedParameter)
+            || v.derivative_of().is_some()
+            || states.contains(&v.name)
+    })
+}
+
+fn names(dependencies: Dependencies) -> BTreeSet<String> {
+    match dependencies {
+        Dependencies::None => BTreeSet::new(),
+        Dependencies::On(names) => names.iter().map(|n| n.to_string()).collect(),
+    }
+}
+
+/// The unknowns while integrating: the outputs and the state derivatives.
+fn integrated_unknowns<M: Model>() -> impl Iterator<Item = (usize, &'static fmi2_export::Variable<M>)> {
+    M::variables().iter().enumerate().filter(|(_, v)| v.causality == Causality::Output || v.derivative_of().is_some())
+}
+
+/// The dependencies the table declares on the continuous states and inputs
+/// (ModelStructure/Outputs and /Derivatives as a Model Exchange master reads them).
+pub fn declared_integrating<M: Model>() -> Map {
+    integrated_unknowns::<M>().map(|(_, v)| (v.name.to_string(), names(v.dependencies))).collect()
 }
 
 fn set<M: Model>(inst: &Instance, name: &str, value: &Value) {
@@ -59,10 +108,15 @@ fn set<M: Model>(inst: &Instance, name: &str, value: &Value) {
 
 /// Every output, read as f64 (Integers converted).
 fn outputs<M: Model>(inst: &Instance) -> Vec<(String, f64)> {
-    M::variables()
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Output)
+    values(inst, M::variables().iter().enumerate().filter(|(_, v)| v.causality == Causality::Output))
+}
+
+/// The variables' values, read as f64 (Integers converted).
+fn values<'v, M: 'v>(
+    inst: &Instance,
+    variables: impl Iterator<Item = (usize, &'v fmi2_export::Variable<M>)>,
+) -> Vec<(String, f64)> {
+    variables
         .map(|(vr, v)| {
             let value = match v.kind {
                 Kind::Integer { .. } => inst.get_integer(&[vr as u32]).map(|x| x[0] as f64),
@@ -115,9 +169,9 @@ fn initialized<'a, M: Model>(fmu: &'a Fmu, point: &[(&str, Value)]) -> (Instance
     }
     assert_eq!(inst.setup(0.0, Some(1.0)), Fmi2Status::Ok);
     assert_eq!(inst.enter_init(), Fmi2Status::Ok);
-    let during = outputs::<M>(&inst);
+    let during = values(&inst, initial_unknowns::<M>());
     assert_eq!(inst.exit_init(), Fmi2Status::Ok, "{point:?}: {:?}", inst.callbacks.messages());
-    let after = outputs::<M>(&inst);
+    let after = values(&inst, initial_unknowns::<M>());
     for ((name, a), (_, b)) in during.iter().zip(&after) {
         assert!(a.to_bits() == b.to_bits(), "{name}: {a} in initialization mode, {b} after it ({point:?})");
     }
@@ -158,6 +212,47 @@ pub fn observed_initial<M: Model>(fmu: &Fmu, points: &[Vec<(&str, Value)>], alte
                 found.get_mut(&unknown).expect("an output").insert(known.to_string());
             }
         }
+    }
+    found
+}
+
+/// Which continuous states and inputs each output and state derivative depends on
+/// while integrating, over the points: a Model Exchange instance initialized at the
+/// point, put in Continuous-Time Mode at the point's state `x`, then each state
+/// element (by 1e-3 of its magnitude or nominal) and each input perturbed alone.
+pub fn observed_integrating<M: Model>(fmu: &Fmu, points: &[StatePoint]) -> Map {
+    let mut found: Map = declared_integrating::<M>().into_keys().map(|k| (k, BTreeSet::new())).collect();
+    let states: Vec<&str> = fmi2_export::model_exchange::states::<M>().map(|v| v.name).collect();
+    let read = |inst: &Instance| values(inst, integrated_unknowns::<M>());
+    for (point, x) in points {
+        let inst = Instance::new_model_exchange(fmu, "dependencies", &guid::<M>()).expect("instantiates");
+        for (name, value) in point {
+            set::<M>(&inst, name, value);
+        }
+        inst.initialize(0.0, Some(1.0));
+        assert_eq!(inst.enter_continuous_time_mode(), Fmi2Status::Ok);
+        assert_eq!(inst.set_continuous_states(x), Fmi2Status::Ok, "{:?}", inst.callbacks.messages());
+        let reference = read(&inst);
+        let nominals = inst.nominals(x.len()).expect("nominals");
+        for (i, state) in states.iter().enumerate() {
+            let mut moved = x.clone();
+            moved[i] += 1e-3 * x[i].abs().max(nominals[i]);
+            assert_eq!(inst.set_continuous_states(&moved), Fmi2Status::Ok);
+            // A state that is an output is a known itself (its `dependencies` are empty).
+            for unknown in changed(&reference, &read(&inst)).into_iter().filter(|u| u != state) {
+                found.get_mut(&unknown).expect("an unknown").insert(state.to_string());
+            }
+        }
+        assert_eq!(inst.set_continuous_states(x), Fmi2Status::Ok);
+        for input in knowns::<M>(false) {
+            let original = value_at::<M>(point, input);
+            set::<M>(&inst, input, &perturbed::<M>(input, &original, &[]).expect("a numeric input"));
+            for unknown in changed(&reference, &read(&inst)) {
+                found.get_mut(&unknown).expect("an unknown").insert(input.to_string());
+            }
+            set::<M>(&inst, input, &original);
+        }
+        assert!(changed(&reference, &read(&inst)).is_empty(), "the state and inputs set back: the unknowns return");
     }
     found
 }

@@ -100,14 +100,24 @@ impl<'a> Instance<'a> {
         self.fmu
     }
 
+    /// A Co-Simulation instance.
     pub fn new(fmu: &'a Fmu, name: &str, guid: &str) -> Option<Instance<'a>> {
+        Self::new_as(fmu, name, guid, FMI2_CO_SIMULATION)
+    }
+
+    /// A Model Exchange instance.
+    pub fn new_model_exchange(fmu: &'a Fmu, name: &str, guid: &str) -> Option<Instance<'a>> {
+        Self::new_as(fmu, name, guid, FMI2_MODEL_EXCHANGE)
+    }
+
+    pub fn new_as(fmu: &'a Fmu, name: &str, guid: &str, fmu_type: Fmi2Type) -> Option<Instance<'a>> {
         let callbacks = Callbacks::new();
         let (name, guid) = (CString::new(name).unwrap(), CString::new(guid).unwrap());
         // SAFETY: a live component of this instance's FMU; the pointers are to locals or to slices of the length passed.
         let c = unsafe {
             (fmu.functions().fmi2Instantiate)(
                 name.as_ptr(),
-                FMI2_CO_SIMULATION,
+                fmu_type,
                 guid.as_ptr(),
                 std::ptr::null(),
                 callbacks.functions(),
@@ -259,6 +269,83 @@ impl<'a> Instance<'a> {
         }
     }
 
+    fn me(&self) -> &fmi2_import::binary::ModelExchangeFunctions {
+        self.fmu.model_exchange().expect("the FMU exports the Model Exchange functions")
+    }
+
+    pub fn enter_event_mode(&self) -> Fmi2Status {
+        // SAFETY: a live component of this instance's FMU.
+        status(unsafe { (self.me().fmi2EnterEventMode)(self.c) })
+    }
+
+    pub fn new_discrete_states(&self) -> (Fmi2Status, Fmi2EventInfo) {
+        // Every field set, so the test sees which ones the FMU writes.
+        let mut info = Fmi2EventInfo {
+            new_discrete_states_needed: 7,
+            terminate_simulation: 7,
+            nominals_of_continuous_states_changed: 7,
+            values_of_continuous_states_changed: 7,
+            next_event_time_defined: 7,
+            next_event_time: f64::NAN,
+        };
+        // SAFETY: a live component; `info` is a local.
+        (status(unsafe { (self.me().fmi2NewDiscreteStates)(self.c, &mut info) }), info)
+    }
+
+    pub fn enter_continuous_time_mode(&self) -> Fmi2Status {
+        // SAFETY: a live component of this instance's FMU.
+        status(unsafe { (self.me().fmi2EnterContinuousTimeMode)(self.c) })
+    }
+
+    /// fmi2CompletedIntegratorStep: the status and (enterEventMode, terminateSimulation).
+    pub fn completed_integrator_step(&self) -> (Fmi2Status, (Fmi2Boolean, Fmi2Boolean)) {
+        let (mut enter, mut terminate) = (7, 7);
+        // SAFETY: a live component; the out-arguments are locals.
+        let s = unsafe { (self.me().fmi2CompletedIntegratorStep)(self.c, FMI2_TRUE, &mut enter, &mut terminate) };
+        (status(s), (enter, terminate))
+    }
+
+    pub fn set_time(&self, t: f64) -> Fmi2Status {
+        // SAFETY: a live component of this instance's FMU.
+        status(unsafe { (self.me().fmi2SetTime)(self.c, t) })
+    }
+
+    pub fn set_continuous_states(&self, x: &[f64]) -> Fmi2Status {
+        // SAFETY: a live component; the slice holds the length passed.
+        status(unsafe { (self.me().fmi2SetContinuousStates)(self.c, x.as_ptr(), x.len()) })
+    }
+
+    /// One of the state-vector getters (states, derivatives, nominals, event
+    /// indicators) into `n` values.
+    fn vector(
+        &self,
+        get: unsafe extern "C" fn(Fmi2Component, *mut f64, usize) -> c_int,
+        n: usize,
+    ) -> Result<Vec<f64>, Fmi2Status> {
+        let mut out = vec![f64::NAN; n];
+        // SAFETY: a live component; the buffer holds the length passed.
+        match status(unsafe { get(self.c, out.as_mut_ptr(), n) }) {
+            Fmi2Status::Ok => Ok(out),
+            s => Err(s),
+        }
+    }
+
+    pub fn continuous_states(&self, n: usize) -> Result<Vec<f64>, Fmi2Status> {
+        self.vector(self.me().fmi2GetContinuousStates, n)
+    }
+
+    pub fn derivatives(&self, n: usize) -> Result<Vec<f64>, Fmi2Status> {
+        self.vector(self.me().fmi2GetDerivatives, n)
+    }
+
+    pub fn nominals(&self, n: usize) -> Result<Vec<f64>, Fmi2Status> {
+        self.vector(self.me().fmi2GetNominalsOfContinuousStates, n)
+    }
+
+    pub fn event_indicators(&self, n: usize) -> Result<Vec<f64>, Fmi2Status> {
+        self.vector(self.me().fmi2GetEventIndicators, n)
+    }
+
     /// Steps `steps` communication steps of size `h` from step `first` (t = i·h),
     /// calling `drive(i, self)` before step i and recording `outputs` after it.
     pub fn trajectory(
@@ -332,11 +419,20 @@ pub mod description {
     }
 
     /// The ModelStructure output lines that declare a direct dependency on inputs.
-    pub fn feedthrough_lines(shipped: &str) -> Vec<&str> {
+    pub fn feedthrough_lines<M: Model>(shipped: &str) -> Vec<&str> {
+        let inputs: Vec<String> = M::variables()
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.causality == Causality::Input)
+            .map(|(i, _)| (i + 1).to_string())
+            .collect();
         let outputs = shipped.split("<Outputs>").nth(1).and_then(|rest| rest.split("</Outputs>").next()).unwrap_or("");
         outputs
             .lines()
-            .filter(|l| l.contains("<Unknown") && l.contains("dependencies=\"") && !l.contains("dependencies=\"\""))
+            .filter(|l| {
+                let dependencies = l.split("dependencies=\"").nth(1).and_then(|rest| rest.split('"').next());
+                dependencies.is_some_and(|list| list.split_whitespace().any(|i| inputs.iter().any(|input| input == i)))
+            })
             .map(str::trim)
             .collect()
     }
