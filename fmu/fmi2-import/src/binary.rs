@@ -18,7 +18,7 @@ pub use fmi2::{
 
 type Vr = *const ValueReference;
 
-/// The bound functions, named as in the standard.
+/// The functions of both interfaces, named as in the standard.
 #[allow(non_snake_case)]
 pub struct Functions {
     pub fmi2GetTypesPlatform: unsafe extern "C" fn() -> *const c_char,
@@ -55,6 +55,11 @@ pub struct Functions {
     pub fmi2DeSerializeFMUstate: unsafe extern "C" fn(Component, *const c_char, usize, *mut FmuState) -> c_int,
     pub fmi2GetDirectionalDerivative:
         unsafe extern "C" fn(Component, Vr, usize, Vr, usize, *const f64, *mut f64) -> c_int,
+}
+
+/// The Co-Simulation functions, named as in the standard.
+#[allow(non_snake_case)]
+pub struct CoSimulationFunctions {
     pub fmi2SetRealInputDerivatives: unsafe extern "C" fn(Component, Vr, usize, *const c_int, *const f64) -> c_int,
     pub fmi2GetRealOutputDerivatives: unsafe extern "C" fn(Component, Vr, usize, *const c_int, *mut f64) -> c_int,
     pub fmi2DoStep: unsafe extern "C" fn(Component, f64, f64, Boolean) -> c_int,
@@ -119,10 +124,14 @@ pub const FUNCTION_NAMES: &[&str] = &[
     "fmi2GetStringStatus",
 ];
 
-/// An open library with its functions bound; closed when dropped.
+/// An open library with its functions bound; closed when dropped. It reads as its
+/// common functions (`binary.fmi2GetReal`); each interface's come from
+/// [`Binary::co_simulation`] and [`Binary::model_exchange`].
 pub struct Binary {
     functions: Functions,
-    model_exchange: Option<ModelExchangeFunctions>,
+    /// Each interface's functions, or why they are not bound (the first one missing).
+    co_simulation: Result<CoSimulationFunctions>,
+    model_exchange: Result<ModelExchangeFunctions>,
     pub path: std::path::PathBuf,
     // Last, and held for its Drop: the functions point into it.
     _library: Library,
@@ -174,8 +183,12 @@ impl Binary {
     pub fn load(path: &Path) -> Result<Binary> {
         let library = open(path)?;
         let functions = Self::bind(&library, path)?;
-        let model_exchange = Self::bind_model_exchange(&library, path).ok();
-        Ok(Binary { functions, model_exchange, path: path.to_path_buf(), _library: library })
+        let co_simulation = Self::bind_co_simulation(&library, path);
+        let model_exchange = Self::bind_model_exchange(&library, path);
+        if let (Err(e), Err(_)) = (&co_simulation, &model_exchange) {
+            return Err(e.clone());
+        }
+        Ok(Binary { functions, co_simulation, model_exchange, path: path.to_path_buf(), _library: library })
     }
 
     /// The bound functions (calling one is unsafe: the caller vouches for its arguments).
@@ -183,9 +196,31 @@ impl Binary {
         &self.functions
     }
 
-    /// The Model Exchange functions, if the library exports all of them.
-    pub fn model_exchange(&self) -> Option<&ModelExchangeFunctions> {
-        self.model_exchange.as_ref()
+    /// The Co-Simulation functions, or which one the library lacks.
+    pub fn co_simulation(&self) -> Result<&CoSimulationFunctions> {
+        self.co_simulation.as_ref().map_err(Error::clone)
+    }
+
+    /// The Model Exchange functions, or which one the library lacks.
+    pub fn model_exchange(&self) -> Result<&ModelExchangeFunctions> {
+        self.model_exchange.as_ref().map_err(Error::clone)
+    }
+
+    fn bind_co_simulation(library: &Library, path: &Path) -> Result<CoSimulationFunctions> {
+        Ok(bind!(
+            CoSimulationFunctions,
+            library,
+            path,
+            fmi2SetRealInputDerivatives,
+            fmi2GetRealOutputDerivatives,
+            fmi2DoStep,
+            fmi2CancelStep,
+            fmi2GetStatus,
+            fmi2GetRealStatus,
+            fmi2GetIntegerStatus,
+            fmi2GetBooleanStatus,
+            fmi2GetStringStatus,
+        ))
     }
 
     fn bind_model_exchange(library: &Library, path: &Path) -> Result<ModelExchangeFunctions> {
@@ -236,23 +271,14 @@ impl Binary {
             fmi2SerializeFMUstate,
             fmi2DeSerializeFMUstate,
             fmi2GetDirectionalDerivative,
-            fmi2SetRealInputDerivatives,
-            fmi2GetRealOutputDerivatives,
-            fmi2DoStep,
-            fmi2CancelStep,
-            fmi2GetStatus,
-            fmi2GetRealStatus,
-            fmi2GetIntegerStatus,
-            fmi2GetBooleanStatus,
-            fmi2GetStringStatus,
         ))
     }
 
     /// A call outside any instance's checks (the platform queries, or a probe of what
     /// an FMU refuses): traced like every other call, its result returned as is.
-    pub fn call<R>(&self, function: &'static str, f: impl FnOnce(&Functions) -> R) -> R {
+    pub fn call<R>(&self, function: &'static str, f: impl FnOnce(&Binary) -> R) -> R {
         crate::trace::calling(function, format_args!(""));
-        f(&self.functions)
+        f(self)
     }
 
     /// Which of the standard's functions a library lacks (for reports).
@@ -261,5 +287,12 @@ impl Binary {
         // SAFETY: only the symbols' presence is asked; nothing is called.
         let present = |name: &&str| unsafe { function::<*mut c_void>(&library, path, name) }.is_ok();
         Ok(FUNCTION_NAMES.iter().copied().filter(|n| !present(n)).collect())
+    }
+}
+
+impl std::ops::Deref for Binary {
+    type Target = Functions;
+    fn deref(&self) -> &Functions {
+        &self.functions
     }
 }

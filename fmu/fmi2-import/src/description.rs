@@ -55,6 +55,15 @@ pub struct CoSimulation {
     pub provides_directional_derivative: bool,
 }
 
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ModelExchange {
+    pub model_identifier: String,
+    pub completed_integrator_step_not_needed: bool,
+    pub can_get_and_set_fmu_state: bool,
+    pub can_serialize_fmu_state: bool,
+    pub provides_directional_derivative: bool,
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct Unknown {
     /// 1-based index into the variable list.
@@ -81,7 +90,7 @@ pub struct ModelDescription {
     pub generation_tool: Option<String>,
     pub number_of_event_indicators: Option<u32>,
     pub co_simulation: Option<CoSimulation>,
-    pub model_exchange_identifier: Option<String>,
+    pub model_exchange: Option<ModelExchange>,
     /// Unit name → base-unit exponents as written (kg, m, s, A, K, mol, cd, rad).
     pub units: Vec<(String, Vec<(String, i32)>)>,
     pub type_definitions: Vec<String>,
@@ -102,6 +111,14 @@ pub struct ModelDescription {
 }
 
 impl ModelDescription {
+    /// The modelIdentifier of an interface the FMU declares.
+    pub fn model_identifier(&self, interface: crate::Interface) -> Option<&str> {
+        match interface {
+            crate::Interface::CoSimulation => self.co_simulation.as_ref().map(|cs| cs.model_identifier.as_str()),
+            crate::Interface::ModelExchange => self.model_exchange.as_ref().map(|me| me.model_identifier.as_str()),
+        }
+    }
+
     pub fn variable(&self, name: &str) -> Option<&ScalarVariable> {
         self.variables.iter().find(|v| v.name == name)
     }
@@ -506,7 +523,13 @@ fn parse(text: &str) -> Result<ModelDescription> {
                 })
             }
             ("fmiModelDescription", "ModelExchange") => {
-                md.model_exchange_identifier = Some(model_identifier(&a, &mut md)?)
+                md.model_exchange = Some(ModelExchange {
+                    model_identifier: model_identifier(&a, &mut md)?,
+                    completed_integrator_step_not_needed: a.flag("completedIntegratorStepNotNeeded")?,
+                    can_get_and_set_fmu_state: a.flag("canGetAndSetFMUstate")?,
+                    can_serialize_fmu_state: a.flag("canSerializeFMUstate")?,
+                    provides_directional_derivative: a.flag("providesDirectionalDerivative")?,
+                })
             }
             ("UnitDefinitions", "Unit") => {
                 let unit = (a.required("name")?.to_string(), Vec::new());

@@ -3,7 +3,8 @@
 //! logged. The callbacks (logger, environment) live as long as the instance.
 
 use crate::binary::{
-    Binary, Boolean, CallbackFunctions, Component, Environment, FmuState as RawState, Functions, Status, ValueReference,
+    Binary, Boolean, CallbackFunctions, Component, Environment, FmuState as RawState, Status,
+    ValueReference,
 };
 use crate::{trace, Call, Error, Result};
 use std::ffi::{c_void, CStr, CString};
@@ -192,6 +193,16 @@ unsafe extern "C" fn libc_free(p: *mut c_void) {
     unsafe { libc::free(p) }
 }
 
+/// What fmi2NewDiscreteStates reports.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EventInfo {
+    pub new_discrete_states_needed: bool,
+    pub terminate_simulation: bool,
+    pub nominals_changed: bool,
+    pub values_changed: bool,
+    pub next_event_time: Option<f64>,
+}
+
 /// An FMU state (fmi2GetFMUstate, fmi2DeSerializeFMUstate), owned by the instance
 /// that made it: only that instance takes it back, frees it, or serializes it, and it
 /// frees the states left when it goes. So no call through this crate can hand an FMU a
@@ -279,6 +290,11 @@ impl Instance {
         &self.callbacks.log
     }
 
+    /// The library the instance came from.
+    pub fn binary(&self) -> &Binary {
+        &self.binary
+    }
+
     /// Checks a status: OK and Warning pass, anything else is an error with the
     /// messages the call logged.
     fn check(&self, function: &'static str, mark: usize, code: c_int) -> Result<Status> {
@@ -307,8 +323,8 @@ impl Instance {
 
     /// A call whose status the caller judges itself (a probe of what an FMU refuses):
     /// traced like every other, its raw code returned.
-    pub fn call_raw(&self, function: &'static str, f: impl FnOnce(&Functions, Component) -> c_int) -> c_int {
-        self.binary.call(function, |functions| f(functions, self.component))
+    pub fn call_raw(&self, function: &'static str, f: impl FnOnce(&Binary, Component) -> c_int) -> c_int {
+        self.binary.call(function, |binary| f(binary, self.component))
     }
 
     pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<()> {
@@ -356,15 +372,104 @@ impl Instance {
     }
 
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<Status> {
-        let f = self.binary.functions().fmi2DoStep;
+        let f = self.binary.co_simulation()?.fmi2DoStep;
         // SAFETY: the component is live (owned by this instance, from this binary).
         self.call("fmi2DoStep", format_args!("t = {t}, h = {h}"), || unsafe { f(self.component, t, h, 1) })
+    }
+
+
+    pub fn enter_event_mode(&mut self) -> Result<()> {
+        let f = self.binary.model_exchange()?.fmi2EnterEventMode;
+        // SAFETY: the component is live (owned by this instance, from this binary).
+        self.call("fmi2EnterEventMode", format_args!(""), || unsafe { f(self.component) }).map(drop)
+    }
+
+    pub fn enter_continuous_time_mode(&mut self) -> Result<()> {
+        let f = self.binary.model_exchange()?.fmi2EnterContinuousTimeMode;
+        // SAFETY: the component is live (owned by this instance, from this binary).
+        self.call("fmi2EnterContinuousTimeMode", format_args!(""), || unsafe { f(self.component) }).map(drop)
+    }
+
+    /// One round of the event iteration.
+    pub fn new_discrete_states(&mut self) -> Result<EventInfo> {
+        let f = self.binary.model_exchange()?.fmi2NewDiscreteStates;
+        let mut info = fmi2::Fmi2EventInfo::default();
+        // SAFETY: a live component; `info` is a local the FMU writes.
+        self.call("fmi2NewDiscreteStates", format_args!(""), || unsafe { f(self.component, &mut info) })?;
+        Ok(EventInfo {
+            new_discrete_states_needed: info.new_discrete_states_needed != 0,
+            terminate_simulation: info.terminate_simulation != 0,
+            nominals_changed: info.nominals_of_continuous_states_changed != 0,
+            values_changed: info.values_of_continuous_states_changed != 0,
+            next_event_time: (info.next_event_time_defined != 0).then_some(info.next_event_time),
+        })
+    }
+
+    /// fmi2CompletedIntegratorStep: (enterEventMode, terminateSimulation).
+    pub fn completed_integrator_step(&mut self) -> Result<(bool, bool)> {
+        let f = self.binary.model_exchange()?.fmi2CompletedIntegratorStep;
+        let (mut enter, mut terminate): (Boolean, Boolean) = (0, 0);
+        // SAFETY: a live component; the out-arguments are locals the FMU writes.
+        self.call("fmi2CompletedIntegratorStep", format_args!(""), || unsafe {
+            f(self.component, 1, &mut enter, &mut terminate)
+        })?;
+        Ok((enter != 0, terminate != 0))
+    }
+
+    pub fn set_time(&mut self, t: f64) -> Result<()> {
+        let f = self.binary.model_exchange()?.fmi2SetTime;
+        // SAFETY: the component is live (owned by this instance, from this binary).
+        self.call("fmi2SetTime", format_args!("t = {t}"), || unsafe { f(self.component, t) }).map(drop)
+    }
+
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> Result<()> {
+        let f = self.binary.model_exchange()?.fmi2SetContinuousStates;
+        // SAFETY: a live component; the pointer and length are the slice's.
+        self.call("fmi2SetContinuousStates", format_args!("nx = {}", x.len()), || unsafe {
+            f(self.component, x.as_ptr(), x.len())
+        })
+        .map(drop)
+    }
+
+    /// One of the getters of a vector (states, derivatives, event indicators,
+    /// nominals) into `out`.
+    fn get_vector(
+        &mut self,
+        function: &'static str,
+        f: unsafe extern "C" fn(Component, *mut f64, usize) -> c_int,
+        out: &mut [f64],
+    ) -> Result<()> {
+        // SAFETY: a live component; the pointer and length are the slice's.
+        self.call(function, format_args!("n = {}", out.len()), || unsafe {
+            f(self.component, out.as_mut_ptr(), out.len())
+        })
+        .map(drop)
+    }
+
+    pub fn get_continuous_states(&mut self, out: &mut [f64]) -> Result<()> {
+        let f = self.binary.model_exchange()?.fmi2GetContinuousStates;
+        self.get_vector("fmi2GetContinuousStates", f, out)
+    }
+
+    pub fn get_derivatives(&mut self, out: &mut [f64]) -> Result<()> {
+        let f = self.binary.model_exchange()?.fmi2GetDerivatives;
+        self.get_vector("fmi2GetDerivatives", f, out)
+    }
+
+    pub fn get_event_indicators(&mut self, out: &mut [f64]) -> Result<()> {
+        let f = self.binary.model_exchange()?.fmi2GetEventIndicators;
+        self.get_vector("fmi2GetEventIndicators", f, out)
+    }
+
+    pub fn get_nominals_of_continuous_states(&mut self, out: &mut [f64]) -> Result<()> {
+        let f = self.binary.model_exchange()?.fmi2GetNominalsOfContinuousStates;
+        self.get_vector("fmi2GetNominalsOfContinuousStates", f, out)
     }
 
     /// fmi2GetBooleanStatus(fmi2Terminated): whether the FMU asks to end the run
     /// (after a doStep that returned fmi2Discard).
     pub fn terminate_requested(&mut self) -> Result<bool> {
-        let f = self.binary.functions().fmi2GetBooleanStatus;
+        let f = self.binary.co_simulation()?.fmi2GetBooleanStatus;
         let mut value: Boolean = 0;
         // SAFETY: a live component; `value` is a local the FMU writes.
         self.call("fmi2GetBooleanStatus", format_args!("fmi2Terminated"), || unsafe {
@@ -376,7 +481,7 @@ impl Instance {
     /// fmi2GetRealStatus(fmi2LastSuccessfulTime): how far the FMU got in a step it
     /// did not complete.
     pub fn last_successful_time(&mut self) -> Result<f64> {
-        let f = self.binary.functions().fmi2GetRealStatus;
+        let f = self.binary.co_simulation()?.fmi2GetRealStatus;
         let mut value = f64::NAN;
         // SAFETY: a live component; `value` is a local the FMU writes.
         self.call("fmi2GetRealStatus", format_args!("fmi2LastSuccessfulTime"), || unsafe {

@@ -111,11 +111,36 @@ pub fn opened_fmus() -> Vec<(std::path::PathBuf, String)> {
 static OPENED: std::sync::Mutex<Vec<(std::path::PathBuf, String)>> = std::sync::Mutex::new(Vec::new());
 
 /// An FMU ready to instantiate: extracted, described, its binary loaded.
+/// The two FMI 2.0 interfaces an FMU may implement.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Interface {
+    CoSimulation,
+    ModelExchange,
+}
+
+impl Interface {
+    pub fn name(self) -> &'static str {
+        match self {
+            Interface::CoSimulation => "Co-Simulation",
+            Interface::ModelExchange => "Model Exchange",
+        }
+    }
+
+    pub fn fmu_type(self) -> fmi2::Fmi2Type {
+        match self {
+            Interface::CoSimulation => fmi2::FMI2_CO_SIMULATION,
+            Interface::ModelExchange => fmi2::FMI2_MODEL_EXCHANGE,
+        }
+    }
+}
+
 pub struct Fmu {
     // Fields drop in order: the library is closed before its folder is removed.
     pub binary: std::sync::Arc<binary::Binary>,
     pub description: description::ModelDescription,
     pub archive: archive::Extracted,
+    /// The interface it was opened for.
+    pub interface: Interface,
 }
 
 impl Fmu {
@@ -129,31 +154,49 @@ impl Fmu {
     /// harmless problems come back as warnings instead of refusing the FMU (the archive
     /// rules and the binary's location are never waived).
     pub fn open_with(path: &std::path::Path, validation: description::Validation) -> Result<(Fmu, Vec<String>)> {
+        Self::open_as(path, validation, Interface::CoSimulation)
+    }
+
+    /// Opens an FMU to be used through `interface`: the modelDescription must declare
+    /// it, and the library named by its modelIdentifier must export its functions.
+    pub fn open_as(
+        path: &std::path::Path,
+        validation: description::Validation,
+        interface: Interface,
+    ) -> Result<(Fmu, Vec<String>)> {
         let archive = archive::extract(path)?;
         let xml_path = archive.root().join("modelDescription.xml");
         let (description, warnings) = description::ModelDescription::read_with(&xml_path, validation)
             .map_err(|e| Error::new(format!("{}: {}", path.display(), e.message)))?;
         let warnings = warnings.into_iter().map(|w| format!("{}: {w}", path.display())).collect();
-        let cs = description
-            .co_simulation
-            .as_ref()
-            .ok_or_else(|| Error::new(format!("{}: the FMU does not implement Co-Simulation", path.display())))?;
-        let library = archive.root().join(format!("binaries/linux64/{}.so", cs.model_identifier));
+        let identifier = description.model_identifier(interface).ok_or_else(|| {
+            let offered = match (&description.co_simulation, &description.model_exchange) {
+                (Some(_), _) => "Co-Simulation only",
+                (None, Some(_)) => "Model Exchange only",
+                (None, None) => "neither interface",
+            };
+            Error::new(format!("{}: the FMU does not implement {}; it declares {offered}", path.display(), interface.name()))
+        })?;
+        let library = archive.root().join(format!("binaries/linux64/{identifier}.so"));
         if !library.is_file() {
             return Err(Error::new(format!(
-                "{}: binaries/linux64/{}.so is missing (the FMU has no binary for this platform)",
+                "{}: binaries/linux64/{identifier}.so is missing (the FMU has no binary for this platform)",
                 path.display(),
-                cs.model_identifier
             )));
         }
         let binary = std::sync::Arc::new(binary::Binary::load(&library)?);
+        match interface {
+            Interface::CoSimulation => binary.co_simulation().map(drop),
+            Interface::ModelExchange => binary.model_exchange().map(drop),
+        }
+        .map_err(|e| Error::new(format!("{}: {} declared, but {}", path.display(), interface.name(), e.message)))?;
         if let Ok(mut opened) = OPENED.lock() {
             let file = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
             if !opened.iter().any(|(p, _)| *p == file) {
                 opened.push((file, description.guid.clone()));
             }
         }
-        Ok((Fmu { binary, description, archive }, warnings))
+        Ok((Fmu { binary, description, archive, interface }, warnings))
     }
 
     /// Loads the binary again as a fresh copy (its own static data), for FMUs whose
@@ -164,10 +207,8 @@ impl Fmu {
     pub fn load_fresh_copy(&mut self) -> Result<()> {
         static COPIES: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
         let n = COPIES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        let original = self.archive.root().join(format!(
-            "binaries/linux64/{}.so",
-            self.description.co_simulation.as_ref().map_or("", |cs| cs.model_identifier.as_str())
-        ));
+        let identifier = self.description.model_identifier(self.interface).unwrap_or_default();
+        let original = self.archive.root().join(format!("binaries/linux64/{identifier}.so"));
         let copy = original.with_file_name(format!("copy{n}-{}", original.file_name().unwrap().to_string_lossy()));
         std::fs::copy(&original, &copy).map_err(|e| Error::new(format!("{}: {e}", copy.display())))?;
         self.binary = std::sync::Arc::new(binary::Binary::load(&copy)?);

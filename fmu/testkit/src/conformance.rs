@@ -60,7 +60,7 @@ pub fn calling_sequence(s: &Subject) {
     assert_eq!(inst.enter_init(), Fmi2Status::Error);
     // SAFETY: raw calls of our FMU under test; NULL and bogus arguments are deliberate: it
     // must check every pointer it is given, which is what these tests hold it to.
-    assert_eq!(unsafe { status((fmu.functions().fmi2CancelStep)(inst.c())) }, Fmi2Status::Error);
+    assert_eq!(unsafe { status((fmu.co_simulation().unwrap().fmi2CancelStep)(inst.c())) }, Fmi2Status::Error);
     let (p, ok, _) = s.fixed_parameter;
     assert_eq!(inst.set_real(&[p], &[ok]), Fmi2Status::Error, "fixed parameters freeze at initialization");
     assert!(inst.callbacks.logged(&["fixed parameter"]));
@@ -90,7 +90,7 @@ pub fn bad_arguments(s: &Subject) {
     // SAFETY: raw calls of our FMU under test; NULL and bogus arguments are deliberate: it
     // must check every pointer it is given, which is what these tests hold it to.
     unsafe {
-        assert_eq!(status((fmu.functions().fmi2DoStep)(null, 0.0, s.step, 1)), Fmi2Status::Error);
+        assert_eq!(status((fmu.co_simulation().unwrap().fmi2DoStep)(null, 0.0, s.step, 1)), Fmi2Status::Error);
         assert_eq!(status((fmu.functions().fmi2GetReal)(null, ptr::null(), 1, ptr::null_mut())), Fmi2Status::Error);
         (fmu.functions().fmi2FreeInstance)(null);
     }

@@ -161,7 +161,7 @@ impl<'a> Instance<'a> {
 
     pub fn do_step(&self, t: f64, h: f64) -> Fmi2Status {
         // SAFETY: a live component of this instance's FMU; the pointers are to locals or to slices of the length passed.
-        status(unsafe { (self.fmu.functions().fmi2DoStep)(self.c, t, h, FMI2_TRUE) })
+        status(unsafe { (self.fmu.co_simulation().unwrap().fmi2DoStep)(self.c, t, h, FMI2_TRUE) })
     }
 
     pub fn set_real(&self, vr: &[u32], values: &[f64]) -> Fmi2Status {

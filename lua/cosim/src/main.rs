@@ -3,7 +3,7 @@
 use clap::{Args, Parser, Subcommand};
 use cosim::check::{self, report, Options, Outcome};
 use cosim::engine::simulate::{self, Setting, Simulation};
-use cosim::engine::unit::Tolerance;
+use cosim::engine::unit::{Integration, Tolerance};
 use cosim::script::{run_file, Output};
 use cosim::task::{self, Task};
 use fmi2_import::description::Validation;
@@ -107,9 +107,18 @@ struct SimulateArgs {
     #[arg(long)]
     stop: Option<f64>,
     /// Communication step, s [default: DefaultExperiment stepSize, doubled until at most
-    /// 1000 steps remain; without one, a round interval giving 500 to 1000 steps]
+    /// 1000 steps remain; without one, a round interval giving 500 to 1000 steps; for
+    /// Model Exchange, fmpy's 10^(round(log10(stop - start)) - 3), doubled likewise]
     #[arg(long)]
     step: Option<f64>,
+    /// The FMU's interface to run: cs (Co-Simulation) or me (Model Exchange,
+    /// integrated by cosim with --solver)
+    #[arg(long, value_name = "cs|me", default_value = "cs")]
+    interface: String,
+    /// The solver for --interface me: euler (fmpy's forward Euler, one step per
+    /// communication step)
+    #[arg(long, value_name = "NAME")]
+    solver: Option<String>,
     /// Tolerance for fmi2SetupExperiment [default: DefaultExperiment tolerance]
     #[arg(long, conflicts_with = "no_tolerance")]
     tolerance: Option<f64>,
@@ -265,7 +274,15 @@ fn simulate(args: SimulateArgs) -> ExitCode {
         let stem = args.fmu.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "fmu".into());
         PathBuf::from(format!("{stem}_out.csv"))
     });
+    let integration = match Integration::parse(Some(&args.interface), args.solver.as_deref()) {
+        Ok(integration) => integration,
+        Err(e) => {
+            eprintln!("cosim: {e}");
+            return ExitCode::from(2);
+        }
+    };
     let simulation = Simulation {
+        integration,
         fmu: args.fmu,
         start: args.start,
         stop: args.stop,

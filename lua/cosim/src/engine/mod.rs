@@ -38,7 +38,7 @@ use signal::Signal;
 use std::collections::HashSet;
 use std::sync::Arc;
 pub use trial::{summarize, Summary, Trial};
-use unit::{FmuUnit, Tolerance, Unit, VarRef};
+use unit::{FmuUnit, Integration, Tolerance, Unit, VarRef};
 
 pub struct System {
     pub grid: Grid,
@@ -104,9 +104,15 @@ impl System {
 
     /// Opens an FMU as a unit named `name` (the name checked first, so a bad one
     /// does not extract the archive).
-    pub fn add_fmu(&mut self, name: &str, path: &std::path::Path, validation: Validation) -> Result<usize> {
+    pub fn add_fmu(
+        &mut self,
+        name: &str,
+        path: &std::path::Path,
+        validation: Validation,
+        integration: Integration,
+    ) -> Result<usize> {
         self.check_new_name(name)?;
-        self.add_unit(Box::new(FmuUnit::open(name, path, validation)?))
+        self.add_unit(Box::new(FmuUnit::open_as(name, path, validation, integration)?))
     }
 
     pub fn add_unit(&mut self, unit: Box<dyn Unit>) -> Result<usize> {

@@ -8,7 +8,7 @@ use super::algorithm::StepSize;
 use super::signal::Signal;
 use super::table::Table;
 use super::trial::Trial;
-use super::unit::{FmuUnit, Tolerance, Unit};
+use super::unit::{FmuUnit, Integration, Tolerance, Unit};
 use super::System;
 use fmi2_import::description::{Causality, Type, Validation, Value};
 use fmi2_import::{Error, Result};
@@ -36,6 +36,7 @@ pub struct Simulation {
     pub input_events: bool,
     /// Record every output before the point's inputs are set, as fmpy does.
     pub record_before_inputs: bool,
+    pub integration: Integration,
 }
 
 /// fmpy's `auto_interval`: a round interval that divides `span` into 500 to 1000 steps.
@@ -68,19 +69,22 @@ fn parse_setting(name: &str, text: &str, ty: Type) -> Result<Value> {
 }
 
 pub fn simulate(s: &Simulation) -> Result<Trial> {
-    let unit = FmuUnit::open("fmu", &s.fmu, s.validation)?;
+    let unit = FmuUnit::open_as("fmu", &s.fmu, s.validation, s.integration)?;
     let md = unit.description();
     let experiment = md.default_experiment.clone().unwrap_or_default();
     let start = s.start.or(experiment.start_time).unwrap_or(0.0);
     let stop = s.stop.or(experiment.stop_time).unwrap_or(start + 1.0);
-    let step = s.step.unwrap_or_else(|| match experiment.step_size {
-        Some(mut h) if h > 0.0 => {
-            while (stop - start) / h > 1000.0 {
-                h *= 2.0;
-            }
-            h
+    let at_most_1000_steps = |mut h: f64| {
+        while (stop - start) / h > 1000.0 {
+            h *= 2.0;
         }
-        _ => auto_interval(stop - start),
+        h
+    };
+    let step = s.step.unwrap_or_else(|| match (s.integration, experiment.step_size) {
+        // fmpy's Model Exchange loop ignores the DefaultExperiment's step size.
+        (Integration::ModelExchange(_), _) => at_most_1000_steps(10f64.powf((stop - start).log10().round() - 3.0)),
+        (Integration::CoSimulation, Some(h)) if h > 0.0 => at_most_1000_steps(h),
+        (Integration::CoSimulation, _) => auto_interval(stop - start),
     });
     let record: Vec<String> = match &s.record {
         Some(names) => names.clone(),

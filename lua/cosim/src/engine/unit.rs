@@ -1,11 +1,14 @@
 //! What the engine drives: a [`Unit`] is one simulator with a modelDescription, stepped
-//! through the FMI 2.0 Co-Simulation calls. [`FmuUnit`] is an imported FMU's instance;
-//! the tests' in-process mock is another, so ordering, Jacobi delay, observers and
-//! manipulators are tested without building FMUs.
+//! from communication point to communication point. [`FmuUnit`] is an imported FMU's
+//! instance, Co-Simulation (the FMU steps itself) or Model Exchange (the unit
+//! integrates it with a solver of the master's, [`Integration`]); the tests'
+//! in-process mock is another, so ordering, Jacobi delay, observers and manipulators
+//! are tested without building FMUs.
 
-use fmi2_import::description::{ModelDescription, Type, Validation, Value};
+use fmi2_import::description::{Causality, ModelDescription, Type, Validation, Value, Variability};
 use fmi2_import::instance::Instance;
-use fmi2_import::{Error, Fmu, Result};
+use fmi2_import::{Error, Fmu, Interface, Result};
+use std::collections::HashSet;
 
 /// A saved state of one unit: an index into the unit's own list of states.
 pub type StateHandle = usize;
@@ -114,12 +117,218 @@ pub fn set_value(unit: &mut dyn Unit, v: &VarRef, value: &Value) -> Result<()> {
     }
 }
 
+/// How a unit runs its FMU.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Integration {
+    /// Co-Simulation: the FMU integrates itself in fmi2DoStep.
+    CoSimulation,
+    /// Model Exchange, integrated between communication points by the master.
+    ModelExchange(Solver),
+}
+
+/// The master's solvers for Model Exchange units.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Solver {
+    /// fmpy's forward Euler: one step per communication step (shortened to a time
+    /// event), state events seen by a sign change of an indicator at a step's end.
+    Euler,
+}
+
+impl Solver {
+    pub const ALL: [Solver; 1] = [Solver::Euler];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Solver::Euler => "euler",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Solver> {
+        Solver::ALL.into_iter().find(|s| s.name() == name)
+    }
+}
+
+impl Integration {
+    /// From the script's or the command line's words: `interface` "cs" (the default)
+    /// or "me", and for "me" a `solver`.
+    pub fn parse(interface: Option<&str>, solver: Option<&str>) -> Result<Integration> {
+        let solvers = || Solver::ALL.map(|s| format!("\"{}\"", s.name())).join(", ");
+        match (interface.unwrap_or("cs"), solver) {
+            ("cs", None) => Ok(Integration::CoSimulation),
+            ("cs", Some(s)) => {
+                Err(Error::new(format!("solver \"{s}\" is for Model Exchange (interface \"me\"); a Co-Simulation FMU integrates itself")))
+            }
+            ("me", Some(s)) => Solver::from_name(s)
+                .map(Integration::ModelExchange)
+                .ok_or_else(|| Error::new(format!("solver \"{s}\" is unknown: use one of {}", solvers()))),
+            ("me", None) => Err(Error::new(format!("interface \"me\" needs a solver: one of {}", solvers()))),
+            (other, _) => Err(Error::new(format!("interface \"{other}\" is unknown: use \"cs\" or \"me\""))),
+        }
+    }
+
+    fn interface(self) -> Interface {
+        match self {
+            Integration::CoSimulation => Interface::CoSimulation,
+            Integration::ModelExchange(_) => Interface::ModelExchange,
+        }
+    }
+}
+
+/// Where a Model Exchange unit stands between the solver's steps (from the end of
+/// initialization on: before it, the instance takes every value as set).
+#[derive(Clone)]
+struct Integrator {
+    solver: Solver,
+    /// Continuous states, their derivatives, event indicators and the indicators
+    /// before the last step (fmpy's arrays).
+    x: Vec<f64>,
+    dx: Vec<f64>,
+    z: Vec<f64>,
+    previous_z: Vec<f64>,
+    next_event_time: Option<f64>,
+    /// A value set in Continuous-Time Mode that only Event Mode takes: the unit is
+    /// in Event Mode until the next step begins.
+    in_event_mode: bool,
+    needs_completed_integrator_step: bool,
+    /// Value references a master may set in Continuous-Time Mode: continuous inputs.
+    continuous_inputs: HashSet<u32>,
+}
+
+/// math.isclose with its defaults (rel_tol 1e-9), as fmpy compares times.
+fn isclose(a: f64, b: f64) -> bool {
+    a == b || (a - b).abs() <= 1e-9 * a.abs().max(b.abs())
+}
+
+impl Integrator {
+    fn new(md: &ModelDescription, solver: Solver) -> Integrator {
+        let nx = md.derivatives.len();
+        let nz = md.number_of_event_indicators.unwrap_or(0) as usize;
+        let continuous_inputs = md
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Input && v.variability == Variability::Continuous)
+            .map(|v| v.value_reference)
+            .collect();
+        Integrator {
+            solver,
+            x: vec![0.0; nx],
+            dx: vec![0.0; nx],
+            z: vec![0.0; nz],
+            previous_z: vec![0.0; nz],
+            next_event_time: None,
+            in_event_mode: false,
+            needs_completed_integrator_step: !md
+                .model_exchange
+                .as_ref()
+                .is_some_and(|me| me.completed_integrator_step_not_needed),
+            continuous_inputs,
+        }
+    }
+
+    /// fmi2NewDiscreteStates until the FMU needs no more rounds; false if it asks
+    /// to terminate. The instance is in Event Mode.
+    fn iterate_events(&mut self, instance: &mut Instance) -> Result<bool> {
+        loop {
+            let info = instance.new_discrete_states()?;
+            self.next_event_time = info.next_event_time;
+            if info.terminate_simulation {
+                return Ok(false);
+            }
+            if !info.new_discrete_states_needed {
+                return Ok(true);
+            }
+        }
+    }
+
+    /// From Initialization Mode to Continuous-Time Mode, as fmpy's loop begins.
+    fn start(&mut self, instance: &mut Instance) -> Result<()> {
+        instance.exit_initialization_mode()?;
+        if !self.iterate_events(instance)? {
+            return Err(Error::new(format!("{}: the model requested termination during the initial event update", instance.name)));
+        }
+        instance.enter_continuous_time_mode()?;
+        instance.get_event_indicators(&mut self.z)
+    }
+
+    /// Integrates from `t` to `t + h`, handling the events on the way.
+    fn step(&mut self, instance: &mut Instance, t: f64, h: f64) -> Result<StepEnd> {
+        if self.in_event_mode {
+            self.in_event_mode = false;
+            if !self.iterate_events(instance)? {
+                return Ok(StepEnd::TerminationRequested { reached: None });
+            }
+            instance.enter_continuous_time_mode()?;
+        }
+        let target = t + h;
+        let mut time = t;
+        loop {
+            let mut next = target;
+            if let Some(event) = self.next_event_time.filter(|&e| e < next && !isclose(e, next)) {
+                next = event;
+            }
+            let time_event = self.next_event_time.is_some_and(|e| isclose(e, next));
+            let state_event = match self.solver {
+                Solver::Euler => self.euler(instance, time, next)?,
+            };
+            instance.set_time(next)?;
+            let (step_event, terminate) = match self.needs_completed_integrator_step {
+                true => instance.completed_integrator_step()?,
+                false => (false, false),
+            };
+            if terminate {
+                return Ok(StepEnd::TerminationRequested { reached: Some(next) });
+            }
+            if time_event || state_event || step_event {
+                instance.enter_event_mode()?;
+                if !self.iterate_events(instance)? {
+                    return Ok(StepEnd::TerminationRequested { reached: Some(next) });
+                }
+                instance.enter_continuous_time_mode()?;
+            }
+            time = next;
+            if isclose(time, target) {
+                return Ok(StepEnd::Completed);
+            }
+        }
+    }
+
+    /// fmpy's ForwardEuler.step: x += (t_next − t)·ẋ, then a state event where an
+    /// indicator changes sign (from < 0 to ≥ 0, or from > 0 to ≤ 0).
+    fn euler(&mut self, instance: &mut Instance, t: f64, next: f64) -> Result<bool> {
+        instance.get_continuous_states(&mut self.x)?;
+        instance.get_derivatives(&mut self.dx)?;
+        let dt = next - t;
+        for (x, dx) in self.x.iter_mut().zip(&self.dx) {
+            *x += dt * dx;
+        }
+        instance.set_continuous_states(&self.x)?;
+        self.previous_z.copy_from_slice(&self.z);
+        instance.get_event_indicators(&mut self.z)?;
+        Ok(self.previous_z.iter().zip(&self.z).any(|(&before, &now)| (before < 0.0 && now >= 0.0) || (before > 0.0 && now <= 0.0)))
+    }
+
+    /// Before a value is set in Continuous-Time Mode: Event Mode unless every
+    /// variable set is a continuous input (FMI 2.0 §3.2.3).
+    fn before_set(&mut self, instance: &mut Instance, vr: &[u32], real: bool) -> Result<()> {
+        let continuous = real && vr.iter().all(|r| self.continuous_inputs.contains(r));
+        if !continuous && !self.in_event_mode {
+            instance.enter_event_mode()?;
+            self.in_event_mode = true;
+        }
+        Ok(())
+    }
+}
+
 /// An imported FMU and, once a trial has started, its instance.
 pub struct FmuUnit {
     // Fields drop in order: the instance goes before its FMU's folder.
     instance: Option<Instance>,
-    /// Saved states by handle; None once freed with the instance they belonged to.
-    states: Vec<Option<fmi2_import::instance::FmuState>>,
+    integration: Integration,
+    /// For Model Exchange, once initialized.
+    integrator: Option<Integrator>,
+    /// Saved states by handle, with the integrator's own; None once freed with the
+    /// instance they belonged to.
+    states: Vec<Option<(fmi2_import::instance::FmuState, Option<Integrator>)>>,
     fmu: Fmu,
     name: String,
     /// The FMU refused fmi2Reset: each trial gets a new instance in a freshly loaded
@@ -133,11 +342,39 @@ impl FmuUnit {
     /// Opens an FMU; with `Validation::Lenient`, harmless modelDescription problems
     /// are printed as warnings instead of refusing it (fmpy's validate=False).
     pub fn open(name: &str, path: &std::path::Path, validation: Validation) -> Result<FmuUnit> {
-        let (fmu, warnings) = Fmu::open_with(path, validation)?;
+        Self::open_as(name, path, validation, Integration::CoSimulation)
+    }
+
+    /// As `open`, run through the given interface.
+    pub fn open_as(
+        name: &str,
+        path: &std::path::Path,
+        validation: Validation,
+        integration: Integration,
+    ) -> Result<FmuUnit> {
+        let (fmu, warnings) = Fmu::open_as(path, validation, integration.interface())?;
         for warning in warnings {
             eprintln!("cosim: warning: {warning} (validation relaxed)");
         }
-        Ok(FmuUnit { instance: None, states: Vec::new(), fmu, name: name.to_string(), no_reset: false, echo_log: true })
+        Ok(FmuUnit {
+            instance: None,
+            integration,
+            integrator: None,
+            states: Vec::new(),
+            fmu,
+            name: name.to_string(),
+            no_reset: false,
+            echo_log: true,
+        })
+    }
+
+    /// Before a value is set: a Model Exchange unit past initialization goes to
+    /// Event Mode for what Continuous-Time Mode does not take.
+    fn before_set(&mut self, vr: &[u32], real: bool) -> Result<()> {
+        match (&mut self.integrator, &mut self.instance) {
+            (Some(integrator), Some(instance)) => integrator.before_set(instance, vr, real),
+            _ => Ok(()),
+        }
     }
 
     fn instance(&mut self) -> &mut Instance {
@@ -159,6 +396,7 @@ impl Unit for FmuUnit {
     }
 
     fn prepare(&mut self) -> Result<()> {
+        self.integrator = None;
         if !self.no_reset {
             if let Some(instance) = &mut self.instance {
                 match instance.reset() {
@@ -181,8 +419,9 @@ impl Unit for FmuUnit {
         }
         // As fmpy does: FMUs that read their resources need the folder's URI.
         let resources = format!("file://{}/resources", self.fmu.archive.root().display());
-        let instance = Instance::instantiate(
+        let instance = Instance::instantiate_as(
             self.fmu.binary.clone(),
+            self.fmu.interface.fmu_type(),
             &self.name,
             &self.fmu.description.guid,
             Some(&resources),
@@ -205,11 +444,20 @@ impl Unit for FmuUnit {
     }
 
     fn exit_initialization(&mut self) -> Result<()> {
-        self.instance().exit_initialization_mode()
+        let Integration::ModelExchange(solver) = self.integration else {
+            return self.instance().exit_initialization_mode();
+        };
+        let mut integrator = Integrator::new(&self.fmu.description, solver);
+        integrator.start(self.instance.as_mut().expect("the engine prepares a unit before any other call"))?;
+        self.integrator = Some(integrator);
+        Ok(())
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> Result<StepEnd> {
-        let instance = self.instance();
+        let instance = self.instance.as_mut().expect("the engine prepares a unit before any other call");
+        if let Some(integrator) = &mut self.integrator {
+            return integrator.step(instance, t, h);
+        }
         match instance.do_step(t, h) {
             Ok(_) => Ok(StepEnd::Completed),
             Err(e) if e.status() == Some(fmi2_import::binary::Status::Discard) => {
@@ -227,10 +475,12 @@ impl Unit for FmuUnit {
     }
 
     fn terminate(&mut self) -> Result<()> {
+        self.integrator = None;
         self.instance().terminate()
     }
 
     fn reset(&mut self) -> Result<()> {
+        self.integrator = None;
         self.instance.as_mut().map_or(Ok(()), Instance::reset)
     }
 
@@ -239,6 +489,7 @@ impl Unit for FmuUnit {
     }
 
     fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result<()> {
+        self.before_set(vr, true)?;
         self.instance().set_real(vr, values)
     }
 
@@ -247,6 +498,7 @@ impl Unit for FmuUnit {
     }
 
     fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> Result<()> {
+        self.before_set(vr, false)?;
         self.instance().set_integer(vr, values)
     }
 
@@ -255,6 +507,7 @@ impl Unit for FmuUnit {
     }
 
     fn set_boolean(&mut self, vr: &[u32], values: &[bool]) -> Result<()> {
+        self.before_set(vr, false)?;
         self.instance().set_boolean(vr, values)
     }
 
@@ -263,12 +516,13 @@ impl Unit for FmuUnit {
     }
 
     fn set_string(&mut self, vr: &[u32], values: &[&str]) -> Result<()> {
+        self.before_set(vr, false)?;
         self.instance().set_string(vr, values)
     }
 
     fn save_state(&mut self) -> Result<StateHandle> {
         let state = self.instance().get_state()?;
-        self.states.push(Some(state));
+        self.states.push(Some((state, self.integrator.clone())));
         Ok(self.states.len() - 1)
     }
 
@@ -283,7 +537,10 @@ impl Unit for FmuUnit {
             }
             None => return Err(Error::new(format!("{}: no saved state {state}", self.name))),
         };
-        self.instance.as_mut().expect("the engine prepares a unit before any other call").set_state(saved)
+        let (state, integrator) = saved;
+        self.instance.as_mut().expect("the engine prepares a unit before any other call").set_state(state)?;
+        self.integrator = integrator.clone();
+        Ok(())
     }
 }
 

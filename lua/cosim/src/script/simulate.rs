@@ -2,7 +2,7 @@
 //! trial returned and, with `output`, written as CSV below the output folder.
 
 use super::files::Output;
-use super::system::{to_value, tolerance, validation};
+use super::system::{integration, to_value, tolerance, validation};
 use super::trial::LuaTrial;
 use super::{lua_error, runtime};
 use crate::engine::simulate::{simulate, Setting, Simulation};
@@ -23,6 +23,8 @@ const KEYS: &[&str] = &[
     "validate",
     "input_events",
     "record_before_inputs",
+    "interface",
+    "solver",
 ];
 
 pub fn function(lua: &Lua, output: &Output) -> mlua::Result<mlua::Function> {
@@ -57,6 +59,7 @@ pub fn function(lua: &Lua, output: &Output) -> mlua::Result<mlua::Function> {
             validation: validation(Some(&spec))?,
             input_events: spec.get::<Option<bool>>("input_events")?.unwrap_or(true),
             record_before_inputs: spec.get::<Option<bool>>("record_before_inputs")?.unwrap_or(false),
+            integration: integration(Some(&spec))?,
         };
         let trial = simulate(&simulation).map_err(|e| lua_error(lua, e))?;
         let trial = LuaTrial { trial: Arc::new(trial), number: 1, output: output.clone() };

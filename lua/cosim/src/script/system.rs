@@ -8,7 +8,7 @@ use super::trial::LuaTrial;
 use super::{lua_error, runtime, Context};
 use crate::engine::algorithm::StepSize;
 use crate::engine::observer::Progress;
-use crate::engine::unit::Tolerance;
+use crate::engine::unit::{Integration, Tolerance};
 use crate::engine::{System, Trial};
 use fmi2_import::description::{Validation, Value};
 use mlua::{Lua, MultiValue, Table, UserData, UserDataMethods, Value as LuaValue};
@@ -73,12 +73,21 @@ pub fn tolerance(value: LuaValue) -> mlua::Result<Tolerance> {
     }
 }
 
+/// The options `sys:add` takes.
+const ADD_OPTIONS: &[&str] = &["validate", "interface", "solver"];
+
 /// The `validate` option: true (the default) refuses an FMU whose modelDescription
 /// breaks any rule; false waives the harmless ones with a warning (fmpy's
 /// validate=False).
 pub fn validation(options: Option<&Table>) -> mlua::Result<Validation> {
     let validate = options.map(|o| o.get::<Option<bool>>("validate")).transpose()?.flatten().unwrap_or(true);
     Ok(if validate { Validation::Strict } else { Validation::Lenient })
+}
+
+/// The `interface` ("cs", the default, or "me") and `solver` options.
+pub fn integration(options: Option<&Table>) -> mlua::Result<Integration> {
+    let text = |key: &str| options.map(|o| o.get::<Option<String>>(key)).transpose().map(Option::flatten);
+    Integration::parse(text("interface")?.as_deref(), text("solver")?.as_deref()).map_err(|e| runtime(e.message.clone()))
 }
 
 pub fn to_value(v: &LuaValue) -> mlua::Result<Value> {
@@ -122,8 +131,21 @@ impl UserData for LuaSystem {
 /// add, set, connect, input, record.
 fn building<M: UserDataMethods<LuaSystem>>(methods: &mut M) {
     methods.add_method_mut("add", |lua, this, (name, path, options): (String, String, Option<Table>)| {
+        if let Some(options) = &options {
+            for key in options.pairs::<LuaValue, LuaValue>().map(|pair| pair.map(|(k, _)| k)) {
+                let key = key?;
+                if !key.as_str().is_some_and(|k| ADD_OPTIONS.contains(&&*k)) {
+                    return Err(runtime(format!(
+                        "add: unknown option {}; it takes {}",
+                        key.to_string()?,
+                        ADD_OPTIONS.join(", ")
+                    )));
+                }
+            }
+        }
         let validation = validation(options.as_ref())?;
-        this.system.add_fmu(&name, Path::new(&path), validation).map(drop).map_err(|e| lua_error(lua, e))
+        let integration = integration(options.as_ref())?;
+        this.system.add_fmu(&name, Path::new(&path), validation, integration).map(drop).map_err(|e| lua_error(lua, e))
     });
     methods.add_method_mut("set", |lua, this, (target, value): (LuaValue, Option<LuaValue>)| {
         let mut set = |name: &str, v: &LuaValue| this.system.set(name, to_value(v)?).map_err(|e| lua_error(lua, e));

@@ -220,6 +220,8 @@ impl Probe {
             return None;
         }
         let function = self.name().split(' ').next().expect("a name");
+        // A library without the Co-Simulation functions fails `exports`; nothing to probe.
+        let cs = inst.binary().co_simulation().ok()?;
         // SAFETY: the arguments are valid pointers to locals of the right types.
         Some(inst.call_raw(function, |f, c| unsafe {
             match self {
@@ -227,16 +229,16 @@ impl Probe {
                 Probe::EnterInitializationMode => (f.fmi2EnterInitializationMode)(c),
                 Probe::ExitInitializationMode => (f.fmi2ExitInitializationMode)(c),
                 Probe::Terminate => (f.fmi2Terminate)(c),
-                Probe::DoStep => (f.fmi2DoStep)(c, 0.0, s.step, 1),
+                Probe::DoStep => (cs.fmi2DoStep)(c, 0.0, s.step, 1),
                 Probe::GetReal => (f.fmi2GetReal)(c, &first_of(Type::Real), 1, x.as_mut_ptr()),
                 Probe::GetInteger => (f.fmi2GetInteger)(c, &first_of(Type::Integer), 1, i.as_mut_ptr()),
                 Probe::GetBoolean => (f.fmi2GetBoolean)(c, &first_of(Type::Boolean), 1, b.as_mut_ptr()),
                 Probe::GetString => (f.fmi2GetString)(c, &first_of(Type::String), 1, text.as_mut_ptr()),
                 Probe::GetRealOutputDerivatives => {
-                    (f.fmi2GetRealOutputDerivatives)(c, &first_of(Type::Real), 1, [0].as_ptr(), x.as_mut_ptr())
+                    (cs.fmi2GetRealOutputDerivatives)(c, &first_of(Type::Real), 1, [0].as_ptr(), x.as_mut_ptr())
                 }
-                Probe::CancelStep => (f.fmi2CancelStep)(c),
-                Probe::GetRealStatus => (f.fmi2GetRealStatus)(c, 2, &mut time),
+                Probe::CancelStep => (cs.fmi2CancelStep)(c),
+                Probe::GetRealStatus => (cs.fmi2GetRealStatus)(c, 2, &mut time),
                 Probe::SetRealInput => (f.fmi2SetReal)(c, &input.unwrap(), 1, &0.0),
             }
         }))
@@ -359,13 +361,23 @@ pub(super) fn invalid_arguments(s: &Subject) -> Checked {
     let (mut wrong, mut probed) = (Vec::new(), 0);
     for (index, (t, h, what)) in steps.into_iter().enumerate() {
         // SAFETY: a live component of this binary; the arguments are locals of the C types the function takes.
-        let step = |inst: &Instance| inst.call_raw("fmi2DoStep", |f, c| unsafe { (f.fmi2DoStep)(c, t, h, 1) });
+        let unexported = std::cell::Cell::new(false);
+        let step = |inst: &Instance| match inst.binary().co_simulation() {
+            Ok(cs) => inst.call_raw("fmi2DoStep", |_, c| unsafe { (cs.fmi2DoStep)(c, t, h, 1) }),
+            Err(_) => {
+                unexported.set(true);
+                fmi2_import::binary::Status::Error as i32
+            }
+        };
         let what = format!("fmi2DoStep with {what}");
         if !probe("invalid_step", index + 1, &what) {
             continue;
         }
         probed += 1;
-        if !refused(instances.probe(ready, step)?) {
+        let code = instances.probe(ready, step)?;
+        if unexported.get() {
+            wrong.push("fmi2DoStep is not exported".to_string());
+        } else if !refused(code) {
             wrong.push(format!("{what} was accepted"));
         }
     }

@@ -241,7 +241,7 @@ pub(super) fn instantiation(s: &Subject) -> Checked {
             if wrong_guid { "an instance was created for a wrong GUID" } else { "NULL for a wrong GUID" },
         );
     }
-    if s.md().model_exchange_identifier.is_none() && probe("wrong_fmu_type", 1, "fmi2Instantiate as Model Exchange") {
+    if s.md().model_exchange.is_none() && probe("wrong_fmu_type", 1, "fmi2Instantiate as Model Exchange") {
         let wrong_type = created(fmi2::FMI2_MODEL_EXCHANGE, &s.md().guid);
         verdict(
             "wrong_fmu_type",
