@@ -3,8 +3,7 @@
 //! logged. The callbacks (logger, environment) live as long as the instance.
 
 use crate::binary::{
-    Binary, Boolean, CallbackFunctions, Component, Environment, FmuState as RawState, Status,
-    ValueReference,
+    Binary, Boolean, CallbackFunctions, Component, Environment, FmuState as RawState, Status, ValueReference,
 };
 use crate::{trace, Call, Error, Result};
 use std::ffi::{c_void, CStr, CString};
@@ -376,7 +375,6 @@ impl Instance {
         // SAFETY: the component is live (owned by this instance, from this binary).
         self.call("fmi2DoStep", format_args!("t = {t}, h = {h}"), || unsafe { f(self.component, t, h, 1) })
     }
-
 
     pub fn enter_event_mode(&mut self) -> Result<()> {
         let f = self.binary.model_exchange()?.fmi2EnterEventMode;

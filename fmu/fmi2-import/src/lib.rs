@@ -175,7 +175,11 @@ impl Fmu {
                 (None, Some(_)) => "Model Exchange only",
                 (None, None) => "neither interface",
             };
-            Error::new(format!("{}: the FMU does not implement {}; it declares {offered}", path.display(), interface.name()))
+            Error::new(format!(
+                "{}: the FMU does not implement {}; it declares {offered}",
+                path.display(),
+                interface.name()
+            ))
         })?;
         let library = archive.root().join(format!("binaries/linux64/{identifier}.so"));
         if !library.is_file() {

@@ -132,14 +132,21 @@ pub enum Solver {
     /// fmpy's forward Euler: one step per communication step (shortened to a time
     /// event), state events seen by a sign change of an indicator at a step's end.
     Euler,
+    /// Variable-order, variable-step BDF (diffsol's, the method of fmpy's CVode) with
+    /// a Newton iteration on a difference-quotient Jacobian, state events located
+    /// by root finding on the event indicators; relative tolerance from the script
+    /// or the DefaultExperiment (else 1e-5), absolute tolerances that times each
+    /// state's nominal, as fmpy does.
+    Bdf,
 }
 
 impl Solver {
-    pub const ALL: [Solver; 1] = [Solver::Euler];
+    pub const ALL: [Solver; 2] = [Solver::Euler, Solver::Bdf];
 
     pub fn name(self) -> &'static str {
         match self {
             Solver::Euler => "euler",
+            Solver::Bdf => "bdf",
         }
     }
 
@@ -155,9 +162,9 @@ impl Integration {
         let solvers = || Solver::ALL.map(|s| format!("\"{}\"", s.name())).join(", ");
         match (interface.unwrap_or("cs"), solver) {
             ("cs", None) => Ok(Integration::CoSimulation),
-            ("cs", Some(s)) => {
-                Err(Error::new(format!("solver \"{s}\" is for Model Exchange (interface \"me\"); a Co-Simulation FMU integrates itself")))
-            }
+            ("cs", Some(s)) => Err(Error::new(format!(
+                "solver \"{s}\" is for Model Exchange (interface \"me\"); a Co-Simulation FMU integrates itself"
+            ))),
             ("me", Some(s)) => Solver::from_name(s)
                 .map(Integration::ModelExchange)
                 .ok_or_else(|| Error::new(format!("solver \"{s}\" is unknown: use one of {}", solvers()))),
@@ -179,6 +186,8 @@ impl Integration {
 #[derive(Clone)]
 struct Integrator {
     solver: Solver,
+    /// The adaptive solver's relative tolerance.
+    rtol: f64,
     /// Continuous states, their derivatives, event indicators and the indicators
     /// before the last step (fmpy's arrays).
     x: Vec<f64>,
@@ -194,13 +203,17 @@ struct Integrator {
     continuous_inputs: HashSet<u32>,
 }
 
+/// fmpy's relative tolerance for Model Exchange when neither the caller nor the
+/// DefaultExperiment gives one.
+const DEFAULT_SOLVER_TOLERANCE: f64 = 1e-5;
+
 /// math.isclose with its defaults (rel_tol 1e-9), as fmpy compares times.
 fn isclose(a: f64, b: f64) -> bool {
     a == b || (a - b).abs() <= 1e-9 * a.abs().max(b.abs())
 }
 
 impl Integrator {
-    fn new(md: &ModelDescription, solver: Solver) -> Integrator {
+    fn new(md: &ModelDescription, solver: Solver, rtol: f64) -> Integrator {
         let nx = md.derivatives.len();
         let nz = md.number_of_event_indicators.unwrap_or(0) as usize;
         let continuous_inputs = md
@@ -211,6 +224,7 @@ impl Integrator {
             .collect();
         Integrator {
             solver,
+            rtol,
             x: vec![0.0; nx],
             dx: vec![0.0; nx],
             z: vec![0.0; nz],
@@ -244,7 +258,10 @@ impl Integrator {
     fn start(&mut self, instance: &mut Instance) -> Result<()> {
         instance.exit_initialization_mode()?;
         if !self.iterate_events(instance)? {
-            return Err(Error::new(format!("{}: the model requested termination during the initial event update", instance.name)));
+            return Err(Error::new(format!(
+                "{}: the model requested termination during the initial event update",
+                instance.name
+            )));
         }
         instance.enter_continuous_time_mode()?;
         instance.get_event_indicators(&mut self.z)
@@ -267,9 +284,11 @@ impl Integrator {
                 next = event;
             }
             let time_event = self.next_event_time.is_some_and(|e| isclose(e, next));
-            let state_event = match self.solver {
-                Solver::Euler => self.euler(instance, time, next)?,
+            let (next, state_event) = match self.solver {
+                Solver::Euler => (next, self.euler(instance, time, next)?),
+                Solver::Bdf => self.bdf(instance, time, next)?,
             };
+            let time_event = time_event && isclose(next, self.next_event_time.unwrap_or(f64::NAN));
             instance.set_time(next)?;
             let (step_event, terminate) = match self.needs_completed_integrator_step {
                 true => instance.completed_integrator_step()?,
@@ -304,7 +323,108 @@ impl Integrator {
         instance.set_continuous_states(&self.x)?;
         self.previous_z.copy_from_slice(&self.z);
         instance.get_event_indicators(&mut self.z)?;
-        Ok(self.previous_z.iter().zip(&self.z).any(|(&before, &now)| (before < 0.0 && now >= 0.0) || (before > 0.0 && now <= 0.0)))
+        Ok(self
+            .previous_z
+            .iter()
+            .zip(&self.z)
+            .any(|(&before, &now)| (before < 0.0 && now >= 0.0) || (before > 0.0 && now <= 0.0)))
+    }
+
+    /// Integrates from `t` towards `stop` by BDF: to `stop`, or to the first state
+    /// event on the way. Returns where it stopped (the states set there) and whether
+    /// that is a state event.
+    fn bdf(&mut self, instance: &mut Instance, t: f64, stop: f64) -> Result<(f64, bool)> {
+        use diffsol::{NalgebraLU, NalgebraMat, OdeBuilder};
+        let nx = self.x.len();
+        let nz = self.z.len();
+        instance.get_continuous_states(&mut self.x)?;
+        if nx == 0 {
+            // Nothing to integrate: only the indicators can change, with time.
+            return self.bdf_without_states(instance, stop);
+        }
+        let mut nominals = vec![1.0; nx];
+        instance.get_nominals_of_continuous_states(&mut nominals)?;
+        let atol: Vec<f64> = nominals.iter().map(|n| self.rtol * n.abs()).collect();
+        // The closures the solver calls cannot fail: the first error is kept, the
+        // solver is fed NaN (and gives up), and the error is returned after.
+        let fmu = std::cell::RefCell::new((instance, None::<Error>));
+        let evaluate = |x: &[f64], t: f64, out: &mut [f64], indicators: bool| {
+            let (instance, failed) = &mut *fmu.borrow_mut();
+            if failed.is_some() {
+                out.fill(f64::NAN);
+                return;
+            }
+            let result = instance.set_time(t).and_then(|()| instance.set_continuous_states(x)).and_then(|()| {
+                if indicators {
+                    instance.get_event_indicators(out)
+                } else {
+                    instance.get_derivatives(out)
+                }
+            });
+            if let Err(e) = result {
+                *failed = Some(e);
+                out.fill(f64::NAN);
+            }
+        };
+        let rhs = |x: &[f64], _p: &[f64], t: f64, dx: &mut [f64]| evaluate(x, t, dx, false);
+        // J·v by a forward difference along v, the step scaled to the state.
+        let jacobian_times = |x: &[f64], _p: &[f64], t: f64, v: &[f64], out: &mut [f64]| {
+            let norm = v.iter().zip(&nominals).map(|(v, n)| (v / n).powi(2)).sum::<f64>().sqrt();
+            if norm == 0.0 {
+                out.fill(0.0);
+                return;
+            }
+            let eps = f64::EPSILON.sqrt() / norm;
+            let mut base = vec![0.0; x.len()];
+            evaluate(x, t, &mut base, false);
+            let moved: Vec<f64> = x.iter().zip(v).map(|(x, v)| x + eps * v).collect();
+            evaluate(&moved, t, out, false);
+            for (out, base) in out.iter_mut().zip(&base) {
+                *out = (*out - base) / eps;
+            }
+        };
+        let start = self.x.clone();
+        let builder = OdeBuilder::<NalgebraMat<f64>>::new()
+            .t0(t)
+            .h0(stop - t)
+            .rtol(self.rtol)
+            .atol(atol)
+            .use_coloring(false)
+            .rhs_implicit(rhs, jacobian_times)
+            .init(move |_p: &[f64], _t: f64, y: &mut [f64]| y.copy_from_slice(&start), nx);
+        let solver_error = |e: diffsol::DiffsolError| Error::new(format!("the BDF solver failed: {e}"));
+        let outcome = if nz > 0 {
+            let indicators = |x: &[f64], _p: &[f64], t: f64, z: &mut [f64]| evaluate(x, t, z, true);
+            let problem = builder.root(indicators, nz).build().map_err(solver_error)?;
+            let mut solver = problem.bdf::<NalgebraLU<f64>>().map_err(solver_error)?;
+            run_to(&mut solver, stop)
+        } else {
+            let problem = builder.build().map_err(solver_error)?;
+            let mut solver = problem.bdf::<NalgebraLU<f64>>().map_err(solver_error)?;
+            run_to(&mut solver, stop)
+        };
+        let (instance, failed) = fmu.into_inner();
+        if let Some(e) = failed {
+            return Err(e);
+        }
+        let (reached, x, root) = outcome.map_err(solver_error)?;
+        self.x.copy_from_slice(&x);
+        instance.set_time(reached)?;
+        instance.set_continuous_states(&self.x)?;
+        self.previous_z.copy_from_slice(&self.z);
+        instance.get_event_indicators(&mut self.z)?;
+        Ok((reached, root))
+    }
+
+    /// A model without continuous states: time alone moves its indicators, so the
+    /// step goes to `stop` and a sign change there is the event (located to the step).
+    fn bdf_without_states(&mut self, instance: &mut Instance, stop: f64) -> Result<(f64, bool)> {
+        instance.set_time(stop)?;
+        self.previous_z.copy_from_slice(&self.z);
+        instance.get_event_indicators(&mut self.z)?;
+        let changed =
+            self.previous_z.iter().zip(&self.z).any(|(&b, &n)| (b < 0.0 && n >= 0.0) || (b > 0.0 && n <= 0.0));
+        Ok((stop, changed))
     }
 
     /// Before a value is set in Continuous-Time Mode: Event Mode unless every
@@ -319,6 +439,30 @@ impl Integrator {
     }
 }
 
+/// Steps a solver until `stop` or a root: where it stopped, the state there, and
+/// whether it was a root.
+fn run_to<'a, Eqn, S>(solver: &mut S, stop: f64) -> std::result::Result<(f64, Vec<f64>, bool), diffsol::DiffsolError>
+where
+    Eqn: diffsol::OdeEquations<T = f64> + 'a,
+    S: diffsol::OdeSolverMethod<'a, Eqn>,
+{
+    use diffsol::{OdeSolverStopReason, Vector};
+    solver.set_stop_time(stop)?;
+    loop {
+        match solver.step()? {
+            OdeSolverStopReason::InternalTimestep => continue,
+            OdeSolverStopReason::RootFound(t, _) => {
+                let x = solver.interpolate(t)?;
+                return Ok((t, x.clone_as_vec(), true));
+            }
+            OdeSolverStopReason::TstopReached => {
+                let state = solver.state();
+                return Ok((state.t, state.y.clone_as_vec(), false));
+            }
+        }
+    }
+}
+
 /// An imported FMU and, once a trial has started, its instance.
 pub struct FmuUnit {
     // Fields drop in order: the instance goes before its FMU's folder.
@@ -326,6 +470,8 @@ pub struct FmuUnit {
     integration: Integration,
     /// For Model Exchange, once initialized.
     integrator: Option<Integrator>,
+    /// The relative tolerance the adaptive solver takes: the one set up, else fmpy's 1e-5.
+    solver_tolerance: f64,
     /// Saved states by handle, with the integrator's own; None once freed with the
     /// instance they belonged to.
     states: Vec<Option<(fmi2_import::instance::FmuState, Option<Integrator>)>>,
@@ -360,6 +506,7 @@ impl FmuUnit {
             instance: None,
             integration,
             integrator: None,
+            solver_tolerance: DEFAULT_SOLVER_TOLERANCE,
             states: Vec::new(),
             fmu,
             name: name.to_string(),
@@ -438,6 +585,7 @@ impl Unit for FmuUnit {
             Tolerance::Given(x) => Some(x),
             Tolerance::Off => None,
         };
+        self.solver_tolerance = tolerance.unwrap_or(DEFAULT_SOLVER_TOLERANCE);
         let instance = self.instance();
         instance.setup_experiment(tolerance, start, Some(stop))?;
         instance.enter_initialization_mode()
@@ -447,7 +595,7 @@ impl Unit for FmuUnit {
         let Integration::ModelExchange(solver) = self.integration else {
             return self.instance().exit_initialization_mode();
         };
-        let mut integrator = Integrator::new(&self.fmu.description, solver);
+        let mut integrator = Integrator::new(&self.fmu.description, solver, self.solver_tolerance);
         integrator.start(self.instance.as_mut().expect("the engine prepares a unit before any other call"))?;
         self.integrator = Some(integrator);
         Ok(())

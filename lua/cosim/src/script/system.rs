@@ -87,7 +87,8 @@ pub fn validation(options: Option<&Table>) -> mlua::Result<Validation> {
 /// The `interface` ("cs", the default, or "me") and `solver` options.
 pub fn integration(options: Option<&Table>) -> mlua::Result<Integration> {
     let text = |key: &str| options.map(|o| o.get::<Option<String>>(key)).transpose().map(Option::flatten);
-    Integration::parse(text("interface")?.as_deref(), text("solver")?.as_deref()).map_err(|e| runtime(e.message.clone()))
+    Integration::parse(text("interface")?.as_deref(), text("solver")?.as_deref())
+        .map_err(|e| runtime(e.message.clone()))
 }
 
 pub fn to_value(v: &LuaValue) -> mlua::Result<Value> {
