@@ -559,3 +559,62 @@ fn the_convergence_verdict_tells_the_papers_law_from_the_shaped_one_and_sees_the
     assert!(number(filtered, "burst_growth") <= 1.0 + 1e-3, "{filtered:?}");
     assert!(number(filtered, "max_tau") < 0.2 * number(shaped, "max_tau"), "the burst is what drives the peak");
 }
+
+/// The paper's loop with the plant as Model Exchange, integrated by cosim's BDF, and as
+/// Co-Simulation: the same learning, trial by trial.
+#[test]
+fn the_closed_loop_learns_alike_with_the_plant_as_model_exchange() {
+    let s = Scratch::new("model-exchange-loop");
+    let script = r#"
+local function learning_loop(plant_options, memory)
+  local sys = cosim.system{ start = 0, stop = 2, step = 2.5e-4, tolerance = 1e-8 }
+  sys:add("plant", "PLANT", plant_options)
+  sys:add("ctrl", "CTRL")
+  sys:set{ ["plant.saturation"] = false, ["ctrl.memory_file"] = cosim.output .. "/" .. memory }
+  local pi = math.pi
+  local d = { function(t) return 0.24 * (0.3 * math.sin(pi * t)) + math.cos(5 * pi * t) end,
+              function(t) return 0.32 * (0.5 * math.sin(pi * t)) + math.cos(2 * pi * t) end,
+              function(t) return 0.28 * (0.3 * math.sin(pi * t)) + math.cos(4 * pi * t) end }
+  for i = 1, 3 do
+    sys:connect("plant.theta" .. i, "ctrl.theta" .. i)
+    sys:connect("plant.dtheta" .. i, "ctrl.dtheta" .. i)
+    sys:connect("ctrl.tau" .. i, "plant.tau" .. i)
+    sys:input("plant.d" .. i, d[i])
+    sys:record("ctrl.e" .. i)
+  end
+  return sys
+end
+local lines = { "interface,trial,rms_e1,rms_e2,rms_e3" }
+for _, way in ipairs({ { "cs", nil, "cs.csv" }, { "me", { interface = "me", solver = "bdf" }, "me.csv" } }) do
+  local sys = learning_loop(way[2], way[3])
+  for k = 1, 3 do
+    local trial = sys:run()
+    lines[#lines + 1] = string.format("%s,%d,%.17g,%.17g,%.17g", way[1], k,
+      trial:summary("ctrl.e1").rms, trial:summary("ctrl.e2").rms, trial:summary("ctrl.e3").rms)
+  end
+end
+local f = assert(io.open(cosim.output .. "/rms.csv", "w"))
+f:write(table.concat(lines, "\n"), "\n")
+f:close()
+"#;
+    let out = s.run("me_loop.lua", script).unwrap();
+    let (_, rows) = {
+        let text = std::fs::read_to_string(out.join("rms.csv")).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<String> = lines.next().unwrap().split(',').map(str::to_string).collect();
+        let rows: Vec<Vec<f64>> =
+            lines.map(|l| l.split(',').skip(1).map(|x| x.parse().unwrap()).collect()).collect();
+        (header, rows)
+    };
+    let (cs, me) = rows.split_at(3);
+    for (c, m) in cs.iter().zip(me) {
+        for joint in 1..=3 {
+            let relative = (m[joint] - c[joint]).abs() / c[joint];
+            println!("trial {}: rms e{joint} {:.6e} (CS) {:.6e} (ME), relative {relative:.1e}", c[0], c[joint], m[joint]);
+            assert!(relative < 1e-4, "trial {} e{joint}: {relative:e}", c[0]);
+        }
+    }
+    // The paper's law on its task: e3 falls from trial to trial (e1 and e2 grow; see
+    // the convergence verdict's test).
+    assert!(cs[2][3] < 0.2 * cs[0][3], "the loop learns: e3 falls from trial 1 to 3");
+}

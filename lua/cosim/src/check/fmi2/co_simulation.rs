@@ -360,9 +360,9 @@ pub(super) fn invalid_arguments(s: &Subject) -> Checked {
     ];
     let (mut wrong, mut probed) = (Vec::new(), 0);
     for (index, (t, h, what)) in steps.into_iter().enumerate() {
-        // SAFETY: a live component of this binary; the arguments are locals of the C types the function takes.
         let unexported = std::cell::Cell::new(false);
         let step = |inst: &Instance| match inst.binary().co_simulation() {
+            // SAFETY: a live component of this binary; the arguments are values of the C types the function takes.
             Ok(cs) => inst.call_raw("fmi2DoStep", |_, c| unsafe { (cs.fmi2DoStep)(c, t, h, 1) }),
             Err(_) => {
                 unexported.set(true);
