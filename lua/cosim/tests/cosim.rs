@@ -602,15 +602,17 @@ f:close()
         let text = std::fs::read_to_string(out.join("rms.csv")).unwrap();
         let mut lines = text.lines();
         let header: Vec<String> = lines.next().unwrap().split(',').map(str::to_string).collect();
-        let rows: Vec<Vec<f64>> =
-            lines.map(|l| l.split(',').skip(1).map(|x| x.parse().unwrap()).collect()).collect();
+        let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').skip(1).map(|x| x.parse().unwrap()).collect()).collect();
         (header, rows)
     };
     let (cs, me) = rows.split_at(3);
     for (c, m) in cs.iter().zip(me) {
         for joint in 1..=3 {
             let relative = (m[joint] - c[joint]).abs() / c[joint];
-            println!("trial {}: rms e{joint} {:.6e} (CS) {:.6e} (ME), relative {relative:.1e}", c[0], c[joint], m[joint]);
+            println!(
+                "trial {}: rms e{joint} {:.6e} (CS) {:.6e} (ME), relative {relative:.1e}",
+                c[0], c[joint], m[joint]
+            );
             assert!(relative < 1e-4, "trial {} e{joint}: {relative:e}", c[0]);
         }
     }

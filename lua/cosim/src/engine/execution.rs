@@ -8,7 +8,7 @@ use super::algorithm::{evaluation_order, Next, Plan, Point};
 use super::manipulator::{Changes, Manipulator};
 use super::observer::{Observer, Recorder};
 use super::trial::Trial;
-use super::unit::{self, StateHandle, StepEnd, Unit, VarRef};
+use super::unit::{self, StateHandle, StepEnd, VarRef};
 use super::System;
 use fmi2_import::{Error, Result};
 use std::sync::Arc;
@@ -83,10 +83,7 @@ impl System {
         if self.running.is_some() {
             return Err(Error::new("a trial is running already: finish it first"));
         }
-        let varies = |u: &dyn Unit| {
-            u.description().co_simulation.as_ref().is_some_and(|cs| cs.can_handle_variable_communication_step_size)
-        };
-        let fixed_only = self.units.iter().find(|u| !varies(u.as_ref()));
+        let fixed_only = self.units.iter().find(|u| !u.can_vary_step());
         if self.grid.is_variable() {
             if let Some(u) = fixed_only {
                 return Err(Error::new(format!(
@@ -185,7 +182,7 @@ impl System {
         }
         let mut run = self.running.take().ok_or_else(|| Error::new("no trial is running: initialize first"))?;
         let outcome = (|| -> Result<()> {
-            while run.ended_early.is_none() {
+            'points: while run.ended_early.is_none() {
                 let event = if run.stop_at_input_events { self.next_input_event(run.now.time) } else { None };
                 let Some(Next { at, tolerance }) = self.grid.next(run.now, event)? else { break };
                 let next = at.time;
@@ -194,9 +191,28 @@ impl System {
                 }
                 let now = run.now.time;
                 for &u in &run.order {
-                    if let StepEnd::TerminationRequested { reached } =
-                        self.units[u].do_step(now, next - now).map_err(|e| e.at(now))?
-                    {
+                    let end = self.units[u].do_step(now, next - now).map_err(|e| e.at(now))?;
+                    if let StepEnd::Event { at: event } = end {
+                        // Only a unit run alone stops at events (Unit::stop_at_events):
+                        // a row before the event and one after, as fmpy records them.
+                        let point =
+                            if (event - next).abs() <= tolerance { at } else { Point { time: event, ..run.now } };
+                        let last = point.time >= self.grid.end();
+                        self.observe(point, last, true)?;
+                        self.set_inputs(&mut run, point.time).map_err(|e| e.at(point.time))?;
+                        self.observe(point, last, false)?;
+                        let handled = self.units[u].complete_event().map_err(|e| e.at(event))?;
+                        run.now = point;
+                        if let StepEnd::TerminationRequested { .. } = handled {
+                            run.ended_early =
+                                Some(format!("{} asked to end the run at t = {event}", self.units[u].name()));
+                            return Ok(());
+                        }
+                        self.observe(point, last, true)?;
+                        self.observe(point, last, false)?;
+                        continue 'points;
+                    }
+                    if let StepEnd::TerminationRequested { reached } = end {
                         let end = reached.unwrap_or(now);
                         run.ended_early = Some(format!(
                             "{} asked to end the run at t = {end} (fmi2DoStep returned fmi2Discard with \

@@ -69,7 +69,9 @@ fn parse_setting(name: &str, text: &str, ty: Type) -> Result<Value> {
 }
 
 pub fn simulate(s: &Simulation) -> Result<Trial> {
-    let unit = FmuUnit::open_as("fmu", &s.fmu, s.validation, s.integration)?;
+    let mut unit = FmuUnit::open_as("fmu", &s.fmu, s.validation, s.integration)?;
+    // Alone, a Model Exchange unit's events get rows of their own, as in fmpy.
+    unit.stop_at_events(true);
     let md = unit.description();
     let experiment = md.default_experiment.clone().unwrap_or_default();
     let start = s.start.or(experiment.start_time).unwrap_or(0.0);

@@ -23,6 +23,12 @@ pub enum StepEnd {
     TerminationRequested {
         reached: Option<f64>,
     },
+    /// A Model Exchange unit that stops at events stopped at `at` (at most the
+    /// step's end) before an event: its values there are the ones before it, and
+    /// `complete_event` handles it.
+    Event {
+        at: f64,
+    },
 }
 
 /// The tolerance fmi2SetupExperiment passes.
@@ -63,6 +69,25 @@ pub trait Unit {
     fn save_state(&mut self) -> Result<StateHandle>;
     /// Returns to a saved state; the state stays saved (it may be restored again).
     fn restore_state(&mut self, state: StateHandle) -> Result<()>;
+    /// Whether communication steps may differ in length: a Co-Simulation FMU says so
+    /// (canHandleVariableCommunicationStepSize); the master integrates Model Exchange.
+    fn can_vary_step(&self) -> bool {
+        declares_variable_steps(self.description())
+    }
+    /// Whether `do_step` ends at each event, before handling it (for one unit run
+    /// alone, whose rows at events a master records, as fmpy does); otherwise
+    /// events are handled inside the step. Only Model Exchange units have events.
+    fn stop_at_events(&mut self, _on: bool) {}
+    /// Handles the event a step ended before (`StepEnd::Event`): Completed, or
+    /// TerminationRequested if the unit asks to end the run there.
+    fn complete_event(&mut self) -> Result<StepEnd> {
+        Ok(StepEnd::Completed)
+    }
+}
+
+/// canHandleVariableCommunicationStepSize.
+fn declares_variable_steps(md: &ModelDescription) -> bool {
+    md.co_simulation.as_ref().is_some_and(|cs| cs.can_handle_variable_communication_step_size)
 }
 
 /// A variable of one unit, resolved.
@@ -198,6 +223,14 @@ struct Integrator {
     /// A value set in Continuous-Time Mode that only Event Mode takes: the unit is
     /// in Event Mode until the next step begins.
     in_event_mode: bool,
+    /// End a step at an event before handling it (`StepEnd::Event`).
+    stop_at_events: bool,
+    /// The adaptive solver's state at the end of the last step, and whether a value
+    /// was set since (a discontinuity the solver must start afresh from).
+    history: Option<BdfHistory>,
+    inputs_changed: bool,
+    /// Where a step ended before an event that `complete_event` has not handled yet.
+    pending_event: Option<f64>,
     needs_completed_integrator_step: bool,
     /// Value references a master may set in Continuous-Time Mode: continuous inputs.
     continuous_inputs: HashSet<u32>,
@@ -231,6 +264,10 @@ impl Integrator {
             previous_z: vec![0.0; nz],
             next_event_time: None,
             in_event_mode: false,
+            stop_at_events: false,
+            history: None,
+            inputs_changed: false,
+            pending_event: None,
             needs_completed_integrator_step: !md
                 .model_exchange
                 .as_ref()
@@ -295,20 +332,36 @@ impl Integrator {
                 false => (false, false),
             };
             if terminate {
-                return Ok(StepEnd::TerminationRequested { reached: Some(next) });
+                // As fmpy: the run ends without a row where the FMU asked.
+                return Ok(StepEnd::TerminationRequested { reached: None });
             }
             if time_event || state_event || step_event {
-                instance.enter_event_mode()?;
-                if !self.iterate_events(instance)? {
-                    return Ok(StepEnd::TerminationRequested { reached: Some(next) });
+                if self.stop_at_events {
+                    self.pending_event = Some(next);
+                    return Ok(StepEnd::Event { at: next });
                 }
-                instance.enter_continuous_time_mode()?;
+                if let end @ StepEnd::TerminationRequested { .. } = self.handle_event(instance, next)? {
+                    return Ok(end);
+                }
             }
             time = next;
             if isclose(time, target) {
                 return Ok(StepEnd::Completed);
             }
         }
+    }
+
+    /// Event Mode, the event iteration, and back to Continuous-Time Mode.
+    fn handle_event(&mut self, instance: &mut Instance, at: f64) -> Result<StepEnd> {
+        self.pending_event = None;
+        // The right-hand side may change at an event: the solver starts afresh.
+        self.history = None;
+        instance.enter_event_mode()?;
+        if !self.iterate_events(instance)? {
+            return Ok(StepEnd::TerminationRequested { reached: Some(at) });
+        }
+        instance.enter_continuous_time_mode()?;
+        Ok(StepEnd::Completed)
     }
 
     /// fmpy's ForwardEuler.step: x += (t_next − t)·ẋ, then a state event where an
@@ -334,7 +387,7 @@ impl Integrator {
     /// event on the way. Returns where it stopped (the states set there) and whether
     /// that is a state event.
     fn bdf(&mut self, instance: &mut Instance, t: f64, stop: f64) -> Result<(f64, bool)> {
-        use diffsol::{NalgebraLU, NalgebraMat, OdeBuilder};
+        use diffsol::{NalgebraMat, OdeBuilder};
         let nx = self.x.len();
         let nz = self.z.len();
         instance.get_continuous_states(&mut self.x)?;
@@ -393,21 +446,29 @@ impl Integrator {
             .rhs_implicit(rhs, jacobian_times)
             .init(move |_p: &[f64], _t: f64, y: &mut [f64]| y.copy_from_slice(&start), nx);
         let solver_error = |e: diffsol::DiffsolError| Error::new(format!("the BDF solver failed: {e}"));
+        // The solver's history goes on from the last step where nothing else touched
+        // the FMU (no input set, no event, the state where the solver left it): BDF
+        // keeps its order and step, as CVode does between fmpy's output points.
+        let history = self.history.take().filter(|h| {
+            use diffsol::OdeSolverState;
+            let state = h.as_ref();
+            !self.inputs_changed && state.t == t && (0..nx).all(|i| state.y[i].to_bits() == self.x[i].to_bits())
+        });
+        self.inputs_changed = false;
         let outcome = if nz > 0 {
             let indicators = |x: &[f64], _p: &[f64], t: f64, z: &mut [f64]| evaluate(x, t, z, true);
             let problem = builder.root(indicators, nz).build().map_err(solver_error)?;
-            let mut solver = problem.bdf::<NalgebraLU<f64>>().map_err(solver_error)?;
-            run_to(&mut solver, stop)
+            advance(&problem, history, stop)
         } else {
             let problem = builder.build().map_err(solver_error)?;
-            let mut solver = problem.bdf::<NalgebraLU<f64>>().map_err(solver_error)?;
-            run_to(&mut solver, stop)
+            advance(&problem, history, stop)
         };
         let (instance, failed) = fmu.into_inner();
         if let Some(e) = failed {
             return Err(e);
         }
-        let (reached, x, root) = outcome.map_err(solver_error)?;
+        let (reached, x, root, history) = outcome.map_err(solver_error)?;
+        self.history = history;
         self.x.copy_from_slice(&x);
         instance.set_time(reached)?;
         instance.set_continuous_states(&self.x)?;
@@ -430,6 +491,7 @@ impl Integrator {
     /// Before a value is set in Continuous-Time Mode: Event Mode unless every
     /// variable set is a continuous input (FMI 2.0 §3.2.3).
     fn before_set(&mut self, instance: &mut Instance, vr: &[u32], real: bool) -> Result<()> {
+        self.inputs_changed = true;
         let continuous = real && vr.iter().all(|r| self.continuous_inputs.contains(r));
         if !continuous && !self.in_event_mode {
             instance.enter_event_mode()?;
@@ -439,25 +501,45 @@ impl Integrator {
     }
 }
 
-/// Steps a solver until `stop` or a root: where it stopped, the state there, and
-/// whether it was a root.
-fn run_to<'a, Eqn, S>(solver: &mut S, stop: f64) -> std::result::Result<(f64, Vec<f64>, bool), diffsol::DiffsolError>
+/// The BDF solver's own state: its history of differences, order and step.
+type BdfHistory = diffsol::BdfState<diffsol::NalgebraVec<f64>>;
+
+/// What `advance` gives: where the solver stopped, the state there, whether at a
+/// root, and the history to go on from (none past a root: the solver stepped beyond).
+type Advanced = (f64, Vec<f64>, bool, Option<BdfHistory>);
+
+/// BDF until `stop` or a root, from `history` if given, else from the problem's
+/// initial state.
+fn advance<Eqn>(
+    problem: &diffsol::OdeSolverProblem<Eqn>,
+    history: Option<BdfHistory>,
+    stop: f64,
+) -> std::result::Result<Advanced, diffsol::DiffsolError>
 where
-    Eqn: diffsol::OdeEquations<T = f64> + 'a,
-    S: diffsol::OdeSolverMethod<'a, Eqn>,
+    Eqn: diffsol::OdeEquationsImplicit<
+        T = f64,
+        V = diffsol::NalgebraVec<f64>,
+        M = diffsol::NalgebraMat<f64>,
+        C = diffsol::NalgebraContext,
+    >,
 {
-    use diffsol::{OdeSolverStopReason, Vector};
+    use diffsol::{NalgebraLU, OdeSolverMethod, OdeSolverStopReason, Vector};
+    let mut solver = match history {
+        Some(history) => problem.bdf_solver::<NalgebraLU<f64>>(history)?,
+        None => problem.bdf::<NalgebraLU<f64>>()?,
+    };
     solver.set_stop_time(stop)?;
     loop {
         match solver.step()? {
             OdeSolverStopReason::InternalTimestep => continue,
             OdeSolverStopReason::RootFound(t, _) => {
                 let x = solver.interpolate(t)?;
-                return Ok((t, x.clone_as_vec(), true));
+                return Ok((t, x.clone_as_vec(), true, None));
             }
             OdeSolverStopReason::TstopReached => {
                 let state = solver.state();
-                return Ok((state.t, state.y.clone_as_vec(), false));
+                let (t, x) = (state.t, state.y.clone_as_vec());
+                return Ok((t, x, false, Some(solver.into_state())));
             }
         }
     }
@@ -472,6 +554,8 @@ pub struct FmuUnit {
     integrator: Option<Integrator>,
     /// The relative tolerance the adaptive solver takes: the one set up, else fmpy's 1e-5.
     solver_tolerance: f64,
+    /// Model Exchange steps end at events (`Unit::stop_at_events`).
+    stops_at_events: bool,
     /// Saved states by handle, with the integrator's own; None once freed with the
     /// instance they belonged to.
     states: Vec<Option<(fmi2_import::instance::FmuState, Option<Integrator>)>>,
@@ -507,6 +591,7 @@ impl FmuUnit {
             integration,
             integrator: None,
             solver_tolerance: DEFAULT_SOLVER_TOLERANCE,
+            stops_at_events: false,
             states: Vec::new(),
             fmu,
             name: name.to_string(),
@@ -596,6 +681,7 @@ impl Unit for FmuUnit {
             return self.instance().exit_initialization_mode();
         };
         let mut integrator = Integrator::new(&self.fmu.description, solver, self.solver_tolerance);
+        integrator.stop_at_events = self.stops_at_events;
         integrator.start(self.instance.as_mut().expect("the engine prepares a unit before any other call"))?;
         self.integrator = Some(integrator);
         Ok(())
@@ -672,6 +758,27 @@ impl Unit for FmuUnit {
         let state = self.instance().get_state()?;
         self.states.push(Some((state, self.integrator.clone())));
         Ok(self.states.len() - 1)
+    }
+
+    fn can_vary_step(&self) -> bool {
+        match self.integration {
+            Integration::CoSimulation => declares_variable_steps(&self.fmu.description),
+            Integration::ModelExchange(_) => true,
+        }
+    }
+
+    fn stop_at_events(&mut self, on: bool) {
+        self.stops_at_events = on;
+    }
+
+    fn complete_event(&mut self) -> Result<StepEnd> {
+        match (&mut self.integrator, &mut self.instance) {
+            (Some(integrator), Some(instance)) => match integrator.pending_event {
+                Some(at) => integrator.handle_event(instance, at),
+                None => Ok(StepEnd::Completed),
+            },
+            _ => Ok(StepEnd::Completed),
+        }
     }
 
     fn restore_state(&mut self, state: StateHandle) -> Result<()> {
