@@ -86,8 +86,8 @@ pub struct ModelExchangeFunctions {
     pub fmi2GetNominalsOfContinuousStates: unsafe extern "C" fn(Component, *mut f64, usize) -> c_int,
 }
 
-/// The names of every function [`Functions`] binds, for reports of what is missing.
-pub const FUNCTION_NAMES: &[&str] = &[
+/// The functions of both interfaces (FMI 2.0 §2.1), for reports of what is missing.
+pub const COMMON_FUNCTION_NAMES: &[&str] = &[
     "fmi2GetTypesPlatform",
     "fmi2GetVersion",
     "fmi2SetDebugLogging",
@@ -113,6 +113,10 @@ pub const FUNCTION_NAMES: &[&str] = &[
     "fmi2SerializeFMUstate",
     "fmi2DeSerializeFMUstate",
     "fmi2GetDirectionalDerivative",
+];
+
+/// The Co-Simulation functions (§4.2).
+pub const CO_SIMULATION_FUNCTION_NAMES: &[&str] = &[
     "fmi2SetRealInputDerivatives",
     "fmi2GetRealOutputDerivatives",
     "fmi2DoStep",
@@ -122,6 +126,20 @@ pub const FUNCTION_NAMES: &[&str] = &[
     "fmi2GetIntegerStatus",
     "fmi2GetBooleanStatus",
     "fmi2GetStringStatus",
+];
+
+/// The Model Exchange functions (§3.2).
+pub const MODEL_EXCHANGE_FUNCTION_NAMES: &[&str] = &[
+    "fmi2EnterEventMode",
+    "fmi2NewDiscreteStates",
+    "fmi2EnterContinuousTimeMode",
+    "fmi2CompletedIntegratorStep",
+    "fmi2SetTime",
+    "fmi2SetContinuousStates",
+    "fmi2GetDerivatives",
+    "fmi2GetEventIndicators",
+    "fmi2GetContinuousStates",
+    "fmi2GetNominalsOfContinuousStates",
 ];
 
 /// An open library with its functions bound; closed when dropped. It reads as its
@@ -281,12 +299,12 @@ impl Binary {
         f(self)
     }
 
-    /// Which of the standard's functions a library lacks (for reports).
-    pub fn missing_functions(path: &Path) -> Result<Vec<&'static str>> {
+    /// Which of the named functions a library lacks (for reports).
+    pub fn missing_functions(path: &Path, names: &[&'static str]) -> Result<Vec<&'static str>> {
         let library = open(path)?;
         // SAFETY: only the symbols' presence is asked; nothing is called.
         let present = |name: &&str| unsafe { function::<*mut c_void>(&library, path, name) }.is_ok();
-        Ok(FUNCTION_NAMES.iter().copied().filter(|n| !present(n)).collect())
+        Ok(names.iter().copied().filter(|n| !present(n)).collect())
     }
 }
 

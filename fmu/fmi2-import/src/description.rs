@@ -59,6 +59,7 @@ pub struct CoSimulation {
 pub struct ModelExchange {
     pub model_identifier: String,
     pub completed_integrator_step_not_needed: bool,
+    pub can_be_instantiated_only_once_per_process: bool,
     pub can_get_and_set_fmu_state: bool,
     pub can_serialize_fmu_state: bool,
     pub provides_directional_derivative: bool,
@@ -526,6 +527,7 @@ fn parse(text: &str) -> Result<ModelDescription> {
                 md.model_exchange = Some(ModelExchange {
                     model_identifier: model_identifier(&a, &mut md)?,
                     completed_integrator_step_not_needed: a.flag("completedIntegratorStepNotNeeded")?,
+                    can_be_instantiated_only_once_per_process: a.flag("canBeInstantiatedOnlyOncePerProcess")?,
                     can_get_and_set_fmu_state: a.flag("canGetAndSetFMUstate")?,
                     can_serialize_fmu_state: a.flag("canSerializeFMUstate")?,
                     provides_directional_derivative: a.flag("providesDirectionalDerivative")?,

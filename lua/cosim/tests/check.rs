@@ -70,8 +70,100 @@ fn our_fmus_pass_every_check() {
     {
         let (findings, ok) = check(&fmu, "none");
         assert!(ok && findings.len() >= 20, "{}: {findings:?}", fmu.display());
-        assert!(findings.iter().all(|(_, o)| o == "PASS"), "{}: {findings:?}", fmu.display());
+        // The plant declares both interfaces: no fmuType is not offered.
+        let skipped = |id: &str| id == "wrong_fmu_type" && fmu.ends_with("RigidFlexManipulator3D.fmu");
+        assert!(
+            findings.iter().all(|(id, o)| o == "PASS" || (o == "SKIP" && skipped(id))),
+            "{}: {findings:?}",
+            fmu.display()
+        );
     }
+    let plant = check(&pack_built::<Plant>("rigid-flex-manipulator", &dir), "none").0;
+    for id in ["me_state_vectors", "me_event_iteration", "me_finite", "me_normal_run", "me_calling_sequence"] {
+        assert_eq!(outcome(&plant, id), "PASS", "the plant as Model Exchange: {id}");
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+/// The Model Exchange test FMU of the fmpy suite (tests/python/events), built and
+/// packed here as Model Exchange only, its behaviour chosen by EVENTS_FMU.
+fn events_fmu(dir: &Path) -> std::path::PathBuf {
+    let source = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/python/events/events.c");
+    let library = dir.join("Events.so");
+    let status = Command::new("cc").args(["-shared", "-fPIC", "-O1", "-o"]).arg(&library).arg(&source).status();
+    assert!(status.unwrap().success(), "cc failed");
+    let xml = r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="Events" guid="{events}" numberOfEventIndicators="0">
+  <ModelExchange modelIdentifier="Events" completedIntegratorStepNotNeeded="true"/>
+  <ModelVariables>
+    <ScalarVariable name="x0" valueReference="0" causality="output" variability="continuous" initial="exact"><Real start="0"/></ScalarVariable>
+    <ScalarVariable name="der(x0)" valueReference="1" causality="local" variability="continuous" initial="calculated"><Real derivative="1"/></ScalarVariable>
+    <ScalarVariable name="x1" valueReference="2" causality="output" variability="continuous" initial="exact"><Real start="1"/></ScalarVariable>
+    <ScalarVariable name="der(x1)" valueReference="3" causality="local" variability="continuous" initial="calculated"><Real derivative="3"/></ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs><Unknown index="1" dependencies=""/><Unknown index="3" dependencies=""/></Outputs>
+    <Derivatives><Unknown index="2" dependencies="3"/><Unknown index="4" dependencies="3"/></Derivatives>
+    <InitialUnknowns><Unknown index="2" dependencies="3"/><Unknown index="4" dependencies="3"/></InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
+"#;
+    let path = dir.join("Events.fmu");
+    let binary = std::fs::read(&library).unwrap();
+    let contents = fmu_pack::Contents {
+        model_identifier: "Events",
+        model_description: xml,
+        binary: &binary,
+        documentation: "<p>events</p>",
+    };
+    fmu_pack::write_fmu(&path, &contents).unwrap();
+    path
+}
+
+#[test]
+fn a_model_exchange_only_fmu_gets_the_model_exchange_scenarios() {
+    let dir = scratch("model-exchange");
+    let fmu = events_fmu(&dir);
+    let run = |kind: &str| {
+        let out = Command::new(env!("CARGO_BIN_EXE_cosim"))
+            .args(["check", "--json"])
+            .arg(&fmu)
+            .env("EVENTS_FMU", kind)
+            .output()
+            .unwrap();
+        let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let findings: Vec<(String, String, String)> = report["findings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|f| {
+                (
+                    f["id"].as_str().unwrap().into(),
+                    f["outcome"].as_str().unwrap().into(),
+                    f["detail"].as_str().unwrap().into(),
+                )
+            })
+            .collect();
+        findings
+    };
+    let well = run("time_event");
+    let outcome = |findings: &[(String, String, String)], id: &str| {
+        findings.iter().find(|f| f.0 == id).map(|f| f.1.clone()).unwrap_or_else(|| panic!("no {id}: {findings:?}"))
+    };
+    for id in ["archive", "exports", "binary", "me_state_vectors", "me_event_iteration", "me_finite", "me_normal_run"] {
+        assert_eq!(outcome(&well, id), "PASS", "{id}: {well:?}");
+    }
+    // This small FMU keeps no state machine: every forbidden call is accepted.
+    assert_eq!(outcome(&well, "me_calling_sequence"), "FAIL");
+    let sequence = &well.iter().find(|f| f.0 == "me_calling_sequence").unwrap().2;
+    assert!(sequence.contains("fmi2GetDerivatives in Instantiated returned fmi2OK"), "{sequence}");
+    // No Co-Simulation scenario runs on an FMU that does not declare it.
+    assert!(well.iter().all(|f| f.0 != "normal_run" && f.0 != "co_simulation"), "{well:?}");
+
+    let endless = run("endless_iteration");
+    assert_eq!(outcome(&endless, "me_event_iteration"), "FAIL");
+    let detail = &endless.iter().find(|f| f.0 == "me_event_iteration").unwrap().2;
+    assert!(detail.contains("still true after 100 rounds"), "{detail}");
     let _ = std::fs::remove_dir_all(dir);
 }
 

@@ -11,6 +11,8 @@
  *   terminate    x0' = 1, x1' = -x1; a time event at t = 0.5 asks to terminate
  *   iteration    as time_event, but each event takes three rounds of
  *                fmi2NewDiscreteStates (n counts each round; x0 = 0 on the last)
+ *   endless_iteration  a fault, for `cosim check`: fmi2NewDiscreteStates never
+ *                converges (newDiscreteStatesNeeded always true)
  */
 #include <stdlib.h>
 #include <string.h>
@@ -19,7 +21,7 @@ typedef void *fmi2Component;
 typedef unsigned int fmi2ValueReference;
 typedef int fmi2Status, fmi2Boolean;
 enum { OK = 0, ERROR = 3 };
-enum { STATE_EVENT, TIME_EVENT, STEP_EVENT, TERMINATE, ITERATION };
+enum { STATE_EVENT, TIME_EVENT, STEP_EVENT, TERMINATE, ITERATION, ENDLESS_ITERATION };
 
 typedef struct {
     fmi2Boolean newDiscreteStatesNeeded, terminateSimulation, nominalsOfContinuousStatesChanged,
@@ -40,6 +42,7 @@ static int kind_from_environment(void) {
     if (!strcmp(k, "step_event")) return STEP_EVENT;
     if (!strcmp(k, "terminate")) return TERMINATE;
     if (!strcmp(k, "iteration")) return ITERATION;
+    if (!strcmp(k, "endless_iteration")) return ENDLESS_ITERATION;
     return -1;
 }
 
@@ -217,6 +220,9 @@ fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info) {
         break;
     case TERMINATE:
         info->terminateSimulation = m->time > 0.5 - 1e-12;
+        break;
+    case ENDLESS_ITERATION:
+        info->newDiscreteStatesNeeded = 1;
         break;
     case ITERATION:
         if (at_time_event(m)) {

@@ -100,7 +100,8 @@ const MODEL_CONSISTENCY: Check = Check::standard(
 );
 const INITIAL_DEPENDENCIES: Check =
     Check::policy("initial_dependencies", "FMI 2.0 §2.2.8 (InitialUnknowns dependencies)");
-const CO_SIMULATION: Check = Check::standard("co_simulation", "FMI 2.0 §4.3 (CoSimulation element)");
+const CO_SIMULATION: Check =
+    Check::standard("co_simulation", "FMI 2.0 §2.2.1 (a CoSimulation or ModelExchange element), §4.3");
 const BINARY: Check = Check::standard("binary", "FMI 2.0 §2.3 (binaries/linux64/<modelIdentifier>.so)");
 
 /// Runs every check on one FMU.
@@ -109,7 +110,12 @@ pub fn check(path: &Path, options: &Options) -> Vec<Finding> {
     let runnable = static_checks(path, &mut findings);
     switch_off(&mut findings, options);
     if runnable {
+        let declared = declared_interfaces(path);
         for scenario in fmi2::SCENARIOS {
+            let archive_only = matches!(scenario.run, fmi2::Run::Archive(_));
+            if !archive_only && !declared.contains(&scenario.interface) {
+                continue;
+            }
             // A scenario that would report only switched-off checks is not started.
             if !options.policy && scenario.checks.iter().all(|c| c.policy) {
                 findings.extend(scenario.checks.iter().map(not_run));
@@ -138,6 +144,20 @@ pub fn check(path: &Path, options: &Options) -> Vec<Finding> {
 }
 
 /// A switched-off check that was not run at all.
+/// The interfaces the FMU's modelDescription declares (read again: the static
+/// checks passed, so it reads).
+fn declared_interfaces(path: &Path) -> Vec<fmi2_import::Interface> {
+    use fmi2_import::Interface;
+    let read = archive::extract(path).ok().and_then(|extracted| {
+        ModelDescription::read_with(&extracted.root().join("modelDescription.xml"), Validation::Lenient).ok()
+    });
+    let Some((md, _)) = read else { return Vec::new() };
+    [Interface::CoSimulation, Interface::ModelExchange]
+        .into_iter()
+        .filter(|&i| md.model_identifier(i).is_some())
+        .collect()
+}
+
 fn not_run(check: &Check) -> Finding {
     Finding { seconds: Some(0.0), ..check.finding(Outcome::Skip, "not run: policy checks off") }
 }
@@ -217,13 +237,23 @@ fn static_checks(path: &Path, findings: &mut Vec<Finding>) -> bool {
     } else {
         MODEL_CONSISTENCY.finding(Outcome::Fail, inconsistent.join("; "))
     });
-    let Some(cs) = md.co_simulation.clone() else {
-        findings.push(CO_SIMULATION.finding(Outcome::Fail, "no CoSimulation element"));
+    use fmi2_import::Interface;
+    let identifiers: Vec<(Interface, String)> = [Interface::CoSimulation, Interface::ModelExchange]
+        .into_iter()
+        .filter_map(|i| md.model_identifier(i).map(|id| (i, id.to_string())))
+        .collect();
+    if identifiers.is_empty() {
+        findings
+            .push(CO_SIMULATION.finding(Outcome::Fail, "neither a CoSimulation nor a ModelExchange element (§2.2.1)"));
         return false;
-    };
-    let library = extracted.root().join(format!("binaries/linux64/{}.so", cs.model_identifier));
-    if !library.is_file() {
-        findings.push(BINARY.finding(Outcome::Fail, format!("binaries/linux64/{}.so is missing", cs.model_identifier)));
+    }
+    let missing: Vec<String> = identifiers
+        .iter()
+        .filter(|(_, id)| !extracted.root().join(format!("binaries/linux64/{id}.so")).is_file())
+        .map(|(i, id)| format!("binaries/linux64/{id}.so ({}) is missing", i.name()))
+        .collect();
+    if !missing.is_empty() {
+        findings.push(BINARY.finding(Outcome::Fail, missing.join("; ")));
         return false;
     }
     findings.push(BINARY.finding(Outcome::Pass, "present"));

@@ -54,7 +54,7 @@ pub fn child(name: &str, path: &Path) -> i32 {
         }
         Run::Subject(run) => run,
     };
-    match Subject::open(path) {
+    match Subject::open(path, scenario.interface) {
         Ok(subject) if scenario.several_instances && subject.once_per_process => {
             for check in scenario.checks {
                 report(

@@ -9,27 +9,54 @@ use crate::check::Outcome;
 use fmi2_import::binary::Binary;
 use fmi2_import::description::{Causality, ModelDescription, Type, Validation};
 use fmi2_import::instance::Instance;
+use fmi2_import::Interface;
 use std::ffi::CString;
 use std::path::Path;
 use std::process::Command;
 
 pub(super) fn exports(path: &Path) -> Checked {
+    use fmi2_import::binary::{COMMON_FUNCTION_NAMES, CO_SIMULATION_FUNCTION_NAMES, MODEL_EXCHANGE_FUNCTION_NAMES};
     let extracted = fmi2_import::archive::extract(path)?;
     let (md, _) = ModelDescription::read_with(&extracted.root().join("modelDescription.xml"), Validation::Lenient)?;
-    let identifier = md.co_simulation.map(|cs| cs.model_identifier).unwrap_or_default();
-    let library = extracted.root().join(format!("binaries/linux64/{identifier}.so"));
-    match Binary::missing_functions(&library) {
-        Ok(missing) if missing.is_empty() => report("exports", Outcome::Pass, "all 34 functions"),
-        Ok(missing) => report("exports", Outcome::Fail, &format!("missing: {}", missing.join(", "))),
+    // Each declared interface's library must export the common functions and its own.
+    let mut missing_in = Vec::new();
+    let mut count = 0;
+    for (interface, own) in [
+        (Interface::CoSimulation, CO_SIMULATION_FUNCTION_NAMES),
+        (Interface::ModelExchange, MODEL_EXCHANGE_FUNCTION_NAMES),
+    ] {
+        let Some(identifier) = md.model_identifier(interface) else { continue };
+        let names: Vec<&'static str> = COMMON_FUNCTION_NAMES.iter().chain(own).copied().collect();
+        count += own.len();
+        let library = extracted.root().join(format!("binaries/linux64/{identifier}.so"));
+        match Binary::missing_functions(&library, &names) {
+            Ok(missing) if missing.is_empty() => {}
+            Ok(missing) => missing_in.push(format!("{} ({}): {}", identifier, interface.name(), missing.join(", "))),
+            Err(e) => return exports_unloadable(e),
+        }
+    }
+    match missing_in.is_empty() {
+        true => report(
+            "exports",
+            Outcome::Pass,
+            &format!("all {} functions of the declared interfaces", COMMON_FUNCTION_NAMES.len() + count),
+        ),
+        false => report("exports", Outcome::Fail, &format!("missing: {}", missing_in.join("; "))),
+    }
+    Ok(())
+}
+
+fn exports_unloadable(e: fmi2_import::Error) -> Checked {
+    match e {
         // A library the binary needs that this machine lacks is the environment's
         // problem, not the FMU's: not checked, with the library's name from the loader
         // (FMI 2.0 §2.3 only says an FMU should bring what it needs).
-        Err(e) if e.message.contains("cannot open shared object file") => report(
+        e if e.message.contains("cannot open shared object file") => report(
             "exports",
             Outcome::Skip,
             &format!("not checked: a library the binary needs is missing on this machine: {e}"),
         ),
-        Err(e) => report("exports", Outcome::Fail, &format!("the binary cannot be loaded: {e}")),
+        e => report("exports", Outcome::Fail, &format!("the binary cannot be loaded: {e}")),
     }
     Ok(())
 }
@@ -241,7 +268,9 @@ pub(super) fn instantiation(s: &Subject) -> Checked {
             if wrong_guid { "an instance was created for a wrong GUID" } else { "NULL for a wrong GUID" },
         );
     }
-    if s.md().model_exchange.is_none() && probe("wrong_fmu_type", 1, "fmi2Instantiate as Model Exchange") {
+    if s.md().model_exchange.is_some() {
+        report("wrong_fmu_type", Outcome::Skip, "not probed: the FMU declares both interfaces");
+    } else if probe("wrong_fmu_type", 1, "fmi2Instantiate as Model Exchange") {
         let wrong_type = created(fmi2::FMI2_MODEL_EXCHANGE, &s.md().guid);
         verdict(
             "wrong_fmu_type",
@@ -329,7 +358,7 @@ pub(super) fn out_of_range(s: &Subject) -> Checked {
 /// [`rows_file`].
 pub fn restore_child(path: &Path, state_file: &Path) -> i32 {
     let run = || -> fmi2_import::Result<String> {
-        let s = Subject::open(path)?;
+        let s = Subject::open(path, Interface::CoSimulation)?;
         let bytes = std::fs::read(state_file).map_err(|e| fmi2_import::Error::new(e.to_string()))?;
         let mut inst = s.ready("restore")?;
         let state = inst.deserialize_state(&bytes)?;

@@ -1,12 +1,13 @@
-//! The runtime scenarios for FMI 2.0 Co-Simulation FMUs, each run in a child
-//! process, and the one table they are listed in: every scenario with the checks it
+//! The runtime scenarios for FMI 2.0 FMUs, each run in a child process, and the one table they are listed in: every scenario with the checks it
 //! reports, each check with its id, the part of the standard it checks and whether it
 //! is policy beyond the standard. The list, the ids, the sections and the reports all
 //! come from it. The scenarios live with the part of the standard they check:
-//! [`common`] (§2.1, the functions every FMU has) and [`co_simulation`] (§4).
+//! [`common`] (§2.1, the functions every FMU has), [`co_simulation`] (§4) and
+//! [`model_exchange`] (§3).
 
 mod co_simulation;
 mod common;
+mod model_exchange;
 mod subject;
 
 pub use common::restore_child;
@@ -17,6 +18,8 @@ use co_simulation::{calling_sequence, invalid_arguments, normal_run};
 use common::{
     cycles, exports, fmu_state, instantiation, interleaved, logging, nan_inputs, out_of_range, platform, reset,
 };
+use fmi2_import::Interface;
+use model_exchange::{me_calling_sequence, me_normal_run};
 use std::path::Path;
 
 /// How a scenario runs: on the archive alone, or on the loaded FMU.
@@ -33,14 +36,27 @@ pub struct Scenario {
     /// It needs more than one instance in one process (skipped for an FMU that
     /// declares canBeInstantiatedOnlyOncePerProcess).
     pub several_instances: bool,
+    /// The interface it drives: it runs when the FMU declares it. The scenarios of
+    /// the common functions drive Co-Simulation (an ME-only FMU gets the Model
+    /// Exchange scenarios and `exports`).
+    pub interface: Interface,
 }
 
 /// The exports check, first: it loads the binary (its constructors run), so it runs in
 /// a child like the rest, never in the checker.
-pub const EXPORTS: Check = Check::standard("exports", "FMI 2.0 §2.1, §4.2 (all common and CS functions exported)");
+pub const EXPORTS: Check = Check::standard(
+    "exports",
+    "FMI 2.0 §2.1, §3.2, §4.2 (the common functions and each declared interface's exported)",
+);
 
 pub const SCENARIOS: &[Scenario] = &[
-    Scenario { name: "exports", checks: &[EXPORTS], several_instances: false, run: Run::Archive(exports) },
+    Scenario {
+        name: "exports",
+        checks: &[EXPORTS],
+        several_instances: false,
+        interface: Interface::CoSimulation,
+        run: Run::Archive(exports),
+    },
     Scenario {
         name: "platform",
         checks: &[
@@ -48,6 +64,7 @@ pub const SCENARIOS: &[Scenario] = &[
             Check::standard("version", "FMI 2.0 §2.1.4 (fmi2GetVersion = \"2.0\")"),
         ],
         several_instances: false,
+        interface: Interface::CoSimulation,
         run: Run::Subject(platform),
     },
     Scenario {
@@ -65,24 +82,28 @@ pub const SCENARIOS: &[Scenario] = &[
             Check::standard("normal_run", "FMI 2.0 §4.2.4 (instantiate, initialize, step, terminate)"),
         ],
         several_instances: false,
+        interface: Interface::CoSimulation,
         run: Run::Subject(normal_run),
     },
     Scenario {
         name: "reset",
         checks: &[Check::standard("reset", "FMI 2.0 §2.1.6 (fmi2Reset returns to the instantiated state)")],
         several_instances: true,
+        interface: Interface::CoSimulation,
         run: Run::Subject(reset),
     },
     Scenario {
         name: "interleaved",
         checks: &[Check::standard("independent_instances", "FMI 2.0 §2.1.5 (instances are independent)")],
         several_instances: true,
+        interface: Interface::CoSimulation,
         run: Run::Subject(interleaved),
     },
     Scenario {
         name: "instantiate_free_cycles",
         checks: &[Check::policy("no_leak", "policy: no memory growth over 1000 instantiate/free cycles")],
         several_instances: true,
+        interface: Interface::CoSimulation,
         run: Run::Subject(cycles),
     },
     Scenario {
@@ -93,6 +114,7 @@ pub const SCENARIOS: &[Scenario] = &[
             Check::standard("serialized_state_process", "FMI 2.0 §2.1.8 (serialized state in another process)"),
         ],
         several_instances: true,
+        interface: Interface::CoSimulation,
         run: Run::Subject(fmu_state),
     },
     Scenario {
@@ -104,6 +126,7 @@ pub const SCENARIOS: &[Scenario] = &[
             "policy: the calls FMI 2.0 §4.2.4's state machine does not allow return fmi2Error",
         )],
         several_instances: false,
+        interface: Interface::CoSimulation,
         run: Run::Subject(calling_sequence),
     },
     Scenario {
@@ -118,6 +141,7 @@ pub const SCENARIOS: &[Scenario] = &[
             ),
         ],
         several_instances: false,
+        interface: Interface::CoSimulation,
         run: Run::Subject(invalid_arguments),
     },
     Scenario {
@@ -128,6 +152,7 @@ pub const SCENARIOS: &[Scenario] = &[
             Check::policy("wrong_fmu_type", "policy: fmi2Instantiate refuses an fmuType not offered (FMI 2.0 §2.1.5)"),
         ],
         several_instances: false,
+        interface: Interface::CoSimulation,
         run: Run::Subject(instantiation),
     },
     Scenario {
@@ -137,19 +162,51 @@ pub const SCENARIOS: &[Scenario] = &[
             Check::policy("unknown_log_category", "policy: an undeclared log category is rejected"),
         ],
         several_instances: false,
+        interface: Interface::CoSimulation,
         run: Run::Subject(logging),
     },
     Scenario {
         name: "nan_inputs",
         checks: &[Check::policy("nan_inputs", "policy: NaN inputs are rejected")],
         several_instances: false,
+        interface: Interface::CoSimulation,
         run: Run::Subject(nan_inputs),
     },
     Scenario {
         name: "out_of_range",
         checks: &[Check::policy("out_of_range", "policy: parameters below min are rejected")],
         several_instances: false,
+        interface: Interface::CoSimulation,
         run: Run::Subject(out_of_range),
+    },
+    Scenario {
+        name: "me_normal_run",
+        checks: &[
+            Check::standard(
+                "me_state_vectors",
+                "FMI 2.0 §3.2.2 (states, derivatives, nominals: nx = the Derivatives listed; indicators: nz = numberOfEventIndicators)",
+            ),
+            Check::standard("me_event_iteration", "FMI 2.0 §3.2.2 (fmi2NewDiscreteStates converges)"),
+            Check::policy("me_finite", "policy: states, derivatives and event indicators are finite numbers"),
+            Check::standard(
+                "me_normal_run",
+                "FMI 2.0 §3.2.3 (instantiate, initialize, event iteration, integrate, terminate)",
+            ),
+        ],
+        several_instances: false,
+        interface: Interface::ModelExchange,
+        run: Run::Subject(me_normal_run),
+    },
+    Scenario {
+        name: "me_calling_sequence",
+        // As for Co-Simulation: FMI 2.0 leaves calls outside the state machine undefined.
+        checks: &[Check::policy(
+            "me_calling_sequence",
+            "policy: the calls FMI 2.0 §3.2.3's state machine does not allow return fmi2Error",
+        )],
+        several_instances: false,
+        interface: Interface::ModelExchange,
+        run: Run::Subject(me_calling_sequence),
     },
 ];
 

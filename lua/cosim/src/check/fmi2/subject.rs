@@ -3,7 +3,7 @@
 use fmi2_import::binary::Status;
 use fmi2_import::description::{Causality, ModelDescription, ScalarVariable, Type, Validation, Value};
 use fmi2_import::instance::Instance;
-use fmi2_import::Fmu;
+use fmi2_import::{Fmu, Interface};
 use std::path::Path;
 use std::sync::Arc;
 
@@ -17,6 +17,8 @@ pub struct Subject {
     pub(super) resources: String,
     /// canBeInstantiatedOnlyOncePerProcess.
     pub once_per_process: bool,
+    /// The interface the scenario drives.
+    pub(super) interface: Interface,
 }
 
 impl Subject {
@@ -25,7 +27,7 @@ impl Subject {
     }
 
     pub(super) fn instantiate(&self, name: &str) -> fmi2_import::Result<Instance> {
-        self.instantiate_as(name, fmi2::FMI2_CO_SIMULATION, &self.md().guid)
+        self.instantiate_as(name, self.interface.fmu_type(), &self.md().guid)
     }
 
     /// The one way scenarios instantiate: the resource URI, callbacks and loggingOn
@@ -119,17 +121,23 @@ impl Subject {
 }
 
 impl Subject {
-    pub fn open(path: &Path) -> fmi2_import::Result<Subject> {
+    pub fn open(path: &Path, interface: Interface) -> fmi2_import::Result<Subject> {
         // Harmless description problems are reported by the static checks; the
         // scenarios still run the FMU.
-        let (fmu, _) = Fmu::open_with(path, Validation::Lenient)?;
+        let (fmu, _) = Fmu::open_as(path, Validation::Lenient, interface)?;
         let de = fmu.description.default_experiment.clone().unwrap_or_default();
         let step = de.step_size.filter(|s| *s > 0.0).unwrap_or(1e-3).min(0.01);
         let stop = de.stop_time.unwrap_or(1.0);
         let resources = format!("file://{}/resources", fmu.archive.root().display());
-        let once_per_process =
-            fmu.description.co_simulation.as_ref().is_some_and(|cs| cs.can_be_instantiated_only_once_per_process);
-        Ok(Subject { fmu, path: path.to_path_buf(), step, stop, resources, once_per_process })
+        let md = &fmu.description;
+        let once_per_process = match interface {
+            Interface::CoSimulation => md.co_simulation.as_ref().map(|cs| cs.can_be_instantiated_only_once_per_process),
+            Interface::ModelExchange => {
+                md.model_exchange.as_ref().map(|me| me.can_be_instantiated_only_once_per_process)
+            }
+        }
+        .unwrap_or(false);
+        Ok(Subject { fmu, path: path.to_path_buf(), step, stop, resources, once_per_process, interface })
     }
 }
 
