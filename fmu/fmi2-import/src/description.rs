@@ -847,16 +847,19 @@ fn problems(md: &ModelDescription) -> Vec<Problem> {
 
 /// FMI 2.0 §2.2.8: a dependency names a known. Outputs and Derivatives depend on
 /// inputs, continuous states and the independent variable; InitialUnknowns also on
-/// parameters and variables with initial="exact". Indices out of range are refused
-/// elsewhere and skipped here.
+/// parameters and variables with initial="exact". A parameter or a constant is taken
+/// as known everywhere: the Reference FMU BouncingBall lists `g` among der(v)'s
+/// dependencies and fmpy runs it, and a value fixed while the model runs cannot
+/// mislead a master. Indices out of range are refused elsewhere and skipped here.
 fn unknown_dependencies(md: &ModelDescription) -> Vec<Problem> {
     let states: HashSet<usize> = md.variables.iter().filter_map(|v| v.derivative).collect();
     let known = |index: usize, at_initialization: bool| {
         let v = &md.variables[index - 1];
         let initial = v.initial.or(initial_rule(v.causality, v.variability).0);
-        matches!(v.causality, Causality::Input | Causality::Independent)
+        matches!(v.causality, Causality::Input | Causality::Independent | Causality::Parameter)
+            || v.variability == Variability::Constant
             || states.contains(&index)
-            || (at_initialization && (v.causality == Causality::Parameter || initial == Some(Initial::Exact)))
+            || (at_initialization && initial == Some(Initial::Exact))
     };
     let n = md.variables.len();
     let mut found = Vec::new();

@@ -221,12 +221,17 @@ fn a_model_identifier_that_is_a_file_name_but_not_a_c_identifier_is_a_harmless_p
 
 #[test]
 fn a_dependency_on_a_variable_that_is_not_a_known_is_a_harmless_problem() {
-    // y depending on the parameter k: allowed at initialization, not while stepping.
+    // y depending on the parameter k while stepping: a parameter does not change while
+    // the model runs, and the Reference FMU BouncingBall lists one, so it passes.
     let on_parameter =
         MINIMAL.replacen("<Unknown index=\"3\" dependencies=\"2\"/>", "<Unknown index=\"3\" dependencies=\"1 2\"/>", 1);
-    let e = ModelDescription::parse(&on_parameter).unwrap_err().to_string();
-    assert!(e.starts_with(":20:") && e.contains("ModelStructure/Outputs: 'y' depends on k, not a known here"), "{e}");
-    let (_, waived) = ModelDescription::parse_with(&on_parameter, Validation::Lenient).unwrap();
+    assert!(ModelDescription::parse(&on_parameter).is_ok());
+    // y depending on itself, an output, while stepping: not a known.
+    let on_itself =
+        MINIMAL.replacen("<Unknown index=\"3\" dependencies=\"2\"/>", "<Unknown index=\"3\" dependencies=\"2 3\"/>", 1);
+    let e = ModelDescription::parse(&on_itself).unwrap_err().to_string();
+    assert!(e.starts_with(":20:") && e.contains("ModelStructure/Outputs: 'y' depends on y, not a known here"), "{e}");
+    let (_, waived) = ModelDescription::parse_with(&on_itself, Validation::Lenient).unwrap();
     assert_eq!(waived.len(), 1, "{waived:?}");
     let at_initialization = MINIMAL.replacen(
         "</Outputs>",
