@@ -23,10 +23,10 @@ KINDS = ["state_event", "time_event", "step_event", "terminate", "iteration"]
 NAMES = ["x0", "x1", "n"]
 
 
-def model_description(kind):
+def model_description(kind, outputs=True):
     indicators = 1 if kind == "state_event" else 0
     step_not_needed = "false" if kind == "step_event" else "true"
-    return f"""<?xml version="1.0" encoding="UTF-8"?>
+    xml = f"""<?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="Events" guid="{{events-{kind}}}" numberOfEventIndicators="{indicators}">
   <ModelExchange modelIdentifier="Events" completedIntegratorStepNotNeeded="{step_not_needed}" canGetAndSetFMUstate="true"/>
   <DefaultExperiment startTime="0" stopTime="1"/>
@@ -44,6 +44,11 @@ def model_description(kind):
   </ModelStructure>
 </fmiModelDescription>
 """
+    if outputs:
+        return xml
+    # Without outputs fmpy records the first five continuous states, and so does cosim.
+    xml = xml.replace('causality="output"', 'causality="local"')
+    return xml.replace('<Outputs><Unknown index="1" dependencies=""/><Unknown index="3" dependencies=""/><Unknown index="5" dependencies=""/></Outputs>', "")
 
 
 @pytest.fixture(scope="module")
@@ -54,34 +59,43 @@ def library(tmp_path_factory):
     return out
 
 
-def fmu(library, kind, folder):
+def fmu(library, kind, folder, outputs=True):
     """The FMU of one kind (its modelDescription says which events it has; the
     binary picks its behaviour from EVENTS_FMU)."""
     path = os.path.join(folder, f"{kind}.fmu")
     with zipfile.ZipFile(path, "w") as z:
-        z.writestr("modelDescription.xml", model_description(kind))
+        z.writestr("modelDescription.xml", model_description(kind, outputs))
         z.write(library, "binaries/linux64/Events.so")
     return path
 
 
-def cosim(path, kind, solver, folder, extra=()):
+def cosim(path, kind, solver, folder, extra=(), names=NAMES):
     out = os.path.join(folder, f"{kind}-{solver}.csv")
     env = {**os.environ, "EVENTS_FMU": kind}
     subprocess.run([COSIM, "simulate", path, "--interface", "me", "--solver", solver, "--output", out, *extra],
                    check=True, env=env)
     with open(out, newline="") as f:
         rows = list(csv.reader(f))
-    assert rows[0] == ["time", *NAMES], rows[0]
+    assert rows[0] == ["time", *names], rows[0]
     return np.array([[float(x) for x in row] for row in rows[1:]])
 
 
-def fmpy(path, kind, solver, **options):
+def fmpy(path, kind, solver, names=NAMES, **options):
     os.environ["EVENTS_FMU"] = kind
     try:
-        result = simulate_fmu(path, fmi_type="ModelExchange", solver=solver, output=NAMES, **options)
+        result = simulate_fmu(path, fmi_type="ModelExchange", solver=solver, **options)
     finally:
         del os.environ["EVENTS_FMU"]
-    return np.column_stack([result["time"], *[result[name] for name in NAMES]])
+    assert list(result.dtype.names) == ["time", *names], result.dtype.names
+    return np.column_stack([result["time"], *[result[name] for name in names]])
+
+
+def test_without_outputs_both_record_the_continuous_states(library):
+    with tempfile.TemporaryDirectory() as folder:
+        path = fmu(library, "time_event", folder, outputs=False)
+        expected = fmpy(path, "time_event", "Euler", names=["x0", "x1"], step_size=0.01, output_interval=0.01)
+        got = cosim(path, "time_event", "euler", folder, ["--step", "0.01"], names=["x0", "x1"])
+    assert np.array_equal(got, expected)
 
 
 @pytest.mark.parametrize("kind", KINDS)

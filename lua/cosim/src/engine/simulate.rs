@@ -2,7 +2,8 @@
 //! its results diff directly against fmpy's: start, stop and step from the
 //! DefaultExperiment (the step doubled until at most 1000 steps remain, or fmpy's
 //! automatic interval without one), inputs from a CSV whose columns name inputs,
-//! every output but Strings recorded, columns named without an instance prefix.
+//! every output but Strings recorded (without outputs, the first five continuous
+//! states), columns named without an instance prefix.
 
 use super::algorithm::StepSize;
 use super::signal::Signal;
@@ -99,6 +100,14 @@ pub fn simulate(s: &Simulation) -> Result<Trial> {
             };
             let mut outputs: Vec<_> =
                 md.variables.iter().filter(|v| v.causality == Causality::Output && v.ty != Type::String).collect();
+            if outputs.is_empty() {
+                // fmpy's next choice: the first five continuous states (of Derivatives),
+                // in the order of the variables.
+                let states: Vec<usize> =
+                    md.derivatives.iter().filter_map(|d| md.variables.get(d.index - 1)?.derivative).take(5).collect();
+                outputs =
+                    md.variables.iter().enumerate().filter(|(i, _)| states.contains(&(i + 1))).map(|(_, v)| v).collect();
+            }
             outputs.sort_by_key(|v| group(v.ty));
             outputs.iter().map(|v| v.name.clone()).collect()
         }
