@@ -105,8 +105,13 @@ pub fn simulate(s: &Simulation) -> Result<Trial> {
                 // in the order of the variables.
                 let states: Vec<usize> =
                     md.derivatives.iter().filter_map(|d| md.variables.get(d.index - 1)?.derivative).take(5).collect();
-                outputs =
-                    md.variables.iter().enumerate().filter(|(i, _)| states.contains(&(i + 1))).map(|(_, v)| v).collect();
+                outputs = md
+                    .variables
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, _)| states.contains(&(i + 1)))
+                    .map(|(_, v)| v)
+                    .collect();
             }
             outputs.sort_by_key(|v| group(v.ty));
             outputs.iter().map(|v| v.name.clone()).collect()

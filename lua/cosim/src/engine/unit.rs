@@ -420,20 +420,27 @@ impl Integrator {
             }
         };
         let rhs = |x: &[f64], _p: &[f64], t: f64, dx: &mut [f64]| evaluate(x, t, dx, false);
-        // J·v by a forward difference along v, the step scaled to the state.
+        // J·v by a forward difference along v, the step scaled to the state. The
+        // solver asks for J·v column by column at one point: f there is computed once.
+        let base = std::cell::RefCell::new((f64::NAN, Vec::<f64>::new(), Vec::<f64>::new()));
         let jacobian_times = |x: &[f64], _p: &[f64], t: f64, v: &[f64], out: &mut [f64]| {
             let norm = v.iter().zip(&nominals).map(|(v, n)| (v / n).powi(2)).sum::<f64>().sqrt();
             if norm == 0.0 {
                 out.fill(0.0);
                 return;
             }
+            let mut base = base.borrow_mut();
+            let (at, point, f) = &mut *base;
+            if *at != t || point.as_slice() != x {
+                (*at, *point) = (t, x.to_vec());
+                f.resize(x.len(), 0.0);
+                evaluate(x, t, f, false);
+            }
             let eps = f64::EPSILON.sqrt() / norm;
-            let mut base = vec![0.0; x.len()];
-            evaluate(x, t, &mut base, false);
             let moved: Vec<f64> = x.iter().zip(v).map(|(x, v)| x + eps * v).collect();
             evaluate(&moved, t, out, false);
-            for (out, base) in out.iter_mut().zip(&base) {
-                *out = (*out - base) / eps;
+            for (out, f) in out.iter_mut().zip(f.iter()) {
+                *out = (*out - f) / eps;
             }
         };
         let start = self.x.clone();
