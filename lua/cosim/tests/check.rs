@@ -266,7 +266,11 @@ fn static_problems_are_all_listed_and_later_checks_run_where_they_can() {
     let (findings, ok) = check(&fmu, "none");
     assert!(!ok);
     assert_eq!(outcome(&findings, "exports"), "FAIL");
-    assert!(check_text(&fmu).contains("missing: fmi2GetFMUstate, fmi2SetFMUstate, fmi2FreeFMUstate"));
+    let text = check_text(&fmu);
+    assert!(
+        text.contains("missing: Faulty (Co-Simulation): fmi2GetFMUstate, fmi2SetFMUstate, fmi2FreeFMUstate"),
+        "{text}"
+    );
     // An output that leaves its declared range: a policy finding.
     let bounded = common::FAULTY_XML.replace("causality=\"output\"><Real/>", "causality=\"output\"><Real max=\"-1\"/>");
     let fmu = common::faulty_fmu_described(&dir, "Bounded", &bounded);
