@@ -32,10 +32,13 @@ end
 
 -- The closed loop. Options: T, h, learning, memory (file), smooth (quintic reference
 -- rising over `rise` s instead of the constant target), decimation, tables `plant`
--- and `ctrl` of extra parameter values, and `record`, more variables to record.
+-- and `ctrl` of extra parameter values, `record`, more variables to record, and
+-- `plant_as`, the plant's sys:add options (say { interface = "me", solver = "bdf" })
+-- with `tolerance` for a Model Exchange solver.
 function M.closed_loop(o)
-  local sys = cosim.system{ start = 0, stop = o.T, step = o.h or 2.5e-4, decimation = o.decimation or 4 }
-  sys:add("plant", M.fmus .. "RigidFlexManipulator3D.fmu")
+  local sys = cosim.system{ start = 0, stop = o.T, step = o.h or 2.5e-4, decimation = o.decimation or 4,
+                            tolerance = o.tolerance }
+  sys:add("plant", M.fmus .. "RigidFlexManipulator3D.fmu", o.plant_as)
   sys:add("ctrl", M.fmus .. "AILCController.fmu")
   sys:set{ ["plant.saturation"] = false, ["ctrl.learning"] = o.learning }
   if o.learning and o.memory then

@@ -132,6 +132,7 @@ const EXAMPLES: &[(&str, &[&str])] = &[
     ("examples/goal.lua", &["2", "0.5"]),
     ("examples/goal_steps.lua", &["2", "0.3"]),
     ("examples/sweep_gains_parallel.lua", &["2", "0.2", "0.5,2", "1", "2"]),
+    ("examples/model_exchange.lua", &["1e-6", "0.5"]),
 ];
 
 /// Builds the FMUs and the master, then runs `cosim` on a script with the packed FMUs.
