@@ -116,3 +116,154 @@ def test_cosim_euler_gives_fmpy_euler_rows_to_the_last_bit():
         column = np.asarray(expected[name], dtype=float)
         assert np.array_equal(values[:, k], column), (name, np.max(np.abs(values[:, k] - column)))
     assert np.ptp(values[:, names.index("w_tip")]) > 0, "the beam bends"
+
+
+def fmpy_model_exchange_trial(rtol, stop=10.0, h=2.5e-4):
+    """The paper's first AILC trial (saturation off, the disturbances) with the plant as
+    Model Exchange under fmpy's own CVode class and the controller as Co-Simulation, in
+    a plain loop: the controller steps, its commands are set, CVode integrates the plant
+    to the next point (restarted there, since the commands jump, as fmpy's loop does at
+    input events). For `cargo xtask bench me`: (seconds, derivative evaluations,
+    rows of theta1..3 and w_tip at every point)."""
+    import math
+    import time as clock
+    from ctypes import c_double, POINTER
+    from fmpy.fmi2 import FMU2Model
+    from fmpy.sundials import CVodeSolver
+
+    ctrl_path = os.path.join(FMU_DIR, "AILCController.fmu")
+    pmd, cmd = read_model_description(PLANT), read_model_description(ctrl_path)
+    pvr = {v.name: v.valueReference for v in pmd.modelVariables}
+    cvr = {v.name: v.valueReference for v in cmd.modelVariables}
+    plant = FMU2Model(guid=pmd.guid, unzipDirectory=extract(PLANT), modelIdentifier=pmd.modelExchange.modelIdentifier,
+                      instanceName="plant")
+    ctrl = FMU2Slave(guid=cmd.guid, unzipDirectory=extract(ctrl_path), modelIdentifier=cmd.coSimulation.modelIdentifier,
+                     instanceName="ctrl")
+    with tempfile.TemporaryDirectory() as folder:
+        plant.instantiate()
+        plant.setBoolean([pvr["saturation"]], [False])
+        plant.setupExperiment(startTime=0.0)
+        plant.enterInitializationMode()
+        plant.exitInitializationMode()
+        while plant.newDiscreteStates()[0]:
+            pass
+        plant.enterContinuousTimeMode()
+        ctrl.instantiate()
+        ctrl.setString([cvr["memory_file"]], [os.path.join(folder, "memory.csv")])
+        ctrl.setupExperiment(startTime=0.0)
+        ctrl.enterInitializationMode()
+        ctrl.exitInitializationMode()
+        evaluations = [0]
+
+        def derivatives(dx, nx):
+            evaluations[0] += 1
+            return plant.getDerivatives(dx, nx)
+
+        class NoInput:
+            def apply(self, t, **_):
+                pass
+
+        solver = CVodeSolver(nx=30, nz=0, get_x=plant.getContinuousStates, set_x=plant.setContinuousStates,
+                             get_dx=derivatives, get_z=plant.getEventIndicators,
+                             get_nominals=plant.getNominalsOfContinuousStates, set_time=plant.setTime,
+                             input=NoInput(), startTime=0.0, maxStep=stop / 50, relativeTolerance=rtol,
+                             maxNumSteps=100000)
+        measured = [pvr[f"theta{i}"] for i in (1, 2, 3)] + [pvr[f"dtheta{i}"] for i in (1, 2, 3)]
+        inputs = [cvr[f"theta{i}"] for i in (1, 2, 3)] + [cvr[f"dtheta{i}"] for i in (1, 2, 3)]
+        commands = [cvr[f"tau{i}"] for i in (1, 2, 3)]
+        torques = [pvr[f"tau{i}"] for i in (1, 2, 3)] + [pvr[f"d{i}"] for i in (1, 2, 3)]
+        recorded = [pvr[n] for n in ("theta1", "theta2", "theta3", "w_tip")]
+        pi = math.pi
+        steps = round(stop / h)
+        rows = []
+        started = clock.perf_counter()
+        for k in range(steps + 1):
+            t = k * h
+            ctrl.setReal(inputs, plant.getReal(measured))
+            d = [0.24 * (0.3 * math.sin(pi * t)) + math.cos(5 * pi * t),
+                 0.32 * (0.5 * math.sin(pi * t)) + math.cos(2 * pi * t),
+                 0.28 * (0.3 * math.sin(pi * t)) + math.cos(4 * pi * t)]
+            plant.setReal(torques, ctrl.getReal(commands) + d)
+            rows.append(plant.getReal(recorded))
+            if k == steps:
+                break
+            ctrl.doStep(t, h)
+            solver.reset(t)
+            _, _, reached = solver.step(t, (k + 1) * h)
+            plant.setTime(reached)
+        seconds = clock.perf_counter() - started
+        plant.terminate()
+        ctrl.terminate()
+    return seconds, evaluations[0], rows
+
+
+BENCH_LOOP = """
+-- The paper's first AILC trial; arg: way (cs, converged, me), tolerance, T.
+local way, tolerance, T = arg[1], tonumber(arg[2]), tonumber(arg[3])
+local sys = cosim.system{ start = 0, stop = T, step = 2.5e-4, tolerance = tolerance }
+local fmus = os.getenv("COSIM_FMU_DIR")
+sys:add("plant", fmus .. "/RigidFlexManipulator3D.fmu", way == "me" and { interface = "me", solver = "bdf" } or nil)
+sys:add("ctrl", fmus .. "/AILCController.fmu")
+sys:set{ ["plant.saturation"] = false, ["ctrl.memory_file"] = cosim.output .. "/memory-" .. way .. ".csv" }
+if way == "converged" then sys:set{ ["plant.integrator"] = "rk4", ["plant.max_step"] = 1e-5 } end
+local pi = math.pi
+local d = { function(t) return 0.24 * (0.3 * math.sin(pi * t)) + math.cos(5 * pi * t) end,
+            function(t) return 0.32 * (0.5 * math.sin(pi * t)) + math.cos(2 * pi * t) end,
+            function(t) return 0.28 * (0.3 * math.sin(pi * t)) + math.cos(4 * pi * t) end }
+for i = 1, 3 do
+  sys:connect("plant.theta" .. i, "ctrl.theta" .. i)
+  sys:connect("plant.dtheta" .. i, "ctrl.dtheta" .. i)
+  sys:connect("ctrl.tau" .. i, "plant.tau" .. i)
+  sys:input("plant.d" .. i, d[i])
+end
+sys:record("plant.theta1", "plant.theta2", "plant.theta3", "plant.w_tip")
+os.remove(cosim.output .. "/memory-" .. way .. ".csv")
+local started = os.clock()
+local trial = sys:run()
+io.stderr:write(string.format("SECONDS %.6f\\n", os.clock() - started))
+trial:csv(way .. ".csv")
+"""
+
+
+def bench_model_exchange(stop=10.0, tolerances=(1e-6, 1e-8)):
+    """`cargo xtask bench me`: the paper's first trial (10 s, h = 0.25 ms) with the plant
+    as Co-Simulation at its defaults, as Model Exchange under cosim's BDF and under
+    fmpy's CVode, each against the converged run (RK4 at 10 µs): time per trial,
+    derivative evaluations and the largest angle and tip differences, in one run."""
+    import re
+    with tempfile.TemporaryDirectory() as folder:
+        script = os.path.join(folder, "loop.lua")
+        with open(script, "w") as f:
+            f.write(BENCH_LOOP)
+
+        def cosim_trial(way, tolerance):
+            env = {**os.environ, "COSIM_FMU_DIR": FMU_DIR, "COSIM_SOLVER_STATISTICS": "1"}
+            run = subprocess.run([COSIM, "--output", folder, script, way, str(tolerance), str(stop)], env=env,
+                                 capture_output=True, text=True, check=True)
+            seconds = float(re.search(r"SECONDS (\S+)", run.stderr).group(1))
+            counted = re.search(r"(\d+) derivative evaluations, (\d+) of them for Jacobians", run.stderr)
+            with open(os.path.join(folder, f"{way}.csv"), newline="") as f:
+                rows = np.array([[float(x) for x in row] for row in list(csv.reader(f))[1:]])
+            return seconds, counted and (int(counted.group(1)), int(counted.group(2))), rows[:, 1:]
+
+        _, _, reference = cosim_trial("converged", 1e-8)
+        lines = []
+
+        def line(name, seconds, evaluations, rows):
+            rows = np.asarray(rows)
+            angles = np.max(np.abs(rows[:, :3] - reference[:, :3]))
+            tip = np.max(np.abs(rows[:, 3] - reference[:, 3]))
+            lines.append(f"| {name} | {seconds:.2f} | {evaluations} | {angles:.1e} | {tip:.1e} |")
+
+        seconds, _, rows = cosim_trial("cs", 1e-8)
+        line("cosim, plant Co-Simulation (defaults)", seconds, "—", rows)
+        for rtol in tolerances:
+            seconds, counted, rows = cosim_trial("me", rtol)
+            line(f"cosim, plant ME, BDF rtol {rtol:g}", seconds, f"{counted[0]} ({counted[1]} for Jacobians)", rows)
+        for rtol in tolerances:
+            seconds, evaluations, rows = fmpy_model_exchange_trial(rtol, stop=stop)
+            line(f"fmpy loop, plant ME, CVode rtol {rtol:g}", seconds, evaluations, rows)
+    print(f"The paper's first trial, {stop:g} s at 0.25 ms; differences from the converged run (RK4 at 10 µs)")
+    print("| run | seconds | derivative evaluations | angles (rad) | tip (m) |")
+    print("|---|---|---|---|---|")
+    print("\n".join(lines))

@@ -210,7 +210,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
     crate::run(&crate::cargo(), &["build", "--release", "-p", "rigid-flex-manipulator"])?;
     // `plant` or `campaign` alone runs only that part.
     let only = |part: &str| args.iter().any(|a| a == part);
-    let all = !only("plant") && !only("fmi") && !only("campaign") && !only("sweep");
+    let all = !only("plant") && !only("fmi") && !only("campaign") && !only("sweep") && !only("me");
     if all || only("plant") {
         plant_table(quick, max_step)?;
     }
@@ -223,7 +223,23 @@ pub fn run(args: &[String]) -> Result<(), String> {
     if all || only("sweep") {
         sweep(quick)?;
     }
+    if all || only("me") {
+        model_exchange(quick)?;
+    }
     Ok(())
+}
+
+/// The plant as Model Exchange against the plant as Co-Simulation on the paper's first
+/// trial (tests/python/test_model_exchange.py, `bench_model_exchange`).
+fn model_exchange(quick: bool) -> Result<(), String> {
+    crate::package::build_fmus()?;
+    crate::run(&crate::cargo(), &["build", "--release", "-p", "cosim"])?;
+    let python = crate::venv_python()?;
+    let stop = if quick { "0.2" } else { "10.0" };
+    let code = format!(
+        "import sys; sys.path.insert(0, 'tests/python'); import test_model_exchange as t; t.bench_model_exchange({stop})"
+    );
+    crate::run(python.to_str().ok_or("the venv's path is not UTF-8")?, &["-c", &code])
 }
 
 /// The sweep benchmark, python/cosim_sweep/bench.py: `cosim run` tasks, cosim.parallel

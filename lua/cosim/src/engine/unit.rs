@@ -229,11 +229,23 @@ struct Integrator {
     /// was set since (a discontinuity the solver must start afresh from).
     history: Option<BdfHistory>,
     inputs_changed: bool,
+    statistics: Statistics,
     /// Where a step ended before an event that `complete_event` has not handled yet.
     pending_event: Option<f64>,
     needs_completed_integrator_step: bool,
     /// Value references a master may set in Continuous-Time Mode: continuous inputs.
     continuous_inputs: HashSet<u32>,
+}
+
+/// What a Model Exchange unit's solver did in a trial, printed at its end when the
+/// environment variable COSIM_SOLVER_STATISTICS is set.
+#[derive(Clone, Copy, Debug, Default)]
+struct Statistics {
+    /// fmi2GetDerivatives calls, and how many of them formed Jacobians.
+    derivatives: u64,
+    for_jacobians: u64,
+    /// BDF segments begun without the previous step's history.
+    restarts: u64,
 }
 
 /// fmpy's relative tolerance for Model Exchange when neither the caller nor the
@@ -267,6 +279,7 @@ impl Integrator {
             stop_at_events: false,
             history: None,
             inputs_changed: false,
+            statistics: Statistics::default(),
             pending_event: None,
             needs_completed_integrator_step: !md
                 .model_exchange
@@ -369,6 +382,7 @@ impl Integrator {
     fn euler(&mut self, instance: &mut Instance, t: f64, next: f64) -> Result<bool> {
         instance.get_continuous_states(&mut self.x)?;
         instance.get_derivatives(&mut self.dx)?;
+        self.statistics.derivatives += 1;
         let dt = next - t;
         for (x, dx) in self.x.iter_mut().zip(&self.dx) {
             *x += dt * dx;
@@ -419,7 +433,11 @@ impl Integrator {
                 out.fill(f64::NAN);
             }
         };
-        let rhs = |x: &[f64], _p: &[f64], t: f64, dx: &mut [f64]| evaluate(x, t, dx, false);
+        let (rhs_calls, jacobian_calls) = (std::cell::Cell::new(0u64), std::cell::Cell::new(0u64));
+        let rhs = |x: &[f64], _p: &[f64], t: f64, dx: &mut [f64]| {
+            rhs_calls.set(rhs_calls.get() + 1);
+            evaluate(x, t, dx, false)
+        };
         // J·v by a forward difference along v, the step scaled to the state. The
         // solver asks for J·v column by column at one point: f there is computed once.
         let base = std::cell::RefCell::new((f64::NAN, Vec::<f64>::new(), Vec::<f64>::new()));
@@ -435,10 +453,12 @@ impl Integrator {
                 (*at, *point) = (t, x.to_vec());
                 f.resize(x.len(), 0.0);
                 evaluate(x, t, f, false);
+                jacobian_calls.set(jacobian_calls.get() + 1);
             }
             let eps = f64::EPSILON.sqrt() / norm;
             let moved: Vec<f64> = x.iter().zip(v).map(|(x, v)| x + eps * v).collect();
             evaluate(&moved, t, out, false);
+            jacobian_calls.set(jacobian_calls.get() + 1);
             for (out, f) in out.iter_mut().zip(f.iter()) {
                 *out = (*out - f) / eps;
             }
@@ -462,6 +482,7 @@ impl Integrator {
             !self.inputs_changed && state.t == t && (0..nx).all(|i| state.y[i].to_bits() == self.x[i].to_bits())
         });
         self.inputs_changed = false;
+        let continued = history.is_some();
         let outcome = if nz > 0 {
             let indicators = |x: &[f64], _p: &[f64], t: f64, z: &mut [f64]| evaluate(x, t, z, true);
             let problem = builder.root(indicators, nz).build().map_err(solver_error)?;
@@ -475,6 +496,9 @@ impl Integrator {
             return Err(e);
         }
         let (reached, x, root, history) = outcome.map_err(solver_error)?;
+        self.statistics.derivatives += rhs_calls.get() + jacobian_calls.get();
+        self.statistics.for_jacobians += jacobian_calls.get();
+        self.statistics.restarts += u64::from(!continued);
         self.history = history;
         self.x.copy_from_slice(&x);
         instance.set_time(reached)?;
@@ -716,7 +740,19 @@ impl Unit for FmuUnit {
     }
 
     fn terminate(&mut self) -> Result<()> {
-        self.integrator = None;
+        if let Some(integrator) = self.integrator.take() {
+            if std::env::var_os("COSIM_SOLVER_STATISTICS").is_some() {
+                let s = integrator.statistics;
+                eprintln!(
+                    "cosim: {} (Model Exchange, {}): {} derivative evaluations, {} of them for Jacobians, {} restarts",
+                    self.name,
+                    integrator.solver.name(),
+                    s.derivatives,
+                    s.for_jacobians,
+                    s.restarts
+                );
+            }
+        }
         self.instance().terminate()
     }
 
