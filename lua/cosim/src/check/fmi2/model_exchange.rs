@@ -124,22 +124,27 @@ pub(super) fn me_normal_run(s: &Subject) -> Checked {
 #[derive(Clone, Copy)]
 enum Mode {
     Instantiated,
+    Initialization,
     Event,
     ContinuousTime,
+    Terminated,
 }
 
 impl Mode {
     fn name(self) -> &'static str {
         match self {
             Mode::Instantiated => "Instantiated",
+            Mode::Initialization => "Initialization Mode",
             Mode::Event => "Event Mode",
             Mode::ContinuousTime => "Continuous-Time Mode",
+            Mode::Terminated => "Terminated",
         }
     }
 }
 
-/// The calls §3.2.3's state machine does not allow, each in a fresh instance (an FMU
-/// that wrongly accepts one would leave the next probe in an unknown state).
+/// The calls §3.2.3's state machine does not allow, in each of its states, each in a
+/// fresh instance (an FMU that wrongly accepts one would leave the next probe in an
+/// unknown state).
 pub(super) fn me_calling_sequence(s: &Subject) -> Checked {
     type Call = fn(&mut Instance, usize) -> fmi2_import::Result<()>;
     let derivatives: Call = |inst, nx| inst.get_derivatives(&mut vec![0.0; nx]);
@@ -148,15 +153,20 @@ pub(super) fn me_calling_sequence(s: &Subject) -> Checked {
     let completed_step: Call = |inst, _| inst.completed_integrator_step().map(drop);
     let enter_event_mode: Call = |inst, _| inst.enter_event_mode();
     let enter_continuous: Call = |inst, _| inst.enter_continuous_time_mode();
-    let probes: [(Mode, &str, Call); 8] = [
+    let set_time: Call = |inst, _| inst.set_time(0.0);
+    let probes: [(Mode, &str, Call); 12] = [
         (Mode::Instantiated, "fmi2GetDerivatives", derivatives),
         (Mode::Instantiated, "fmi2SetContinuousStates", set_states),
         (Mode::Instantiated, "fmi2EnterEventMode", enter_event_mode),
         (Mode::Instantiated, "fmi2NewDiscreteStates", new_discrete_states),
+        (Mode::Initialization, "fmi2GetDerivatives", derivatives),
+        (Mode::Initialization, "fmi2SetTime", set_time),
         (Mode::Event, "fmi2SetContinuousStates", set_states),
         (Mode::Event, "fmi2CompletedIntegratorStep", completed_step),
         (Mode::ContinuousTime, "fmi2NewDiscreteStates", new_discrete_states),
         (Mode::ContinuousTime, "fmi2EnterContinuousTimeMode", enter_continuous),
+        (Mode::Terminated, "fmi2SetContinuousStates", set_states),
+        (Mode::Terminated, "fmi2EnterEventMode", enter_event_mode),
     ];
     let nx = s.md().derivatives.len();
     let (mut accepted, mut probed) = (Vec::new(), 0);
@@ -170,13 +180,18 @@ pub(super) fn me_calling_sequence(s: &Subject) -> Checked {
         if !matches!(mode, Mode::Instantiated) {
             inst.setup_experiment(None, 0.0, None)?;
             inst.enter_initialization_mode()?;
+        }
+        if matches!(mode, Mode::Event | Mode::ContinuousTime | Mode::Terminated) {
             inst.exit_initialization_mode()?;
             if let Err(why) = iterate(&mut inst)? {
                 return Err(fmi2_import::Error::new(format!("the initial event iteration: {why}")));
             }
         }
-        if matches!(mode, Mode::ContinuousTime) {
+        if matches!(mode, Mode::ContinuousTime | Mode::Terminated) {
             inst.enter_continuous_time_mode()?;
+        }
+        if matches!(mode, Mode::Terminated) {
+            inst.terminate()?;
         }
         match call(&mut inst, nx) {
             Ok(()) => accepted.push(format!("{what} returned fmi2OK")),
