@@ -94,7 +94,7 @@ fn events_fmu(dir: &Path) -> std::path::PathBuf {
     assert!(status.unwrap().success(), "cc failed");
     let xml = r#"<?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="Events" guid="{events}" numberOfEventIndicators="0">
-  <ModelExchange modelIdentifier="Events" completedIntegratorStepNotNeeded="true"/>
+  <ModelExchange modelIdentifier="Events" completedIntegratorStepNotNeeded="true" canGetAndSetFMUstate="true"/>
   <ModelVariables>
     <ScalarVariable name="x0" valueReference="0" causality="output" variability="continuous" initial="exact"><Real start="0"/></ScalarVariable>
     <ScalarVariable name="der(x0)" valueReference="1" causality="local" variability="continuous" initial="calculated"><Real derivative="1"/></ScalarVariable>
@@ -157,8 +157,15 @@ fn a_model_exchange_only_fmu_gets_the_model_exchange_scenarios() {
     assert_eq!(outcome(&well, "me_calling_sequence"), "FAIL");
     let sequence = &well.iter().find(|f| f.0 == "me_calling_sequence").unwrap().2;
     assert!(sequence.contains("fmi2GetDerivatives in Instantiated returned fmi2OK"), "{sequence}");
-    // No Co-Simulation scenario runs on an FMU that does not declare it.
+    // No Co-Simulation scenario runs on an FMU that does not declare it; the common
+    // ones drive Model Exchange.
     assert!(well.iter().all(|f| f.0 != "normal_run" && f.0 != "co_simulation"), "{well:?}");
+    for id in ["reset", "independent_instances", "no_leak", "fmu_state", "wrong_fmu_type", "types_platform"] {
+        assert_eq!(outcome(&well, id), "PASS", "{id}: {well:?}");
+    }
+    // It ignores the GUID and accepts any log category: both found through Model Exchange.
+    assert_eq!(outcome(&well, "wrong_guid"), "FAIL");
+    assert_eq!(outcome(&well, "unknown_log_category"), "FAIL");
 
     let endless = run("endless_iteration");
     assert_eq!(outcome(&endless, "me_event_iteration"), "FAIL");

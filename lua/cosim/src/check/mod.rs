@@ -112,8 +112,7 @@ pub fn check(path: &Path, options: &Options) -> Vec<Finding> {
     if runnable {
         let declared = declared_interfaces(path);
         for scenario in fmi2::SCENARIOS {
-            let archive_only = matches!(scenario.run, fmi2::Run::Archive(_));
-            if !archive_only && !declared.contains(&scenario.interface) {
+            if scenario.interface.is_some_and(|i| !declared.contains(&i)) {
                 continue;
             }
             // A scenario that would report only switched-off checks is not started.

@@ -162,8 +162,8 @@ pub(super) fn cycles(s: &Subject) -> Checked {
 }
 
 pub(super) fn fmu_state(s: &Subject) -> Checked {
-    let cs = s.md().co_simulation.clone().unwrap_or_default();
-    if !cs.can_get_and_set_fmu_state {
+    let (can_get_and_set, can_serialize) = s.state_capabilities();
+    if !can_get_and_set {
         report("fmu_state", Outcome::Skip, "canGetAndSetFMUstate is false");
         return Ok(());
     }
@@ -182,7 +182,7 @@ pub(super) fn fmu_state(s: &Subject) -> Checked {
             "a restored state does not repeat the trajectory"
         },
     );
-    if !cs.can_serialize_fmu_state {
+    if !can_serialize {
         report("serialized_state", Outcome::Skip, "canSerializeFMUstate is false");
         return inst.free_state(state);
     }
@@ -261,26 +261,31 @@ pub(super) fn instantiation(s: &Subject) -> Checked {
     // a NULL resource location before they look at the GUID.
     let created = |fmu_type, guid: &str| s.instantiate_as("probe", fmu_type, guid).is_ok();
     if probe("wrong_guid", 0, "fmi2Instantiate with a wrong GUID") {
-        let wrong_guid = created(fmi2::FMI2_CO_SIMULATION, "{00000000-0000-0000-0000-000000000000}");
+        let wrong_guid = created(s.interface.fmu_type(), "{00000000-0000-0000-0000-000000000000}");
         verdict(
             "wrong_guid",
             !wrong_guid,
             if wrong_guid { "an instance was created for a wrong GUID" } else { "NULL for a wrong GUID" },
         );
     }
-    if s.md().model_exchange.is_some() {
-        report("wrong_fmu_type", Outcome::Skip, "not probed: the FMU declares both interfaces");
-    } else if probe("wrong_fmu_type", 1, "fmi2Instantiate as Model Exchange") {
-        let wrong_type = created(fmi2::FMI2_MODEL_EXCHANGE, &s.md().guid);
-        verdict(
-            "wrong_fmu_type",
-            !wrong_type,
-            if wrong_type {
-                "a Model Exchange instance was created by a Co-Simulation-only FMU"
+    // The interface the FMU does not declare, if there is one.
+    let other = match (s.md().co_simulation.is_some(), s.md().model_exchange.is_some()) {
+        (true, true) => None,
+        (true, false) => Some(Interface::ModelExchange),
+        _ => Some(Interface::CoSimulation),
+    };
+    match other {
+        None => report("wrong_fmu_type", Outcome::Skip, "not probed: the FMU declares both interfaces"),
+        Some(other) if probe("wrong_fmu_type", 1, &format!("fmi2Instantiate as {}", other.name())) => {
+            let wrong_type = created(other.fmu_type(), &s.md().guid);
+            let detail = if wrong_type {
+                format!("a {} instance was created by an FMU that does not declare it", other.name())
             } else {
-                "NULL for fmi2ModelExchange"
-            },
-        );
+                format!("NULL for the undeclared {}", other.name())
+            };
+            verdict("wrong_fmu_type", !wrong_type, &detail);
+        }
+        Some(_) => {}
     }
     Ok(())
 }
@@ -358,7 +363,7 @@ pub(super) fn out_of_range(s: &Subject) -> Checked {
 /// [`rows_file`].
 pub fn restore_child(path: &Path, state_file: &Path) -> i32 {
     let run = || -> fmi2_import::Result<String> {
-        let s = Subject::open(path, Interface::CoSimulation)?;
+        let s = Subject::open(path, None)?;
         let bytes = std::fs::read(state_file).map_err(|e| fmi2_import::Error::new(e.to_string()))?;
         let mut inst = s.ready("restore")?;
         let state = inst.deserialize_state(&bytes)?;

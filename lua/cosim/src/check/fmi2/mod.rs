@@ -36,10 +36,10 @@ pub struct Scenario {
     /// It needs more than one instance in one process (skipped for an FMU that
     /// declares canBeInstantiatedOnlyOncePerProcess).
     pub several_instances: bool,
-    /// The interface it drives: it runs when the FMU declares it. The scenarios of
-    /// the common functions drive Co-Simulation (an ME-only FMU gets the Model
-    /// Exchange scenarios and `exports`).
-    pub interface: Interface,
+    /// The interface it drives (it runs when the FMU declares it), or None for a
+    /// scenario of the common functions, which drives Co-Simulation if the FMU
+    /// declares it, else Model Exchange.
+    pub interface: Option<Interface>,
 }
 
 /// The exports check, first: it loads the binary (its constructors run), so it runs in
@@ -54,7 +54,7 @@ pub const SCENARIOS: &[Scenario] = &[
         name: "exports",
         checks: &[EXPORTS],
         several_instances: false,
-        interface: Interface::CoSimulation,
+        interface: None,
         run: Run::Archive(exports),
     },
     Scenario {
@@ -64,7 +64,7 @@ pub const SCENARIOS: &[Scenario] = &[
             Check::standard("version", "FMI 2.0 §2.1.4 (fmi2GetVersion = \"2.0\")"),
         ],
         several_instances: false,
-        interface: Interface::CoSimulation,
+        interface: None,
         run: Run::Subject(platform),
     },
     Scenario {
@@ -82,28 +82,28 @@ pub const SCENARIOS: &[Scenario] = &[
             Check::standard("normal_run", "FMI 2.0 §4.2.4 (instantiate, initialize, step, terminate)"),
         ],
         several_instances: false,
-        interface: Interface::CoSimulation,
+        interface: Some(Interface::CoSimulation),
         run: Run::Subject(normal_run),
     },
     Scenario {
         name: "reset",
         checks: &[Check::standard("reset", "FMI 2.0 §2.1.6 (fmi2Reset returns to the instantiated state)")],
         several_instances: true,
-        interface: Interface::CoSimulation,
+        interface: None,
         run: Run::Subject(reset),
     },
     Scenario {
         name: "interleaved",
         checks: &[Check::standard("independent_instances", "FMI 2.0 §2.1.5 (instances are independent)")],
         several_instances: true,
-        interface: Interface::CoSimulation,
+        interface: None,
         run: Run::Subject(interleaved),
     },
     Scenario {
         name: "instantiate_free_cycles",
         checks: &[Check::policy("no_leak", "policy: no memory growth over 1000 instantiate/free cycles")],
         several_instances: true,
-        interface: Interface::CoSimulation,
+        interface: None,
         run: Run::Subject(cycles),
     },
     Scenario {
@@ -114,7 +114,7 @@ pub const SCENARIOS: &[Scenario] = &[
             Check::standard("serialized_state_process", "FMI 2.0 §2.1.8 (serialized state in another process)"),
         ],
         several_instances: true,
-        interface: Interface::CoSimulation,
+        interface: None,
         run: Run::Subject(fmu_state),
     },
     Scenario {
@@ -126,7 +126,7 @@ pub const SCENARIOS: &[Scenario] = &[
             "policy: the calls FMI 2.0 §4.2.4's state machine does not allow return fmi2Error",
         )],
         several_instances: false,
-        interface: Interface::CoSimulation,
+        interface: Some(Interface::CoSimulation),
         run: Run::Subject(calling_sequence),
     },
     Scenario {
@@ -141,7 +141,7 @@ pub const SCENARIOS: &[Scenario] = &[
             ),
         ],
         several_instances: false,
-        interface: Interface::CoSimulation,
+        interface: Some(Interface::CoSimulation),
         run: Run::Subject(invalid_arguments),
     },
     Scenario {
@@ -152,7 +152,7 @@ pub const SCENARIOS: &[Scenario] = &[
             Check::policy("wrong_fmu_type", "policy: fmi2Instantiate refuses an fmuType not offered (FMI 2.0 §2.1.5)"),
         ],
         several_instances: false,
-        interface: Interface::CoSimulation,
+        interface: None,
         run: Run::Subject(instantiation),
     },
     Scenario {
@@ -162,21 +162,21 @@ pub const SCENARIOS: &[Scenario] = &[
             Check::policy("unknown_log_category", "policy: an undeclared log category is rejected"),
         ],
         several_instances: false,
-        interface: Interface::CoSimulation,
+        interface: None,
         run: Run::Subject(logging),
     },
     Scenario {
         name: "nan_inputs",
         checks: &[Check::policy("nan_inputs", "policy: NaN inputs are rejected")],
         several_instances: false,
-        interface: Interface::CoSimulation,
+        interface: None,
         run: Run::Subject(nan_inputs),
     },
     Scenario {
         name: "out_of_range",
         checks: &[Check::policy("out_of_range", "policy: parameters below min are rejected")],
         several_instances: false,
-        interface: Interface::CoSimulation,
+        interface: None,
         run: Run::Subject(out_of_range),
     },
     Scenario {
@@ -194,7 +194,7 @@ pub const SCENARIOS: &[Scenario] = &[
             ),
         ],
         several_instances: false,
-        interface: Interface::ModelExchange,
+        interface: Some(Interface::ModelExchange),
         run: Run::Subject(me_normal_run),
     },
     Scenario {
@@ -205,7 +205,7 @@ pub const SCENARIOS: &[Scenario] = &[
             "policy: the calls FMI 2.0 §3.2.3's state machine does not allow return fmi2Error",
         )],
         several_instances: false,
-        interface: Interface::ModelExchange,
+        interface: Some(Interface::ModelExchange),
         run: Run::Subject(me_calling_sequence),
     },
 ];

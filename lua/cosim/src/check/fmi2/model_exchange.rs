@@ -8,7 +8,7 @@ use fmi2_import::binary::Status;
 use fmi2_import::instance::Instance;
 
 /// Rounds of fmi2NewDiscreteStates a converging event iteration may take.
-const MAX_ROUNDS: usize = 100;
+pub(super) const MAX_ROUNDS: usize = 100;
 
 /// The event iteration: Ok(rounds) once converged, Err(why) if it does not or the
 /// FMU asks to terminate.

@@ -49,13 +49,42 @@ impl Subject {
         )
     }
 
-    /// Instantiated, set up, initialized.
+    /// Instantiated, set up, initialized; for Model Exchange also through the initial
+    /// event iteration into Continuous-Time Mode.
     pub(super) fn ready(&self, name: &str) -> fmi2_import::Result<Instance> {
         let mut inst = self.instantiate(name)?;
         inst.setup_experiment(None, 0.0, None)?;
         inst.enter_initialization_mode()?;
         inst.exit_initialization_mode()?;
+        if self.interface == Interface::ModelExchange {
+            for _ in 0..super::model_exchange::MAX_ROUNDS {
+                let info = inst.new_discrete_states()?;
+                if info.terminate_simulation {
+                    return Err(fmi2_import::Error::new("the FMU asked to terminate at initialization"));
+                }
+                if !info.new_discrete_states_needed {
+                    inst.enter_continuous_time_mode()?;
+                    return Ok(inst);
+                }
+            }
+            return Err(fmi2_import::Error::new("the initial event iteration does not converge"));
+        }
         Ok(inst)
+    }
+
+    /// The capabilities of the interface driven: (canGetAndSetFMUstate, canSerializeFMUstate).
+    pub(super) fn state_capabilities(&self) -> (bool, bool) {
+        let md = self.md();
+        match self.interface {
+            Interface::CoSimulation => md
+                .co_simulation
+                .as_ref()
+                .map_or((false, false), |cs| (cs.can_get_and_set_fmu_state, cs.can_serialize_fmu_state)),
+            Interface::ModelExchange => md
+                .model_exchange
+                .as_ref()
+                .map_or((false, false), |me| (me.can_get_and_set_fmu_state, me.can_serialize_fmu_state)),
+        }
     }
 
     /// The Real variables of one causality, in the description's order.
@@ -93,9 +122,26 @@ impl Subject {
         inst.set_real(&vrs, &values)
     }
 
-    /// Step `i`, then the Real outputs.
+    /// Step `i` (for Model Exchange a forward Euler step, events left alone: the
+    /// scenarios that use it compare runs, not physics), then the Real outputs.
     pub(super) fn step_and_read(&self, inst: &mut Instance, i: usize) -> fmi2_import::Result<Vec<f64>> {
-        inst.do_step(i as f64 * self.step, self.step)?;
+        match self.interface {
+            Interface::CoSimulation => {
+                inst.do_step(i as f64 * self.step, self.step)?;
+            }
+            Interface::ModelExchange => {
+                let nx = self.md().derivatives.len();
+                let (mut x, mut dx) = (vec![0.0; nx], vec![0.0; nx]);
+                inst.set_time(i as f64 * self.step)?;
+                inst.get_continuous_states(&mut x)?;
+                inst.get_derivatives(&mut dx)?;
+                for (x, dx) in x.iter_mut().zip(&dx) {
+                    *x += self.step * dx;
+                }
+                inst.set_time((i + 1) as f64 * self.step)?;
+                inst.set_continuous_states(&x)?;
+            }
+        }
         let outputs: Vec<u32> = self.reals(Causality::Output).iter().map(|v| v.value_reference).collect();
         let mut row = vec![0.0; outputs.len()];
         if !outputs.is_empty() {
@@ -121,9 +167,24 @@ impl Subject {
 }
 
 impl Subject {
-    pub fn open(path: &Path, interface: Interface) -> fmi2_import::Result<Subject> {
+    /// Opens the FMU to drive `interface`, or (None) the one the common scenarios drive:
+    /// Co-Simulation if declared, else Model Exchange.
+    pub fn open(path: &Path, interface: Option<Interface>) -> fmi2_import::Result<Subject> {
         // Harmless description problems are reported by the static checks; the
         // scenarios still run the FMU.
+        let interface = match interface {
+            Some(interface) => interface,
+            None => {
+                let extracted = fmi2_import::archive::extract(path)?;
+                let xml = extracted.root().join("modelDescription.xml");
+                let (md, _) = fmi2_import::description::ModelDescription::read_with(&xml, Validation::Lenient)?;
+                if md.co_simulation.is_some() {
+                    Interface::CoSimulation
+                } else {
+                    Interface::ModelExchange
+                }
+            }
+        };
         let (fmu, _) = Fmu::open_as(path, Validation::Lenient, interface)?;
         let de = fmu.description.default_experiment.clone().unwrap_or_default();
         let step = de.step_size.filter(|s| *s > 0.0).unwrap_or(1e-3).min(0.01);
