@@ -1,7 +1,7 @@
 """Model Exchange events in `cosim simulate` against fmpy's Model Exchange loop, on a
 small C FMU of our own with one kind of event each (tests/python/events/events.c):
 a state event, time events, a step event, a terminate request and an event
-iteration of several rounds. Forward Euler rows equal fmpy's to the last bit, rows at
+iteration of several rounds, and one without continuous states (nx = 0). Forward Euler rows equal fmpy's to the last bit, rows at
 events included; BDF rows lie within 10·(rtol·|x| + atol) of fmpy's CVode and its
 events within 1e-6 s of CVode's (the bounce, within 1e-6 s of the analytic time, which
 CVode itself misses by 1.2e-6 s at its default tolerance). Run by `cargo xtask test`."""
@@ -19,7 +19,7 @@ from fmpy import simulate_fmu
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 COSIM = os.environ.get("COSIM_BIN", os.path.join(ROOT, "target", "release", "cosim"))
-KINDS = ["state_event", "time_event", "step_event", "terminate", "iteration"]
+KINDS = ["state_event", "time_event", "step_event", "terminate", "iteration", "stateless"]
 NAMES = ["x0", "x1", "n"]
 
 
@@ -44,6 +44,13 @@ def model_description(kind, outputs=True):
   </ModelStructure>
 </fmiModelDescription>
 """
+    if kind == "stateless":
+        # No states: x0 and x1 are plain outputs, no derivatives.
+        xml = xml.replace('<ScalarVariable name="der(x0)" valueReference="1" causality="local" variability="continuous" initial="calculated"><Real derivative="1"/></ScalarVariable>', "")
+        xml = xml.replace('<ScalarVariable name="der(x1)" valueReference="3" causality="local" variability="continuous" initial="calculated"><Real derivative="3"/></ScalarVariable>', "")
+        xml = xml.replace('<Outputs><Unknown index="1" dependencies=""/><Unknown index="3" dependencies=""/><Unknown index="5" dependencies=""/></Outputs>', '<Outputs><Unknown index="1" dependencies=""/><Unknown index="2" dependencies=""/><Unknown index="3" dependencies=""/></Outputs>')
+        xml = xml.replace('<Derivatives><Unknown index="2" dependencies="1 3"/><Unknown index="4" dependencies="3"/></Derivatives>', "")
+        xml = xml.replace('<InitialUnknowns><Unknown index="2" dependencies="1 3"/><Unknown index="4" dependencies="3"/></InitialUnknowns>', "")
     if outputs:
         return xml
     # Without outputs fmpy records the first five continuous states, and so does cosim.

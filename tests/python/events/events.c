@@ -13,6 +13,8 @@
  *                fmi2NewDiscreteStates (n counts each round; x0 = 0 on the last)
  *   endless_iteration  a fault, for `cosim check`: fmi2NewDiscreteStates never
  *                converges (newDiscreteStatesNeeded always true)
+ *   stateless    no continuous states (nx = 0): time events at t = 0.25, 0.5, 0.75
+ *                count in n, and x0, x1 are plain outputs (t and 0)
  */
 #include <stdlib.h>
 #include <string.h>
@@ -21,7 +23,7 @@ typedef void *fmi2Component;
 typedef unsigned int fmi2ValueReference;
 typedef int fmi2Status, fmi2Boolean;
 enum { OK = 0, ERROR = 3 };
-enum { STATE_EVENT, TIME_EVENT, STEP_EVENT, TERMINATE, ITERATION, ENDLESS_ITERATION };
+enum { STATE_EVENT, TIME_EVENT, STEP_EVENT, TERMINATE, ITERATION, ENDLESS_ITERATION, STATELESS };
 
 typedef struct {
     fmi2Boolean newDiscreteStatesNeeded, terminateSimulation, nominalsOfContinuousStatesChanged,
@@ -43,6 +45,7 @@ static int kind_from_environment(void) {
     if (!strcmp(k, "terminate")) return TERMINATE;
     if (!strcmp(k, "iteration")) return ITERATION;
     if (!strcmp(k, "endless_iteration")) return ENDLESS_ITERATION;
+    if (!strcmp(k, "stateless")) return STATELESS;
     return -1;
 }
 
@@ -57,7 +60,7 @@ static void derivatives(const instance *m, double *dx) {
 /* The next time event after t, or a negative number for none. */
 static double next_time_event(const instance *m) {
     if (m->kind == TERMINATE) return m->time < 0.5 - 1e-12 ? 0.5 : -1.0;
-    if (m->kind != TIME_EVENT && m->kind != ITERATION) return -1.0;
+    if (m->kind != TIME_EVENT && m->kind != ITERATION && m->kind != STATELESS) return -1.0;
     for (int k = 1; k <= 3; k++)
         if (m->time < 0.25 * k - 1e-12) return 0.25 * k;
     return -1.0;
@@ -77,7 +80,7 @@ fmi2Component fmi2Instantiate(const char *name, int type, const char *guid, cons
     instance *m = calloc(1, sizeof *m);
     m->kind = kind;
     if (kind == STATE_EVENT) m->x[0] = 1.0;
-    else m->x[1] = 1.0;
+    else if (kind != STATELESS) m->x[1] = 1.0;
     return m;
 }
 void fmi2FreeInstance(fmi2Component c) { free(c); }
@@ -101,7 +104,7 @@ fmi2Status fmi2Reset(fmi2Component c) {
     memset(m, 0, sizeof *m);
     m->kind = kind;
     if (kind == STATE_EVENT) m->x[0] = 1.0;
-    else m->x[1] = 1.0;
+    else if (kind != STATELESS) m->x[1] = 1.0;
     return OK;
 }
 
@@ -112,7 +115,7 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference *vr, size_t n, 
     derivatives(m, dx);
     for (size_t i = 0; i < n; i++) {
         switch (vr[i]) {
-        case 0: value[i] = m->x[0]; break;
+        case 0: value[i] = m->kind == STATELESS ? m->time : m->x[0]; break;
         case 1: value[i] = dx[0]; break;
         case 2: value[i] = m->x[1]; break;
         case 3: value[i] = dx[1]; break;
@@ -157,19 +160,20 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
 fmi2Status fmi2EnterEventMode(fmi2Component c) { ((instance *)c)->rounds = 0; return OK; }
 fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c) { (void)c; return OK; }
 fmi2Status fmi2SetTime(fmi2Component c, double t) { ((instance *)c)->time = t; return OK; }
+static size_t state_count(const instance *m) { return m->kind == STATELESS ? 0 : 2; }
 fmi2Status fmi2SetContinuousStates(fmi2Component c, const double *x, size_t nx) {
-    if (nx != 2) return ERROR;
-    memcpy(((instance *)c)->x, x, sizeof(double) * 2);
+    if (nx != state_count(c)) return ERROR;
+    memcpy(((instance *)c)->x, x, sizeof(double) * nx);
     return OK;
 }
 fmi2Status fmi2GetContinuousStates(fmi2Component c, double *x, size_t nx) {
-    if (nx != 2) return ERROR;
-    memcpy(x, ((instance *)c)->x, sizeof(double) * 2);
+    if (nx != state_count(c)) return ERROR;
+    memcpy(x, ((instance *)c)->x, sizeof(double) * nx);
     return OK;
 }
 fmi2Status fmi2GetDerivatives(fmi2Component c, double *dx, size_t nx) {
-    if (nx != 2) return ERROR;
-    derivatives(c, dx);
+    if (nx != state_count(c)) return ERROR;
+    if (nx) derivatives(c, dx);
     return OK;
 }
 fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, double *x, size_t nx) {
@@ -223,6 +227,9 @@ fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info) {
         break;
     case ENDLESS_ITERATION:
         info->newDiscreteStatesNeeded = 1;
+        break;
+    case STATELESS:
+        if (at_time_event(m)) m->n += 1;
         break;
     case ITERATION:
         if (at_time_event(m)) {
