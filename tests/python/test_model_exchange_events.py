@@ -1,8 +1,8 @@
 """Model Exchange events in `cosim simulate` against fmpy's Model Exchange loop, on a
 small C FMU of our own with one kind of event each (tests/python/events/events.c):
-a state event, time events, a step event, a terminate request and an event
-iteration of several rounds, and one without continuous states (nx = 0). Forward Euler rows equal fmpy's to the last bit, rows at
-events included; BDF rows lie within 10·(rtol·|x| + atol) of fmpy's CVode and its
+a state event, time events, a step event, a terminate request, an event iteration
+of several rounds, and time events without continuous states (nx = 0). Forward Euler
+rows equal fmpy's to the last bit, rows at events included; BDF rows lie within 10·(rtol·|x| + atol) of fmpy's CVode and its
 events within 1e-6 s of CVode's (the bounce, within 1e-6 s of the analytic time, which
 CVode itself misses by 1.2e-6 s at its default tolerance). Run by `cargo xtask test`."""
 
