@@ -248,8 +248,19 @@ fn the_cli_exits_non_zero_on_errors() {
 
 #[test]
 fn trials_in_pieces_and_saved_states_repeat_the_run() {
+    // With the plant as Co-Simulation, and as Model Exchange under BDF (the solver's
+    // own state, its history included, is saved and restored with the FMU's; forward
+    // Euler is unstable on the plant's modes at this step).
+    for plant_as in ["", ", { interface = \"me\", solver = \"bdf\" }"] {
+        pieces_repeat_the_run(plant_as);
+    }
+}
+
+fn pieces_repeat_the_run(plant_as: &str) {
     let s = Scratch::new("pieces");
-    let script = CLOSED_LOOP.replace(
+    let script =
+        CLOSED_LOOP.replace("sys:add(\"plant\", \"PLANT\")", &format!("sys:add(\"plant\", \"PLANT\"{plant_as})"));
+    let script = script.replace(
         "for k = 1, 2 do sys:run():csv(\"trial\" .. k .. \".csv\") end",
         r#"
 sys:run():csv("whole.csv")
@@ -271,7 +282,7 @@ sys:finish():csv("pieces.csv")
     let out = s.run("pieces.lua", &script).unwrap();
     let (_, whole) = read_csv(&out.join("whole.csv"));
     let (_, pieces) = read_csv(&out.join("pieces.csv"));
-    assert_eq!(whole, pieces, "a trial run in pieces, with a state restored midway, equals the whole run");
+    assert_eq!(whole, pieces, "{plant_as}: a trial run in pieces, with a state restored midway, equals the whole run");
 }
 
 #[test]
