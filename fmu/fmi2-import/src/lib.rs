@@ -164,11 +164,21 @@ impl Fmu {
         validation: description::Validation,
         interface: Interface,
     ) -> Result<(Fmu, Vec<String>)> {
+        Self::open_choosing(path, validation, |_| interface)
+    }
+
+    /// As `open_as`, the interface chosen from the modelDescription once it is read.
+    pub fn open_choosing(
+        path: &std::path::Path,
+        validation: description::Validation,
+        choose: impl FnOnce(&description::ModelDescription) -> Interface,
+    ) -> Result<(Fmu, Vec<String>)> {
         let archive = archive::extract(path)?;
         let xml_path = archive.root().join("modelDescription.xml");
         let (description, warnings) = description::ModelDescription::read_with(&xml_path, validation)
             .map_err(|e| Error::new(format!("{}: {}", path.display(), e.message)))?;
         let warnings = warnings.into_iter().map(|w| format!("{}: {w}", path.display())).collect();
+        let interface = choose(&description);
         let identifier = description.model_identifier(interface).ok_or_else(|| {
             let offered = match (&description.co_simulation, &description.model_exchange) {
                 (Some(_), _) => "Co-Simulation only",

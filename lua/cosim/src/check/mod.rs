@@ -107,10 +107,9 @@ const BINARY: Check = Check::standard("binary", "FMI 2.0 §2.3 (binaries/linux64
 /// Runs every check on one FMU.
 pub fn check(path: &Path, options: &Options) -> Vec<Finding> {
     let mut findings = Vec::new();
-    let runnable = static_checks(path, &mut findings);
+    let declared = static_checks(path, &mut findings);
     switch_off(&mut findings, options);
-    if runnable {
-        let declared = declared_interfaces(path);
+    if let Some(declared) = declared {
         for scenario in fmi2::SCENARIOS {
             if scenario.interface.is_some_and(|i| !declared.contains(&i)) {
                 continue;
@@ -143,20 +142,6 @@ pub fn check(path: &Path, options: &Options) -> Vec<Finding> {
 }
 
 /// A switched-off check that was not run at all.
-/// The interfaces the FMU's modelDescription declares (read again: the static
-/// checks passed, so it reads).
-fn declared_interfaces(path: &Path) -> Vec<fmi2_import::Interface> {
-    use fmi2_import::Interface;
-    let read = archive::extract(path).ok().and_then(|extracted| {
-        ModelDescription::read_with(&extracted.root().join("modelDescription.xml"), Validation::Lenient).ok()
-    });
-    let Some((md, _)) = read else { return Vec::new() };
-    [Interface::CoSimulation, Interface::ModelExchange]
-        .into_iter()
-        .filter(|&i| md.model_identifier(i).is_some())
-        .collect()
-}
-
 fn not_run(check: &Check) -> Finding {
     Finding { seconds: Some(0.0), ..check.finding(Outcome::Skip, "not run: policy checks off") }
 }
@@ -173,8 +158,9 @@ fn switch_off(findings: &mut [Finding], options: &Options) {
 }
 
 /// The archive, the modelDescription and the binary's presence (no FMU code runs in
-/// the checker). False when a failure leaves nothing to run (then the list ends).
-fn static_checks(path: &Path, findings: &mut Vec<Finding>) -> bool {
+/// the checker): the interfaces the FMU declares, or None when a failure leaves
+/// nothing to run (then the list ends).
+fn static_checks(path: &Path, findings: &mut Vec<Finding>) -> Option<Vec<fmi2_import::Interface>> {
     let extracted = match archive::extract(path) {
         Ok(e) => {
             findings.push(ARCHIVE.finding(Outcome::Pass, "extracts safely"));
@@ -182,7 +168,7 @@ fn static_checks(path: &Path, findings: &mut Vec<Finding>) -> bool {
         }
         Err(e) => {
             findings.push(ARCHIVE.finding(Outcome::Fail, e.to_string()));
-            return false;
+            return None;
         }
     };
     // Every problem is listed, as fmpy validate does; harmless ones leave the FMU
@@ -198,7 +184,7 @@ fn static_checks(path: &Path, findings: &mut Vec<Finding>) -> bool {
         }
         Err(e) => {
             findings.push(MODEL_DESCRIPTION.finding(Outcome::Fail, e.to_string()));
-            return false;
+            return None;
         }
     };
     let lint = md.lint();
@@ -244,7 +230,7 @@ fn static_checks(path: &Path, findings: &mut Vec<Finding>) -> bool {
     if identifiers.is_empty() {
         findings
             .push(CO_SIMULATION.finding(Outcome::Fail, "neither a CoSimulation nor a ModelExchange element (§2.2.1)"));
-        return false;
+        return None;
     }
     let missing: Vec<String> = identifiers
         .iter()
@@ -253,8 +239,8 @@ fn static_checks(path: &Path, findings: &mut Vec<Finding>) -> bool {
         .collect();
     if !missing.is_empty() {
         findings.push(BINARY.finding(Outcome::Fail, missing.join("; ")));
-        return false;
+        return None;
     }
     findings.push(BINARY.finding(Outcome::Pass, "present"));
-    true
+    Some(identifiers.into_iter().map(|(interface, _)| interface).collect())
 }

@@ -163,6 +163,21 @@ impl System {
         Ok(())
     }
 
+    /// A row at `point` where nothing was set: the observers before and after inputs.
+    fn observe_row(&mut self, point: Point, last: bool) -> Result<()> {
+        self.observe(point, last, true)?;
+        self.observe(point, last, false)
+    }
+
+    /// The trial reaches `point`: the observers before its inputs, the inputs, the
+    /// observers after them.
+    fn arrive(&mut self, run: &mut Running, point: Point, last: bool) -> Result<()> {
+        self.observe(point, last, true)?;
+        self.set_inputs(run, point.time).map_err(|e| e.at(point.time))?;
+        run.now = point;
+        self.observe(point, last, false)
+    }
+
     /// The first jump of any manipulator's values after `after`.
     fn next_input_event(&self, after: f64) -> Option<f64> {
         self.manipulators_ref().filter_map(|m| m.next_event(after)).reduce(f64::min)
@@ -198,18 +213,14 @@ impl System {
                         let point =
                             if (event - next).abs() <= tolerance { at } else { Point { time: event, ..run.now } };
                         let last = point.time >= self.grid.end();
-                        self.observe(point, last, true)?;
-                        self.set_inputs(&mut run, point.time).map_err(|e| e.at(point.time))?;
-                        self.observe(point, last, false)?;
+                        self.arrive(&mut run, point, last)?;
                         let handled = self.units[u].complete_event().map_err(|e| e.at(event))?;
-                        run.now = point;
                         if let StepEnd::TerminationRequested { .. } = handled {
                             run.ended_early =
                                 Some(format!("{} asked to end the run at t = {event}", self.units[u].name()));
                             return Ok(());
                         }
-                        self.observe(point, last, true)?;
-                        self.observe(point, last, false)?;
+                        self.observe_row(point, last)?;
                         continue 'points;
                     }
                     if let StepEnd::TerminationRequested { reached } = end {
@@ -222,17 +233,12 @@ impl System {
                         if let Some(time) = reached {
                             // As fmpy does: the outputs where the FMU got to, as the last row.
                             run.now = Point { time, ..at };
-                            self.observe(run.now, true, true)?;
-                            self.observe(run.now, true, false)?;
+                            self.observe_row(run.now, true)?;
                         }
                         return Ok(());
                     }
                 }
-                let last = next >= self.grid.end();
-                self.observe(at, last, true)?;
-                self.set_inputs(&mut run, next).map_err(|e| e.at(next))?;
-                run.now = at;
-                self.observe(at, last, false)?;
+                self.arrive(&mut run, at, next >= self.grid.end())?;
             }
             Ok(())
         })();

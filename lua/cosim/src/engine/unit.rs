@@ -219,6 +219,9 @@ struct Integrator {
     dx: Vec<f64>,
     z: Vec<f64>,
     previous_z: Vec<f64>,
+    /// The states' nominals as the adaptive solver last read them; None until it
+    /// does, and again after an event that says they changed.
+    nominals: Option<Vec<f64>>,
     next_event_time: Option<f64>,
     /// A value set in Continuous-Time Mode that only Event Mode takes: the unit is
     /// in Event Mode until the next step begins.
@@ -274,6 +277,7 @@ impl Integrator {
             dx: vec![0.0; nx],
             z: vec![0.0; nz],
             previous_z: vec![0.0; nz],
+            nominals: None,
             next_event_time: None,
             in_event_mode: false,
             stop_at_events: false,
@@ -295,6 +299,9 @@ impl Integrator {
         loop {
             let info = instance.new_discrete_states()?;
             self.next_event_time = info.next_event_time;
+            if info.nominals_changed {
+                self.nominals = None;
+            }
             if info.terminate_simulation {
                 return Ok(false);
             }
@@ -333,12 +340,12 @@ impl Integrator {
             if let Some(event) = self.next_event_time.filter(|&e| e < next && !isclose(e, next)) {
                 next = event;
             }
-            let time_event = self.next_event_time.is_some_and(|e| isclose(e, next));
             let (next, state_event) = match self.solver {
                 Solver::Euler => (next, self.euler(instance, time, next)?),
                 Solver::Bdf => self.bdf(instance, time, next)?,
             };
-            let time_event = time_event && isclose(next, self.next_event_time.unwrap_or(f64::NAN));
+            // Where the solver stopped: BDF may stop short, at a state event.
+            let time_event = self.next_event_time.is_some_and(|e| isclose(e, next));
             instance.set_time(next)?;
             let (step_event, terminate) = match self.needs_completed_integrator_step {
                 true => instance.completed_integrator_step()?,
@@ -388,6 +395,12 @@ impl Integrator {
             *x += dt * dx;
         }
         instance.set_continuous_states(&self.x)?;
+        self.read_indicators(instance)
+    }
+
+    /// Reads the event indicators, keeping the previous ones: whether one changed
+    /// sign (fmpy's rule: from < 0 to ≥ 0, or from > 0 to ≤ 0).
+    fn read_indicators(&mut self, instance: &mut Instance) -> Result<bool> {
         self.previous_z.copy_from_slice(&self.z);
         instance.get_event_indicators(&mut self.z)?;
         Ok(self
@@ -409,8 +422,12 @@ impl Integrator {
             // Nothing to integrate: only the indicators can change, with time.
             return self.bdf_without_states(instance, stop);
         }
-        let mut nominals = vec![1.0; nx];
-        instance.get_nominals_of_continuous_states(&mut nominals)?;
+        if self.nominals.is_none() {
+            let mut nominals = vec![1.0; nx];
+            instance.get_nominals_of_continuous_states(&mut nominals)?;
+            self.nominals = Some(nominals);
+        }
+        let nominals = self.nominals.as_deref().expect("read above");
         let atol: Vec<f64> = nominals.iter().map(|n| self.rtol * n.abs()).collect();
         // The closures the solver calls cannot fail: the first error is kept, the
         // solver is fed NaN (and gives up), and the error is returned after.
@@ -442,7 +459,7 @@ impl Integrator {
         // solver asks for J·v column by column at one point: f there is computed once.
         let base = std::cell::RefCell::new((f64::NAN, Vec::<f64>::new(), Vec::<f64>::new()));
         let jacobian_times = |x: &[f64], _p: &[f64], t: f64, v: &[f64], out: &mut [f64]| {
-            let norm = v.iter().zip(&nominals).map(|(v, n)| (v / n).powi(2)).sum::<f64>().sqrt();
+            let norm = v.iter().zip(nominals).map(|(v, n)| (v / n).powi(2)).sum::<f64>().sqrt();
             if norm == 0.0 {
                 out.fill(0.0);
                 return;
@@ -503,8 +520,8 @@ impl Integrator {
         self.x.copy_from_slice(&x);
         instance.set_time(reached)?;
         instance.set_continuous_states(&self.x)?;
-        self.previous_z.copy_from_slice(&self.z);
-        instance.get_event_indicators(&mut self.z)?;
+        // The solver located its roots itself; the indicators are kept for the next step.
+        self.read_indicators(instance)?;
         Ok((reached, root))
     }
 
@@ -512,11 +529,7 @@ impl Integrator {
     /// step goes to `stop` and a sign change there is the event (located to the step).
     fn bdf_without_states(&mut self, instance: &mut Instance, stop: f64) -> Result<(f64, bool)> {
         instance.set_time(stop)?;
-        self.previous_z.copy_from_slice(&self.z);
-        instance.get_event_indicators(&mut self.z)?;
-        let changed =
-            self.previous_z.iter().zip(&self.z).any(|(&b, &n)| (b < 0.0 && n >= 0.0) || (b > 0.0 && n <= 0.0));
-        Ok((stop, changed))
+        Ok((stop, self.read_indicators(instance)?))
     }
 
     /// Before a value is set in Continuous-Time Mode: Event Mode unless every

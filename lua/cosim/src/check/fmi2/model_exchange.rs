@@ -8,11 +8,11 @@ use fmi2_import::binary::Status;
 use fmi2_import::instance::Instance;
 
 /// Rounds of fmi2NewDiscreteStates a converging event iteration may take.
-pub(super) const MAX_ROUNDS: usize = 100;
+const MAX_ROUNDS: usize = 100;
 
 /// The event iteration: Ok(rounds) once converged, Err(why) if it does not or the
 /// FMU asks to terminate.
-fn iterate(inst: &mut Instance) -> fmi2_import::Result<Result<usize, String>> {
+pub(super) fn iterate(inst: &mut Instance) -> fmi2_import::Result<Result<usize, String>> {
     for round in 1..=MAX_ROUNDS {
         let info = inst.new_discrete_states()?;
         if info.terminate_simulation {

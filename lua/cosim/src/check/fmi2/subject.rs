@@ -57,17 +57,10 @@ impl Subject {
         inst.enter_initialization_mode()?;
         inst.exit_initialization_mode()?;
         if self.interface == Interface::ModelExchange {
-            for _ in 0..super::model_exchange::MAX_ROUNDS {
-                let info = inst.new_discrete_states()?;
-                if info.terminate_simulation {
-                    return Err(fmi2_import::Error::new("the FMU asked to terminate at initialization"));
-                }
-                if !info.new_discrete_states_needed {
-                    inst.enter_continuous_time_mode()?;
-                    return Ok(inst);
-                }
+            if let Err(why) = super::model_exchange::iterate(&mut inst)? {
+                return Err(fmi2_import::Error::new(format!("the initial event iteration: {why}")));
             }
-            return Err(fmi2_import::Error::new("the initial event iteration does not converge"));
+            inst.enter_continuous_time_mode()?;
         }
         Ok(inst)
     }
@@ -172,20 +165,13 @@ impl Subject {
     pub fn open(path: &Path, interface: Option<Interface>) -> fmi2_import::Result<Subject> {
         // Harmless description problems are reported by the static checks; the
         // scenarios still run the FMU.
-        let interface = match interface {
+        let choose = |md: &fmi2_import::description::ModelDescription| match interface {
             Some(interface) => interface,
-            None => {
-                let extracted = fmi2_import::archive::extract(path)?;
-                let xml = extracted.root().join("modelDescription.xml");
-                let (md, _) = fmi2_import::description::ModelDescription::read_with(&xml, Validation::Lenient)?;
-                if md.co_simulation.is_some() {
-                    Interface::CoSimulation
-                } else {
-                    Interface::ModelExchange
-                }
-            }
+            None if md.co_simulation.is_some() => Interface::CoSimulation,
+            None => Interface::ModelExchange,
         };
-        let (fmu, _) = Fmu::open_as(path, Validation::Lenient, interface)?;
+        let (fmu, _) = Fmu::open_choosing(path, Validation::Lenient, choose)?;
+        let interface = fmu.interface;
         let de = fmu.description.default_experiment.clone().unwrap_or_default();
         let step = de.step_size.filter(|s| *s > 0.0).unwrap_or(1e-3).min(0.01);
         let stop = de.stop_time.unwrap_or(1.0);
