@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Slave
+from test_simulate import read_csv
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 FMU_DIR = os.environ.get("COSIM_FMU_DIR", os.path.join(ROOT, "target", "fmu"))
@@ -92,12 +93,6 @@ def test_cvode_on_the_model_exchange_plant_agrees_with_the_converged_co_simulati
     print(f"{n_modes} modes: angles within {angles:.2e} rad, tip deflection within {deflection:.2e} m")
     assert angles < 1e-6 and deflection < 1e-6, (angles, deflection)
     assert np.ptp(result["theta1"]) > 0.05, "the arm moves"
-
-
-def read_csv(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    return rows[0], np.array([[float(x) for x in row] for row in rows[1:]])
 
 
 def test_cosim_euler_gives_fmpy_euler_rows_to_the_last_bit():
@@ -198,31 +193,20 @@ def fmpy_model_exchange_trial(rtol, stop=10.0, h=2.5e-4):
 
 
 BENCH_LOOP = """
--- The paper's first AILC trial; arg: way (cs, converged, me), tolerance, T.
+-- The paper's first AILC trial (examples/lib/manipulator.lua's loop); arg: way (cs,
+-- converged, me), tolerance, T.
+package.path = "%s/examples/lib/?.lua;" .. package.path
+local M = require("manipulator")
 local way, tolerance, T = arg[1], tonumber(arg[2]), tonumber(arg[3])
-local sys = cosim.system{ start = 0, stop = T, step = 2.5e-4, tolerance = tolerance }
-local fmus = os.getenv("COSIM_FMU_DIR")
-sys:add("plant", fmus .. "/RigidFlexManipulator3D.fmu", way == "me" and { interface = "me", solver = "bdf" } or nil)
-sys:add("ctrl", fmus .. "/AILCController.fmu")
-sys:set{ ["plant.saturation"] = false, ["ctrl.memory_file"] = cosim.output .. "/memory-" .. way .. ".csv" }
-if way == "converged" then sys:set{ ["plant.integrator"] = "rk4", ["plant.max_step"] = 1e-5 } end
-local pi = math.pi
-local d = { function(t) return 0.24 * (0.3 * math.sin(pi * t)) + math.cos(5 * pi * t) end,
-            function(t) return 0.32 * (0.5 * math.sin(pi * t)) + math.cos(2 * pi * t) end,
-            function(t) return 0.28 * (0.3 * math.sin(pi * t)) + math.cos(4 * pi * t) end }
-for i = 1, 3 do
-  sys:connect("plant.theta" .. i, "ctrl.theta" .. i)
-  sys:connect("plant.dtheta" .. i, "ctrl.dtheta" .. i)
-  sys:connect("ctrl.tau" .. i, "plant.tau" .. i)
-  sys:input("plant.d" .. i, d[i])
-end
-sys:record("plant.theta1", "plant.theta2", "plant.theta3", "plant.w_tip")
-os.remove(cosim.output .. "/memory-" .. way .. ".csv")
+local sys = M.closed_loop{ T = T, learning = true, memory = cosim.output .. "/memory-" .. way .. ".csv",
+                           decimation = 1, tolerance = tolerance,
+                           plant_as = way == "me" and { interface = "me", solver = "bdf" } or nil,
+                           plant = way == "converged" and { integrator = "rk4", max_step = 1e-5 } or nil }
 local started = os.clock()
 local trial = sys:run()
-io.stderr:write(string.format("SECONDS %.6f\\n", os.clock() - started))
+io.stderr:write(string.format("SECONDS %%.6f\\n", os.clock() - started))
 trial:csv(way .. ".csv")
-"""
+""" % ROOT
 
 
 def bench_model_exchange(stop=10.0, tolerances=(1e-6, 1e-8)):
@@ -242,9 +226,9 @@ def bench_model_exchange(stop=10.0, tolerances=(1e-6, 1e-8)):
                                  capture_output=True, text=True, check=True)
             seconds = float(re.search(r"SECONDS (\S+)", run.stderr).group(1))
             counted = re.search(r"(\d+) derivative evaluations, (\d+) of them for Jacobians", run.stderr)
-            with open(os.path.join(folder, f"{way}.csv"), newline="") as f:
-                rows = np.array([[float(x) for x in row] for row in list(csv.reader(f))[1:]])
-            return seconds, counted and (int(counted.group(1)), int(counted.group(2))), rows[:, 1:]
+            names, rows = read_csv(os.path.join(folder, f"{way}.csv"))
+            compared = [names.index(f"plant.{name}") for name in COMPARED]
+            return seconds, counted and (int(counted.group(1)), int(counted.group(2))), rows[:, compared]
 
         _, _, reference = cosim_trial("converged", 1e-8)
         lines = []

@@ -6,7 +6,6 @@ rows equal fmpy's to the last bit, rows at events included; BDF rows lie within 
 events within 1e-6 s of CVode's (the bounce, within 1e-6 s of the analytic time, which
 CVode itself misses by 1.2e-6 s at its default tolerance). Run by `cargo xtask test`."""
 
-import csv
 import os
 import subprocess
 import tempfile
@@ -15,6 +14,7 @@ import zipfile
 import numpy as np
 import pytest
 from fmpy import simulate_fmu
+from test_simulate import read_csv
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
@@ -81,10 +81,9 @@ def cosim(path, kind, solver, folder, extra=(), names=NAMES):
     env = {**os.environ, "EVENTS_FMU": kind}
     subprocess.run([COSIM, "simulate", path, "--interface", "me", "--solver", solver, "--output", out, *extra],
                    check=True, env=env)
-    with open(out, newline="") as f:
-        rows = list(csv.reader(f))
-    assert rows[0] == ["time", *names], rows[0]
-    return np.array([[float(x) for x in row] for row in rows[1:]])
+    header, rows = read_csv(out)
+    assert header == ["time", *names], header
+    return rows
 
 
 def fmpy(path, kind, solver, names=NAMES, **options):
