@@ -20,8 +20,8 @@
 //! (a master before and after a change, compared within one run); `plant`, `fmi`,
 //! `campaign` or `sweep` runs only that part.
 
-use fmi2_export::types::Fmi2Status;
-use fmi2_export::xml::{guid, index_of};
+use fmi_export::fmi2::types::Fmi2Status;
+use fmi_export::fmi2::xml::{guid, index_of};
 use rigid_flex_manipulator::Plant;
 use std::time::Instant;
 use testkit::{Fmu, Instance};

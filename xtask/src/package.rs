@@ -3,9 +3,9 @@
 //! binaries/linux64/<modelIdentifier>.so, and documentation/index.html.
 
 use ailc_controller::Controller;
-use fmi2_export::variables::Kind;
-use fmi2_export::xml::{escape, model_description, real};
-use fmi2_export::Model;
+use fmi_export::variables::Kind;
+use fmi_export::fmi2::xml::{escape, model_description, real};
+use fmi_export::Model;
 use rigid_flex_manipulator::Plant;
 use std::path::PathBuf;
 

@@ -7,8 +7,8 @@
 
 use crate::law::{self, JointCommand, JointGains, Robustness};
 use crate::memory::{self, Memory, Profile};
-use fmi2_export::variables::{Causality::*, Dependencies, Kind, Variability::*, STANDARD_LOG_CATEGORIES};
-use fmi2_export::{DefaultExperiment, Experiment, Logger, Model, ModelError, ModelInfo, Stepped, Unit, Variable};
+use fmi_export::variables::{Causality::*, Dependencies, Kind, Variability::*, STANDARD_LOG_CATEGORIES};
+use fmi_export::{DefaultExperiment, Experiment, Logger, Model, ModelError, ModelInfo, Stepped, Unit, Variable};
 use serde::{Deserialize, Serialize};
 use std::cell::Cell;
 use std::path::{Path, PathBuf};

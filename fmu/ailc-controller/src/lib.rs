@@ -11,4 +11,4 @@ pub use fmu::Controller;
 /// Model-specific part of the FMU's documentation/index.html.
 pub const DOCUMENTATION: &str = include_str!("../doc/intro.html");
 
-fmi2_export::export_fmi2!(fmu::Controller);
+fmi_export::export_fmi2!(fmu::Controller);

@@ -3,8 +3,8 @@
 //! read its command (direct feedthrough, no added delay), feed the plant, step both.
 
 use ailc_controller::{memory, Controller};
-use fmi2_export::types::Fmi2Status;
-use fmi2_export::xml::{guid, index_of};
+use fmi_export::fmi2::types::Fmi2Status;
+use fmi_export::fmi2::xml::{guid, index_of};
 use rigid_flex_manipulator::Plant;
 use std::ffi::CString;
 use std::path::Path;

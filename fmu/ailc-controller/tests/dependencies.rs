@@ -5,8 +5,8 @@
 //! recorded trial, so what the memory feeds into the outputs shows.
 
 use ailc_controller::Controller;
-use fmi2_export::types::Fmi2Status;
-use fmi2_export::xml::{guid, index_of};
+use fmi_export::fmi2::types::Fmi2Status;
+use fmi_export::fmi2::xml::{guid, index_of};
 use std::ffi::CString;
 use testkit::dependencies::{assert_agree, declared, observed_initial, observed_stepping, Value};
 use testkit::{built_library, Fmu, Instance};

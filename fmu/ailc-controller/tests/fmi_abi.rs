@@ -3,8 +3,8 @@
 
 use ailc_controller::memory;
 use ailc_controller::Controller;
-use fmi2_export::types::*;
-use fmi2_export::xml::{guid, index_of};
+use fmi_export::fmi2::types::*;
+use fmi_export::fmi2::xml::{guid, index_of};
 use std::ffi::CString;
 use std::path::{Path, PathBuf};
 use testkit::conformance::Subject;

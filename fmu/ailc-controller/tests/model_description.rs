@@ -2,7 +2,7 @@
 //! of the public interface (`docs/interface.md`).
 
 use ailc_controller::Controller;
-use fmi2_export::variables::Causality;
+use fmi_export::variables::Causality;
 use testkit::description::*;
 
 const SHIPPED: &str = include_str!("../../../modelDescription/AILCController.xml");

@@ -3,8 +3,8 @@
 
 use crate::physics::arm::{Params, MAX_MODES};
 use crate::physics::plant::{saturate, Integrator, Simulation, AUTOMATIC};
-use fmi2_export::variables::{Causality::*, Dependencies, Kind, Variability::*, STANDARD_LOG_CATEGORIES};
-use fmi2_export::{
+use fmi_export::variables::{Causality::*, Dependencies, Kind, Variability::*, STANDARD_LOG_CATEGORIES};
+use fmi_export::{
     Continuous, DefaultExperiment, Experiment, Logger, Model, ModelError, ModelInfo, Stepped, Unit, Variable,
 };
 use serde::{Deserialize, Serialize};
@@ -24,7 +24,7 @@ pub const MAX_COMMUNICATION_STEP: f64 = 0.05;
 /// The model's parameters at the variable table's start values (the paper's Table 1
 /// and the model's defaults), for tests and tools that use the physics directly.
 pub fn default_params() -> Params {
-    fmi2_export::fresh_model::<Plant>().params
+    fmi_export::fresh_model::<Plant>().params
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]

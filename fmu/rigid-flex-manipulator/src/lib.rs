@@ -10,4 +10,4 @@ pub use fmu::Plant;
 /// Model-specific part of the FMU's documentation/index.html.
 pub const DOCUMENTATION: &str = include_str!("../doc/intro.html");
 
-fmi2_export::export_fmi2!(fmu::Plant, ModelExchange);
+fmi_export::export_fmi2!(fmu::Plant, ModelExchange);

@@ -3,8 +3,8 @@
 //! round trips across instances and processes, independence of instances and
 //! threads, instantiate/free and dlopen/dlclose cycles) and the plant's own.
 
-use fmi2_export::types::*;
-use fmi2_export::xml::{guid, index_of};
+use fmi_export::fmi2::types::*;
+use fmi_export::fmi2::xml::{guid, index_of};
 use rigid_flex_manipulator::Plant;
 use std::ffi::CString;
 use std::ptr;

@@ -3,8 +3,8 @@
 //! low modes stay as accurate as with RK4, and RK4 (still an option) shows what these
 //! tests catch.
 
-use fmi2_export::types::Fmi2Status;
-use fmi2_export::xml::{guid, index_of};
+use fmi_export::fmi2::types::Fmi2Status;
+use fmi_export::fmi2::xml::{guid, index_of};
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use rigid_flex_manipulator::fmu::{default_params, DEFAULT_MAX_STEP, MAX_COMMUNICATION_STEP};
 use rigid_flex_manipulator::physics::arm::{Arm, Coordinates, Params, MAX_MODES};

@@ -1,7 +1,7 @@
 //! The shipped modelDescription.xml is what the code generates and carries every name
 //! of the public interface (`docs/interface.md`).
 
-use fmi2_export::variables::Causality;
+use fmi_export::variables::Causality;
 use rigid_flex_manipulator::Plant;
 use testkit::description::*;
 

@@ -2,7 +2,7 @@
 //! what they must agree with: the tip outputs, the deflection outputs and the link
 //! lengths.
 
-use fmi2_export::xml::{guid, index_of};
+use fmi_export::fmi2::xml::{guid, index_of};
 use rigid_flex_manipulator::Plant;
 use testkit::{built_library, Fmu, Instance};
 
@@ -64,7 +64,7 @@ fn stations_lie_on_the_links_at_rest_and_end_at_the_tip_in_motion() {
     inst.set_real(&[vr("tau1"), vr("tau2"), vr("tau3")], &[2.0, -1.5, 1.0]);
     let mut t = 0.0;
     for _ in 0..200 {
-        assert_eq!(inst.do_step(t, 1e-3), fmi2_export::types::Fmi2Status::Ok);
+        assert_eq!(inst.do_step(t, 1e-3), fmi_export::fmi2::types::Fmi2Status::Ok);
         t += 1e-3;
     }
     let stations = read(&inst, &station_names());

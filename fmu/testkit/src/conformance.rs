@@ -2,7 +2,7 @@
 //! each FMU crate's tests against its own built library.
 
 use crate::{status, Callbacks, Fmu, Instance};
-use fmi2_export::types::*;
+use fmi_export::fmi2::types::*;
 use fmi2_import::binary::CallbackFunctions;
 use std::ffi::CString;
 use std::ptr;

@@ -13,10 +13,10 @@
 //! of the energy vanishes at g = 0).
 
 use crate::{Fmu, Instance};
-use fmi2_export::types::Fmi2Status;
-use fmi2_export::variables::{Causality, Dependencies, Kind};
-use fmi2_export::xml::{guid, index_of};
-use fmi2_export::Model;
+use fmi_export::fmi2::types::Fmi2Status;
+use fmi_export::variables::{Causality, Dependencies, Kind};
+use fmi_export::fmi2::xml::{guid, index_of};
+use fmi_export::Model;
 use std::collections::{BTreeMap, BTreeSet};
 use std::ffi::CString;
 
@@ -68,8 +68,8 @@ pub fn declared<M: Model>(initial: bool) -> Map {
 
 /// The initial unknowns of ModelStructure (§2.2.8): outputs, calculated parameters,
 /// continuous states and state derivatives (all calculated in our tables).
-fn initial_unknowns<M: Model>() -> impl Iterator<Item = (usize, &'static fmi2_export::Variable<M>)> {
-    let states: Vec<&str> = fmi2_export::model_exchange::states::<M>().map(|v| v.name).collect();
+fn initial_unknowns<M: Model>() -> impl Iterator<Item = (usize, &'static fmi_export::Variable<M>)> {
+    let states: Vec<&str> = fmi_export::state_vector::states::<M>().map(|v| v.name).collect();
     M::variables().iter().enumerate().filter(move |(_, v)| {
         matches!(v.causality, Causality::Output | Causality::CalculatedParameter)
             || v.derivative_of().is_some()
@@ -85,7 +85,7 @@ fn names(dependencies: Dependencies) -> BTreeSet<String> {
 }
 
 /// The unknowns while integrating: the outputs and the state derivatives.
-fn integrated_unknowns<M: Model>() -> impl Iterator<Item = (usize, &'static fmi2_export::Variable<M>)> {
+fn integrated_unknowns<M: Model>() -> impl Iterator<Item = (usize, &'static fmi_export::Variable<M>)> {
     M::variables().iter().enumerate().filter(|(_, v)| v.causality == Causality::Output || v.derivative_of().is_some())
 }
 
@@ -114,7 +114,7 @@ fn outputs<M: Model>(inst: &Instance) -> Vec<(String, f64)> {
 /// The variables' values, read as f64 (Integers converted).
 fn values<'v, M: 'v>(
     inst: &Instance,
-    variables: impl Iterator<Item = (usize, &'v fmi2_export::Variable<M>)>,
+    variables: impl Iterator<Item = (usize, &'v fmi_export::Variable<M>)>,
 ) -> Vec<(String, f64)> {
     variables
         .map(|(vr, v)| {
@@ -222,7 +222,7 @@ pub fn observed_initial<M: Model>(fmu: &Fmu, points: &[Vec<(&str, Value)>], alte
 /// element (by 1e-3 of its magnitude or nominal) and each input perturbed alone.
 pub fn observed_integrating<M: Model>(fmu: &Fmu, points: &[StatePoint]) -> Map {
     let mut found: Map = declared_integrating::<M>().into_keys().map(|k| (k, BTreeSet::new())).collect();
-    let states: Vec<&str> = fmi2_export::model_exchange::states::<M>().map(|v| v.name).collect();
+    let states: Vec<&str> = fmi_export::state_vector::states::<M>().map(|v| v.name).collect();
     let read = |inst: &Instance| values(inst, integrated_unknowns::<M>());
     for (point, x) in points {
         let inst = Instance::new_model_exchange(fmu, "dependencies", &guid::<M>()).expect("instantiates");

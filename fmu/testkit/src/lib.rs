@@ -5,7 +5,7 @@
 pub mod conformance;
 pub mod dependencies;
 
-use fmi2_export::types::*;
+use fmi_export::fmi2::types::*;
 pub use fmi2_import::binary::Binary as Fmu;
 use fmi2_import::binary::CallbackFunctions;
 use fmi2_import::instance::Instance as ImportedInstance;
@@ -384,9 +384,9 @@ pub fn resident_bytes() -> usize {
 
 /// Checks of a model's shipped modelDescription.xml against its variable table.
 pub mod description {
-    use fmi2_export::variables::{Causality, Kind};
-    use fmi2_export::xml::{guid, model_description};
-    use fmi2_export::Model;
+    use fmi_export::variables::{Causality, Kind};
+    use fmi_export::fmi2::xml::{guid, model_description};
+    use fmi_export::Model;
 
     /// The shipped copy is exactly what the code generates, with a content GUID.
     pub fn assert_shipped_matches<M: Model>(shipped: &str) {
@@ -439,11 +439,11 @@ pub mod description {
 }
 
 /// Packs one of our FMUs from the cdylib cargo built for this test run into `dir`.
-pub fn pack_built<M: fmi2_export::Model>(crate_name: &str, dir: &std::path::Path) -> PathBuf {
+pub fn pack_built<M: fmi_export::Model>(crate_name: &str, dir: &std::path::Path) -> PathBuf {
     let identifier = M::INFO.model_identifier;
     let binary = std::fs::read(built_library(crate_name)).expect("built library");
     let path = dir.join(format!("{identifier}.fmu"));
-    let model_description = fmi2_export::xml::model_description::<M>();
+    let model_description = fmi_export::fmi2::xml::model_description::<M>();
     let contents = fmu_pack::Contents {
         model_identifier: identifier,
         model_description: &model_description,

@@ -340,7 +340,7 @@ assert(math.abs(a - b) < 1e-9 * math.abs(b), string.format("%.17g vs %.17g", a, 
 "#;
     s.run("variable.lua", script).unwrap();
     // An FMU that declares it cannot take variable steps is refused before it runs.
-    let xml = fmi2_export::xml::model_description::<Plant>()
+    let xml = fmi_export::fmi2::xml::model_description::<Plant>()
         .replace("canHandleVariableCommunicationStepSize=\"true\"", "canHandleVariableCommunicationStepSize=\"false\"");
     let binary = std::fs::read(testkit::built_library("rigid-flex-manipulator")).unwrap();
     let fixed_only = s.dir.join("FixedOnly.fmu");

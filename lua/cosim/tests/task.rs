@@ -64,7 +64,7 @@ fn a_task_lands_in_a_content_named_folder_once_and_is_not_rerun() {
     let m = meta(&dir, folder);
     assert_eq!(m["status"], "success");
     assert_eq!(m["params"]["g"], 9.81);
-    assert_eq!(m["fmus"][0]["guid"], fmi2_export::xml::guid::<Plant>());
+    assert_eq!(m["fmus"][0]["guid"], fmi_export::fmi2::xml::guid::<Plant>());
     assert_eq!(m["fmus"][0]["sha256"].as_str().unwrap().len(), 64);
     assert!(m["wall_time"].as_f64().unwrap() > 0.0);
     // Again: nothing is run, nothing is written.

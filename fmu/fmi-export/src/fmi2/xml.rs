@@ -56,6 +56,8 @@ fn document<M: Model>() -> String {
     let info = &M::INFO;
     let vars = M::variables();
     let mut x = String::new();
+    // The front end keeps the generationTool it shipped under (the crate was fmi2-export),
+    // so the FMI 2.0 document, and with it the GUID, did not change with the rename.
     x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let _ = writeln!(
         x,
@@ -130,7 +132,7 @@ fn document<M: Model>() -> String {
         }
         x.push_str("    </Outputs>\n");
     }
-    let derivatives: Vec<(usize, &Variable<M>)> = crate::model_exchange::derivatives::<M>().collect();
+    let derivatives: Vec<(usize, &Variable<M>)> = crate::state_vector::derivatives::<M>().collect();
     if !derivatives.is_empty() {
         x.push_str("    <Derivatives>\n");
         for (i, v) in &derivatives {
@@ -141,7 +143,7 @@ fn document<M: Model>() -> String {
     // Outputs, calculated parameters, continuous states and their derivatives are
     // computed (initial="calculated"), so each is an initial unknown (§2.2.8), with
     // the knowns (inputs, parameters) its initial value depends on.
-    let states: Vec<&str> = crate::model_exchange::states::<M>().map(|v| v.name).collect();
+    let states: Vec<&str> = crate::state_vector::states::<M>().map(|v| v.name).collect();
     let initial_unknowns: Vec<(usize, &Variable<M>)> = vars
         .iter()
         .enumerate()

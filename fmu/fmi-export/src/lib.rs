@@ -7,17 +7,14 @@
 //! calling-sequence state machines, argument checks, logging, FMU state handling and
 //! panic containment. It knows nothing about any physics.
 
-pub mod api;
-mod export;
+mod common;
+pub mod fmi2;
 mod instance;
-pub mod model_exchange;
 mod snapshot;
-/// The standard's C types and enumerations, shared with the importer.
-pub use fmi2 as types;
+pub mod state_vector;
 pub mod variables;
-pub mod xml;
 
-pub use fmi2::Fmi2Status;
+pub use ::fmi2::Fmi2Status;
 pub use instance::{fresh_model, Logger};
 pub use variables::{Causality, Dependencies, Kind, LogCategory, Unit, Variability, Variable};
 

@@ -1,86 +1,13 @@
 //! One instance: everything an FMU instance owns, nothing global.
 
-use crate::types::*;
 use crate::variables::LogCategory;
+use fmi2::{Fmi2CallbackLogger, Fmi2ComponentEnvironment, Fmi2Status};
+use fmi3::{Fmi3InstanceEnvironment, Fmi3LogMessageCallback, Fmi3Status};
 use crate::{Experiment, Model};
 use std::collections::HashSet;
 use std::ffi::CString;
 
 pub use fmi2::State;
-
-/// The standard's tables of allowed states per function (FMI 2.0, §4.2.4 for
-/// Co-Simulation, §3.2.3 for Model Exchange), as masks over [`State`]. An instance
-/// lives in the states of one interface, so a function of both has one mask: the
-/// union of its two columns.
-pub mod allowed {
-    use super::State::*;
-    const fn m(states: &[super::State]) -> u32 {
-        let mut mask = 0;
-        let mut i = 0;
-        while i < states.len() {
-            mask |= states[i] as u32;
-            i += 1;
-        }
-        mask
-    }
-    pub const SET_DEBUG_LOGGING: u32 = m(&[
-        Instantiated,
-        InitializationMode,
-        EventMode,
-        ContinuousTimeMode,
-        StepComplete,
-        StepInProgress,
-        StepFailed,
-        StepCanceled,
-        Terminated,
-        Error,
-    ]);
-    pub const FREE_INSTANCE: u32 = m(&[
-        Instantiated,
-        InitializationMode,
-        EventMode,
-        ContinuousTimeMode,
-        StepComplete,
-        StepFailed,
-        StepCanceled,
-        Terminated,
-        Error,
-    ]);
-    pub const SETUP_EXPERIMENT: u32 = m(&[Instantiated]);
-    pub const ENTER_INITIALIZATION_MODE: u32 = m(&[Instantiated]);
-    pub const EXIT_INITIALIZATION_MODE: u32 = m(&[InitializationMode]);
-    pub const TERMINATE: u32 = m(&[EventMode, ContinuousTimeMode, StepComplete, StepFailed]);
-    pub const RESET: u32 = FREE_INSTANCE;
-    pub const GET_VALUE: u32 = m(&[
-        InitializationMode,
-        EventMode,
-        ContinuousTimeMode,
-        StepComplete,
-        StepFailed,
-        StepCanceled,
-        Terminated,
-        Error,
-    ]);
-    /// Which variables may be set in each of these states is checked per variable.
-    pub const SET_VALUE: u32 = m(&[Instantiated, InitializationMode, EventMode, ContinuousTimeMode, StepComplete]);
-    pub const FMU_STATE: u32 = FREE_INSTANCE;
-    pub const DIRECTIONAL_DERIVATIVE: u32 = GET_VALUE;
-    pub const SET_REAL_INPUT_DERIVATIVES: u32 = m(&[Instantiated, InitializationMode, StepComplete]);
-    pub const GET_REAL_OUTPUT_DERIVATIVES: u32 = m(&[StepComplete, StepFailed, StepCanceled, Terminated, Error]);
-    pub const DO_STEP: u32 = m(&[StepComplete]);
-    pub const CANCEL_STEP: u32 = m(&[StepInProgress]);
-    pub const GET_STATUS: u32 = m(&[StepComplete, StepInProgress, StepFailed, Terminated]);
-    pub const ENTER_EVENT_MODE: u32 = m(&[EventMode, ContinuousTimeMode]);
-    pub const NEW_DISCRETE_STATES: u32 = m(&[EventMode]);
-    pub const ENTER_CONTINUOUS_TIME_MODE: u32 = m(&[EventMode]);
-    pub const COMPLETED_INTEGRATOR_STEP: u32 = m(&[ContinuousTimeMode]);
-    pub const SET_TIME: u32 = m(&[EventMode, ContinuousTimeMode]);
-    pub const SET_CONTINUOUS_STATES: u32 = m(&[ContinuousTimeMode]);
-    pub const GET_EVENT_INDICATORS: u32 = m(&[InitializationMode, EventMode, ContinuousTimeMode, Terminated, Error]);
-    pub const GET_CONTINUOUS_STATES: u32 = GET_EVENT_INDICATORS;
-    pub const GET_DERIVATIVES: u32 = m(&[EventMode, ContinuousTimeMode, Terminated, Error]);
-    pub const GET_NOMINALS: u32 = m(&[Instantiated, EventMode, ContinuousTimeMode, Terminated, Error]);
-}
 
 /// The interface an instance was instantiated for (fmi2Instantiate's fmuType).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -100,11 +27,19 @@ impl Interface {
     }
 }
 
+/// Where messages go: the host's callback in the signature of the version it
+/// instantiated.
+pub(crate) enum Sink {
+    /// fmi2CallbackLogger: printf-like, with the instance name.
+    Fmi2 { callback: Fmi2CallbackLogger, environment: Fmi2ComponentEnvironment },
+    /// fmi3LogMessageCallback: the message as it is.
+    Fmi3 { callback: Fmi3LogMessageCallback, environment: Fmi3InstanceEnvironment },
+}
+
 /// The host's logger with the instance name and the enabled categories, copied at
 /// instantiation so nothing points into the caller's memory.
 pub struct Logger {
-    callback: Fmi2CallbackLogger,
-    environment: Fmi2ComponentEnvironment,
+    sink: Sink,
     instance_name: CString,
     categories: &'static [LogCategory],
     enabled: Vec<bool>,
@@ -119,14 +54,13 @@ pub(crate) fn c_string(text: &str) -> CString {
 
 impl Logger {
     pub(crate) fn new(
-        callback: Fmi2CallbackLogger,
-        environment: Fmi2ComponentEnvironment,
+        sink: Sink,
         instance_name: CString,
         categories: &'static [LogCategory],
         logging_on: bool,
     ) -> Logger {
         let calls = categories.iter().position(|c| c.name == crate::variables::LOG_CALLS);
-        let mut logger = Logger { callback, environment, instance_name, categories, enabled: Vec::new(), calls };
+        let mut logger = Logger { sink, instance_name, categories, enabled: Vec::new(), calls };
         logger.reset_categories(logging_on);
         logger
     }
@@ -162,25 +96,31 @@ impl Logger {
         self.instance_name.to_str().unwrap_or("?")
     }
 
-    /// Calls the host's logger with "%s" as the format, so a '%' in a message is
-    /// printed, not interpreted.
+    /// Calls the host's logger; FMI 2.0's with "%s" as the format, so a '%' in a
+    /// message is printed, not interpreted.
     pub fn log(&self, status: Fmi2Status, category: &str, message: &str) {
         if !self.is_enabled(category) {
             return;
         }
         let category = c_string(category);
         let message = c_string(message);
-        // SAFETY: the callback was non-NULL at instantiation and the host guarantees
-        // it stays callable for the instance's life; every pointer is a valid C string.
-        unsafe {
-            (self.callback)(
-                self.environment,
-                self.instance_name.as_ptr(),
-                status,
-                category.as_ptr(),
-                c"%s".as_ptr(),
-                message.as_ptr(),
-            );
+        match self.sink {
+            // SAFETY: the callback was non-NULL at instantiation and the host guarantees
+            // it stays callable for the instance's life; every pointer is a valid C string.
+            Sink::Fmi2 { callback, environment } => unsafe {
+                callback(
+                    environment,
+                    self.instance_name.as_ptr(),
+                    status,
+                    category.as_ptr(),
+                    c"%s".as_ptr(),
+                    message.as_ptr(),
+                );
+            },
+            // SAFETY: as above.
+            Sink::Fmi3 { callback, environment } => unsafe {
+                callback(environment, fmi3_status(status), category.as_ptr(), message.as_ptr());
+            },
         }
     }
 
@@ -193,12 +133,43 @@ impl Logger {
     }
 }
 
-/// Marks memory that really is one of our instances (a cheap check against a foreign
-/// or freed pointer; it cannot make every bad pointer safe).
-pub(crate) const INSTANCE_MAGIC: u64 = 0x464d_4932_494e_5354; // "FMI2INST"
+/// The layer reports in FMI 2.0's status, whose codes FMI 3.0 keeps; fmi2Pending is
+/// never produced (steps are synchronous).
+pub(crate) fn fmi3_status(status: Fmi2Status) -> Fmi3Status {
+    Fmi3Status::from_code(status as i32).unwrap_or(Fmi3Status::Error)
+}
+
+/// The FMI version whose functions created an instance, and so the only ones that
+/// accept it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Version {
+    Fmi2,
+    Fmi3,
+}
+
+impl Version {
+    /// Marks memory that really is one of our instances of this version (a cheap check
+    /// against a foreign or freed pointer, or an instance passed to the other version's
+    /// functions; it cannot make every bad pointer safe).
+    pub(crate) const fn magic(self) -> u64 {
+        match self {
+            Version::Fmi2 => 0x464d_4932_494e_5354, // "FMI2INST"
+            Version::Fmi3 => 0x464d_4933_494e_5354, // "FMI3INST"
+        }
+    }
+
+    /// The function of this version that a message tells the host to call.
+    pub(crate) fn function(self, fmi2: &'static str, fmi3: &'static str) -> &'static str {
+        match self {
+            Version::Fmi2 => fmi2,
+            Version::Fmi3 => fmi3,
+        }
+    }
+}
 
 pub struct Instance<M: Model> {
     pub(crate) magic: u64,
+    pub(crate) version: Version,
     pub(crate) logger: Logger,
     pub(crate) logging_on_at_instantiation: bool,
     pub(crate) guid: String,
@@ -214,9 +185,10 @@ pub struct Instance<M: Model> {
 }
 
 impl<M: Model> Instance<M> {
-    pub(crate) fn new(logger: Logger, logging_on: bool, guid: String, interface: Interface) -> Self {
+    pub(crate) fn new(version: Version, logger: Logger, logging_on: bool, guid: String, interface: Interface) -> Self {
         Instance {
-            magic: INSTANCE_MAGIC,
+            magic: version.magic(),
+            version,
             logger,
             logging_on_at_instantiation: logging_on,
             guid,

@@ -1,5 +1,5 @@
-//! [`export_fmi2!`]: binds the generic bodies of [`crate::api`] and
-//! [`crate::model_exchange`] to the C symbols of the FMI 2.0 common, Co-Simulation
+//! [`export_fmi2!`]: binds the generic bodies of [`crate::fmi2`] and
+//! [`crate::fmi2::model_exchange`] to the C symbols of the FMI 2.0 common, Co-Simulation
 //! and (with `ModelExchange`) Model Exchange interfaces for one model type.
 
 /// `export_fmi2!(M)` exports a Co-Simulation FMU; `export_fmi2!(M, ModelExchange)`
@@ -29,8 +29,8 @@ macro_rules! export_fmi2 {
     // linked into one program define the same symbols).
     (@model_exchange $model:ty, $me:ident) => {
         const _: () = {
-            use $crate::model_exchange::$me as me;
-            use $crate::types::*;
+            use $crate::fmi2::model_exchange::$me as me;
+            use $crate::fmi2::types::*;
             type M = $model;
 
             #[no_mangle]
@@ -99,8 +99,8 @@ macro_rules! export_fmi2 {
     (@common $model:ty) => {
         const _: () = {
             use std::os::raw::c_char;
-            use $crate::api;
-            use $crate::types::*;
+            use $crate::fmi2 as api;
+            use $crate::fmi2::types::*;
             type M = $model;
 
             #[no_mangle]
@@ -188,7 +188,7 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *mut Fmi2Boolean,
             ) -> Fmi2Status {
-                api::get_values::<M, bool>(c, "fmi2GetBoolean", vr, nvr, value, api::boolean_out::<M>)
+                api::get_values::<M, api::Fmi2BooleanValue>(c, "fmi2GetBoolean", vr, nvr, value, api::boolean_out::<M>)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetString(
@@ -224,7 +224,7 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *const Fmi2Boolean,
             ) -> Fmi2Status {
-                api::set_values::<M, bool>(c, "fmi2SetBoolean", vr, nvr, value)
+                api::set_values::<M, api::Fmi2BooleanValue>(c, "fmi2SetBoolean", vr, nvr, value)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetString(
@@ -286,7 +286,7 @@ macro_rules! export_fmi2 {
                 api::unsupported::<M>(
                     c,
                     "fmi2GetDirectionalDerivative",
-                    $crate::api::masks::DIRECTIONAL_DERIVATIVE,
+                    $crate::fmi2::masks::DIRECTIONAL_DERIVATIVE,
                     "providesDirectionalDerivative is false",
                 )
             }
@@ -301,7 +301,7 @@ macro_rules! export_fmi2 {
                 api::unsupported::<M>(
                     c,
                     "fmi2SetRealInputDerivatives",
-                    $crate::api::masks::SET_REAL_INPUT_DERIVATIVES,
+                    $crate::fmi2::masks::SET_REAL_INPUT_DERIVATIVES,
                     "canInterpolateInputs is false; inputs are held constant over each step",
                 )
             }
@@ -316,7 +316,7 @@ macro_rules! export_fmi2 {
                 api::unsupported::<M>(
                     c,
                     "fmi2GetRealOutputDerivatives",
-                    $crate::api::masks::GET_REAL_OUTPUT_DERIVATIVES,
+                    $crate::fmi2::masks::GET_REAL_OUTPUT_DERIVATIVES,
                     "maxOutputDerivativeOrder is 0",
                 )
             }

@@ -6,41 +6,14 @@
 //! state vector's length is the table's count of state derivatives, and every array
 //! a master passes must have that length.
 
-use crate::{Model, Variable};
-
-/// The state derivatives of the table, in its order: the order of the state vector.
-pub fn derivatives<M: Model>() -> impl Iterator<Item = (usize, &'static Variable<M>)> {
-    M::variables().iter().enumerate().filter(|(_, v)| v.derivative_of().is_some())
-}
-
-/// The number of continuous states.
-pub fn state_count<M: Model>() -> usize {
-    derivatives::<M>().count()
-}
-
-/// The state variables, in the order of the state vector.
-pub fn states<M: Model>() -> impl Iterator<Item = &'static Variable<M>> {
-    derivatives::<M>().map(|(_, d)| {
-        let name = d.derivative_of().expect("a derivative");
-        M::variables().iter().find(|v| v.name == name).expect("a derivative names a variable of the table")
-    })
-}
-
 /// The functions of a model that offers Model Exchange.
 pub mod offered {
-    use super::{state_count, states};
-    use crate::api::{c_slice, c_slice_mut, err, non_null, with_instance};
-    use crate::instance::{allowed, State};
-    use crate::types::*;
-    use crate::{Continuous, Kind, Model, ModelError};
-
-    fn check_length<M: Model>(n: usize, argument: &str) -> Result<(), ModelError> {
-        let expected = state_count::<M>();
-        if n == expected {
-            return Ok(());
-        }
-        err(format!("{argument} = {n}, but {} has {expected} continuous states", M::INFO.model_identifier))
-    }
+    use crate::common;
+    use crate::fmi2::masks as allowed;
+    use crate::fmi2::types::*;
+    use crate::fmi2::{non_null, with_instance};
+    use crate::instance::State;
+    use crate::Continuous;
 
     fn boolean(b: bool) -> Fmi2Boolean {
         if b {
@@ -99,27 +72,14 @@ pub mod offered {
     /// # Safety
     /// As above.
     pub unsafe fn set_time<M: Continuous>(c: Fmi2Component, time: Fmi2Real) -> Fmi2Status {
-        with_instance::<M>(c, "fmi2SetTime", allowed::SET_TIME, move |inst| {
-            if !time.is_finite() {
-                return err(format!("time = {time} is not finite"));
-            }
-            inst.time = time;
-            Ok(Fmi2Status::Ok)
-        })
+        with_instance::<M>(c, "fmi2SetTime", allowed::SET_TIME, move |inst| common::set_time(inst, time))
     }
 
     /// # Safety
     /// As above; `x` holds `nx` values.
     pub unsafe fn set_continuous_states<M: Continuous>(c: Fmi2Component, x: *const Fmi2Real, nx: usize) -> Fmi2Status {
         with_instance::<M>(c, "fmi2SetContinuousStates", allowed::SET_CONTINUOUS_STATES, move |inst| {
-            check_length::<M>(nx, "nx")?;
-            let x = c_slice(x, nx, "x[]")?;
-            if let Some((i, v)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-                let name = states::<M>().nth(i).map_or("?", |s| s.name);
-                return err(format!("x[{i}] ({name}) = {v} is not finite; the state is unchanged"));
-            }
-            inst.model.set_states(x);
-            Ok(Fmi2Status::Ok)
+            common::set_continuous_states(inst, x, nx)
         })
     }
 
@@ -127,13 +87,7 @@ pub mod offered {
     /// As above; `x` has room for `nx` values.
     pub unsafe fn get_continuous_states<M: Continuous>(c: Fmi2Component, x: *mut Fmi2Real, nx: usize) -> Fmi2Status {
         with_instance::<M>(c, "fmi2GetContinuousStates", allowed::GET_CONTINUOUS_STATES, move |inst| {
-            check_length::<M>(nx, "nx")?;
-            let x = c_slice_mut(x, nx, "x[]")?;
-            if inst.state == State::InitializationMode {
-                inst.model.update_initial_unknowns(&inst.logger)?;
-            }
-            inst.model.states(x);
-            Ok(Fmi2Status::Ok)
+            common::get_continuous_states(inst, x, nx)
         })
     }
 
@@ -141,14 +95,7 @@ pub mod offered {
     /// As above; `dx` has room for `nx` values.
     pub unsafe fn get_derivatives<M: Continuous>(c: Fmi2Component, dx: *mut Fmi2Real, nx: usize) -> Fmi2Status {
         with_instance::<M>(c, "fmi2GetDerivatives", allowed::GET_DERIVATIVES, move |inst| {
-            check_length::<M>(nx, "nx")?;
-            let dx = c_slice_mut(dx, nx, "derivatives[]")?;
-            inst.model.derivatives(inst.time, dx)?;
-            if let Some((i, v)) = dx.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-                // The solver may retry with a shorter step from a state it trusts.
-                return Err(ModelError::discard(format!("the derivative {i} is {v} at t = {}", inst.time)));
-            }
-            Ok(Fmi2Status::Ok)
+            common::get_derivatives(inst, dx, nx)
         })
     }
 
@@ -156,10 +103,7 @@ pub mod offered {
     /// As above; `z` has room for `ni` values.
     pub unsafe fn get_event_indicators<M: Continuous>(c: Fmi2Component, _z: *mut Fmi2Real, ni: usize) -> Fmi2Status {
         with_instance::<M>(c, "fmi2GetEventIndicators", allowed::GET_EVENT_INDICATORS, move |_| {
-            if ni != 0 {
-                return err(format!("ni = {ni}, but {} has no event indicators", M::INFO.model_identifier));
-            }
-            Ok(Fmi2Status::Ok)
+            common::get_event_indicators::<M>(ni)
         })
     }
 
@@ -171,15 +115,7 @@ pub mod offered {
         nx: usize,
     ) -> Fmi2Status {
         with_instance::<M>(c, "fmi2GetNominalsOfContinuousStates", allowed::GET_NOMINALS, move |_| {
-            check_length::<M>(nx, "nx")?;
-            let out = c_slice_mut(x_nominal, nx, "x_nominal[]")?;
-            for (slot, state) in out.iter_mut().zip(states::<M>()) {
-                *slot = match state.kind {
-                    Kind::Real { nominal, .. } => nominal.unwrap_or(1.0),
-                    _ => 1.0,
-                };
-            }
-            Ok(Fmi2Status::Ok)
+            common::get_nominals::<M>(x_nominal, nx)
         })
     }
 }
@@ -188,9 +124,9 @@ pub mod offered {
 /// Exchange is not offered and returns fmi2Error (an instance of such a model is
 /// never in a Model Exchange state, so most are refused by the state check first).
 pub mod refused {
-    use crate::api::unsupported;
-    use crate::instance::allowed;
-    use crate::types::*;
+    use crate::fmi2::masks as allowed;
+    use crate::fmi2::unsupported;
+    use crate::fmi2::types::*;
     use crate::Model;
 
     const WHY: &str = "this FMU offers Co-Simulation only";
