@@ -1,10 +1,13 @@
-//! Builds each FMU in release mode and packs it (with fmu-pack):
-//! modelDescription.xml generated from the model's variable table, the cdylib as
-//! binaries/linux64/<modelIdentifier>.so, and documentation/index.html.
+//! Builds each FMU in release mode and packs it (with fmu-pack) twice, as FMI 2.0
+//! (target/fmu/<id>.fmu) and as FMI 3.0 (target/fmu/fmi3/<id>.fmu): each archive
+//! holds its version's modelDescription.xml generated from the model's variable
+//! table, the one cdylib (it exports the functions of both versions) under the
+//! version's platform name, and documentation/index.html.
 
 use ailc_controller::Controller;
 use fmi_export::variables::Kind;
 use fmi_export::fmi2::xml::{escape, model_description, real};
+use fmi_export::fmi3::xml::model_description as model_description_3;
 use fmi_export::Model;
 use rigid_flex_manipulator::Plant;
 use std::path::PathBuf;
@@ -13,6 +16,7 @@ use std::path::PathBuf;
 struct FmuCrate {
     package: &'static str,
     xml: fn() -> String,
+    xml3: fn() -> String,
     documentation: fn() -> String,
     identifier: &'static str,
 }
@@ -22,19 +26,28 @@ fn fmus() -> Vec<FmuCrate> {
         FmuCrate {
             package: "rigid-flex-manipulator",
             xml: model_description::<Plant>,
+            xml3: model_description_3::<Plant>,
             documentation: || documentation::<Plant>(rigid_flex_manipulator::DOCUMENTATION),
             identifier: Plant::INFO.model_identifier,
         },
         FmuCrate {
             package: "ailc-controller",
             xml: model_description::<Controller>,
+            xml3: model_description_3::<Controller>,
             documentation: || documentation::<Controller>(ailc_controller::DOCUMENTATION),
             identifier: Controller::INFO.model_identifier,
         },
     ]
 }
 
-/// Builds every FMU crate in release mode and packs target/fmu/<id>.fmu.
+/// The FMI versions the FMUs ship as: where the archives and shipped XML go, the
+/// platform folder name, and the table's modelDescription in that version.
+fn versions(f: &FmuCrate) -> [(&'static str, &'static str, String); 2] {
+    [("", fmu_pack::FMI2_LINUX, (f.xml)()), ("fmi3/", fmu_pack::FMI3_LINUX, (f.xml3)())]
+}
+
+/// Builds every FMU crate in release mode and packs target/fmu/<id>.fmu (FMI 2.0)
+/// and target/fmu/fmi3/<id>.fmu (FMI 3.0).
 pub fn build_fmus() -> Result<Vec<PathBuf>, String> {
     let fmus = fmus();
     let mut args = vec!["build", "--release"];
@@ -42,34 +55,41 @@ pub fn build_fmus() -> Result<Vec<PathBuf>, String> {
         args.extend(["-p", f.package]);
     }
     crate::run(&crate::cargo(), &args)?;
-    let out_dir = crate::root().join("target/fmu");
-    std::fs::create_dir_all(&out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
     let mut written = Vec::new();
     for f in &fmus {
         let library = crate::root().join(format!("target/release/lib{}.so", f.package.replace('-', "_")));
         let binary = std::fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
-        let path = out_dir.join(format!("{}.fmu", f.identifier));
-        let (model_description, documentation) = ((f.xml)(), (f.documentation)());
-        let contents = fmu_pack::Contents {
-            model_identifier: f.identifier,
-            model_description: &model_description,
-            binary: &binary,
-            documentation: &documentation,
-        };
-        fmu_pack::write_fmu(&path, &contents)?;
-        eprintln!("xtask: wrote {}", path.display());
-        written.push(path);
+        let documentation = (f.documentation)();
+        for (folder, platform, model_description) in versions(f) {
+            let out_dir = crate::root().join("target/fmu").join(folder);
+            std::fs::create_dir_all(&out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
+            let path = out_dir.join(format!("{}.fmu", f.identifier));
+            let contents = fmu_pack::Contents {
+                model_identifier: f.identifier,
+                model_description: &model_description,
+                binary: &binary,
+                platform,
+                documentation: &documentation,
+            };
+            fmu_pack::write_fmu(&path, &contents)?;
+            eprintln!("xtask: wrote {}", path.display());
+            written.push(path);
+        }
     }
     Ok(written)
 }
 
-/// Refreshes modelDescription/<id>.xml, the shipped copies a test compares against,
-/// and the variable tables of docs/interface.md.
+/// Refreshes modelDescription/<id>.xml and modelDescription/fmi3/<id>.xml, the
+/// shipped copies a test compares against, and the variable tables of
+/// docs/interface.md.
 pub fn write_shipped_xml() -> Result<(), String> {
     for f in fmus() {
-        let path = crate::root().join(format!("modelDescription/{}.xml", f.identifier));
-        std::fs::write(&path, (f.xml)()).map_err(|e| format!("{}: {e}", path.display()))?;
-        eprintln!("xtask: wrote {}", path.display());
+        for (folder, _, model_description) in versions(&f) {
+            let path = crate::root().join(format!("modelDescription/{folder}{}.xml", f.identifier));
+            std::fs::create_dir_all(path.parent().expect("a folder")).map_err(|e| format!("{}: {e}", path.display()))?;
+            std::fs::write(&path, model_description).map_err(|e| format!("{}: {e}", path.display()))?;
+            eprintln!("xtask: wrote {}", path.display());
+        }
     }
     write_interface_page()
 }

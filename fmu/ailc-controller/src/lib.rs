@@ -12,3 +12,4 @@ pub use fmu::Controller;
 pub const DOCUMENTATION: &str = include_str!("../doc/intro.html");
 
 fmi_export::export_fmi2!(fmu::Controller);
+fmi_export::export_fmi3!(fmu::Controller);

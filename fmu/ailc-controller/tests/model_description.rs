@@ -6,10 +6,12 @@ use fmi_export::variables::Causality;
 use testkit::description::*;
 
 const SHIPPED: &str = include_str!("../../../modelDescription/AILCController.xml");
+const SHIPPED_FMI3: &str = include_str!("../../../modelDescription/fmi3/AILCController.xml");
 
 #[test]
 fn shipped_xml_matches_the_variable_table() {
     assert_shipped_matches::<Controller>(SHIPPED);
+    assert_shipped_matches_fmi3::<Controller>(SHIPPED_FMI3);
     assert_well_formed::<Controller>();
 }
 

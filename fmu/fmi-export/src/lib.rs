@@ -9,10 +9,12 @@
 
 mod common;
 pub mod fmi2;
+pub mod fmi3;
 mod instance;
 mod snapshot;
 pub mod state_vector;
 pub mod variables;
+mod xml;
 
 pub use ::fmi2::Fmi2Status;
 pub use instance::{fresh_model, Logger};

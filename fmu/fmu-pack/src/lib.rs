@@ -1,4 +1,4 @@
-//! Packs an FMU archive as FMI 2.0 §2.3 lays it out. The release build (xtask) and
+//! Packs an FMU archive as FMI 2.0 §2.3 and FMI 3.0 §2.5 lay it out. The release build (xtask) and
 //! the tests that pack freshly built libraries both use it, so what the tests load
 //! is packed exactly as what ships.
 
@@ -9,11 +9,18 @@ use std::path::Path;
 pub struct Contents<'a> {
     pub model_identifier: &'a str,
     pub model_description: &'a str,
-    /// The linux64 shared library, stored as binaries/linux64/<modelIdentifier>.so.
+    /// The Linux shared library, stored as binaries/<platform>/<modelIdentifier>.so.
     pub binary: &'a [u8],
+    /// [`FMI2_LINUX`] or [`FMI3_LINUX`]: the versions name the platform differently.
+    pub platform: &'a str,
     /// documentation/index.html.
     pub documentation: &'a str,
 }
+
+/// FMI 2.0's name for 64-bit Linux.
+pub const FMI2_LINUX: &str = "linux64";
+/// FMI 3.0's platform tuple for 64-bit Linux on x86.
+pub const FMI3_LINUX: &str = "x86_64-linux";
 
 /// Writes the archive aside and renames it into place, so a failed pack never
 /// leaves half a file. Entries carry a fixed date, so the same contents give the
@@ -28,7 +35,7 @@ pub fn write_fmu(path: &Path, contents: &Contents) -> Result<(), String> {
         .last_modified_time(zip::DateTime::default());
     let entries: [(String, &[u8]); 3] = [
         ("modelDescription.xml".into(), contents.model_description.as_bytes()),
-        (format!("binaries/linux64/{}.so", contents.model_identifier), contents.binary),
+        (format!("binaries/{}/{}.so", contents.platform, contents.model_identifier), contents.binary),
         ("documentation/index.html".into(), contents.documentation.as_bytes()),
     ];
     for (name, bytes) in entries {

@@ -11,3 +11,4 @@ pub use fmu::Plant;
 pub const DOCUMENTATION: &str = include_str!("../doc/intro.html");
 
 fmi_export::export_fmi2!(fmu::Plant, ModelExchange);
+fmi_export::export_fmi3!(fmu::Plant, ModelExchange);

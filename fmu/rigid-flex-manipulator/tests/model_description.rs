@@ -6,10 +6,12 @@ use rigid_flex_manipulator::Plant;
 use testkit::description::*;
 
 const SHIPPED: &str = include_str!("../../../modelDescription/RigidFlexManipulator3D.xml");
+const SHIPPED_FMI3: &str = include_str!("../../../modelDescription/fmi3/RigidFlexManipulator3D.xml");
 
 #[test]
 fn shipped_xml_matches_the_variable_table() {
     assert_shipped_matches::<Plant>(SHIPPED);
+    assert_shipped_matches_fmi3::<Plant>(SHIPPED_FMI3);
     assert_well_formed::<Plant>();
 }
 

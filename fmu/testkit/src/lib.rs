@@ -398,6 +398,16 @@ pub mod description {
         assert!(shipped.contains(&format!("guid=\"{}\"", guid::<M>())));
     }
 
+    /// The shipped FMI 3.0 copy is what the code generates, with the FMI 2.0 GUID as its token.
+    pub fn assert_shipped_matches_fmi3<M: Model>(shipped: &str) {
+        assert!(
+            fmi_export::fmi3::xml::model_description::<M>() == shipped,
+            "modelDescription/fmi3/{}.xml is stale: run `cargo xtask xml` and commit it",
+            M::INFO.model_identifier
+        );
+        assert!(shipped.contains(&format!("instantiationToken=\"{}\"", guid::<M>())));
+    }
+
     /// Every public name is present with its causality.
     pub fn assert_interface<M: Model>(shipped: &str, names: &[&str], causality: Causality) {
         for name in names {
@@ -438,20 +448,32 @@ pub mod description {
     }
 }
 
-/// Packs one of our FMUs from the cdylib cargo built for this test run into `dir`.
+/// Packs one of our FMUs from the cdylib cargo built for this test run into `dir`, as FMI 2.0.
 pub fn pack_built<M: fmi_export::Model>(crate_name: &str, dir: &std::path::Path) -> PathBuf {
-    let identifier = M::INFO.model_identifier;
-    let binary = std::fs::read(built_library(crate_name)).expect("built library");
-    let path = dir.join(format!("{identifier}.fmu"));
     let model_description = fmi_export::fmi2::xml::model_description::<M>();
+    pack::<M>(crate_name, &dir.join(format!("{}.fmu", M::INFO.model_identifier)), &model_description, fmu_pack::FMI2_LINUX)
+}
+
+/// The same library packed as FMI 3.0, into `dir`/fmi3/.
+pub fn pack_built_fmi3<M: fmi_export::Model>(crate_name: &str, dir: &std::path::Path) -> PathBuf {
+    let folder = dir.join("fmi3");
+    std::fs::create_dir_all(&folder).expect("a folder for the FMI 3.0 archive");
+    let model_description = fmi_export::fmi3::xml::model_description::<M>();
+    let path = folder.join(format!("{}.fmu", M::INFO.model_identifier));
+    pack::<M>(crate_name, &path, &model_description, fmu_pack::FMI3_LINUX)
+}
+
+fn pack<M: fmi_export::Model>(crate_name: &str, path: &std::path::Path, model_description: &str, platform: &str) -> PathBuf {
+    let binary = std::fs::read(built_library(crate_name)).expect("built library");
     let contents = fmu_pack::Contents {
-        model_identifier: identifier,
-        model_description: &model_description,
+        model_identifier: M::INFO.model_identifier,
+        model_description,
         binary: &binary,
+        platform,
         documentation: "<p>test build</p>",
     };
-    fmu_pack::write_fmu(&path, &contents).expect("packs");
-    path
+    fmu_pack::write_fmu(path, &contents).expect("packs");
+    path.to_path_buf()
 }
 
 /// The paper's disturbances d1..d3 (Section 4).

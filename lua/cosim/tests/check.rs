@@ -111,6 +111,7 @@ fn events_fmu(dir: &Path) -> std::path::PathBuf {
     let path = dir.join("Events.fmu");
     let binary = std::fs::read(&library).unwrap();
     let contents = fmu_pack::Contents {
+        platform: fmu_pack::FMI2_LINUX,
         model_identifier: "Events",
         model_description: xml,
         binary: &binary,

@@ -345,6 +345,7 @@ assert(math.abs(a - b) < 1e-9 * math.abs(b), string.format("%.17g vs %.17g", a, 
     let binary = std::fs::read(testkit::built_library("rigid-flex-manipulator")).unwrap();
     let fixed_only = s.dir.join("FixedOnly.fmu");
     let contents = fmu_pack::Contents {
+        platform: fmu_pack::FMI2_LINUX,
         model_identifier: "RigidFlexManipulator3D",
         model_description: &xml,
         binary: &binary,

@@ -2,6 +2,8 @@
 //! table gives the same bytes, and the GUID is a hash of the rest of the document.
 //! Numbers use Rust's formatting, which never depends on a locale.
 
+use crate::xml::Structure;
+pub use crate::xml::{escape, index_of, real};
 use crate::variables::{Causality, Dependencies, Kind, Variable};
 use crate::Model;
 use std::fmt::Write;
@@ -28,28 +30,6 @@ fn fnv1a128(bytes: &[u8]) -> u128 {
 fn format_guid(h: u128) -> String {
     let hex = format!("{h:032x}");
     format!("{{{}-{}-{}-{}-{}}}", &hex[0..8], &hex[8..12], &hex[12..16], &hex[16..20], &hex[20..32])
-}
-
-/// Escapes text for an XML attribute value.
-pub fn escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\n' => out.push_str("&#10;"),
-            _ => out.push(c),
-        }
-    }
-    out
-}
-
-/// Shortest text that reads back to the same f64 (`{:?}` writes exponents, never
-/// locale-dependent separators).
-pub fn real(x: f64) -> String {
-    format!("{x:?}")
 }
 
 fn document<M: Model>() -> String {
@@ -91,74 +71,27 @@ fn document<M: Model>() -> String {
         escape(info.model_identifier),
         info.can_handle_variable_step,
     );
-    if !info.units.is_empty() {
-        x.push_str("  <UnitDefinitions>\n");
-        for u in info.units {
-            let mut base = String::new();
-            for (name, exp) in [("kg", u.kg), ("m", u.m), ("s", u.s), ("rad", u.rad)] {
-                if exp != 0 {
-                    let _ = write!(base, " {name}=\"{exp}\"");
-                }
-            }
-            let _ = writeln!(x, "    <Unit name=\"{}\">\n      <BaseUnit{base}/>\n    </Unit>", escape(u.name));
-        }
-        x.push_str("  </UnitDefinitions>\n");
-    }
-    x.push_str("  <LogCategories>\n");
-    for c in info.log_categories {
-        let _ = writeln!(x, "    <Category name=\"{}\" description=\"{}\"/>", escape(c.name), escape(c.description));
-    }
-    x.push_str("  </LogCategories>\n");
-    let e = &info.default_experiment;
-    let _ = writeln!(
-        x,
-        "  <DefaultExperiment startTime=\"{}\" stopTime=\"{}\" stepSize=\"{}\"/>",
-        real(e.start_time),
-        real(e.stop_time),
-        real(e.step_size)
-    );
+    crate::xml::units_categories_experiment(&mut x, info);
     x.push_str("  <ModelVariables>\n");
     for (vr, v) in vars.iter().enumerate() {
         let _ = writeln!(x, "    <!-- index {} -->", vr + 1);
         x.push_str(&scalar_variable(vr, v));
     }
     x.push_str("  </ModelVariables>\n  <ModelStructure>\n");
-    let outputs: Vec<(usize, &Variable<M>)> =
-        vars.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).collect();
-    if !outputs.is_empty() {
-        x.push_str("    <Outputs>\n");
-        for (i, v) in &outputs {
-            x.push_str(&unknown::<M>(*i, v.dependencies));
+    let structure = Structure::<M>::of_table();
+    for (element, list, initial) in [
+        ("Outputs", &structure.outputs, false),
+        ("Derivatives", &structure.derivatives, false),
+        ("InitialUnknowns", &structure.initial_unknowns, true),
+    ] {
+        if list.is_empty() {
+            continue;
         }
-        x.push_str("    </Outputs>\n");
-    }
-    let derivatives: Vec<(usize, &Variable<M>)> = crate::state_vector::derivatives::<M>().collect();
-    if !derivatives.is_empty() {
-        x.push_str("    <Derivatives>\n");
-        for (i, v) in &derivatives {
-            x.push_str(&unknown::<M>(*i, v.dependencies));
+        let _ = writeln!(x, "    <{element}>");
+        for (i, v) in list {
+            x.push_str(&unknown::<M>(*i, if initial { v.initial_dependencies } else { v.dependencies }));
         }
-        x.push_str("    </Derivatives>\n");
-    }
-    // Outputs, calculated parameters, continuous states and their derivatives are
-    // computed (initial="calculated"), so each is an initial unknown (§2.2.8), with
-    // the knowns (inputs, parameters) its initial value depends on.
-    let states: Vec<&str> = crate::state_vector::states::<M>().map(|v| v.name).collect();
-    let initial_unknowns: Vec<(usize, &Variable<M>)> = vars
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| {
-            matches!(v.causality, Causality::Output | Causality::CalculatedParameter)
-                || v.derivative_of().is_some()
-                || states.contains(&v.name)
-        })
-        .collect();
-    if !initial_unknowns.is_empty() {
-        x.push_str("    <InitialUnknowns>\n");
-        for (i, v) in &initial_unknowns {
-            x.push_str(&unknown::<M>(*i, v.initial_dependencies));
-        }
-        x.push_str("    </InitialUnknowns>\n");
+        let _ = writeln!(x, "    </{element}>");
     }
     x.push_str("  </ModelStructure>\n</fmiModelDescription>\n");
     x
@@ -179,15 +112,6 @@ fn unknown<M: Model>(i: usize, dependencies: Dependencies) -> String {
         n => format!(" dependenciesKind=\"{}\"", vec!["dependent"; n].join(" ")),
     };
     format!("      <Unknown index=\"{}\" dependencies=\"{list}\"{kinds}/>\n", i + 1)
-}
-
-/// Position of a variable in the table, by name. Panics on a name the table lacks:
-/// that is a bug in the table, caught by the XML tests.
-pub fn index_of<M: Model>(name: &str) -> usize {
-    M::variables()
-        .iter()
-        .position(|v| v.name == name)
-        .unwrap_or_else(|| panic!("{}: no variable named {name}", M::INFO.model_identifier))
 }
 
 fn scalar_variable<M: Model>(vr: usize, v: &Variable<M>) -> String {

@@ -65,6 +65,7 @@ fn faulty_fmu_packed(dir: &Path, name: &str, xml: &str, flags: &[&str], model_id
     let path = dir.join(format!("{name}.fmu"));
     let binary = std::fs::read(&library).unwrap();
     let contents = fmu_pack::Contents {
+        platform: fmu_pack::FMI2_LINUX,
         model_identifier,
         model_description: xml,
         binary: &binary,
