@@ -12,12 +12,16 @@ import threading
 import numpy as np
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi3 import FMU3Slave
 from fmpy.validation import validate_fmu
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 FMU_DIR = os.environ.get("COSIM_FMU_DIR", os.path.join(ROOT, "target", "fmu"))
 PLANT = os.path.join(FMU_DIR, "RigidFlexManipulator3D.fmu")
 CTRL = os.path.join(FMU_DIR, "AILCController.fmu")
+# The same FMUs as FMI 3.0 archives.
+PLANT3 = os.path.join(FMU_DIR, "fmi3", "RigidFlexManipulator3D.fmu")
+CTRL3 = os.path.join(FMU_DIR, "fmi3", "AILCController.fmu")
 COSIM = os.environ.get("COSIM_BIN", os.path.join(ROOT, "target", "release", "cosim"))
 
 
@@ -53,18 +57,48 @@ def disturbance(i, t):
             0.28 * (0.3 * math.sin(pi * t)) + math.cos(4 * pi * t)][i]
 
 
+class Fmi3AsFmi2:
+    """An FMU3Slave under the FMU2Slave calls the campaign makes: the same loop drives
+    either version, so their rows compare call for call."""
+
+    def __init__(self, fmu):
+        self.fmu = fmu
+        self.experiment = {}
+
+    def setupExperiment(self, startTime, stopTime):
+        self.experiment = {"startTime": startTime, "stopTime": stopTime}
+
+    def enterInitializationMode(self):
+        self.fmu.enterInitializationMode(**self.experiment)
+
+    def getReal(self, vr):
+        return self.fmu.getFloat64(vr)
+
+    def setReal(self, vr, values):
+        self.fmu.setFloat64(vr, values)
+
+    def doStep(self, t, h):
+        event, terminate, early, last = self.fmu.doStep(t, h)
+        assert not (event or terminate or early) and last == t + h
+
+    def __getattr__(self, name):
+        return getattr(self.fmu, name)
+
+
 def slave(path, name):
     md = read_model_description(path)
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(path), modelIdentifier=md.coSimulation.modelIdentifier,
-                    instanceName=name)
-    return fmu, {v.name: v.valueReference for v in md.modelVariables}
+    kind = FMU2Slave if md.fmiVersion == "2.0" else FMU3Slave
+    fmu = kind(guid=md.guid, unzipDirectory=extract(path), modelIdentifier=md.coSimulation.modelIdentifier,
+               instanceName=name)
+    return fmu if kind is FMU2Slave else Fmi3AsFmi2(fmu), {v.name: v.valueReference for v in md.modelVariables}
 
 
-def fmpy_campaign(trials, stop, step, memory_file, decimation=4, options=None):
+def fmpy_campaign(trials, stop, step, memory_file, decimation=4, options=None, fmus=(PLANT, CTRL)):
     """The paper's loop, as examples/paper.lua runs it, with plain fmpy calls;
-    `options` are controller parameters (Reals) set before each trial."""
-    plant, pv = slave(PLANT, "plant")
-    ctrl, cv = slave(CTRL, "ctrl")
+    `options` are controller parameters (Reals) set before each trial; `fmus` the
+    plant's and controller's archives (FMI 2.0 or 3.0)."""
+    plant, pv = slave(fmus[0], "plant")
+    ctrl, cv = slave(fmus[1], "ctrl")
     plant.instantiate()
     ctrl.instantiate()
     measured = [pv[n] for n in ("theta1", "theta2", "theta3", "dtheta1", "dtheta2", "dtheta3")]
