@@ -3,7 +3,7 @@
 
 use crate::{status, Callbacks, Fmu, Instance};
 use fmi_export::fmi2::types::*;
-use fmi2_import::binary::CallbackFunctions;
+use fmi_import::binary::CallbackFunctions;
 use std::ffi::CString;
 use std::ptr;
 

@@ -6,10 +6,10 @@ pub mod conformance;
 pub mod dependencies;
 
 use fmi_export::fmi2::types::*;
-pub use fmi2_import::binary::Binary as Fmu;
-use fmi2_import::binary::CallbackFunctions;
-use fmi2_import::instance::Instance as ImportedInstance;
-pub use fmi2_import::instance::LogRecord;
+pub use fmi_import::binary::Binary as Fmu;
+use fmi_import::binary::CallbackFunctions;
+use fmi_import::instance::Instance as ImportedInstance;
+pub use fmi_import::instance::LogRecord;
 use std::ffi::CString;
 use std::os::raw::{c_char, c_int};
 use std::path::{Path, PathBuf};
@@ -40,7 +40,7 @@ pub fn built_library(crate_name: &str) -> PathBuf {
 }
 
 /// Callbacks whose logger (the importer's C shim) records every message.
-pub struct Callbacks(fmi2_import::instance::Callbacks);
+pub struct Callbacks(fmi_import::instance::Callbacks);
 
 impl Default for Callbacks {
     fn default() -> Self {
@@ -50,7 +50,7 @@ impl Default for Callbacks {
 
 impl Callbacks {
     pub fn new() -> Callbacks {
-        Callbacks(fmi2_import::instance::Callbacks::new("", false))
+        Callbacks(fmi_import::instance::Callbacks::new("", false))
     }
 
     pub fn functions(&self) -> &CallbackFunctions {
@@ -269,7 +269,7 @@ impl<'a> Instance<'a> {
         }
     }
 
-    fn me(&self) -> &fmi2_import::binary::ModelExchangeFunctions {
+    fn me(&self) -> &fmi_import::binary::ModelExchangeFunctions {
         self.fmu.model_exchange().expect("the FMU exports the Model Exchange functions")
     }
 
@@ -531,9 +531,9 @@ pub fn paper_loop(
     memory: &Path,
     recording: &Recording,
 ) -> Vec<Vec<Vec<f64>>> {
-    let plant_fmu = fmi2_import::Fmu::open(plant_fmu).unwrap();
-    let ctrl_fmu = fmi2_import::Fmu::open(ctrl_fmu).unwrap();
-    let vr = |md: &fmi2_import::description::ModelDescription, n: &str| md.variable(n).unwrap().value_reference;
+    let plant_fmu = fmi_import::Fmu::open(plant_fmu).unwrap();
+    let ctrl_fmu = fmi_import::Fmu::open(ctrl_fmu).unwrap();
+    let vr = |md: &fmi_import::description::ModelDescription, n: &str| md.variable(n).unwrap().value_reference;
     let (pm, cm) = (&plant_fmu.description, &ctrl_fmu.description);
     let mut plant =
         ImportedInstance::instantiate(Arc::clone(&plant_fmu.binary), "plant", &pm.guid, None, false, false).unwrap();

@@ -6,7 +6,7 @@ use cosim::engine::simulate::{self, Setting, Simulation};
 use cosim::engine::unit::{Integration, Tolerance};
 use cosim::script::{run_file, Output};
 use cosim::task::{self, Task};
-use fmi2_import::description::Validation;
+use fmi_import::description::Validation;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -170,7 +170,7 @@ struct CheckArgs {
 
 fn main() -> ExitCode {
     // Before any thread starts: Ctrl-C or a kill leaves no extracted FMU behind.
-    fmi2_import::archive::remove_folders_on_stop_signals();
+    fmi_import::archive::remove_folders_on_stop_signals();
     let cli = Cli::parse();
     match cli.verb {
         Some(Verb::Run(args)) => run_task(args),
@@ -300,7 +300,7 @@ fn simulate(args: SimulateArgs) -> ExitCode {
             eprintln!("cosim: the run ended early: {why}");
         }
         std::fs::write(&output, trial.to_csv())
-            .map_err(|e| fmi2_import::Error::new(format!("{}: {e}", output.display())))
+            .map_err(|e| fmi_import::Error::new(format!("{}: {e}", output.display())))
     });
     match written {
         Ok(()) => ExitCode::SUCCESS,

@@ -16,8 +16,8 @@ pub mod report;
 pub use fmi2::restore_child;
 pub use protocol::child;
 
-use fmi2_import::archive;
-use fmi2_import::description::{ModelDescription, Validation};
+use fmi_import::archive;
+use fmi_import::description::{ModelDescription, Validation};
 use std::path::Path;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -74,7 +74,7 @@ impl Check {
 }
 
 /// What a runtime scenario returns: an error is a failure of the scenario as a whole.
-type Checked = fmi2_import::Result<()>;
+type Checked = fmi_import::Result<()>;
 
 #[derive(Debug, Clone)]
 pub struct Finding {
@@ -160,7 +160,7 @@ fn switch_off(findings: &mut [Finding], options: &Options) {
 /// The archive, the modelDescription and the binary's presence (no FMU code runs in
 /// the checker): the interfaces the FMU declares, or None when a failure leaves
 /// nothing to run (then the list ends).
-fn static_checks(path: &Path, findings: &mut Vec<Finding>) -> Option<Vec<fmi2_import::Interface>> {
+fn static_checks(path: &Path, findings: &mut Vec<Finding>) -> Option<Vec<fmi_import::Interface>> {
     let extracted = match archive::extract(path) {
         Ok(e) => {
             findings.push(ARCHIVE.finding(Outcome::Pass, "extracts safely"));
@@ -222,7 +222,7 @@ fn static_checks(path: &Path, findings: &mut Vec<Finding>) -> Option<Vec<fmi2_im
     } else {
         MODEL_CONSISTENCY.finding(Outcome::Fail, inconsistent.join("; "))
     });
-    use fmi2_import::Interface;
+    use fmi_import::Interface;
     let identifiers: Vec<(Interface, String)> = [Interface::CoSimulation, Interface::ModelExchange]
         .into_iter()
         .filter_map(|i| md.model_identifier(i).map(|id| (i, id.to_string())))

@@ -44,7 +44,7 @@ pub fn child(name: &str, path: &Path) -> i32 {
         error("scenario", &format!("unknown scenario {name}"));
         return 0;
     };
-    fmi2_import::trace::listen(announce_call);
+    fmi_import::trace::listen(announce_call);
     let run = match scenario.run {
         Run::Archive(run) => {
             if let Err(e) = run(path) {

@@ -6,8 +6,8 @@
 
 use super::manipulator::Changes;
 use super::unit::{read_number, set_discrete, Unit, VarRef};
-use fmi2_import::description::{Causality, ModelDescription, Type};
-use fmi2_import::{Error, Result};
+use fmi_import::description::{Causality, ModelDescription, Type};
+use fmi_import::{Error, Result};
 
 /// An output connected to an input.
 pub struct Connection {

@@ -10,7 +10,7 @@ use super::observer::{Observer, Recorder};
 use super::trial::Trial;
 use super::unit::{self, StateHandle, StepEnd, VarRef};
 use super::System;
-use fmi2_import::{Error, Result};
+use fmi_import::{Error, Result};
 use std::sync::Arc;
 
 /// A trial in progress.

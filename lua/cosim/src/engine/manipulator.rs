@@ -7,7 +7,7 @@
 
 use super::signal::Signal;
 use super::unit::VarRef;
-use fmi2_import::{Error, Result};
+use fmi_import::{Error, Result};
 
 pub trait Manipulator {
     /// The variables it may change; fixed for a trial.

@@ -3,8 +3,8 @@
 //! recomputes the outputs from the inputs (feedthrough) and, on a step, from the time.
 
 use super::unit::{StateHandle, StepEnd, Tolerance, Unit};
-use fmi2_import::description::ModelDescription;
-use fmi2_import::{Error, Result};
+use fmi_import::description::ModelDescription;
+use fmi_import::{Error, Result};
 
 /// How the mock's outputs follow: `values` by value reference, `step` the step just
 /// taken (t, h) or None after inputs were set.

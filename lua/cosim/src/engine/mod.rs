@@ -30,8 +30,8 @@ mod mock;
 mod tests;
 
 use algorithm::{Connection, Grid, StepSize};
-use fmi2_import::description::{Causality, ModelDescription, ScalarVariable, Type, Validation, Value, Variability};
-use fmi2_import::{Error, Result};
+use fmi_import::description::{Causality, ModelDescription, ScalarVariable, Type, Validation, Value, Variability};
+use fmi_import::{Error, Result};
 use manipulator::{ExternalInputs, Manipulator};
 use observer::{Observer, Recorder};
 use signal::Signal;

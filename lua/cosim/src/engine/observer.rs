@@ -6,8 +6,8 @@
 use super::algorithm::{independent_of_inputs, Gather, Point};
 use super::trial::{About, Kind, Source, Trial};
 use super::unit::{read_number, Unit, VarRef};
-use fmi2_import::description::Type;
-use fmi2_import::Result;
+use fmi_import::description::Type;
+use fmi_import::Result;
 
 pub trait Observer {
     /// After initialization: the values at the start point are set.

@@ -3,7 +3,7 @@
 //! defines them) evaluated natively, so a periodic disturbance costs a few
 //! nanoseconds per step instead of a call into the script's interpreter.
 
-use fmi2_import::{Error, Result};
+use fmi_import::{Error, Result};
 
 /// A time signal for an input.
 pub enum Signal {

@@ -11,8 +11,8 @@ use super::table::Table;
 use super::trial::Trial;
 use super::unit::{FmuUnit, Integration, Tolerance, Unit};
 use super::System;
-use fmi2_import::description::{Causality, Type, Validation, Value};
-use fmi2_import::{Error, Result};
+use fmi_import::description::{Causality, Type, Validation, Value};
+use fmi_import::{Error, Result};
 use std::path::PathBuf;
 
 /// A value for a variable: typed already, or text read in the variable's type.

@@ -2,7 +2,7 @@
 //! files give inputs: a header of names (quoted or not), `time` first, one row per
 //! sample; `true` and `false` cells are 1 and 0.
 
-use fmi2_import::{Error, Result};
+use fmi_import::{Error, Result};
 use std::path::Path;
 
 pub struct Table {

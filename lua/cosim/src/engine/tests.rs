@@ -8,7 +8,7 @@ use super::observer::Observer;
 use super::signal::Signal;
 use super::unit::{Unit, VarRef};
 use super::System;
-use fmi2_import::Result;
+use fmi_import::Result;
 use std::cell::RefCell;
 use std::rc::Rc;
 

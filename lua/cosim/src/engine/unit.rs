@@ -5,9 +5,9 @@
 //! in-process mock is another, so ordering, Jacobi delay, observers and manipulators
 //! are tested without building FMUs.
 
-use fmi2_import::description::{Causality, ModelDescription, Type, Validation, Value, Variability};
-use fmi2_import::instance::Instance;
-use fmi2_import::{Error, Fmu, Interface, Result};
+use fmi_import::description::{Causality, ModelDescription, Type, Validation, Value, Variability};
+use fmi_import::instance::Instance;
+use fmi_import::{Error, Fmu, Interface, Result};
 use std::collections::HashSet;
 
 /// A saved state of one unit: an index into the unit's own list of states.
@@ -602,7 +602,7 @@ pub struct FmuUnit {
     stops_at_events: bool,
     /// Saved states by handle, with the integrator's own; None once freed with the
     /// instance they belonged to.
-    states: Vec<Option<(fmi2_import::instance::FmuState, Option<Integrator>)>>,
+    states: Vec<Option<(fmi_import::instance::FmuState, Option<Integrator>)>>,
     fmu: Fmu,
     name: String,
     /// The FMU refused fmi2Reset: each trial gets a new instance in a freshly loaded
@@ -738,7 +738,7 @@ impl Unit for FmuUnit {
         }
         match instance.do_step(t, h) {
             Ok(_) => Ok(StepEnd::Completed),
-            Err(e) if e.status() == Some(fmi2_import::binary::Status::Discard) => {
+            Err(e) if e.status() == Some(fmi_import::binary::Status::Discard) => {
                 match instance.terminate_requested() {
                     Ok(true) => {
                         let reached = instance.last_successful_time().ok().filter(|&r| r > t && r <= t + h);

@@ -149,7 +149,7 @@ pub fn write_table_function(lua: &Lua, output: &Output) -> mlua::Result<mlua::Fu
             })
             .collect();
         // A script's table may draw on every FMU the run opened.
-        let fmus = fmi2_import::opened_fmus()
+        let fmus = fmi_import::opened_fmus()
             .into_iter()
             .map(|(path, guid)| json!({ "path": path.display().to_string(), "guid": guid }))
             .collect();

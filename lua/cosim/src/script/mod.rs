@@ -32,7 +32,7 @@ pub struct Context {
 
 /// An engine or importer error as a Lua error, naming the script's file:line that
 /// made the request (the innermost Lua function on the stack).
-fn lua_error(lua: &Lua, e: fmi2_import::Error) -> mlua::Error {
+fn lua_error(lua: &Lua, e: fmi_import::Error) -> mlua::Error {
     let location = lua.inspect_stack(1).and_then(|frame| {
         let line = frame.curr_line();
         let source = frame.source().short_src?.into_owned();

@@ -10,8 +10,8 @@ pub fn signal(lua: &Lua, v: LuaValue) -> mlua::Result<Signal> {
     match v {
         LuaValue::Integer(_) | LuaValue::Number(_) | LuaValue::Boolean(_) => Ok(Signal::Constant(signal_value(&v)?)),
         LuaValue::Function(f) => Ok(Signal::Function(Box::new(move |t| {
-            let value = f.call::<LuaValue>(t).map_err(|e| fmi2_import::Error::new(e.to_string()))?;
-            signal_value(&value).map_err(|e| fmi2_import::Error::new(e.to_string()))
+            let value = f.call::<LuaValue>(t).map_err(|e| fmi_import::Error::new(e.to_string()))?;
+            signal_value(&value).map_err(|e| fmi_import::Error::new(e.to_string()))
         }))),
         LuaValue::Table(t) => {
             let times: Vec<f64> = t.get::<Vec<f64>>("t")?;

@@ -10,7 +10,7 @@ use crate::engine::algorithm::StepSize;
 use crate::engine::observer::Progress;
 use crate::engine::unit::{Integration, Tolerance};
 use crate::engine::{System, Trial};
-use fmi2_import::description::{Validation, Value};
+use fmi_import::description::{Validation, Value};
 use mlua::{Lua, MultiValue, Table, UserData, UserDataMethods, Value as LuaValue};
 use std::io::IsTerminal;
 use std::path::Path;
@@ -40,7 +40,7 @@ pub fn constructor(lua: &Lua, context: &Context) -> mlua::Result<mlua::Function>
         // `step` is a number, or a function of t for variable communication steps.
         let step = match options.get::<LuaValue>("step")? {
             LuaValue::Function(f) => StepSize::Variable(Box::new(move |t| {
-                f.call::<f64>(t).map_err(|e| fmi2_import::Error::new(e.to_string()))
+                f.call::<f64>(t).map_err(|e| fmi_import::Error::new(e.to_string()))
             })),
             _ => StepSize::Fixed(number("step", 1e-3)?),
         };

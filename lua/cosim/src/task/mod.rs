@@ -150,7 +150,7 @@ pub fn run(task: &Task) -> Result<Outcome, String> {
     let mut fmus = Vec::new();
     let mut digests = Sha256::new();
     digests.update(&key);
-    for (path, guid) in fmi2_import::opened_fmus() {
+    for (path, guid) in fmi_import::opened_fmus() {
         let sha256 = sha256_file(&path)?;
         digests.update(&sha256);
         fmus.push(json!({ "path": path.display().to_string(), "guid": guid, "sha256": sha256 }));

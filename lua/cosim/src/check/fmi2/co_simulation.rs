@@ -5,9 +5,9 @@ use super::subject::{refused, Subject};
 use crate::check::channel::{probe, report, verdict};
 use crate::check::Checked;
 use crate::check::Outcome;
-use fmi2_import::binary::Status;
-use fmi2_import::description::{Causality, Initial, ScalarVariable, Type, Value, Variability};
-use fmi2_import::instance::Instance;
+use fmi_import::binary::Status;
+use fmi_import::description::{Causality, Initial, ScalarVariable, Type, Value, Variability};
+use fmi_import::instance::Instance;
 
 fn same(a: &Value, b: &Value) -> bool {
     match (a, b) {
@@ -253,16 +253,16 @@ struct ProbeInstances {
 }
 
 impl ProbeInstances {
-    fn new(s: &Subject, make: impl Fn() -> fmi2_import::Result<Instance>) -> fmi2_import::Result<ProbeInstances> {
+    fn new(s: &Subject, make: impl Fn() -> fmi_import::Result<Instance>) -> fmi_import::Result<ProbeInstances> {
         Ok(ProbeInstances { shared: if s.once_per_process { Some(make()?) } else { None } })
     }
 
     /// Runs `probe` on the shared instance, or on a fresh one from `make`.
     fn probe<R>(
         &self,
-        make: impl Fn() -> fmi2_import::Result<Instance>,
+        make: impl Fn() -> fmi_import::Result<Instance>,
         probe: impl FnOnce(&Instance) -> R,
-    ) -> fmi2_import::Result<R> {
+    ) -> fmi_import::Result<R> {
         match &self.shared {
             Some(inst) => Ok(probe(inst)),
             None => Ok(probe(&make()?)),
@@ -287,7 +287,7 @@ pub(super) fn calling_sequence(s: &Subject) -> Checked {
         &[],
     ];
     // An instance in the k-th state of FORBIDDEN.
-    let in_state = |k: usize| -> fmi2_import::Result<Instance> {
+    let in_state = |k: usize| -> fmi_import::Result<Instance> {
         let inst = s.instantiate("sequence")?;
         for step in transitions[..k].iter().flat_map(|t| t.iter()) {
             step.call(s, &inst);
@@ -366,7 +366,7 @@ pub(super) fn invalid_arguments(s: &Subject) -> Checked {
             Ok(cs) => inst.call_raw("fmi2DoStep", |_, c| unsafe { (cs.fmi2DoStep)(c, t, h, 1) }),
             Err(_) => {
                 unexported.set(true);
-                fmi2_import::binary::Status::Error as i32
+                fmi_import::binary::Status::Error as i32
             }
         };
         let what = format!("fmi2DoStep with {what}");

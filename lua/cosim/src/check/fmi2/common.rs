@@ -6,17 +6,17 @@ use super::subject::{refused, Subject};
 use crate::check::channel::{probe, report, verdict};
 use crate::check::Checked;
 use crate::check::Outcome;
-use fmi2_import::binary::Binary;
-use fmi2_import::description::{Causality, ModelDescription, Type, Validation};
-use fmi2_import::instance::Instance;
-use fmi2_import::Interface;
+use fmi_import::binary::Binary;
+use fmi_import::description::{Causality, ModelDescription, Type, Validation};
+use fmi_import::instance::Instance;
+use fmi_import::Interface;
 use std::ffi::CString;
 use std::path::Path;
 use std::process::Command;
 
 pub(super) fn exports(path: &Path) -> Checked {
-    use fmi2_import::binary::{COMMON_FUNCTION_NAMES, CO_SIMULATION_FUNCTION_NAMES, MODEL_EXCHANGE_FUNCTION_NAMES};
-    let extracted = fmi2_import::archive::extract(path)?;
+    use fmi_import::binary::{COMMON_FUNCTION_NAMES, CO_SIMULATION_FUNCTION_NAMES, MODEL_EXCHANGE_FUNCTION_NAMES};
+    let extracted = fmi_import::archive::extract(path)?;
     let (md, _) = ModelDescription::read_with(&extracted.root().join("modelDescription.xml"), Validation::Lenient)?;
     // Each declared interface's library must export the common functions and its own.
     let mut missing_in = Vec::new();
@@ -46,7 +46,7 @@ pub(super) fn exports(path: &Path) -> Checked {
     Ok(())
 }
 
-fn exports_unloadable(e: fmi2_import::Error) -> Checked {
+fn exports_unloadable(e: fmi_import::Error) -> Checked {
     match e {
         // A library the binary needs that this machine lacks is the environment's
         // problem, not the FMU's: not checked, with the library's name from the loader
@@ -112,7 +112,7 @@ pub(super) fn interleaved(s: &Subject) -> Checked {
     // Both instances get their inputs before either steps; the second is driven
     // differently, so shared state shows in the first one's outputs.
     let (mut a, mut b) = (s.ready("a")?, s.ready("b")?);
-    let mut interleave = || -> fmi2_import::Result<Vec<Vec<f64>>> {
+    let mut interleave = || -> fmi_import::Result<Vec<Vec<f64>>> {
         let mut rows = Vec::new();
         for i in 0..20 {
             s.set_inputs(&mut a, i, 1.0)?;
@@ -215,7 +215,7 @@ pub(super) fn fmu_state(s: &Subject) -> Checked {
         // And in another process: a fresh `cosim __check-restore` reads the bytes back.
         let file = std::env::temp_dir().join(format!("cosim-check-state-{}.bin", std::process::id()));
         let elsewhere_process =
-            std::fs::write(&file, &bytes).map_err(|e| fmi2_import::Error::new(e.to_string())).and_then(|_| {
+            std::fs::write(&file, &bytes).map_err(|e| fmi_import::Error::new(e.to_string())).and_then(|_| {
                 let mut restore = Command::new(std::env::current_exe().expect("own executable"));
                 restore.arg("__check-restore").arg(&s.path).arg(&file);
                 // SAFETY: prctl is async-signal-safe; it runs in the child between fork and
@@ -229,12 +229,12 @@ pub(super) fn fmu_state(s: &Subject) -> Checked {
                 let status = restore
                     .stdout(std::process::Stdio::null())
                     .status()
-                    .map_err(|e| fmi2_import::Error::new(e.to_string()))?;
+                    .map_err(|e| fmi_import::Error::new(e.to_string()))?;
                 if let Ok(rows) = std::fs::read_to_string(rows_file(&file)) {
                     return Ok(rows.trim().to_string());
                 }
                 use std::os::unix::process::ExitStatusExt;
-                Err(fmi2_import::Error::new(match status.signal() {
+                Err(fmi_import::Error::new(match status.signal() {
                     Some(signal) => format!("the other process was killed by signal {signal} before it wrote its rows"),
                     None => format!("the other process exited with {status} before it wrote its rows"),
                 }))
@@ -362,9 +362,9 @@ pub(super) fn out_of_range(s: &Subject) -> Checked {
 /// continues from step 10 as `fmu_state` does, and writes the rows (or the error) to
 /// [`rows_file`].
 pub fn restore_child(path: &Path, state_file: &Path) -> i32 {
-    let run = || -> fmi2_import::Result<String> {
+    let run = || -> fmi_import::Result<String> {
         let s = Subject::open(path, None)?;
-        let bytes = std::fs::read(state_file).map_err(|e| fmi2_import::Error::new(e.to_string()))?;
+        let bytes = std::fs::read(state_file).map_err(|e| fmi_import::Error::new(e.to_string()))?;
         let mut inst = s.ready("restore")?;
         let state = inst.deserialize_state(&bytes)?;
         inst.set_state(&state)?;

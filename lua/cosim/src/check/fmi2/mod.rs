@@ -18,7 +18,7 @@ use co_simulation::{calling_sequence, invalid_arguments, normal_run};
 use common::{
     cycles, exports, fmu_state, instantiation, interleaved, logging, nan_inputs, out_of_range, platform, reset,
 };
-use fmi2_import::Interface;
+use fmi_import::Interface;
 use model_exchange::{me_calling_sequence, me_normal_run};
 use std::path::Path;
 

@@ -4,15 +4,15 @@
 use super::subject::Subject;
 use crate::check::channel::{probe, report, verdict};
 use crate::check::{Checked, Outcome};
-use fmi2_import::binary::Status;
-use fmi2_import::instance::Instance;
+use fmi_import::binary::Status;
+use fmi_import::instance::Instance;
 
 /// Rounds of fmi2NewDiscreteStates a converging event iteration may take.
 const MAX_ROUNDS: usize = 100;
 
 /// The event iteration: Ok(rounds) once converged, Err(why) if it does not or the
 /// FMU asks to terminate.
-pub(super) fn iterate(inst: &mut Instance) -> fmi2_import::Result<Result<usize, String>> {
+pub(super) fn iterate(inst: &mut Instance) -> fmi_import::Result<Result<usize, String>> {
     for round in 1..=MAX_ROUNDS {
         let info = inst.new_discrete_states()?;
         if info.terminate_simulation {
@@ -146,7 +146,7 @@ impl Mode {
 /// fresh instance (an FMU that wrongly accepts one would leave the next probe in an
 /// unknown state).
 pub(super) fn me_calling_sequence(s: &Subject) -> Checked {
-    type Call = fn(&mut Instance, usize) -> fmi2_import::Result<()>;
+    type Call = fn(&mut Instance, usize) -> fmi_import::Result<()>;
     let derivatives: Call = |inst, nx| inst.get_derivatives(&mut vec![0.0; nx]);
     let set_states: Call = |inst, nx| inst.set_continuous_states(&vec![0.0; nx]);
     let new_discrete_states: Call = |inst, _| inst.new_discrete_states().map(drop);
@@ -184,7 +184,7 @@ pub(super) fn me_calling_sequence(s: &Subject) -> Checked {
         if matches!(mode, Mode::Event | Mode::ContinuousTime | Mode::Terminated) {
             inst.exit_initialization_mode()?;
             if let Err(why) = iterate(&mut inst)? {
-                return Err(fmi2_import::Error::new(format!("the initial event iteration: {why}")));
+                return Err(fmi_import::Error::new(format!("the initial event iteration: {why}")));
             }
         }
         if matches!(mode, Mode::ContinuousTime | Mode::Terminated) {

@@ -1,9 +1,9 @@
 //! The FMU a scenario drives, and what probes of refused calls share.
 
-use fmi2_import::binary::Status;
-use fmi2_import::description::{Causality, ModelDescription, ScalarVariable, Type, Validation, Value};
-use fmi2_import::instance::Instance;
-use fmi2_import::{Fmu, Interface};
+use fmi_import::binary::Status;
+use fmi_import::description::{Causality, ModelDescription, ScalarVariable, Type, Validation, Value};
+use fmi_import::instance::Instance;
+use fmi_import::{Fmu, Interface};
 use std::path::Path;
 use std::sync::Arc;
 
@@ -26,7 +26,7 @@ impl Subject {
         &self.fmu.description
     }
 
-    pub(super) fn instantiate(&self, name: &str) -> fmi2_import::Result<Instance> {
+    pub(super) fn instantiate(&self, name: &str) -> fmi_import::Result<Instance> {
         self.instantiate_as(name, self.interface.fmu_type(), &self.md().guid)
     }
 
@@ -37,7 +37,7 @@ impl Subject {
         name: &str,
         fmu_type: fmi2::Fmi2Type,
         guid: &str,
-    ) -> fmi2_import::Result<Instance> {
+    ) -> fmi_import::Result<Instance> {
         Instance::instantiate_as(
             Arc::clone(&self.fmu.binary),
             fmu_type,
@@ -51,14 +51,14 @@ impl Subject {
 
     /// Instantiated, set up, initialized; for Model Exchange also through the initial
     /// event iteration into Continuous-Time Mode.
-    pub(super) fn ready(&self, name: &str) -> fmi2_import::Result<Instance> {
+    pub(super) fn ready(&self, name: &str) -> fmi_import::Result<Instance> {
         let mut inst = self.instantiate(name)?;
         inst.setup_experiment(None, 0.0, None)?;
         inst.enter_initialization_mode()?;
         inst.exit_initialization_mode()?;
         if self.interface == Interface::ModelExchange {
             if let Err(why) = super::model_exchange::iterate(&mut inst)? {
-                return Err(fmi2_import::Error::new(format!("the initial event iteration: {why}")));
+                return Err(fmi_import::Error::new(format!("the initial event iteration: {why}")));
             }
             inst.enter_continuous_time_mode()?;
         }
@@ -93,7 +93,7 @@ impl Subject {
     /// (1 % of the start's size, at least 0.01, times `scale`), inside their declared
     /// range: far from the start an FMU's physics may take long or fail, which is not
     /// what a scenario is about.
-    pub(super) fn set_inputs(&self, inst: &mut Instance, i: usize, scale: f64) -> fmi2_import::Result<()> {
+    pub(super) fn set_inputs(&self, inst: &mut Instance, i: usize, scale: f64) -> fmi_import::Result<()> {
         let inputs = self.real_inputs();
         if inputs.is_empty() {
             return Ok(());
@@ -117,7 +117,7 @@ impl Subject {
 
     /// Step `i` (for Model Exchange a forward Euler step, events left alone: the
     /// scenarios that use it compare runs, not physics), then the Real outputs.
-    pub(super) fn step_and_read(&self, inst: &mut Instance, i: usize) -> fmi2_import::Result<Vec<f64>> {
+    pub(super) fn step_and_read(&self, inst: &mut Instance, i: usize) -> fmi_import::Result<Vec<f64>> {
         match self.interface {
             Interface::CoSimulation => {
                 inst.do_step(i as f64 * self.step, self.step)?;
@@ -149,7 +149,7 @@ impl Subject {
         inst: &mut Instance,
         first: usize,
         steps: usize,
-    ) -> fmi2_import::Result<Vec<Vec<f64>>> {
+    ) -> fmi_import::Result<Vec<Vec<f64>>> {
         (first..first + steps)
             .map(|i| {
                 self.set_inputs(inst, i, 1.0)?;
@@ -162,10 +162,10 @@ impl Subject {
 impl Subject {
     /// Opens the FMU to drive `interface`, or (None) the one the common scenarios drive:
     /// Co-Simulation if declared, else Model Exchange.
-    pub fn open(path: &Path, interface: Option<Interface>) -> fmi2_import::Result<Subject> {
+    pub fn open(path: &Path, interface: Option<Interface>) -> fmi_import::Result<Subject> {
         // Harmless description problems are reported by the static checks; the
         // scenarios still run the FMU.
-        let choose = |md: &fmi2_import::description::ModelDescription| match interface {
+        let choose = |md: &fmi_import::description::ModelDescription| match interface {
             Some(interface) => interface,
             None if md.co_simulation.is_some() => Interface::CoSimulation,
             None => Interface::ModelExchange,

@@ -79,7 +79,7 @@ impl Log {
 extern "C" {
     // Declared with the standard's status type to fit fmi2CallbackLogger; the C
     // definition takes an int, the same ABI, and Rust never calls it.
-    fn fmi2_import_logger(
+    fn fmi_import_logger(
         environment: Environment,
         instance: *const c_char,
         status: Status,
@@ -87,7 +87,7 @@ extern "C" {
         format: *const c_char,
         ...
     );
-    fn fmi2_import_set_sink(
+    fn fmi_import_set_sink(
         sink: unsafe extern "C" fn(Environment, *const c_char, c_int, *const c_char, *const c_char),
     );
 }
@@ -143,14 +143,14 @@ impl Callbacks {
     pub fn new(name: &str, echo: bool) -> Callbacks {
         static SINK: std::sync::Once = std::sync::Once::new();
         // SAFETY: `sink` has the signature the shim calls.
-        SINK.call_once(|| unsafe { fmi2_import_set_sink(sink) });
+        SINK.call_once(|| unsafe { fmi_import_set_sink(sink) });
         let log = Arc::new(Log { echo, ..Log::default() });
         let token = Arc::as_ptr(&log) as usize;
         if let Ok(mut registry) = REGISTRY.lock() {
             registry.push(Registered { token, name: name.to_string(), log: Arc::downgrade(&log) });
         }
         let functions = Box::new(CallbackFunctions {
-            logger: Some(fmi2_import_logger),
+            logger: Some(fmi_import_logger),
             allocate_memory: Some(libc_calloc),
             free_memory: Some(libc_free),
             step_finished: None,

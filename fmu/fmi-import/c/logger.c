@@ -4,19 +4,19 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-typedef void (*fmi2_import_sink)(void *environment, const char *instance, int status, const char *category,
+typedef void (*fmi_import_sink)(void *environment, const char *instance, int status, const char *category,
                                  const char *message);
 
 /* Set once by the importer before any instance exists. The environment pointer an
  * FMU hands back is passed on as an opaque token and never dereferenced: some FMUs
  * pass another value than the one they were given. */
-static fmi2_import_sink sink;
+static fmi_import_sink sink;
 
-void fmi2_import_set_sink(fmi2_import_sink s) { __atomic_store_n(&sink, s, __ATOMIC_RELEASE); }
+void fmi_import_set_sink(fmi_import_sink s) { __atomic_store_n(&sink, s, __ATOMIC_RELEASE); }
 
-void fmi2_import_logger(void *environment, const char *instance, int status, const char *category,
+void fmi_import_logger(void *environment, const char *instance, int status, const char *category,
                         const char *format, ...) {
-    fmi2_import_sink to = __atomic_load_n(&sink, __ATOMIC_ACQUIRE);
+    fmi_import_sink to = __atomic_load_n(&sink, __ATOMIC_ACQUIRE);
     char small[1024];
     va_list args;
     int needed;

@@ -1,8 +1,8 @@
 //! Hostile and broken archives and model descriptions give clear errors and leave
 //! nothing behind; valid ones parse into the typed model.
 
-use fmi2_import::archive;
-use fmi2_import::description::{Causality, Initial, ModelDescription, Type, Validation, Value, Variability};
+use fmi_import::archive;
+use fmi_import::description::{Causality, Initial, ModelDescription, Type, Validation, Value, Variability};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
@@ -95,7 +95,7 @@ fn the_extracted_folder_goes_away_and_a_missing_binary_is_named() {
     assert!(root.join("documentation/index.html").is_file());
     drop(extracted);
     assert!(!root.exists(), "the temporary folder is removed");
-    let e = fmi2_import::Fmu::open(&fmu).map(|_| ()).unwrap_err().to_string();
+    let e = fmi_import::Fmu::open(&fmu).map(|_| ()).unwrap_err().to_string();
     assert!(e.contains("binaries/linux64/M.so is missing"), "{e}");
     let _ = std::fs::remove_dir_all(dir);
 }
