@@ -5,9 +5,9 @@
 //! version's platform name, and documentation/index.html.
 
 use ailc_controller::Controller;
-use fmi_export::variables::Kind;
 use fmi_export::fmi2::xml::{escape, model_description, real};
 use fmi_export::fmi3::xml::model_description as model_description_3;
+use fmi_export::variables::Kind;
 use fmi_export::Model;
 use rigid_flex_manipulator::Plant;
 use std::path::PathBuf;
@@ -86,7 +86,8 @@ pub fn write_shipped_xml() -> Result<(), String> {
     for f in fmus() {
         for (folder, _, model_description) in versions(&f) {
             let path = crate::root().join(format!("modelDescription/{folder}{}.xml", f.identifier));
-            std::fs::create_dir_all(path.parent().expect("a folder")).map_err(|e| format!("{}: {e}", path.display()))?;
+            std::fs::create_dir_all(path.parent().expect("a folder"))
+                .map_err(|e| format!("{}: {e}", path.display()))?;
             std::fs::write(&path, model_description).map_err(|e| format!("{}: {e}", path.display()))?;
             eprintln!("xtask: wrote {}", path.display());
         }

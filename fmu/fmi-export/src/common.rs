@@ -438,11 +438,9 @@ pub(crate) fn bad_reference<M: Model>(
 ) -> ModelError {
     ModelError::error(match found {
         None => format!("unknown value reference {vr}"),
-        Some(v) => format!(
-            "value reference {vr} is '{}' of type {}, not {wanted}",
-            v.name,
-            type_name(v.type_name(), version)
-        ),
+        Some(v) => {
+            format!("value reference {vr} is '{}' of type {}, not {wanted}", v.name, type_name(v.type_name(), version))
+        }
     })
 }
 
@@ -624,7 +622,10 @@ fn store_state<M: Model>(
     Ok(())
 }
 
-pub(crate) fn get_fmu_state<M: Model>(inst: &mut Instance<M>, slot: *mut *mut c_void) -> Result<Fmi2Status, ModelError> {
+pub(crate) fn get_fmu_state<M: Model>(
+    inst: &mut Instance<M>,
+    slot: *mut *mut c_void,
+) -> Result<Fmi2Status, ModelError> {
     let snapshot = snapshot_of(inst);
     store_state(inst, slot, snapshot)?;
     Ok(Fmi2Status::Ok)

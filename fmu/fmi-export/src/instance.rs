@@ -1,9 +1,9 @@
 //! One instance: everything an FMU instance owns, nothing global.
 
 use crate::variables::LogCategory;
+use crate::{Experiment, Model};
 use fmi2::{Fmi2CallbackLogger, Fmi2ComponentEnvironment, Fmi2Status};
 use fmi3::{Fmi3InstanceEnvironment, Fmi3LogMessageCallback, Fmi3Status};
-use crate::{Experiment, Model};
 use std::collections::HashSet;
 use std::ffi::CString;
 
@@ -119,7 +119,7 @@ impl Logger {
             },
             // SAFETY: as above.
             Sink::Fmi3 { callback, environment } => unsafe {
-                callback(environment, fmi3_status(status), category.as_ptr(), message.as_ptr());
+                callback(environment, fmi3_status(status) as i32, category.as_ptr(), message.as_ptr());
             },
         }
     }

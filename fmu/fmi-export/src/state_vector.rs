@@ -21,4 +21,3 @@ pub fn states<M: Model>() -> impl Iterator<Item = &'static Variable<M>> {
         M::variables().iter().find(|v| v.name == name).expect("a derivative names a variable of the table")
     })
 }
-

@@ -1,7 +1,7 @@
 //! Extracting an .fmu (a zip archive) into a private temporary folder, refusing what
 //! a hostile or broken archive could do: entries that would land outside the folder
-//! (absolute paths, `..`, symbolic links), entries named twice, encrypted entries, and
-//! zip bombs (a budget for the whole extraction).
+//! (absolute paths, `..`, symbolic links), entries named twice with different contents,
+//! encrypted entries, and zip bombs (a budget for the whole extraction).
 
 use crate::{Error, Result};
 use std::io::Read;
@@ -109,7 +109,7 @@ fn private_folder() -> Result<PathBuf> {
 
 /// The number of entries the archive's end-of-central-directory record lists; None
 /// for a zip64 archive (which lists it elsewhere) or when the record is not found.
-fn listed_entries(file: &std::fs::File) -> Option<usize> {
+fn listed_entries(file: &std::fs::File) -> Option<Vec<(Vec<u8>, u32, u32)>> {
     use std::io::{Seek, SeekFrom};
     let mut file = file;
     let length = file.metadata().ok()?.len();
@@ -117,10 +117,57 @@ fn listed_entries(file: &std::fs::File) -> Option<usize> {
     file.seek(SeekFrom::Start(length - tail)).ok()?;
     let mut bytes = Vec::new();
     file.take(tail).read_to_end(&mut bytes).ok()?;
-    file.seek(SeekFrom::Start(0)).ok()?;
     let record = (0..=bytes.len().checked_sub(22)?).rev().find(|&k| bytes[k..k + 4] == [0x50, 0x4b, 0x05, 0x06])?;
-    let total = u16::from_le_bytes([bytes[record + 10], bytes[record + 11]]);
-    (total != 0xFFFF).then_some(usize::from(total))
+    let u16_at = |b: &[u8], k: usize| u16::from_le_bytes([b[k], b[k + 1]]);
+    let u32_at = |b: &[u8], k: usize| u32::from_le_bytes([b[k], b[k + 1], b[k + 2], b[k + 3]]);
+    let total = u16_at(&bytes, record + 10);
+    let (size, offset) = (u32_at(&bytes, record + 12), u32_at(&bytes, record + 16));
+    if total == 0xFFFF || size == u32::MAX || offset == u32::MAX || u64::from(offset) + u64::from(size) > length {
+        return None; // Zip64: the zip reader's own checks apply.
+    }
+    file.seek(SeekFrom::Start(u64::from(offset))).ok()?;
+    let mut directory = Vec::new();
+    file.take(u64::from(size)).read_to_end(&mut directory).ok()?;
+    file.seek(SeekFrom::Start(0)).ok()?;
+    // Each central directory header: signature, fields, then name, extra, comment.
+    let mut entries = Vec::with_capacity(usize::from(total));
+    let mut k = 0;
+    while entries.len() < usize::from(total) {
+        let header = directory.get(k..k + 46)?;
+        if u32_at(header, 0) != 0x0201_4b50 {
+            return None;
+        }
+        let (crc, uncompressed) = (u32_at(header, 16), u32_at(header, 24));
+        let (name, extra, comment) =
+            (usize::from(u16_at(header, 28)), usize::from(u16_at(header, 30)), usize::from(u16_at(header, 32)));
+        entries.push((directory.get(k + 46..k + 46 + name)?.to_vec(), crc, uncompressed));
+        k += 46 + name + extra + comment;
+    }
+    Some(entries)
+}
+
+/// An entry named twice is refused unless every copy has the same size and CRC: then
+/// whichever one a tool reads, it reads the same bytes (the Reference FMUs' own build
+/// packs Roberts' extra/ folder twice).
+fn duplicate_problem(entries: &[(Vec<u8>, u32, u32)], distinct: usize) -> Option<String> {
+    if entries.len() == distinct {
+        return None;
+    }
+    let mut first = std::collections::HashMap::new();
+    for (name, crc, size) in entries {
+        if let Some(&(c, s)) = first.get(name.as_slice()) {
+            if (c, s) != (*crc, *size) {
+                return Some(format!(
+                    "names the entry '{}' twice with different contents: its directory lists {} entries, {distinct} of them distinct",
+                    String::from_utf8_lossy(name),
+                    entries.len()
+                ));
+            }
+        } else {
+            first.insert(name.as_slice(), (*crc, *size));
+        }
+    }
+    None
 }
 
 pub fn extract(path: &Path) -> Result<Extracted> {
@@ -131,13 +178,9 @@ pub fn extract(path: &Path) -> Result<Extracted> {
     let listed = listed_entries(&file);
     let mut zip = zip::ZipArchive::new(file).map_err(|e| fail(format!("not a valid zip archive: {e}")))?;
     // The zip reader keeps one entry per name (the last): which one a tool reads
-    // would depend on the tool.
-    if listed.is_some_and(|n| n != zip.len()) {
-        return Err(fail(format!(
-            "names an entry twice: its directory lists {} entries, {} of them distinct",
-            listed.unwrap_or(0),
-            zip.len()
-        )));
+    // would depend on the tool, unless they are the same.
+    if let Some(problem) = listed.and_then(|entries| duplicate_problem(&entries, zip.len())) {
+        return Err(fail(problem));
     }
     let extracted = Extracted::new(private_folder()?);
     let mut total: u64 = 0;

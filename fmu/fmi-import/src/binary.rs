@@ -178,7 +178,7 @@ macro_rules! bind {
 ///
 /// # Safety
 /// `F` must be the function pointer type of the symbol's C signature.
-unsafe fn function<F: Copy>(library: &Library, path: &Path, name: &str) -> Result<F> {
+pub(crate) unsafe fn function<F: Copy>(library: &Library, path: &Path, name: &str) -> Result<F> {
     let c_name = CString::new(name).map_err(|_| Error::new(format!("{name}: a symbol name holds NUL")))?;
     // SAFETY: the caller vouches for F; the symbol is copied out as a plain pointer.
     unsafe { library.get::<F>(c_name.as_bytes_with_nul()) }
@@ -188,7 +188,7 @@ unsafe fn function<F: Copy>(library: &Library, path: &Path, name: &str) -> Resul
 
 /// dlopen with RTLD_LOCAL, so two FMUs' identically named symbols do not clash, and
 /// RTLD_NOW, so a missing dependency fails here rather than mid-run.
-fn open(path: &Path) -> Result<Library> {
+pub(crate) fn open(path: &Path) -> Result<Library> {
     // Traced as a call: loading runs the library's constructors, which may hang.
     crate::trace::calling("dlopen", format_args!("{}", path.display()));
     // SAFETY: loading runs the library's constructors: FMU code, which the master

@@ -1,13 +1,114 @@
 //! modelDescription.xml as a typed model, read with quick-xml, and checked against
-//! the standard's rules (FMI 2.0, section 2.2). Every error names the file, the line
-//! and the rule.
+//! the standard's rules (FMI 2.0 §2.2, FMI 3.0 §2.4). Every error names the file, the
+//! line and the rule.
+//!
+//! Both versions read into one model. FMI 3.0's value references in `derivative` and
+//! ModelStructure are resolved to the positions FMI 2.0 uses, so whatever reads the
+//! model needs no second path; its typed variables keep their type ([`Type`]), their
+//! `<Dimension>`s (arrays) and `<Alias>`es (as variables of their own, flagged).
+//! What is read and what ignored of 3.0 is said per element in [`parse`]:
+//! `<Annotations>`, terminals and icons, build descriptions and source files are
+//! ignored (nothing a master runs depends on them); clocks are read as variables of
+//! type Clock, which the engine refuses.
 
 use crate::{Error, Result};
 use quick_xml::events::{BytesStart, Event};
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
 
-pub use fmi2::{Causality, Initial, Type, Variability};
+pub use fmi2::{Causality, Initial, Variability};
+
+/// A variable's type. FMI 2.0's Real and Integer are FMI 3.0's Float64 and Int32 (the
+/// same values through each version's calls for them), so one variant serves both;
+/// the other FMI 3.0 types have their own.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Type {
+    Real,
+    Integer,
+    Boolean,
+    String,
+    Enumeration,
+    Float32,
+    Int8,
+    UInt8,
+    Int16,
+    UInt16,
+    UInt32,
+    Int64,
+    UInt64,
+    Binary,
+    Clock,
+}
+
+impl Type {
+    /// The FMI 2.0 name of the types both versions have, else the FMI 3.0 name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Type::Real => "Real",
+            Type::Integer => "Integer",
+            Type::Boolean => "Boolean",
+            Type::String => "String",
+            Type::Enumeration => "Enumeration",
+            Type::Float32 => "Float32",
+            Type::Int8 => "Int8",
+            Type::UInt8 => "UInt8",
+            Type::Int16 => "Int16",
+            Type::UInt16 => "UInt16",
+            Type::UInt32 => "UInt32",
+            Type::Int64 => "Int64",
+            Type::UInt64 => "UInt64",
+            Type::Binary => "Binary",
+            Type::Clock => "Clock",
+        }
+    }
+
+    /// The type an FMI 2.0 type element names.
+    fn of_fmi2(element: &str) -> Option<Type> {
+        Some(match element {
+            "Real" => Type::Real,
+            "Integer" => Type::Integer,
+            "Boolean" => Type::Boolean,
+            "String" => Type::String,
+            "Enumeration" => Type::Enumeration,
+            _ => return None,
+        })
+    }
+
+    /// The type an FMI 3.0 variable element names.
+    fn of_fmi3(element: &str) -> Option<Type> {
+        Some(match element {
+            "Float64" => Type::Real,
+            "Int32" => Type::Integer,
+            "Boolean" => Type::Boolean,
+            "String" => Type::String,
+            "Enumeration" => Type::Enumeration,
+            "Float32" => Type::Float32,
+            "Int8" => Type::Int8,
+            "UInt8" => Type::UInt8,
+            "Int16" => Type::Int16,
+            "UInt16" => Type::UInt16,
+            "UInt32" => Type::UInt32,
+            "Int64" => Type::Int64,
+            "UInt64" => Type::UInt64,
+            "Binary" => Type::Binary,
+            "Clock" => Type::Clock,
+            _ => return None,
+        })
+    }
+
+    /// Floating point: the types that may be continuous.
+    pub fn is_float(self) -> bool {
+        matches!(self, Type::Real | Type::Float32)
+    }
+}
+
+/// One `<Dimension>` of an FMI 3.0 array variable: a fixed size, or the value
+/// reference of the structural parameter or constant that holds it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Dimension {
+    pub start: Option<u64>,
+    pub value_reference: Option<u32>,
+}
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum Value {
@@ -15,6 +116,9 @@ pub enum Value {
     Integer(i32),
     Boolean(bool),
     String(String),
+    /// A start of a type the engine does not carry (FMI 3.0's other integers,
+    /// Binary, Clock) or of an array, as written.
+    Other(String),
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -36,6 +140,11 @@ pub struct ScalarVariable {
     /// For a derivative: the 1-based index of the state it is the derivative of.
     pub derivative: Option<usize>,
     pub can_handle_multiple_set_per_time_instant: Option<bool>,
+    /// FMI 3.0 arrays: one per dimension; empty for a scalar.
+    pub dimensions: Vec<Dimension>,
+    /// An FMI 3.0 `<Alias>` of the variable before it: the same value reference and
+    /// value under another name.
+    pub alias: bool,
     /// Line in modelDescription.xml.
     pub line: usize,
 }
@@ -53,6 +162,14 @@ pub struct CoSimulation {
     pub can_get_and_set_fmu_state: bool,
     pub can_serialize_fmu_state: bool,
     pub provides_directional_derivative: bool,
+    /// FMI 3.0: the step the FMU integrates with internally, if it says.
+    pub fixed_internal_step_size: Option<f64>,
+    /// FMI 3.0: the FMU offers Event Mode in Co-Simulation.
+    pub has_event_mode: bool,
+    /// FMI 3.0: fmi3DoStep may return before the step's end.
+    pub might_return_early_from_do_step: bool,
+    /// FMI 3.0: the FMU calls back during a step (intermediate update).
+    pub provides_intermediate_update: bool,
 }
 
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -67,7 +184,7 @@ pub struct ModelExchange {
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Unknown {
-    /// 1-based index into the variable list.
+    /// 1-based index into the variable list (FMI 3.0: of its value reference).
     pub index: usize,
     /// None: depends on all knowns; Some: exactly these (1-based indices).
     pub dependencies: Option<Vec<usize>>,
@@ -86,12 +203,15 @@ pub struct DefaultExperiment {
 pub struct ModelDescription {
     pub fmi_version: String,
     pub model_name: String,
+    /// FMI 2.0's guid, FMI 3.0's instantiationToken: what instantiation passes back.
     pub guid: String,
     pub description: Option<String>,
     pub generation_tool: Option<String>,
     pub number_of_event_indicators: Option<u32>,
     pub co_simulation: Option<CoSimulation>,
     pub model_exchange: Option<ModelExchange>,
+    /// FMI 3.0: the FMU declares Scheduled Execution (not run by cosim).
+    pub scheduled_execution: bool,
     /// Unit name → base-unit exponents as written (kg, m, s, A, K, mol, cd, rad).
     pub units: Vec<(String, Vec<(String, i32)>)>,
     pub type_definitions: Vec<String>,
@@ -112,6 +232,11 @@ pub struct ModelDescription {
 }
 
 impl ModelDescription {
+    /// Whether this is an FMI 3.0 description.
+    pub fn is_fmi3(&self) -> bool {
+        self.fmi_version.starts_with("3.")
+    }
+
     /// The modelIdentifier of an interface the FMU declares.
     pub fn model_identifier(&self, interface: crate::Interface) -> Option<&str> {
         match interface {
@@ -159,7 +284,7 @@ impl ModelDescription {
             .iter()
             .enumerate()
             .filter(|(i, v)| {
-                let (default, _) = initial_rule(v.causality, v.variability);
+                let (default, _) = initial_rule(v.causality, v.variability, self.is_fmi3());
                 let initial = v.initial.or(default);
                 let unknown_at_start = matches!(initial, Some(Initial::Approx | Initial::Calculated));
                 (v.causality == Causality::Output && unknown_at_start)
@@ -462,6 +587,8 @@ fn parse(text: &str) -> Result<ModelDescription> {
     let mut md = ModelDescription::default();
     let mut stack: Vec<String> = Vec::new();
     let mut pending: Option<Attributes> = None; // the open ScalarVariable
+    let mut pending_fmi3: Option<Fmi3Variable> = None; // the open FMI 3.0 variable
+    let mut references = References::default();
     let mut pending_unit: Option<(String, Vec<(String, i32)>)> = None;
     let mut seen_root = false;
     let (mut line, mut counted) = (1usize, 0usize);
@@ -484,6 +611,10 @@ fn parse(text: &str) -> Result<ModelDescription> {
                 let closed = stack.pop().unwrap_or_default();
                 if closed == "ScalarVariable" {
                     finish_variable(&mut md, pending.take(), None)?;
+                } else if closed == "Fmi3Variable" {
+                    if let Some(variable) = pending_fmi3.take() {
+                        finish_fmi3_variable(&mut md, variable, &mut references)?;
+                    }
                 } else if closed == "Unit" {
                     md.units.extend(pending_unit.take());
                 }
@@ -502,13 +633,21 @@ fn parse(text: &str) -> Result<ModelDescription> {
                 seen_root = true;
                 md.fmi_version = a.required("fmiVersion")?.to_string();
                 md.model_name = a.required("modelName")?.to_string();
-                md.guid = a.required("guid")?.to_string();
+                md.guid = match md.fmi_version.as_str() {
+                    "2.0" => a.required("guid")?.to_string(),
+                    _ if md.is_fmi3() => a.required("instantiationToken")?.to_string(),
+                    // Another version: refused by the checks, which name it.
+                    _ => a.get("guid").or(a.get("instantiationToken")).unwrap_or_default().to_string(),
+                };
                 md.description = a.get("description").map(str::to_string);
                 md.generation_tool = a.get("generationTool").map(str::to_string);
                 md.number_of_event_indicators = a.number("numberOfEventIndicators")?;
             }
             ("", other) => return Err(at(a.line, format!("the root element is <{other}>, not <fmiModelDescription>"))),
             ("fmiModelDescription", "CoSimulation") => {
+                // FMI 3.0 spells FMUState with a capital S and pluralizes the derivatives.
+                let fmi3 = md.is_fmi3();
+                let key = |two: &'static str, three: &'static str| if fmi3 { three } else { two };
                 md.co_simulation = Some(CoSimulation {
                     model_identifier: model_identifier(&a, &mut md)?,
                     needs_execution_tool: a.flag("needsExecutionTool")?,
@@ -518,21 +657,34 @@ fn parse(text: &str) -> Result<ModelDescription> {
                     can_run_asynchronuously: a.flag("canRunAsynchronuously")?,
                     can_be_instantiated_only_once_per_process: a.flag("canBeInstantiatedOnlyOncePerProcess")?,
                     can_not_use_memory_management_functions: a.flag("canNotUseMemoryManagementFunctions")?,
-                    can_get_and_set_fmu_state: a.flag("canGetAndSetFMUstate")?,
-                    can_serialize_fmu_state: a.flag("canSerializeFMUstate")?,
-                    provides_directional_derivative: a.flag("providesDirectionalDerivative")?,
+                    can_get_and_set_fmu_state: a.flag(key("canGetAndSetFMUstate", "canGetAndSetFMUState"))?,
+                    can_serialize_fmu_state: a.flag(key("canSerializeFMUstate", "canSerializeFMUState"))?,
+                    provides_directional_derivative: a
+                        .flag(key("providesDirectionalDerivative", "providesDirectionalDerivatives"))?,
+                    fixed_internal_step_size: a.real("fixedInternalStepSize")?,
+                    has_event_mode: a.flag("hasEventMode")?,
+                    might_return_early_from_do_step: a.flag("mightReturnEarlyFromDoStep")?,
+                    provides_intermediate_update: a.flag("providesIntermediateUpdate")?,
                 })
             }
             ("fmiModelDescription", "ModelExchange") => {
+                let fmi3 = md.is_fmi3();
+                let key = |two: &'static str, three: &'static str| if fmi3 { three } else { two };
                 md.model_exchange = Some(ModelExchange {
                     model_identifier: model_identifier(&a, &mut md)?,
-                    completed_integrator_step_not_needed: a.flag("completedIntegratorStepNotNeeded")?,
+                    completed_integrator_step_not_needed: if fmi3 {
+                        !a.flag("needsCompletedIntegratorStep")?
+                    } else {
+                        a.flag("completedIntegratorStepNotNeeded")?
+                    },
                     can_be_instantiated_only_once_per_process: a.flag("canBeInstantiatedOnlyOncePerProcess")?,
-                    can_get_and_set_fmu_state: a.flag("canGetAndSetFMUstate")?,
-                    can_serialize_fmu_state: a.flag("canSerializeFMUstate")?,
-                    provides_directional_derivative: a.flag("providesDirectionalDerivative")?,
+                    can_get_and_set_fmu_state: a.flag(key("canGetAndSetFMUstate", "canGetAndSetFMUState"))?,
+                    can_serialize_fmu_state: a.flag(key("canSerializeFMUstate", "canSerializeFMUState"))?,
+                    provides_directional_derivative: a
+                        .flag(key("providesDirectionalDerivative", "providesDirectionalDerivatives"))?,
                 })
             }
+            ("fmiModelDescription", "ScheduledExecution") => md.scheduled_execution = true,
             ("UnitDefinitions", "Unit") => {
                 let unit = (a.required("name")?.to_string(), Vec::new());
                 if is_empty {
@@ -551,6 +703,17 @@ fn parse(text: &str) -> Result<ModelDescription> {
                 }
             }
             ("TypeDefinitions", "SimpleType") => md.type_definitions.push(a.required("name")?.to_string()),
+            // FMI 3.0: the type is the element (Float64Type, Int32Type, ...), its attributes on it.
+            ("TypeDefinitions", element) if md.is_fmi3() && element.ends_with("Type") => {
+                let name = a.required("name")?.to_string();
+                if element.starts_with("Float") || element.starts_with("Int") || element.starts_with("UInt") {
+                    md.type_ranges.insert(name.clone(), (a.real("min")?, a.real("max")?));
+                }
+                if let Some(unit) = a.get("unit") {
+                    md.type_units.insert(name.clone(), unit.to_string());
+                }
+                md.type_definitions.push(name);
+            }
             ("SimpleType", "Real" | "Integer") => {
                 if let Some(name) = md.type_definitions.last() {
                     md.type_ranges.insert(name.clone(), (a.real("min")?, a.real("max")?));
@@ -567,6 +730,55 @@ fn parse(text: &str) -> Result<ModelDescription> {
                     tolerance: a.real("tolerance")?,
                     step_size: a.real("stepSize")?,
                 })
+            }
+            ("ModelVariables", element) if md.is_fmi3() => {
+                let ty = Type::of_fmi3(element)
+                    .ok_or_else(|| at(a.line, format!("<{element}> is not an FMI 3.0 variable type")))?;
+                let variable =
+                    Fmi3Variable { attributes: a, ty, dimensions: Vec::new(), start: None, aliases: Vec::new() };
+                if is_empty {
+                    finish_fmi3_variable(&mut md, variable, &mut references)?;
+                } else {
+                    pending_fmi3 = Some(variable);
+                    stack.push("Fmi3Variable".into());
+                }
+                continue;
+            }
+            ("Fmi3Variable", child) => {
+                if let Some(v) = pending_fmi3.as_mut() {
+                    match child {
+                        "Dimension" => v.dimensions.push(Dimension {
+                            start: a.number("start")?,
+                            value_reference: a.number("valueReference")?,
+                        }),
+                        // String and Binary starts are elements; one per array element.
+                        "Start" => v.start.get_or_insert_with(Vec::new).push(a.required("value")?.to_string()),
+                        "Alias" => {
+                            v.aliases.push((a.required("name")?.to_string(), a.get("description").map(str::to_string)))
+                        }
+                        _ => {}
+                    }
+                }
+            }
+            (
+                "ModelStructure",
+                kind @ ("Output" | "ContinuousStateDerivative" | "InitialUnknown" | "EventIndicator" | "ClockedState"),
+            ) if md.is_fmi3() => {
+                let vr =
+                    a.number("valueReference")?.ok_or_else(|| at(a.line, format!("<{kind}> lacks valueReference")))?;
+                let dependencies = a
+                    .get("dependencies")
+                    .map(|d| {
+                        d.split_whitespace()
+                            .map(|r| {
+                                r.parse::<u32>().map_err(|_| {
+                                    at(a.line, format!("dependencies=\"{d}\" holds a non-value-reference '{r}'"))
+                                })
+                            })
+                            .collect::<Result<Vec<u32>>>()
+                    })
+                    .transpose()?;
+                references.unknowns.push((kind.to_string(), vr, dependencies, a.line));
             }
             ("ModelVariables", "ScalarVariable") => {
                 if is_empty {
@@ -606,7 +818,132 @@ fn parse(text: &str) -> Result<ModelDescription> {
     if !stack.is_empty() {
         return Err(at(line, format!("the document ends inside <{}>", stack.last().unwrap())));
     }
+    if md.is_fmi3() {
+        references.resolve(&mut md);
+    }
     Ok(md)
+}
+
+/// An FMI 3.0 variable being read: its element's attributes and its children.
+struct Fmi3Variable {
+    attributes: Attributes,
+    ty: Type,
+    dimensions: Vec<Dimension>,
+    /// The values of `<Start>` children (String, Binary).
+    start: Option<Vec<String>>,
+    aliases: Vec<(String, Option<String>)>,
+}
+
+/// FMI 3.0 names variables by value reference where FMI 2.0 uses positions; they are
+/// resolved once every variable is read.
+#[derive(Default)]
+struct References {
+    /// (position of the derivative, value reference of its state, line).
+    derivatives: Vec<(usize, u32, usize)>,
+    /// (element, value reference, dependencies, line) of ModelStructure.
+    unknowns: Vec<(String, u32, Option<Vec<u32>>, usize)>,
+}
+
+impl References {
+    fn resolve(self, md: &mut ModelDescription) {
+        let positions: HashMap<u32, usize> = md
+            .variables
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| !v.alias)
+            .map(|(i, v)| (v.value_reference, i + 1))
+            .collect();
+        let mut unresolved = Vec::new();
+        let mut index = |vr: u32, line: usize, what: &str| {
+            positions.get(&vr).copied().unwrap_or_else(|| {
+                unresolved.push(Problem::fatal(line, format!("{what}: valueReference {vr} names no variable")));
+                0
+            })
+        };
+        for (derivative, vr, line) in self.derivatives {
+            md.variables[derivative].derivative = Some(index(vr, line, "derivative"));
+        }
+        let mut event_indicators = 0;
+        for (kind, vr, dependencies, line) in self.unknowns {
+            let what = format!("ModelStructure/{kind}");
+            let unknown = Unknown {
+                index: index(vr, line, &what),
+                dependencies: dependencies.map(|d| d.into_iter().map(|r| index(r, line, &what)).collect()),
+                line,
+            };
+            match kind.as_str() {
+                "Output" => md.outputs.push(unknown),
+                "ContinuousStateDerivative" => md.derivatives.push(unknown),
+                "InitialUnknown" => md.initial_unknowns.push(unknown),
+                "EventIndicator" => event_indicators += 1,
+                _ => {}
+            }
+        }
+        md.number_of_event_indicators = Some(event_indicators);
+        md.parse_problems.extend(unresolved);
+    }
+}
+
+/// Completes an FMI 3.0 variable (and its aliases) from its element and children.
+fn finish_fmi3_variable(md: &mut ModelDescription, v: Fmi3Variable, references: &mut References) -> Result<()> {
+    let a = &v.attributes;
+    let scalar = v.dimensions.is_empty();
+    // Array starts are lists; the engine addresses scalars only, so they stay unread.
+    let written = || a.get("start").map(str::to_string).or_else(|| v.start.as_ref().map(|s| s.join(" ")));
+    let start = match (v.ty, scalar) {
+        (_, false) => written().map(Value::Other),
+        (Type::Real | Type::Float32, true) => a.real("start")?.map(Value::Real),
+        (Type::Integer, true) => a.number::<i32>("start")?.map(Value::Integer),
+        (Type::Boolean, true) => a.boolean("start")?.map(Value::Boolean),
+        (Type::String, true) => v.start.as_ref().and_then(|s| s.first()).map(|s| Value::String(s.clone())),
+        _ => written().map(Value::Other),
+    };
+    let declared_type = a.get("declaredType").map(str::to_string);
+    let variable = ScalarVariable {
+        name: a.required("name")?.to_string(),
+        value_reference: a
+            .number("valueReference")?
+            .ok_or_else(|| at(a.line, format!("<{}> lacks valueReference", a.element)))?,
+        description: a.get("description").map(str::to_string),
+        causality: causality(a)?,
+        variability: match a.get("variability") {
+            // FMI 3.0's default: continuous only for floating point, else discrete.
+            None if !v.ty.is_float() => Variability::Discrete,
+            _ => variability(a)?,
+        },
+        initial: initial(a)?,
+        ty: v.ty,
+        start,
+        unit: a
+            .get("unit")
+            .or_else(|| declared_type.as_deref().and_then(|d| md.type_units.get(d)).map(String::as_str))
+            .map(str::to_string),
+        declared_type,
+        min: if v.ty.is_float() || v.ty == Type::Integer { a.real("min")? } else { None },
+        max: if v.ty.is_float() || v.ty == Type::Integer { a.real("max")? } else { None },
+        nominal: a.real("nominal")?,
+        derivative: None,
+        can_handle_multiple_set_per_time_instant: a.boolean("canHandleMultipleSetPerTimeInstant")?,
+        dimensions: v.dimensions,
+        alias: false,
+        line: a.line,
+    };
+    if let Some(state) = a.number::<u32>("derivative")? {
+        references.derivatives.push((md.variables.len(), state, a.line));
+    }
+    let aliases: Vec<ScalarVariable> = v
+        .aliases
+        .into_iter()
+        .map(|(name, description)| ScalarVariable {
+            name,
+            description: description.or_else(|| variable.description.clone()),
+            alias: true,
+            ..variable.clone()
+        })
+        .collect();
+    md.variables.push(variable);
+    md.variables.extend(aliases);
+    Ok(())
 }
 
 /// Completes a ScalarVariable from its attributes and its type element. A variable
@@ -618,19 +955,14 @@ fn finish_variable(
 ) -> Result<()> {
     let Some(v) = variable else { return Ok(()) };
     let t = type_element.ok_or_else(|| at(v.line, "<ScalarVariable> has no type element (Real, Integer, ...)"))?;
-    let ty = match t.element.as_str() {
-        "Real" => Type::Real,
-        "Integer" => Type::Integer,
-        "Boolean" => Type::Boolean,
-        "String" => Type::String,
-        _ => Type::Enumeration,
-    };
+    let ty = Type::of_fmi2(&t.element).unwrap_or(Type::Enumeration);
     let start = match (ty, t.get("start")) {
         (_, None) => None,
         (Type::Real, Some(_)) => t.real("start")?.map(Value::Real),
         (Type::Integer | Type::Enumeration, Some(_)) => t.number::<i32>("start")?.map(Value::Integer),
         (Type::Boolean, Some(_)) => t.boolean("start")?.map(Value::Boolean),
         (Type::String, Some(s)) => Some(Value::String(s.to_string())),
+        (_, Some(_)) => None,
     };
     md.variables.push(ScalarVariable {
         name: v.required("name")?.to_string(),
@@ -653,6 +985,8 @@ fn finish_variable(
         nominal: t.real("nominal")?,
         derivative: t.number("derivative")?,
         can_handle_multiple_set_per_time_instant: v.boolean("canHandleMultipleSetPerTimeInstant")?,
+        dimensions: Vec::new(),
+        alias: false,
         line: v.line,
     });
     Ok(())
@@ -660,13 +994,15 @@ fn finish_variable(
 
 /// The standard's default `initial` for a combination, and the values it allows
 /// (FMI 2.0, section 2.2.7, the table under "initial").
-fn initial_rule(c: Causality, v: Variability) -> (Option<Initial>, &'static [Initial]) {
+fn initial_rule(c: Causality, v: Variability, fmi3: bool) -> (Option<Initial>, &'static [Initial]) {
     use Causality::*;
     use Initial::*;
     use Variability::*;
     match (v, c) {
+        // FMI 3.0 gives inputs initial="exact" (§2.4.7.5); FMI 2.0 none.
+        (Discrete | Continuous, Input) if fmi3 => (Some(Exact), &[Exact]),
         (Constant, Output | Local) => (Some(Exact), &[Exact]),
-        (Fixed | Tunable, Parameter) => (Some(Exact), &[Exact]),
+        (Fixed | Tunable, Parameter | StructuralParameter) => (Some(Exact), &[Exact]),
         (Fixed | Tunable, CalculatedParameter | Local) => (Some(Calculated), &[Calculated, Approx]),
         (Discrete | Continuous, Output | Local) => (Some(Calculated), &[Calculated, Exact, Approx]),
         _ => (None, &[]),
@@ -680,10 +1016,10 @@ fn combination_allowed(c: Causality, v: Variability) -> bool {
     use Variability::*;
     !matches!(
         (v, c),
-        (Constant, Parameter | CalculatedParameter | Input | Independent)
+        (Constant, Parameter | StructuralParameter | CalculatedParameter | Input | Independent)
             | (Fixed | Tunable, Input | Output | Independent)
-            | (Discrete, Parameter | CalculatedParameter | Independent)
-            | (Continuous, Parameter | CalculatedParameter)
+            | (Discrete, Parameter | StructuralParameter | CalculatedParameter | Independent)
+            | (Continuous, Parameter | StructuralParameter | CalculatedParameter)
     )
 }
 
@@ -728,14 +1064,21 @@ pub enum Validation {
 /// Every rule of §2.2 the description breaks, in document order.
 fn problems(md: &ModelDescription) -> Vec<Problem> {
     let mut found = md.parse_problems.clone();
-    if md.fmi_version != "2.0" {
-        found.push(Problem::fatal(1, format!("fmiVersion=\"{}\": this importer reads FMI 2.0", md.fmi_version)));
+    if md.fmi_version != "2.0" && md.fmi_version != "3.0" {
+        found
+            .push(Problem::fatal(1, format!("fmiVersion=\"{}\": this importer reads FMI 2.0 and 3.0", md.fmi_version)));
         return found;
+    }
+    if md.is_fmi3() {
+        found.extend(fmi3_problems(md));
     }
     let mut names = HashSet::new();
     for v in &md.variables {
         let line = v.line;
         let text = |what: String| format!("variable '{}': {what}", v.name);
+        if v.causality == Causality::StructuralParameter && !md.is_fmi3() {
+            found.push(Problem::fatal(line, text("causality structuralParameter is FMI 3.0's, not 2.0's".into())));
+        }
         if v.name.is_empty() {
             found.push(Problem::fatal(line, text("the name is empty (2.2.7)".into())));
         }
@@ -755,13 +1098,13 @@ fn problems(md: &ModelDescription) -> Vec<Problem> {
                 )),
             ));
         }
-        if v.variability == Variability::Continuous && v.ty != Type::Real {
+        if v.variability == Variability::Continuous && !v.ty.is_float() {
             found.push(Problem::harmless(
                 line,
-                text(format!("only Real variables can be continuous, this is {}", v.ty.name())),
+                text(format!("only floating-point variables can be continuous, this is {}", v.ty.name())),
             ));
         }
-        let (default, allowed) = initial_rule(v.causality, v.variability);
+        let (default, allowed) = initial_rule(v.causality, v.variability, md.is_fmi3());
         let initial = match v.initial {
             Some(i) if !allowed.contains(&i) => {
                 found.push(Problem::harmless(
@@ -776,7 +1119,10 @@ fn problems(md: &ModelDescription) -> Vec<Problem> {
             Some(i) => Some(i),
             None => default,
         };
-        let needs_start = matches!(initial, Some(Initial::Exact | Initial::Approx)) || v.causality == Causality::Input;
+        // A clock has no start (FMI 3.0 §2.4.7.6).
+        let needs_start = (matches!(initial, Some(Initial::Exact | Initial::Approx))
+            || v.causality == Causality::Input)
+            && v.ty != Type::Clock;
         if needs_start && v.start.is_none() {
             found.push(Problem::harmless(
                 line,
@@ -830,7 +1176,7 @@ fn problems(md: &ModelDescription) -> Vec<Problem> {
     found.extend(unknown_dependencies(md));
     let listed: HashSet<usize> = md.outputs.iter().map(|u| u.index).collect();
     for (i, v) in md.variables.iter().enumerate() {
-        if v.causality == Causality::Output && !listed.contains(&(i + 1)) {
+        if v.causality == Causality::Output && !v.alias && !listed.contains(&(i + 1)) {
             let what = format!("output '{}' is missing from ModelStructure/Outputs (2.2.8)", v.name);
             found.push(Problem::harmless(v.line, what));
         }
@@ -840,6 +1186,72 @@ fn problems(md: &ModelDescription) -> Vec<Problem> {
         if v.causality != Causality::Output {
             let what = format!("ModelStructure/Outputs lists '{}', which is not an output (2.2.8)", v.name);
             found.push(Problem::harmless(u.line, what));
+        }
+    }
+    found
+}
+
+/// The rules FMI 3.0 adds (§2.4.7): exactly one independent variable; value
+/// references unique but for aliases; a dimension sized by a structural parameter or
+/// a constant of an integer type, or fixed.
+fn fmi3_problems(md: &ModelDescription) -> Vec<Problem> {
+    let mut found = Vec::new();
+    let independents: Vec<&ScalarVariable> =
+        md.variables.iter().filter(|v| !v.alias && v.causality == Causality::Independent).collect();
+    if independents.len() != 1 {
+        found.push(Problem::fatal(
+            1,
+            format!(
+                "FMI 3.0 requires exactly one variable with causality=\"independent\", this description has {}",
+                independents.len()
+            ),
+        ));
+    }
+    let mut owners: HashMap<u32, &str> = HashMap::new();
+    for v in md.variables.iter().filter(|v| !v.alias) {
+        if let Some(first) = owners.insert(v.value_reference, &v.name) {
+            found.push(Problem::fatal(
+                v.line,
+                format!(
+                    "variable '{}': valueReference {} is also '{first}'s (FMI 3.0 §2.4.7)",
+                    v.name, v.value_reference
+                ),
+            ));
+        }
+    }
+    let integer = |ty: Type| {
+        matches!(
+            ty,
+            Type::Integer
+                | Type::Int8
+                | Type::UInt8
+                | Type::Int16
+                | Type::UInt16
+                | Type::UInt32
+                | Type::Int64
+                | Type::UInt64
+        )
+    };
+    for v in &md.variables {
+        for d in &v.dimensions {
+            let sized = match (d.start, d.value_reference) {
+                (Some(_), None) => true,
+                (None, Some(vr)) => md.variables.iter().any(|s| {
+                    s.value_reference == vr
+                        && integer(s.ty)
+                        && (s.causality == Causality::StructuralParameter || s.variability == Variability::Constant)
+                }),
+                _ => false,
+            };
+            if !sized {
+                found.push(Problem::fatal(
+                    v.line,
+                    format!(
+                        "variable '{}': a <Dimension> needs a start or the valueReference of an integer structural parameter or constant",
+                        v.name
+                    ),
+                ));
+            }
         }
     }
     found
@@ -855,9 +1267,11 @@ fn unknown_dependencies(md: &ModelDescription) -> Vec<Problem> {
     let states: HashSet<usize> = md.variables.iter().filter_map(|v| v.derivative).collect();
     let known = |index: usize, at_initialization: bool| {
         let v = &md.variables[index - 1];
-        let initial = v.initial.or(initial_rule(v.causality, v.variability).0);
-        matches!(v.causality, Causality::Input | Causality::Independent | Causality::Parameter)
-            || v.variability == Variability::Constant
+        let initial = v.initial.or(initial_rule(v.causality, v.variability, md.is_fmi3()).0);
+        matches!(
+            v.causality,
+            Causality::Input | Causality::Independent | Causality::Parameter | Causality::StructuralParameter
+        ) || v.variability == Variability::Constant
             || states.contains(&index)
             || (at_initialization && initial == Some(Initial::Exact))
     };

@@ -5,6 +5,8 @@
 use crate::binary::{
     Binary, Boolean, CallbackFunctions, Component, Environment, FmuState as RawState, Status, ValueReference,
 };
+use crate::binary3::Binary3;
+use crate::Interface;
 use crate::{trace, Call, Error, Result};
 use std::ffi::{c_void, CStr, CString};
 use std::os::raw::{c_char, c_int};
@@ -19,11 +21,14 @@ pub struct LogRecord {
     pub status: c_int,
     pub category: String,
     pub message: String,
+    /// Logged through FMI 3.0's callback (its status names are fmi3's).
+    pub fmi3: bool,
 }
 
 impl std::fmt::Display for LogRecord {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "[{}] {} {}: {}", self.instance, Status::describe(self.status), self.category, self.message)
+        let status = if self.fmi3 { fmi3::Fmi3Status::describe(self.status) } else { Status::describe(self.status) };
+        write!(f, "[{}] {status} {}: {}", self.instance, self.category, self.message)
     }
 }
 
@@ -87,9 +92,7 @@ extern "C" {
         format: *const c_char,
         ...
     );
-    fn fmi_import_set_sink(
-        sink: unsafe extern "C" fn(Environment, *const c_char, c_int, *const c_char, *const c_char),
-    );
+    fn fmi_import_set_sink(sink: unsafe extern "C" fn(Environment, *const c_char, c_int, *const c_char, *const c_char));
 }
 
 /// The logs of the live instances, by the token passed as their componentEnvironment
@@ -112,6 +115,23 @@ unsafe extern "C" fn sink(
     message: *const c_char,
 ) {
     // SAFETY: the C shim passes NUL-terminated strings or NULL.
+    unsafe { record(environment, instance, status, category, message, false) }
+}
+
+/// Files one logged message with the instance its environment token (else its
+/// instance name) says.
+///
+/// # Safety
+/// The strings are NUL-terminated or NULL.
+unsafe fn record(
+    environment: Environment,
+    instance: *const c_char,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+    fmi3: bool,
+) {
+    // SAFETY: the C shim passes NUL-terminated strings or NULL.
     let text = |p: *const c_char| {
         if p.is_null() {
             String::new()
@@ -120,15 +140,32 @@ unsafe extern "C" fn sink(
             unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
         }
     };
-    let record = LogRecord { instance: text(instance), status, category: text(category), message: text(message) };
+    let mut record =
+        LogRecord { instance: text(instance), status, category: text(category), message: text(message), fmi3 };
     let log = REGISTRY.lock().ok().and_then(|registry| {
         let by_token = registry.iter().find(|r| r.token == environment as usize);
-        by_token.or_else(|| registry.iter().find(|r| r.name == record.instance)).and_then(|r| r.log.upgrade())
+        let found = by_token.or_else(|| registry.iter().find(|r| r.name == record.instance))?;
+        // FMI 3.0's logger names no instance: the environment says which.
+        if fmi3 {
+            record.instance = found.name.clone();
+        }
+        found.log.upgrade()
     });
     match log {
         Some(log) => log.push(record),
         None => eprintln!("{record} (logged with an environment pointer this master did not pass)"),
     }
+}
+
+/// fmi3LogMessageCallback: FMI 3.0's logger takes the message as it is.
+unsafe extern "C" fn fmi3_log_message(
+    environment: Environment,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    // SAFETY: the FMU passes NUL-terminated strings or NULL, as the standard requires.
+    unsafe { record(environment, ptr::null(), status, category, message, true) }
 }
 
 /// Callbacks for fmi2Instantiate whose logger formats messages and records them in
@@ -212,10 +249,23 @@ pub struct FmuState {
     slot: usize,
 }
 
-/// One instantiated FMU. Its fields are private: the component, the library and the
-/// callbacks the FMU was given must stay together and alive as long as it does.
+/// The library an instance calls, by FMI version.
+enum Api {
+    Fmi2(Arc<Binary>),
+    Fmi3 {
+        binary: Arc<Binary3>,
+        /// fmi3EnterInitializationMode takes the experiment fmi2SetupExperiment set.
+        experiment: (Option<f64>, f64, Option<f64>),
+        /// What the last fmi3DoStep said: (terminateSimulation, lastSuccessfulTime).
+        step: (bool, f64),
+    },
+}
+
+/// One instantiated FMU, FMI 2.0 or 3.0 behind the same calls. Its fields are private:
+/// the component, the library and the callbacks the FMU was given must stay together
+/// and alive as long as it does.
 pub struct Instance {
-    binary: Arc<Binary>,
+    api: Api,
     component: Component,
     pub name: String,
     callbacks: Callbacks,
@@ -230,8 +280,48 @@ pub struct Instance {
 // SAFETY: an FMI instance may move between threads if used from one at a time, which `&mut self` (or the test) ensures.
 unsafe impl Send for Instance {}
 
+type Plain = unsafe extern "C" fn(Component) -> c_int;
+type VectorCall = unsafe extern "C" fn(Component, *mut f64, usize) -> c_int;
+type Typed2<P> = unsafe extern "C" fn(Component, *const ValueReference, usize, P) -> c_int;
+type Typed3<P> = unsafe extern "C" fn(Component, *const ValueReference, usize, P, usize) -> c_int;
+/// A function's name in one version and where that version's library holds it.
+type Lookup2<F> = (&'static str, fn(&Binary) -> Result<F>);
+type Lookup3<F> = (&'static str, fn(&Binary3) -> Option<F>);
+
+/// An FMI 3.0 function the library may lack: the function, or an error naming it.
+fn bound<F>(f: Option<F>, name: &'static str, binary: &Binary3) -> Result<F> {
+    f.ok_or_else(|| Error::new(format!("{}: does not export {name}, which this call needs", binary.path.display())))
+}
+
+/// Booleans as FMI 3.0's C `bool` bytes.
+fn bool_bytes(values: &[bool]) -> Vec<u8> {
+    values.iter().map(|&b| b as u8).collect()
+}
+
+/// Strings as C strings for a set call.
+fn c_strings(name: &str, values: &[&str]) -> Result<Vec<CString>> {
+    values
+        .iter()
+        .map(|s| CString::new(*s).map_err(|_| Error::new(format!("{name}: a string value contains NUL"))))
+        .collect()
+}
+
+/// Strings an FMU returned: NUL-terminated, valid until its next call.
+fn read_strings(raw: Vec<*const c_char>) -> Vec<String> {
+    raw.into_iter()
+        .map(|p| {
+            if p.is_null() {
+                String::new()
+            } else {
+                // SAFETY: a non-NULL FMI string is NUL-terminated, valid until the next call.
+                unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+            }
+        })
+        .collect()
+}
+
 impl Instance {
-    /// A Co-Simulation instance.
+    /// A Co-Simulation instance of an FMI 2.0 library.
     pub fn instantiate(
         binary: Arc<Binary>,
         name: &str,
@@ -241,6 +331,32 @@ impl Instance {
         echo: bool,
     ) -> Result<Instance> {
         Self::instantiate_as(binary, fmi2::FMI2_CO_SIMULATION, name, guid, resource_uri, logging_on, echo)
+    }
+
+    /// An instance of an FMU as it was opened (its version, its interface), with
+    /// its resources where the version says: FMI 2.0 a file URI, FMI 3.0 a path.
+    pub fn of_fmu(fmu: &crate::Fmu, name: &str, logging_on: bool, echo: bool) -> Result<Instance> {
+        let resources = fmu.archive.root().join("resources");
+        match &fmu.library {
+            crate::Library::Fmi2(binary) => Self::instantiate_as(
+                Arc::clone(binary),
+                fmu.interface.fmu_type(),
+                name,
+                &fmu.description.guid,
+                Some(&format!("file://{}", resources.display())),
+                logging_on,
+                echo,
+            ),
+            crate::Library::Fmi3(binary) => Self::instantiate3(
+                Arc::clone(binary),
+                fmu.interface,
+                name,
+                &fmu.description.guid,
+                &format!("{}/", resources.display()),
+                logging_on,
+                echo,
+            ),
+        }
     }
 
     /// An instance of the given fmuType (fmi2ModelExchange or fmi2CoSimulation).
@@ -271,9 +387,76 @@ impl Instance {
                 logging_on as c_int,
             )
         };
+        Self::made(Api::Fmi2(binary), component, name, callbacks, "fmi2Instantiate")
+    }
+
+    /// An FMI 3.0 instance for `interface` (Event Mode, early return and intermediate
+    /// update not used).
+    pub fn instantiate3(
+        binary: Arc<Binary3>,
+        interface: Interface,
+        name: &str,
+        token: &str,
+        resource_path: &str,
+        logging_on: bool,
+        echo: bool,
+    ) -> Result<Instance> {
+        let callbacks = Callbacks::new(name, echo);
+        let c_name = CString::new(name).map_err(|_| Error::new("instance names cannot contain NUL"))?;
+        let c_token = CString::new(token).map_err(|_| Error::new("an instantiationToken cannot contain NUL"))?;
+        let c_path = CString::new(resource_path).map_err(|_| Error::new("a resource path cannot contain NUL"))?;
+        let f = binary.functions();
+        let (function, component) = match interface {
+            Interface::CoSimulation => {
+                let instantiate = bound(f.fmi3InstantiateCoSimulation, "fmi3InstantiateCoSimulation", &binary)?;
+                trace::calling("fmi3InstantiateCoSimulation", format_args!("{name:?}, {token:?}, {resource_path:?}"));
+                // SAFETY: every string is NUL-terminated and outlives the call; the
+                // environment token lives in the Instance as long as the component does.
+                let component = unsafe {
+                    instantiate(
+                        c_name.as_ptr(),
+                        c_token.as_ptr(),
+                        c_path.as_ptr(),
+                        0,
+                        logging_on as u8,
+                        0,
+                        0,
+                        ptr::null(),
+                        0,
+                        callbacks.environment(),
+                        Some(fmi3_log_message),
+                        None,
+                    )
+                };
+                ("fmi3InstantiateCoSimulation", component)
+            }
+            Interface::ModelExchange => {
+                let instantiate = bound(f.fmi3InstantiateModelExchange, "fmi3InstantiateModelExchange", &binary)?;
+                trace::calling("fmi3InstantiateModelExchange", format_args!("{name:?}, {token:?}, {resource_path:?}"));
+                // SAFETY: as above.
+                let component = unsafe {
+                    instantiate(
+                        c_name.as_ptr(),
+                        c_token.as_ptr(),
+                        c_path.as_ptr(),
+                        0,
+                        logging_on as u8,
+                        callbacks.environment(),
+                        Some(fmi3_log_message),
+                    )
+                };
+                ("fmi3InstantiateModelExchange", component)
+            }
+        };
+        let api = Api::Fmi3 { binary, experiment: (None, 0.0, None), step: (false, 0.0) };
+        Self::made(api, component, name, callbacks, function)
+    }
+
+    /// The instance an instantiate function returned, or the error of its NULL.
+    fn made(api: Api, component: Component, name: &str, callbacks: Callbacks, function: &str) -> Result<Instance> {
         if component.is_null() {
             return Err(Error::new(format!(
-                "{name}: fmi2Instantiate returned NULL{}",
+                "{name}: {function} returned NULL{}",
                 match callbacks.log.since(0) {
                     m if m.is_empty() => String::new(),
                     m => format!(": {}", m.join("; ")),
@@ -282,16 +465,24 @@ impl Instance {
         }
         static IDS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
         let id = IDS.fetch_add(1, Ordering::Relaxed);
-        Ok(Instance { binary, component, name: name.to_string(), callbacks, id, states: Vec::new() })
+        Ok(Instance { api, component, name: name.to_string(), callbacks, id, states: Vec::new() })
     }
 
     pub fn log(&self) -> &Log {
         &self.callbacks.log
     }
 
-    /// The library the instance came from.
-    pub fn binary(&self) -> &Binary {
-        &self.binary
+    /// The FMI 2.0 library the instance came from; None for an FMI 3.0 instance.
+    pub fn binary(&self) -> Option<&Binary> {
+        match &self.api {
+            Api::Fmi2(binary) => Some(binary),
+            Api::Fmi3 { .. } => None,
+        }
+    }
+
+    /// Whether the instance is of an FMI 3.0 FMU.
+    pub fn is_fmi3(&self) -> bool {
+        matches!(self.api, Api::Fmi3 { .. })
     }
 
     /// Checks a status: OK and Warning pass, anything else is an error with the
@@ -300,9 +491,17 @@ impl Instance {
         match Status::from_code(code) {
             Some(s @ (Status::Ok | Status::Warning)) => Ok(s),
             status => Err(Error::of_call(
-                format!("{function} returned {}", Status::describe(code)),
+                format!("{function} returned {}", self.describe(code)),
                 Call { instance: self.name.clone(), function, status, code, logged: self.log().since(mark) },
             )),
+        }
+    }
+
+    /// A status code in the instance's version's words.
+    fn describe(&self, code: c_int) -> String {
+        match self.api {
+            Api::Fmi2(_) => Status::describe(code),
+            Api::Fmi3 { .. } => fmi3::Fmi3Status::describe(code),
         }
     }
 
@@ -321,13 +520,23 @@ impl Instance {
     }
 
     /// A call whose status the caller judges itself (a probe of what an FMU refuses):
-    /// traced like every other, its raw code returned.
+    /// traced like every other, its raw code returned. FMI 2.0 instances only: the
+    /// probes are FMI 2.0's; an FMI 3.0 instance answers fmi2Error without a call.
     pub fn call_raw(&self, function: &'static str, f: impl FnOnce(&Binary, Component) -> c_int) -> c_int {
-        self.binary.call(function, |binary| f(binary, self.component))
+        match &self.api {
+            Api::Fmi2(binary) => binary.call(function, |binary| f(binary, self.component)),
+            Api::Fmi3 { .. } => Status::Error as c_int,
+        }
     }
 
     pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<()> {
-        let f = self.binary.functions().fmi2SetupExperiment;
+        let f = match &mut self.api {
+            Api::Fmi2(binary) => binary.functions().fmi2SetupExperiment,
+            Api::Fmi3 { experiment, .. } => {
+                *experiment = (tolerance, start, stop);
+                return Ok(());
+            }
+        };
         self.call(
             "fmi2SetupExperiment",
             format_args!("tolerance {tolerance:?}, start {start}, stop {stop:?}"),
@@ -347,127 +556,234 @@ impl Instance {
     }
 
     pub fn enter_initialization_mode(&mut self) -> Result<()> {
-        let f = self.binary.functions().fmi2EnterInitializationMode;
+        match &self.api {
+            Api::Fmi2(binary) => {
+                let f = binary.functions().fmi2EnterInitializationMode;
+                // SAFETY: the component is live (owned by this instance, from this binary).
+                self.call("fmi2EnterInitializationMode", format_args!(""), || unsafe { f(self.component) })
+            }
+            Api::Fmi3 { binary, experiment: (tolerance, start, stop), .. } => {
+                let f = bound(binary.functions().fmi3EnterInitializationMode, "fmi3EnterInitializationMode", binary)?;
+                let (tolerance, start, stop) = (*tolerance, *start, *stop);
+                self.call(
+                    "fmi3EnterInitializationMode",
+                    format_args!("tolerance {tolerance:?}, start {start}, stop {stop:?}"),
+                    // SAFETY: the component is live (owned by this instance, from this binary).
+                    || unsafe {
+                        f(
+                            self.component,
+                            tolerance.is_some() as u8,
+                            tolerance.unwrap_or(0.0),
+                            start,
+                            stop.is_some() as u8,
+                            stop.unwrap_or(0.0),
+                        )
+                    },
+                )
+            }
+        }
+        .map(drop)
+    }
+
+    /// A call without arguments but the instance, in either version.
+    fn plain(&self, fmi2: Lookup2<Plain>, fmi3: Lookup3<Plain>) -> Result<()> {
+        let (name, f) = match &self.api {
+            Api::Fmi2(binary) => (fmi2.0, (fmi2.1)(binary)?),
+            Api::Fmi3 { binary, .. } => (fmi3.0, bound((fmi3.1)(binary), fmi3.0, binary)?),
+        };
         // SAFETY: the component is live (owned by this instance, from this binary).
-        self.call("fmi2EnterInitializationMode", format_args!(""), || unsafe { f(self.component) }).map(drop)
+        self.call(name, format_args!(""), || unsafe { f(self.component) }).map(drop)
     }
 
     pub fn exit_initialization_mode(&mut self) -> Result<()> {
-        let f = self.binary.functions().fmi2ExitInitializationMode;
-        // SAFETY: the component is live (owned by this instance, from this binary).
-        self.call("fmi2ExitInitializationMode", format_args!(""), || unsafe { f(self.component) }).map(drop)
+        self.plain(
+            ("fmi2ExitInitializationMode", |b| Ok(b.functions().fmi2ExitInitializationMode)),
+            ("fmi3ExitInitializationMode", |b| b.functions().fmi3ExitInitializationMode),
+        )
     }
 
     pub fn terminate(&mut self) -> Result<()> {
-        let f = self.binary.functions().fmi2Terminate;
-        // SAFETY: the component is live (owned by this instance, from this binary).
-        self.call("fmi2Terminate", format_args!(""), || unsafe { f(self.component) }).map(drop)
+        self.plain(
+            ("fmi2Terminate", |b| Ok(b.functions().fmi2Terminate)),
+            ("fmi3Terminate", |b| b.functions().fmi3Terminate),
+        )
     }
 
     pub fn reset(&mut self) -> Result<()> {
-        let f = self.binary.functions().fmi2Reset;
-        // SAFETY: the component is live (owned by this instance, from this binary).
-        self.call("fmi2Reset", format_args!(""), || unsafe { f(self.component) }).map(drop)
+        self.plain(("fmi2Reset", |b| Ok(b.functions().fmi2Reset)), ("fmi3Reset", |b| b.functions().fmi3Reset))
     }
 
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<Status> {
-        let f = self.binary.co_simulation()?.fmi2DoStep;
-        // SAFETY: the component is live (owned by this instance, from this binary).
-        self.call("fmi2DoStep", format_args!("t = {t}, h = {h}"), || unsafe { f(self.component, t, h, 1) })
+        let binary = match &self.api {
+            Api::Fmi2(binary) => {
+                let f = binary.co_simulation()?.fmi2DoStep;
+                // SAFETY: the component is live (owned by this instance, from this binary).
+                return self
+                    .call("fmi2DoStep", format_args!("t = {t}, h = {h}"), || unsafe { f(self.component, t, h, 1) });
+            }
+            Api::Fmi3 { binary, .. } => binary,
+        };
+        let f = bound(binary.functions().fmi3DoStep, "fmi3DoStep", binary)?;
+        let (mut event, mut terminate, mut early, mut reached) = (0u8, 0u8, 0u8, f64::NAN);
+        // SAFETY: a live component; the out-arguments are locals the FMU writes.
+        let status = self.call("fmi3DoStep", format_args!("t = {t}, h = {h}"), || unsafe {
+            f(self.component, t, h, 1, &mut event, &mut terminate, &mut early, &mut reached)
+        });
+        if let Api::Fmi3 { step, .. } = &mut self.api {
+            *step = (terminate != 0, reached);
+        }
+        status
     }
 
     pub fn enter_event_mode(&mut self) -> Result<()> {
-        let f = self.binary.model_exchange()?.fmi2EnterEventMode;
-        // SAFETY: the component is live (owned by this instance, from this binary).
-        self.call("fmi2EnterEventMode", format_args!(""), || unsafe { f(self.component) }).map(drop)
+        self.plain(
+            ("fmi2EnterEventMode", |b| Ok(b.model_exchange()?.fmi2EnterEventMode)),
+            ("fmi3EnterEventMode", |b| b.functions().fmi3EnterEventMode),
+        )
     }
 
     pub fn enter_continuous_time_mode(&mut self) -> Result<()> {
-        let f = self.binary.model_exchange()?.fmi2EnterContinuousTimeMode;
-        // SAFETY: the component is live (owned by this instance, from this binary).
-        self.call("fmi2EnterContinuousTimeMode", format_args!(""), || unsafe { f(self.component) }).map(drop)
+        self.plain(
+            ("fmi2EnterContinuousTimeMode", |b| Ok(b.model_exchange()?.fmi2EnterContinuousTimeMode)),
+            ("fmi3EnterContinuousTimeMode", |b| b.functions().fmi3EnterContinuousTimeMode),
+        )
     }
 
-    /// One round of the event iteration.
+    /// One round of the event iteration (fmi2NewDiscreteStates, fmi3UpdateDiscreteStates).
     pub fn new_discrete_states(&mut self) -> Result<EventInfo> {
-        let f = self.binary.model_exchange()?.fmi2NewDiscreteStates;
-        let mut info = fmi2::Fmi2EventInfo::default();
-        // SAFETY: a live component; `info` is a local the FMU writes.
-        self.call("fmi2NewDiscreteStates", format_args!(""), || unsafe { f(self.component, &mut info) })?;
-        Ok(EventInfo {
-            new_discrete_states_needed: info.new_discrete_states_needed != 0,
-            terminate_simulation: info.terminate_simulation != 0,
-            nominals_changed: info.nominals_of_continuous_states_changed != 0,
-            values_changed: info.values_of_continuous_states_changed != 0,
-            next_event_time: (info.next_event_time_defined != 0).then_some(info.next_event_time),
-        })
+        match &self.api {
+            Api::Fmi2(binary) => {
+                let f = binary.model_exchange()?.fmi2NewDiscreteStates;
+                let mut info = fmi2::Fmi2EventInfo::default();
+                // SAFETY: a live component; `info` is a local the FMU writes.
+                self.call("fmi2NewDiscreteStates", format_args!(""), || unsafe { f(self.component, &mut info) })?;
+                Ok(EventInfo {
+                    new_discrete_states_needed: info.new_discrete_states_needed != 0,
+                    terminate_simulation: info.terminate_simulation != 0,
+                    nominals_changed: info.nominals_of_continuous_states_changed != 0,
+                    values_changed: info.values_of_continuous_states_changed != 0,
+                    next_event_time: (info.next_event_time_defined != 0).then_some(info.next_event_time),
+                })
+            }
+            Api::Fmi3 { binary, .. } => {
+                let f = bound(binary.functions().fmi3UpdateDiscreteStates, "fmi3UpdateDiscreteStates", binary)?;
+                let mut flags = [0u8; 5];
+                let mut next = 0.0;
+                let [a, b, c, d, e] = &mut flags;
+                // SAFETY: a live component; the out-arguments are locals the FMU writes.
+                self.call("fmi3UpdateDiscreteStates", format_args!(""), || unsafe {
+                    f(self.component, a, b, c, d, e, &mut next)
+                })?;
+                Ok(EventInfo {
+                    new_discrete_states_needed: flags[0] != 0,
+                    terminate_simulation: flags[1] != 0,
+                    nominals_changed: flags[2] != 0,
+                    values_changed: flags[3] != 0,
+                    next_event_time: (flags[4] != 0).then_some(next),
+                })
+            }
+        }
     }
 
-    /// fmi2CompletedIntegratorStep: (enterEventMode, terminateSimulation).
+    /// CompletedIntegratorStep: (enterEventMode, terminateSimulation).
     pub fn completed_integrator_step(&mut self) -> Result<(bool, bool)> {
-        let f = self.binary.model_exchange()?.fmi2CompletedIntegratorStep;
-        let (mut enter, mut terminate): (Boolean, Boolean) = (0, 0);
-        // SAFETY: a live component; the out-arguments are locals the FMU writes.
-        self.call("fmi2CompletedIntegratorStep", format_args!(""), || unsafe {
-            f(self.component, 1, &mut enter, &mut terminate)
-        })?;
-        Ok((enter != 0, terminate != 0))
+        match &self.api {
+            Api::Fmi2(binary) => {
+                let f = binary.model_exchange()?.fmi2CompletedIntegratorStep;
+                let (mut enter, mut terminate): (Boolean, Boolean) = (0, 0);
+                // SAFETY: a live component; the out-arguments are locals the FMU writes.
+                self.call("fmi2CompletedIntegratorStep", format_args!(""), || unsafe {
+                    f(self.component, 1, &mut enter, &mut terminate)
+                })?;
+                Ok((enter != 0, terminate != 0))
+            }
+            Api::Fmi3 { binary, .. } => {
+                let f = bound(binary.functions().fmi3CompletedIntegratorStep, "fmi3CompletedIntegratorStep", binary)?;
+                let (mut enter, mut terminate) = (0u8, 0u8);
+                // SAFETY: a live component; the out-arguments are locals the FMU writes.
+                self.call("fmi3CompletedIntegratorStep", format_args!(""), || unsafe {
+                    f(self.component, 1, &mut enter, &mut terminate)
+                })?;
+                Ok((enter != 0, terminate != 0))
+            }
+        }
     }
 
     pub fn set_time(&mut self, t: f64) -> Result<()> {
-        let f = self.binary.model_exchange()?.fmi2SetTime;
+        let (name, f) = match &self.api {
+            Api::Fmi2(binary) => ("fmi2SetTime", binary.model_exchange()?.fmi2SetTime),
+            Api::Fmi3 { binary, .. } => ("fmi3SetTime", bound(binary.functions().fmi3SetTime, "fmi3SetTime", binary)?),
+        };
         // SAFETY: the component is live (owned by this instance, from this binary).
-        self.call("fmi2SetTime", format_args!("t = {t}"), || unsafe { f(self.component, t) }).map(drop)
+        self.call(name, format_args!("t = {t}"), || unsafe { f(self.component, t) }).map(drop)
     }
 
     pub fn set_continuous_states(&mut self, x: &[f64]) -> Result<()> {
-        let f = self.binary.model_exchange()?.fmi2SetContinuousStates;
+        let (name, f) = match &self.api {
+            Api::Fmi2(binary) => ("fmi2SetContinuousStates", binary.model_exchange()?.fmi2SetContinuousStates),
+            Api::Fmi3 { binary, .. } => (
+                "fmi3SetContinuousStates",
+                bound(binary.functions().fmi3SetContinuousStates, "fmi3SetContinuousStates", binary)?,
+            ),
+        };
         // SAFETY: a live component; the pointer and length are the slice's.
-        self.call("fmi2SetContinuousStates", format_args!("nx = {}", x.len()), || unsafe {
-            f(self.component, x.as_ptr(), x.len())
-        })
-        .map(drop)
+        self.call(name, format_args!("nx = {}", x.len()), || unsafe { f(self.component, x.as_ptr(), x.len()) })
+            .map(drop)
     }
 
     /// One of the getters of a vector (states, derivatives, event indicators,
-    /// nominals) into `out`.
-    fn get_vector(
-        &mut self,
-        function: &'static str,
-        f: unsafe extern "C" fn(Component, *mut f64, usize) -> c_int,
-        out: &mut [f64],
-    ) -> Result<()> {
+    /// nominals) into `out`, by its name in each version.
+    fn get_vector(&mut self, fmi2: Lookup2<VectorCall>, fmi3: Lookup3<VectorCall>, out: &mut [f64]) -> Result<()> {
+        let (name, f) = match &self.api {
+            Api::Fmi2(binary) => (fmi2.0, (fmi2.1)(binary)?),
+            Api::Fmi3 { binary, .. } => (fmi3.0, bound((fmi3.1)(binary), fmi3.0, binary)?),
+        };
         // SAFETY: a live component; the pointer and length are the slice's.
-        self.call(function, format_args!("n = {}", out.len()), || unsafe {
-            f(self.component, out.as_mut_ptr(), out.len())
-        })
-        .map(drop)
+        self.call(name, format_args!("n = {}", out.len()), || unsafe { f(self.component, out.as_mut_ptr(), out.len()) })
+            .map(drop)
     }
 
     pub fn get_continuous_states(&mut self, out: &mut [f64]) -> Result<()> {
-        let f = self.binary.model_exchange()?.fmi2GetContinuousStates;
-        self.get_vector("fmi2GetContinuousStates", f, out)
+        self.get_vector(
+            ("fmi2GetContinuousStates", |b| Ok(b.model_exchange()?.fmi2GetContinuousStates)),
+            ("fmi3GetContinuousStates", |b| b.functions().fmi3GetContinuousStates),
+            out,
+        )
     }
 
     pub fn get_derivatives(&mut self, out: &mut [f64]) -> Result<()> {
-        let f = self.binary.model_exchange()?.fmi2GetDerivatives;
-        self.get_vector("fmi2GetDerivatives", f, out)
+        self.get_vector(
+            ("fmi2GetDerivatives", |b| Ok(b.model_exchange()?.fmi2GetDerivatives)),
+            ("fmi3GetContinuousStateDerivatives", |b| b.functions().fmi3GetContinuousStateDerivatives),
+            out,
+        )
     }
 
     pub fn get_event_indicators(&mut self, out: &mut [f64]) -> Result<()> {
-        let f = self.binary.model_exchange()?.fmi2GetEventIndicators;
-        self.get_vector("fmi2GetEventIndicators", f, out)
+        self.get_vector(
+            ("fmi2GetEventIndicators", |b| Ok(b.model_exchange()?.fmi2GetEventIndicators)),
+            ("fmi3GetEventIndicators", |b| b.functions().fmi3GetEventIndicators),
+            out,
+        )
     }
 
     pub fn get_nominals_of_continuous_states(&mut self, out: &mut [f64]) -> Result<()> {
-        let f = self.binary.model_exchange()?.fmi2GetNominalsOfContinuousStates;
-        self.get_vector("fmi2GetNominalsOfContinuousStates", f, out)
+        self.get_vector(
+            ("fmi2GetNominalsOfContinuousStates", |b| Ok(b.model_exchange()?.fmi2GetNominalsOfContinuousStates)),
+            ("fmi3GetNominalsOfContinuousStates", |b| b.functions().fmi3GetNominalsOfContinuousStates),
+            out,
+        )
     }
 
-    /// fmi2GetBooleanStatus(fmi2Terminated): whether the FMU asks to end the run
-    /// (after a doStep that returned fmi2Discard).
+    /// Whether the FMU asks to end the run: FMI 2.0 fmi2GetBooleanStatus(fmi2Terminated)
+    /// (after a doStep that returned fmi2Discard), FMI 3.0 the last fmi3DoStep's
+    /// terminateSimulation.
     pub fn terminate_requested(&mut self) -> Result<bool> {
-        let f = self.binary.co_simulation()?.fmi2GetBooleanStatus;
+        let binary = match &self.api {
+            Api::Fmi2(binary) => binary,
+            Api::Fmi3 { step, .. } => return Ok(step.0),
+        };
+        let f = binary.co_simulation()?.fmi2GetBooleanStatus;
         let mut value: Boolean = 0;
         // SAFETY: a live component; `value` is a local the FMU writes.
         self.call("fmi2GetBooleanStatus", format_args!("fmi2Terminated"), || unsafe {
@@ -476,10 +792,15 @@ impl Instance {
         Ok(value != 0)
     }
 
-    /// fmi2GetRealStatus(fmi2LastSuccessfulTime): how far the FMU got in a step it
-    /// did not complete.
+    /// How far the FMU got in a step it did not complete: FMI 2.0
+    /// fmi2GetRealStatus(fmi2LastSuccessfulTime), FMI 3.0 the last fmi3DoStep's
+    /// lastSuccessfulTime.
     pub fn last_successful_time(&mut self) -> Result<f64> {
-        let f = self.binary.co_simulation()?.fmi2GetRealStatus;
+        let binary = match &self.api {
+            Api::Fmi2(binary) => binary,
+            Api::Fmi3 { step, .. } => return Ok(step.1),
+        };
+        let f = binary.co_simulation()?.fmi2GetRealStatus;
         let mut value = f64::NAN;
         // SAFETY: a live component; `value` is a local the FMU writes.
         self.call("fmi2GetRealStatus", format_args!("fmi2LastSuccessfulTime"), || unsafe {
@@ -488,150 +809,261 @@ impl Instance {
         Ok(value)
     }
 
+    /// A typed get or set: FMI 2.0's function, or FMI 3.0's with nValues (every
+    /// variable the engine addresses is a scalar, so nValues is the count).
+    fn typed<P: Copy>(
+        &self,
+        vr: &[ValueReference],
+        values: P,
+        fmi2: Lookup2<Typed2<P>>,
+        fmi3: Lookup3<Typed3<P>>,
+    ) -> Result<()> {
+        match &self.api {
+            Api::Fmi2(binary) => {
+                let f = (fmi2.1)(binary)?;
+                // SAFETY: a live component; the caller passes `values` with one element per value reference.
+                self.call(fmi2.0, format_args!("{}", trace::References(vr)), || unsafe {
+                    f(self.component, vr.as_ptr(), vr.len(), values)
+                })
+            }
+            Api::Fmi3 { binary, .. } => {
+                let f = bound((fmi3.1)(binary), fmi3.0, binary)?;
+                // SAFETY: as above; nValues = nValueReferences for scalars.
+                self.call(fmi3.0, format_args!("{}", trace::References(vr)), || unsafe {
+                    f(self.component, vr.as_ptr(), vr.len(), values, vr.len())
+                })
+            }
+        }
+        .map(drop)
+    }
+
     pub fn get_real(&mut self, vr: &[ValueReference], out: &mut [f64]) -> Result<()> {
         assert_eq!(vr.len(), out.len());
-        let f = self.binary.functions().fmi2GetReal;
-        // SAFETY: a live component; `vr` and `out` have the same length (asserted).
-        self.call("fmi2GetReal", format_args!("{}", trace::References(vr)), || unsafe {
-            f(self.component, vr.as_ptr(), vr.len(), out.as_mut_ptr())
-        })
-        .map(drop)
+        self.typed(
+            vr,
+            out.as_mut_ptr(),
+            ("fmi2GetReal", |b| Ok(b.functions().fmi2GetReal)),
+            ("fmi3GetFloat64", |b| b.functions().fmi3GetFloat64),
+        )
     }
 
     pub fn set_real(&mut self, vr: &[ValueReference], values: &[f64]) -> Result<()> {
         assert_eq!(vr.len(), values.len());
-        let f = self.binary.functions().fmi2SetReal;
-        // SAFETY: a live component; `vr` and `values` have the same length (asserted).
-        self.call("fmi2SetReal", format_args!("{}", trace::References(vr)), || unsafe {
-            f(self.component, vr.as_ptr(), vr.len(), values.as_ptr())
-        })
-        .map(drop)
+        self.typed(
+            vr,
+            values.as_ptr(),
+            ("fmi2SetReal", |b| Ok(b.functions().fmi2SetReal)),
+            ("fmi3SetFloat64", |b| b.functions().fmi3SetFloat64),
+        )
     }
 
     pub fn get_integer(&mut self, vr: &[ValueReference], out: &mut [i32]) -> Result<()> {
         assert_eq!(vr.len(), out.len());
-        let f = self.binary.functions().fmi2GetInteger;
-        // SAFETY: a live component; `vr` and `out` have the same length (asserted).
-        self.call("fmi2GetInteger", format_args!("{}", trace::References(vr)), || unsafe {
-            f(self.component, vr.as_ptr(), vr.len(), out.as_mut_ptr())
-        })
-        .map(drop)
+        self.typed(
+            vr,
+            out.as_mut_ptr(),
+            ("fmi2GetInteger", |b| Ok(b.functions().fmi2GetInteger)),
+            ("fmi3GetInt32", |b| b.functions().fmi3GetInt32),
+        )
     }
 
     pub fn set_integer(&mut self, vr: &[ValueReference], values: &[i32]) -> Result<()> {
         assert_eq!(vr.len(), values.len());
-        let f = self.binary.functions().fmi2SetInteger;
-        // SAFETY: a live component; `vr` and `values` have the same length (asserted).
-        self.call("fmi2SetInteger", format_args!("{}", trace::References(vr)), || unsafe {
-            f(self.component, vr.as_ptr(), vr.len(), values.as_ptr())
+        self.typed(
+            vr,
+            values.as_ptr(),
+            ("fmi2SetInteger", |b| Ok(b.functions().fmi2SetInteger)),
+            ("fmi3SetInt32", |b| b.functions().fmi3SetInt32),
+        )
+    }
+
+    /// FMI 3.0's Enumerations are Int64 (FMI 2.0's are Integers, read with get_integer).
+    pub fn get_int64(&mut self, vr: &[ValueReference], out: &mut [i64]) -> Result<()> {
+        assert_eq!(vr.len(), out.len());
+        let Api::Fmi3 { binary, .. } = &self.api else {
+            return Err(Error::new(format!("{}: Int64 is an FMI 3.0 type", self.name)));
+        };
+        let f = bound(binary.functions().fmi3GetInt64, "fmi3GetInt64", binary)?;
+        // SAFETY: a live component; `out` has one element per value reference.
+        self.call("fmi3GetInt64", format_args!("{}", trace::References(vr)), || unsafe {
+            f(self.component, vr.as_ptr(), vr.len(), out.as_mut_ptr(), vr.len())
+        })
+        .map(drop)
+    }
+
+    pub fn set_int64(&mut self, vr: &[ValueReference], values: &[i64]) -> Result<()> {
+        assert_eq!(vr.len(), values.len());
+        let Api::Fmi3 { binary, .. } = &self.api else {
+            return Err(Error::new(format!("{}: Int64 is an FMI 3.0 type", self.name)));
+        };
+        let f = bound(binary.functions().fmi3SetInt64, "fmi3SetInt64", binary)?;
+        // SAFETY: a live component; `values` has one element per value reference.
+        self.call("fmi3SetInt64", format_args!("{}", trace::References(vr)), || unsafe {
+            f(self.component, vr.as_ptr(), vr.len(), values.as_ptr(), vr.len())
         })
         .map(drop)
     }
 
     pub fn get_boolean(&mut self, vr: &[ValueReference], out: &mut [bool]) -> Result<()> {
         assert_eq!(vr.len(), out.len());
+        if self.is_fmi3() {
+            let mut raw = vec![0u8; vr.len()];
+            self.typed(
+                vr,
+                raw.as_mut_ptr(),
+                ("fmi2GetBoolean", |_| unreachable!("an FMI 3.0 instance")),
+                ("fmi3GetBoolean", |b| b.functions().fmi3GetBoolean),
+            )?;
+            out.iter_mut().zip(raw).for_each(|(o, r)| *o = r != 0);
+            return Ok(());
+        }
         let mut raw = vec![0; vr.len()];
-        let f = self.binary.functions().fmi2GetBoolean;
-        // SAFETY: a live component; `raw` has one entry per value reference.
-        self.call("fmi2GetBoolean", format_args!("{}", trace::References(vr)), || unsafe {
-            f(self.component, vr.as_ptr(), vr.len(), raw.as_mut_ptr())
-        })?;
+        self.typed(
+            vr,
+            raw.as_mut_ptr(),
+            ("fmi2GetBoolean", |b| Ok(b.functions().fmi2GetBoolean)),
+            ("fmi3GetBoolean", |_| None),
+        )?;
         out.iter_mut().zip(raw).for_each(|(o, r)| *o = r != 0);
         Ok(())
     }
 
     pub fn set_boolean(&mut self, vr: &[ValueReference], values: &[bool]) -> Result<()> {
         assert_eq!(vr.len(), values.len());
+        if self.is_fmi3() {
+            let raw = bool_bytes(values);
+            return self.typed(
+                vr,
+                raw.as_ptr(),
+                ("fmi2SetBoolean", |_| unreachable!("an FMI 3.0 instance")),
+                ("fmi3SetBoolean", |b| b.functions().fmi3SetBoolean),
+            );
+        }
         let raw: Vec<c_int> = values.iter().map(|&b| b as c_int).collect();
-        let f = self.binary.functions().fmi2SetBoolean;
-        // SAFETY: a live component; `raw` has one entry per value reference.
-        self.call("fmi2SetBoolean", format_args!("{}", trace::References(vr)), || unsafe {
-            f(self.component, vr.as_ptr(), vr.len(), raw.as_ptr())
-        })
-        .map(drop)
+        self.typed(
+            vr,
+            raw.as_ptr(),
+            ("fmi2SetBoolean", |b| Ok(b.functions().fmi2SetBoolean)),
+            ("fmi3SetBoolean", |_| None),
+        )
     }
 
     pub fn get_string(&mut self, vr: &[ValueReference]) -> Result<Vec<String>> {
         let mut raw = vec![ptr::null(); vr.len()];
-        let f = self.binary.functions().fmi2GetString;
-        // SAFETY: a live component; `raw` has one entry per value reference.
-        self.call("fmi2GetString", format_args!("{}", trace::References(vr)), || unsafe {
-            f(self.component, vr.as_ptr(), vr.len(), raw.as_mut_ptr())
-        })?;
-        Ok(raw
-            .into_iter()
-            .map(|p| {
-                if p.is_null() {
-                    String::new()
-                } else {
-                    // SAFETY: a non-NULL fmi2String is NUL-terminated, valid until the next call.
-                    unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-                }
-            })
-            .collect())
+        self.typed(
+            vr,
+            raw.as_mut_ptr(),
+            ("fmi2GetString", |b| Ok(b.functions().fmi2GetString)),
+            ("fmi3GetString", |b| b.functions().fmi3GetString),
+        )?;
+        Ok(read_strings(raw))
     }
 
     pub fn set_string(&mut self, vr: &[ValueReference], values: &[&str]) -> Result<()> {
         assert_eq!(vr.len(), values.len());
-        let owned: Vec<CString> = values
-            .iter()
-            .map(|s| CString::new(*s).map_err(|_| Error::new(format!("{}: a string value contains NUL", self.name))))
-            .collect::<Result<_>>()?;
+        let owned = c_strings(&self.name, values)?;
         let raw: Vec<*const c_char> = owned.iter().map(|s| s.as_ptr()).collect();
-        let f = self.binary.functions().fmi2SetString;
-        // SAFETY: a live component; `raw` holds one NUL-terminated string per value reference, alive during the call.
-        self.call("fmi2SetString", format_args!("{}", trace::References(vr)), || unsafe {
-            f(self.component, vr.as_ptr(), vr.len(), raw.as_ptr())
-        })
-        .map(drop)
+        self.typed(
+            vr,
+            raw.as_ptr(),
+            ("fmi2SetString", |b| Ok(b.functions().fmi2SetString)),
+            ("fmi3SetString", |b| b.functions().fmi3SetString),
+        )
     }
 
     pub fn get_state(&mut self) -> Result<FmuState> {
         let mut state: RawState = ptr::null_mut();
-        let f = self.binary.functions().fmi2GetFMUstate;
+        let (name, f) = match &self.api {
+            Api::Fmi2(binary) => ("fmi2GetFMUstate", binary.functions().fmi2GetFMUstate),
+            Api::Fmi3 { binary, .. } => {
+                ("fmi3GetFMUState", bound(binary.functions().fmi3GetFMUState, "fmi3GetFMUState", binary)?)
+            }
+        };
         // SAFETY: a NULL *state asks the FMU for a new state, which it writes there.
-        self.call("fmi2GetFMUstate", format_args!(""), || unsafe { f(self.component, &mut state) })?;
+        self.call(name, format_args!(""), || unsafe { f(self.component, &mut state) })?;
         Ok(self.own(state))
     }
 
     pub fn set_state(&mut self, state: &FmuState) -> Result<()> {
         let raw = self.raw(state)?;
-        let f = self.binary.functions().fmi2SetFMUstate;
+        let (name, f) = match &self.api {
+            Api::Fmi2(binary) => ("fmi2SetFMUstate", binary.functions().fmi2SetFMUstate),
+            Api::Fmi3 { binary, .. } => {
+                ("fmi3SetFMUState", bound(binary.functions().fmi3SetFMUState, "fmi3SetFMUState", binary)?)
+            }
+        };
         // SAFETY: `raw` is a live state this instance's FMU made (self.raw checked it).
-        self.call("fmi2SetFMUstate", format_args!(""), || unsafe { f(self.component, raw) }).map(drop)
+        self.call(name, format_args!(""), || unsafe { f(self.component, raw) }).map(drop)
     }
 
     pub fn free_state(&mut self, state: FmuState) -> Result<()> {
         let mut raw = self.raw(&state)?;
         self.states[state.slot] = None;
-        let f = self.binary.functions().fmi2FreeFMUstate;
+        let (name, f) = match &self.api {
+            Api::Fmi2(binary) => ("fmi2FreeFMUstate", binary.functions().fmi2FreeFMUstate),
+            Api::Fmi3 { binary, .. } => {
+                ("fmi3FreeFMUState", bound(binary.functions().fmi3FreeFMUState, "fmi3FreeFMUState", binary)?)
+            }
+        };
         // SAFETY: `raw` is a live state this instance's FMU made, freed once (its slot
         // is emptied above).
-        self.call("fmi2FreeFMUstate", format_args!(""), || unsafe { f(self.component, &mut raw) }).map(drop)
+        self.call(name, format_args!(""), || unsafe { f(self.component, &mut raw) }).map(drop)
     }
 
     pub fn serialize_state(&mut self, state: &FmuState) -> Result<Vec<u8>> {
         let raw = self.raw(state)?;
         let mut size = 0usize;
-        let f = self.binary.functions().fmi2SerializedFMUstateSize;
-        // SAFETY: `raw` is a live state of this instance's FMU; `size` is a local.
-        self.call("fmi2SerializedFMUstateSize", format_args!(""), || unsafe { f(self.component, raw, &mut size) })?;
-        let mut bytes = vec![0u8; size];
-        let f = self.binary.functions().fmi2SerializeFMUstate;
-        // SAFETY: as above; the buffer holds the `size` bytes the FMU asked for.
-        self.call("fmi2SerializeFMUstate", format_args!(""), || unsafe {
-            f(self.component, raw, bytes.as_mut_ptr() as *mut c_char, size)
-        })?;
+        let mut bytes = Vec::new();
+        match &self.api {
+            Api::Fmi2(binary) => {
+                let f = binary.functions();
+                // SAFETY: `raw` is a live state of this instance's FMU; `size` is a local.
+                self.call("fmi2SerializedFMUstateSize", format_args!(""), || unsafe {
+                    (f.fmi2SerializedFMUstateSize)(self.component, raw, &mut size)
+                })?;
+                bytes.resize(size, 0u8);
+                // SAFETY: as above; the buffer holds the `size` bytes the FMU asked for.
+                self.call("fmi2SerializeFMUstate", format_args!(""), || unsafe {
+                    (f.fmi2SerializeFMUstate)(self.component, raw, bytes.as_mut_ptr() as *mut c_char, size)
+                })?;
+            }
+            Api::Fmi3 { binary, .. } => {
+                let f = binary.functions();
+                let size_of = bound(f.fmi3SerializedFMUStateSize, "fmi3SerializedFMUStateSize", binary)?;
+                let write = bound(f.fmi3SerializeFMUState, "fmi3SerializeFMUState", binary)?;
+                // SAFETY: `raw` is a live state of this instance's FMU; `size` is a local.
+                self.call("fmi3SerializedFMUStateSize", format_args!(""), || unsafe {
+                    size_of(self.component, raw, &mut size)
+                })?;
+                bytes.resize(size, 0u8);
+                // SAFETY: as above; the buffer holds the `size` bytes the FMU asked for.
+                self.call("fmi3SerializeFMUState", format_args!(""), || unsafe {
+                    write(self.component, raw, bytes.as_mut_ptr(), size)
+                })?;
+            }
+        }
         Ok(bytes)
     }
 
     pub fn deserialize_state(&mut self, bytes: &[u8]) -> Result<FmuState> {
         let mut state: RawState = ptr::null_mut();
-        let f = self.binary.functions().fmi2DeSerializeFMUstate;
-        // SAFETY: the FMU reads bytes.len() bytes and writes a new state to `state`.
-        self.call("fmi2DeSerializeFMUstate", format_args!("{} bytes", bytes.len()), || unsafe {
-            f(self.component, bytes.as_ptr() as *const c_char, bytes.len(), &mut state)
-        })?;
+        let arguments = format_args!("{} bytes", bytes.len());
+        match &self.api {
+            Api::Fmi2(binary) => {
+                let f = binary.functions().fmi2DeSerializeFMUstate;
+                // SAFETY: the FMU reads bytes.len() bytes and writes a new state to `state`.
+                self.call("fmi2DeSerializeFMUstate", arguments, || unsafe {
+                    f(self.component, bytes.as_ptr() as *const c_char, bytes.len(), &mut state)
+                })?
+            }
+            Api::Fmi3 { binary, .. } => {
+                let f = bound(binary.functions().fmi3DeserializeFMUState, "fmi3DeserializeFMUState", binary)?;
+                // SAFETY: as above.
+                self.call("fmi3DeserializeFMUState", arguments, || unsafe {
+                    f(self.component, bytes.as_ptr(), bytes.len(), &mut state)
+                })?
+            }
+        };
         Ok(self.own(state))
     }
 
@@ -661,9 +1093,20 @@ impl Drop for Instance {
                 let _ = self.free_state(FmuState { instance: self.id, slot });
             }
         }
-        trace::calling("fmi2FreeInstance", format_args!(""));
-        // SAFETY: the component came from this binary's fmi2Instantiate and is freed
-        // once, here; nothing uses it after.
-        unsafe { (self.binary.functions().fmi2FreeInstance)(self.component) };
+        match &self.api {
+            Api::Fmi2(binary) => {
+                trace::calling("fmi2FreeInstance", format_args!(""));
+                // SAFETY: the component came from this binary's fmi2Instantiate and is freed
+                // once, here; nothing uses it after.
+                unsafe { (binary.functions().fmi2FreeInstance)(self.component) };
+            }
+            Api::Fmi3 { binary, .. } => {
+                trace::calling("fmi3FreeInstance", format_args!(""));
+                if let Some(free) = binary.functions().fmi3FreeInstance {
+                    // SAFETY: as above, for fmi3Instantiate*.
+                    unsafe { free(self.component) };
+                }
+            }
+        }
     }
 }

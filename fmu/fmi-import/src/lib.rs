@@ -1,10 +1,12 @@
-//! Importing FMI 2.0 Co-Simulation FMUs, any vendor's: open the archive safely
-//! ([`archive`]), read modelDescription.xml into a typed model and check the
-//! standard's rules ([`description`]), bind the binary with dlopen ([`binary`]) and
-//! call it through a wrapper that turns status codes into errors ([`instance`]).
+//! Importing FMI 2.0 and 3.0 FMUs, Co-Simulation and Model Exchange, any vendor's:
+//! open the archive safely ([`archive`]), read modelDescription.xml into a typed model
+//! and check the standard's rules ([`description`]), bind the binary with dlopen
+//! ([`binary`] for 2.0, [`binary3`] for 3.0) and call it through one wrapper, whatever
+//! the version, that turns status codes into errors ([`instance`]).
 
 pub mod archive;
 pub mod binary;
+pub mod binary3;
 pub mod description;
 pub mod instance;
 pub mod trace;
@@ -110,8 +112,7 @@ pub fn opened_fmus() -> Vec<(std::path::PathBuf, String)> {
 
 static OPENED: std::sync::Mutex<Vec<(std::path::PathBuf, String)>> = std::sync::Mutex::new(Vec::new());
 
-/// An FMU ready to instantiate: extracted, described, its binary loaded.
-/// The two FMI 2.0 interfaces an FMU may implement.
+/// The two interfaces an FMU may implement (FMI 3.0's Scheduled Execution is not run).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Interface {
     CoSimulation,
@@ -134,9 +135,26 @@ impl Interface {
     }
 }
 
+/// An FMU's loaded library, by FMI version.
+pub enum Library {
+    Fmi2(std::sync::Arc<binary::Binary>),
+    Fmi3(std::sync::Arc<binary3::Binary3>),
+}
+
+impl Library {
+    /// The FMI 2.0 library; None for FMI 3.0.
+    pub fn fmi2(&self) -> Option<&std::sync::Arc<binary::Binary>> {
+        match self {
+            Library::Fmi2(binary) => Some(binary),
+            Library::Fmi3(_) => None,
+        }
+    }
+}
+
+/// An FMU ready to instantiate: extracted, described, its binary loaded.
 pub struct Fmu {
     // Fields drop in order: the library is closed before its folder is removed.
-    pub binary: std::sync::Arc<binary::Binary>,
+    pub library: Library,
     pub description: description::ModelDescription,
     pub archive: archive::Extracted,
     /// The interface it was opened for.
@@ -183,6 +201,9 @@ impl Fmu {
             let offered = match (&description.co_simulation, &description.model_exchange) {
                 (Some(_), _) => "Co-Simulation only",
                 (None, Some(_)) => "Model Exchange only",
+                (None, None) if description.scheduled_execution => {
+                    "Scheduled Execution only, which cosim does not run (clocked partitions activated by the master)"
+                }
                 (None, None) => "neither interface",
             };
             Error::new(format!(
@@ -191,26 +212,69 @@ impl Fmu {
                 interface.name()
             ))
         })?;
-        let library = archive.root().join(format!("binaries/linux64/{identifier}.so"));
+        let platform = Self::platform(&description);
+        let library = archive.root().join(format!("binaries/{platform}/{identifier}.so"));
         if !library.is_file() {
             return Err(Error::new(format!(
-                "{}: binaries/linux64/{identifier}.so is missing (the FMU has no binary for this platform)",
+                "{}: binaries/{platform}/{identifier}.so is missing (the FMU has no binary for this platform)",
                 path.display(),
             )));
         }
-        let binary = std::sync::Arc::new(binary::Binary::load(&library)?);
-        match interface {
-            Interface::CoSimulation => binary.co_simulation().map(drop),
-            Interface::ModelExchange => binary.model_exchange().map(drop),
+        let mut warnings: Vec<String> = warnings;
+        let library = Self::load(&library, &description, interface)
+            .map_err(|e| Error::new(format!("{}: {} declared, but {}", path.display(), interface.name(), e.message)))?;
+        if let Library::Fmi3(binary) = &library {
+            if !binary.missing.is_empty() {
+                warnings.push(format!(
+                    "{}: the binary lacks {} of FMI 3.0's 75 functions ({}); it runs while none of them is called",
+                    path.display(),
+                    binary.missing.len(),
+                    binary.missing.join(", ")
+                ));
+            }
         }
-        .map_err(|e| Error::new(format!("{}: {} declared, but {}", path.display(), interface.name(), e.message)))?;
         if let Ok(mut opened) = OPENED.lock() {
             let file = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
             if !opened.iter().any(|(p, _)| *p == file) {
                 opened.push((file, description.guid.clone()));
             }
         }
-        Ok((Fmu { binary, description, archive, interface }, warnings))
+        Ok((Fmu { library, description, archive, interface }, warnings))
+    }
+
+    /// The platform folder of 64-bit Linux in the description's FMI version.
+    fn platform(description: &description::ModelDescription) -> &'static str {
+        if description.is_fmi3() {
+            "x86_64-linux"
+        } else {
+            "linux64"
+        }
+    }
+
+    /// Loads the library of the description's version and checks it can instantiate
+    /// for `interface`.
+    fn load(
+        path: &std::path::Path,
+        description: &description::ModelDescription,
+        interface: Interface,
+    ) -> Result<Library> {
+        if !description.is_fmi3() {
+            let binary = binary::Binary::load(path)?;
+            match interface {
+                Interface::CoSimulation => binary.co_simulation().map(drop),
+                Interface::ModelExchange => binary.model_exchange().map(drop),
+            }?;
+            return Ok(Library::Fmi2(std::sync::Arc::new(binary)));
+        }
+        let binary = binary3::Binary3::load(path)?;
+        let instantiate = match interface {
+            Interface::CoSimulation => "fmi3InstantiateCoSimulation",
+            Interface::ModelExchange => "fmi3InstantiateModelExchange",
+        };
+        if binary.missing.contains(&instantiate) {
+            return Err(Error::new(format!("{}: does not export {instantiate}", path.display())));
+        }
+        Ok(Library::Fmi3(std::sync::Arc::new(binary)))
     }
 
     /// Loads the binary again as a fresh copy (its own static data), for FMUs whose
@@ -222,10 +286,11 @@ impl Fmu {
         static COPIES: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
         let n = COPIES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let identifier = self.description.model_identifier(self.interface).unwrap_or_default();
-        let original = self.archive.root().join(format!("binaries/linux64/{identifier}.so"));
+        let platform = Self::platform(&self.description);
+        let original = self.archive.root().join(format!("binaries/{platform}/{identifier}.so"));
         let copy = original.with_file_name(format!("copy{n}-{}", original.file_name().unwrap().to_string_lossy()));
         std::fs::copy(&original, &copy).map_err(|e| Error::new(format!("{}: {e}", copy.display())))?;
-        self.binary = std::sync::Arc::new(binary::Binary::load(&copy)?);
+        self.library = Self::load(&copy, &self.description, self.interface)?;
         Ok(())
     }
 }

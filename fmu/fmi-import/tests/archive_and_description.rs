@@ -135,9 +135,9 @@ fn broken_descriptions_name_the_line_and_the_rule() {
         ("dependencies=\"2\"", "dependencies=\"9\"", "dependency 9 is not in 1..4"),
         ("name=\"u\"", "name=\"k\"", "not unique"),
         ("<Real start=\"0\"/>", "<Real/>", "a start value is required"),
-        ("variability=\"discrete\"", "", "only Real variables can be continuous"),
+        ("variability=\"discrete\"", "", "only floating-point variables can be continuous"),
         ("unit=\"m\" min", "unit=\"ft\" min", "unit 'ft' is not declared"),
-        ("fmiVersion=\"2.0\"", "fmiVersion=\"3.0\"", "reads FMI 2.0"),
+        ("fmiVersion=\"2.0\"", "fmiVersion=\"1.0\"", "reads FMI 2.0 and 3.0"),
         ("</ModelStructure>", "", "malformed XML"),
     ];
     for (from, to, expected) in cases {
@@ -255,19 +255,34 @@ fn duplicate_entries_and_expansions_past_the_budget_are_refused_and_repetitive_d
         &[],
     );
     // The same name twice: rename b to a in the local header and the central directory.
-    let mut bytes = std::fs::read(&fmu).unwrap();
-    let (from, to) = (b"resources/b.txt", b"resources/a.txt");
-    for k in 0..bytes.len() - from.len() {
-        if &bytes[k..k + from.len()] == from {
-            bytes[k..k + from.len()].copy_from_slice(to);
+    let name_b_as_a = |fmu: &Path| {
+        let mut bytes = std::fs::read(fmu).unwrap();
+        let (from, to) = (b"resources/b.txt", b"resources/a.txt");
+        for k in 0..bytes.len() - from.len() {
+            if &bytes[k..k + from.len()] == from {
+                bytes[k..k + from.len()].copy_from_slice(to);
+            }
         }
-    }
-    std::fs::write(&fmu, &bytes).unwrap();
+        std::fs::write(fmu, &bytes).unwrap();
+    };
+    name_b_as_a(&fmu);
     assert!(
-        error_of(&fmu).contains("names an entry twice: its directory lists 3 entries, 2 of them distinct"),
+        error_of(&fmu).contains(
+            "names the entry 'resources/a.txt' twice with different contents: its directory lists 3 entries, 2 of them distinct"
+        ),
         "{}",
         error_of(&fmu)
     );
+    // Twice with the same bytes, as the Reference FMUs' build packs Roberts: whichever copy
+    // a tool reads, it reads the same.
+    write_zip(
+        &fmu,
+        &[("modelDescription.xml", MINIMAL.as_bytes()), ("resources/a.txt", b"1"), ("resources/b.txt", b"1")],
+        &[],
+    );
+    name_b_as_a(&fmu);
+    let extracted = archive::extract(&fmu).unwrap();
+    assert_eq!(std::fs::read(extracted.root().join("resources/a.txt")).unwrap(), b"1");
     // Seventy 1 MiB entries of zeros in a ~70 kB archive: past the 64 MiB budget, although
     // no single entry is large.
     let zeros = vec![0u8; 1 << 20];
@@ -375,4 +390,125 @@ fn consistency_rules_beyond_the_usual_checkers_are_reported() {
     assert!(order.contains("InitialUnknowns is not sorted") && !order.contains("Outputs is not sorted"), "{order}");
     // "For Co-Simulation, this value is ignored" (2.2.1): no finding.
     assert!(!problems.contains("numberOfEventIndicators"), "{problems}");
+}
+
+#[test]
+fn the_shipped_fmi3_model_descriptions_read_as_the_fmi2_ones_do() {
+    for name in ["RigidFlexManipulator3D", "AILCController"] {
+        let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../modelDescription");
+        let two = ModelDescription::read(Path::new(&format!("{root}/{name}.xml"))).unwrap();
+        let three = ModelDescription::read(Path::new(&format!("{root}/fmi3/{name}.xml"))).unwrap();
+        assert!(three.is_fmi3() && !two.is_fmi3());
+        assert_eq!(three.guid, two.guid, "the instantiationToken is the GUID");
+        // FMI 3.0 adds the independent variable; every other variable is the 2.0 one.
+        let time = &three.variables[0];
+        assert_eq!((time.name.as_str(), time.causality), ("time", Causality::Independent));
+        for (a, b) in two.variables.iter().zip(&three.variables[1..]) {
+            assert_eq!(
+                (&a.name, a.value_reference, a.ty, a.causality, a.variability),
+                (&b.name, b.value_reference, b.ty, b.causality, b.variability)
+            );
+            assert_eq!(
+                (&a.start, &a.unit, a.min, a.max, a.nominal),
+                (&b.start, &b.unit, b.min, b.max, b.nominal),
+                "{}",
+                a.name
+            );
+            // Positions shift by the one variable in front; derivative and ModelStructure follow.
+            assert_eq!(a.derivative.map(|i| i + 1), b.derivative, "{}", a.name);
+        }
+        for (x, y) in [
+            (&two.outputs, &three.outputs),
+            (&two.derivatives, &three.derivatives),
+            (&two.initial_unknowns, &three.initial_unknowns),
+        ] {
+            assert_eq!(x.len(), y.len());
+            for (u, w) in x.iter().zip(y) {
+                assert_eq!(u.index + 1, w.index);
+                assert_eq!(
+                    u.dependencies.as_ref().map(|d| d.iter().map(|i| i + 1).collect::<Vec<_>>()),
+                    w.dependencies
+                );
+            }
+        }
+        assert!(three.co_simulation.as_ref().unwrap().can_get_and_set_fmu_state);
+        assert_eq!(three.number_of_event_indicators, Some(0));
+        assert_eq!(two.model_exchange.is_some(), three.model_exchange.is_some());
+    }
+}
+
+const FMI3: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="{3}">
+  <CoSimulation modelIdentifier="M" canHandleVariableCommunicationStepSize="true" fixedInternalStepSize="0.01"/>
+  <ModelVariables>
+    <Float64 name="time" valueReference="7" causality="independent" variability="continuous"/>
+    <UInt64 name="n" valueReference="3" causality="structuralParameter" variability="fixed" start="4"/>
+    <Float32 name="a" valueReference="5" causality="output" variability="continuous">
+      <Dimension valueReference="3"/>
+      <Alias name="b" description="another name"/>
+    </Float32>
+    <String name="s" valueReference="9" causality="parameter" variability="fixed"><Start value="x"/></String>
+    <Binary name="bin" valueReference="10" causality="input"><Start value="0aff"/></Binary>
+  </ModelVariables>
+  <ModelStructure>
+    <Output valueReference="5" dependencies="10"/>
+    <InitialUnknown valueReference="5" dependencies="3"/>
+  </ModelStructure>
+</fmiModelDescription>
+"#;
+
+#[test]
+fn fmi3_types_arrays_aliases_and_value_references_are_read() {
+    let md = ModelDescription::parse(FMI3).unwrap();
+    let types: Vec<(&str, Type)> = md.variables.iter().map(|v| (v.name.as_str(), v.ty)).collect();
+    assert_eq!(
+        types,
+        [
+            ("time", Type::Real),
+            ("n", Type::UInt64),
+            ("a", Type::Float32),
+            ("b", Type::Float32),
+            ("s", Type::String),
+            ("bin", Type::Binary)
+        ]
+    );
+    let a = md.variable("a").unwrap();
+    assert_eq!(a.dimensions, [fmi_import::description::Dimension { start: None, value_reference: Some(3) }]);
+    let b = md.variable("b").unwrap();
+    assert!(b.alias && b.value_reference == 5 && b.description.as_deref() == Some("another name"));
+    assert_eq!(md.variable("s").unwrap().start, Some(Value::String("x".into())));
+    assert_eq!(md.variable("n").unwrap().variability, Variability::Fixed);
+    assert_eq!(md.variable("n").unwrap().start, Some(Value::Other("4".into())));
+    assert_eq!(md.variable("bin").unwrap().start, Some(Value::Other("0aff".into())));
+    // Dependencies by value reference become positions (1-based), as in FMI 2.0.
+    assert_eq!((md.outputs[0].index, md.outputs[0].dependencies.clone()), (3, Some(vec![6])));
+    assert_eq!(md.initial_unknowns[0].dependencies, Some(vec![2]));
+    assert_eq!(md.co_simulation.unwrap().fixed_internal_step_size, Some(0.01));
+}
+
+#[test]
+fn fmi3_rules_refuse_with_the_line() {
+    let cases = [
+        (
+            FMI3.replace("causality=\"independent\"", "causality=\"local\""),
+            "exactly one variable with causality=\"independent\"",
+        ),
+        (FMI3.replace("valueReference=\"9\"", "valueReference=\"5\""), "valueReference 5 is also 'a's"),
+        (
+            FMI3.replace("<Dimension valueReference=\"3\"/>", "<Dimension valueReference=\"9\"/>"),
+            ":7: variable 'a': a <Dimension> needs",
+        ),
+        (
+            FMI3.replace("<Output valueReference=\"5\"", "<Output valueReference=\"6\""),
+            ":15: ModelStructure/Output: valueReference 6 names no variable",
+        ),
+        (FMI3.replace("<Float32 name=\"a\"", "<Float128 name=\"a\""), ":7: <Float128> is not an FMI 3.0 variable type"),
+        (FMI3.replace("fmiVersion=\"3.0\"", "fmiVersion=\"4.0\""), "this importer reads FMI 2.0 and 3.0"),
+    ];
+    for (text, expected) in cases {
+        let error = ModelDescription::parse(&text).unwrap_err().to_string();
+        assert!(error.contains(expected), "{error}\nexpected: {expected}");
+    }
+    let two = MINIMAL.replace("causality=\"parameter\"", "causality=\"structuralParameter\"");
+    assert!(ModelDescription::parse(&two).unwrap_err().to_string().contains("FMI 3.0's, not 2.0's"));
 }

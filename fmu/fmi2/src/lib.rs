@@ -134,7 +134,7 @@ macro_rules! xml_enum {
 }
 
 xml_enum!(
-    /// ScalarVariable `causality` (FMI 2.0 §2.2.7).
+    /// ScalarVariable `causality` (FMI 2.0 §2.2.7; FMI 3.0 §2.4.7 adds structuralParameter).
     Causality {
         Parameter = "parameter",
         CalculatedParameter = "calculatedParameter",
@@ -142,6 +142,9 @@ xml_enum!(
         Output = "output",
         Local = "local",
         Independent = "independent",
+        // FMI 3.0 only (§2.4.7): a parameter that may change the variables' structure
+        // (an array's size); the importer refuses it in an FMI 2.0 description.
+        StructuralParameter = "structuralParameter",
     }
 );
 

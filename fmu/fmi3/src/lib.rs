@@ -85,8 +85,8 @@ pub const FMI3_DEPENDENT: Fmi3DependencyKind = 5;
 /// `fmi3IntervalQualifier`.
 pub type Fmi3IntervalQualifier = c_int;
 
-pub type Fmi3LogMessageCallback =
-    unsafe extern "C" fn(Fmi3InstanceEnvironment, Fmi3Status, Fmi3String, Fmi3String);
+/// The status arrives as the enum's int: a foreign FMU may pass any value.
+pub type Fmi3LogMessageCallback = unsafe extern "C" fn(Fmi3InstanceEnvironment, c_int, Fmi3String, Fmi3String);
 pub type Fmi3ClockUpdateCallback = unsafe extern "C" fn(Fmi3InstanceEnvironment);
 #[allow(clippy::type_complexity)]
 pub type Fmi3IntermediateUpdateCallback = unsafe extern "C" fn(

@@ -3,9 +3,9 @@
 //! physics the Co-Simulation step integrates, and a solver of the test's own that,
 //! integrating them, reproduces the Co-Simulation run.
 
-use fmi_export::state_vector::states;
 use fmi_export::fmi2::types::*;
 use fmi_export::fmi2::xml::{guid, index_of};
+use fmi_export::state_vector::states;
 use rigid_flex_manipulator::fmu::default_params;
 use rigid_flex_manipulator::physics::arm::{Arm, Coordinates};
 use rigid_flex_manipulator::Plant;

@@ -14,8 +14,8 @@
 
 use crate::{Fmu, Instance};
 use fmi_export::fmi2::types::Fmi2Status;
-use fmi_export::variables::{Causality, Dependencies, Kind};
 use fmi_export::fmi2::xml::{guid, index_of};
+use fmi_export::variables::{Causality, Dependencies, Kind};
 use fmi_export::Model;
 use std::collections::{BTreeMap, BTreeSet};
 use std::ffi::CString;

@@ -13,7 +13,6 @@ pub use fmi_import::instance::LogRecord;
 use std::ffi::CString;
 use std::os::raw::{c_char, c_int};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 /// A status code from an FMU as the export layer's enum (the codes are the
 /// standard's, so an unknown one is a test failure).
@@ -384,8 +383,8 @@ pub fn resident_bytes() -> usize {
 
 /// Checks of a model's shipped modelDescription.xml against its variable table.
 pub mod description {
-    use fmi_export::variables::{Causality, Kind};
     use fmi_export::fmi2::xml::{guid, model_description};
+    use fmi_export::variables::{Causality, Kind};
     use fmi_export::Model;
 
     /// The shipped copy is exactly what the code generates, with a content GUID.
@@ -451,7 +450,12 @@ pub mod description {
 /// Packs one of our FMUs from the cdylib cargo built for this test run into `dir`, as FMI 2.0.
 pub fn pack_built<M: fmi_export::Model>(crate_name: &str, dir: &std::path::Path) -> PathBuf {
     let model_description = fmi_export::fmi2::xml::model_description::<M>();
-    pack::<M>(crate_name, &dir.join(format!("{}.fmu", M::INFO.model_identifier)), &model_description, fmu_pack::FMI2_LINUX)
+    pack::<M>(
+        crate_name,
+        &dir.join(format!("{}.fmu", M::INFO.model_identifier)),
+        &model_description,
+        fmu_pack::FMI2_LINUX,
+    )
 }
 
 /// The same library packed as FMI 3.0, into `dir`/fmi3/.
@@ -463,7 +467,12 @@ pub fn pack_built_fmi3<M: fmi_export::Model>(crate_name: &str, dir: &std::path::
     pack::<M>(crate_name, &path, &model_description, fmu_pack::FMI3_LINUX)
 }
 
-fn pack<M: fmi_export::Model>(crate_name: &str, path: &std::path::Path, model_description: &str, platform: &str) -> PathBuf {
+fn pack<M: fmi_export::Model>(
+    crate_name: &str,
+    path: &std::path::Path,
+    model_description: &str,
+    platform: &str,
+) -> PathBuf {
     let binary = std::fs::read(built_library(crate_name)).expect("built library");
     let contents = fmu_pack::Contents {
         model_identifier: M::INFO.model_identifier,
@@ -535,10 +544,8 @@ pub fn paper_loop(
     let ctrl_fmu = fmi_import::Fmu::open(ctrl_fmu).unwrap();
     let vr = |md: &fmi_import::description::ModelDescription, n: &str| md.variable(n).unwrap().value_reference;
     let (pm, cm) = (&plant_fmu.description, &ctrl_fmu.description);
-    let mut plant =
-        ImportedInstance::instantiate(Arc::clone(&plant_fmu.binary), "plant", &pm.guid, None, false, false).unwrap();
-    let mut ctrl =
-        ImportedInstance::instantiate(Arc::clone(&ctrl_fmu.binary), "ctrl", &cm.guid, None, false, false).unwrap();
+    let mut plant = ImportedInstance::of_fmu(&plant_fmu, "plant", false, false).unwrap();
+    let mut ctrl = ImportedInstance::of_fmu(&ctrl_fmu, "ctrl", false, false).unwrap();
     let measured: Vec<u32> =
         ["theta1", "theta2", "theta3", "dtheta1", "dtheta2", "dtheta3"].iter().map(|n| vr(pm, n)).collect();
     let ctrl_in: Vec<u32> =

@@ -632,3 +632,75 @@ f:close()
     // the convergence verdict's test).
     assert!(cs[2][3] < 0.2 * cs[0][3], "the loop learns: e3 falls from trial 1 to 3");
 }
+
+/// The same archives as FMI 3.0 (their one binary exports both versions), in dir/fmi3/.
+fn pack_fmi3(s: &Scratch) -> (PathBuf, PathBuf) {
+    (
+        testkit::pack_built_fmi3::<Plant>("rigid-flex-manipulator", &s.dir),
+        testkit::pack_built_fmi3::<Controller>("ailc-controller", &s.dir),
+    )
+}
+
+#[test]
+fn the_paper_campaign_with_fmi3_units_equals_the_one_with_fmi2_units_bit_for_bit() {
+    let s = Scratch::new("fmi3-paper");
+    std::fs::rename(&s.plant, s.dir.join("RigidFlexManipulator3D.fmu")).unwrap();
+    std::fs::rename(&s.ctrl, s.dir.join("AILCController.fmu")).unwrap();
+    pack_fmi3(&s);
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let campaign = |fmus: &Path, out: &str| {
+        let out = s.dir.join(out);
+        let status = std::process::Command::new(env!("CARGO_BIN_EXE_cosim"))
+            .args(["--output", out.to_str().unwrap(), "examples/paper.lua", "3", "0.5"])
+            .current_dir(&root)
+            .env("COSIM_FMU_DIR", fmus)
+            .stdout(std::process::Stdio::null())
+            .status()
+            .unwrap();
+        assert!(status.success());
+        out
+    };
+    let (two, three) = (campaign(&s.dir, "fmi2"), campaign(&s.dir.join("fmi3"), "fmi3"));
+    let mut compared = 0;
+    for entry in std::fs::read_dir(&two).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "csv") {
+            let name = path.file_name().unwrap();
+            assert_eq!(std::fs::read(&path).unwrap(), std::fs::read(three.join(name)).unwrap(), "{name:?}");
+            compared += 1;
+        }
+    }
+    // summary.csv, the baseline's and each trial's rows.
+    assert!(compared >= 5, "{compared} CSV files");
+}
+
+#[test]
+fn fmi3_and_fmi2_units_run_side_by_side_in_one_system_cs_and_me() {
+    let s = Scratch::new("fmi3-mixed");
+    let (plant3, ctrl3) = pack_fmi3(&s);
+    let run = |name: &str, plant: &Path, ctrl: &Path, plant_options: &str| {
+        let script = CLOSED_LOOP
+            .replace("sys:add(\"plant\", \"PLANT\")", &format!("sys:add(\"plant\", \"PLANT\"{plant_options})"))
+            .replace("PLANT", &plant.display().to_string())
+            .replace("CTRL", &ctrl.display().to_string())
+            .replace("cosim.output .. \"/memory.csv\"", &format!("cosim.output .. \"/{name}-memory.csv\""))
+            .replace("\"trial\" .. k", &format!("\"{name}-trial\" .. k"));
+        let path = s.dir.join(format!("{name}.lua"));
+        std::fs::write(&path, script).unwrap();
+        let out = s.dir.join("out");
+        run_file(&path, Output::new(out.clone()), &[]).unwrap();
+        (1..=2).map(|k| std::fs::read(out.join(format!("{name}-trial{k}.csv"))).unwrap()).collect::<Vec<_>>()
+    };
+    let reference = run("fmi2", &s.plant, &s.ctrl, "");
+    // An FMI 3.0 plant with the FMI 2.0 controller, and the other way round.
+    assert_eq!(run("plant3", &plant3, &s.ctrl, ""), reference);
+    assert_eq!(run("ctrl3", &s.plant, &ctrl3, ""), reference);
+    // The plant as Model Exchange, integrated by cosim's BDF, through either version's functions.
+    let me = ", { interface = \"me\", solver = \"bdf\" }";
+    assert_eq!(run("me3", &plant3, &ctrl3, me), run("me2", &s.plant, &s.ctrl, me));
+    // The importer's own loop over the FMI 3.0 archives gives cosim's rows.
+    let recording = testkit::Recording { variables: RECORDED, decimation: 1 };
+    let plain3 = testkit::paper_loop(&plant3, &ctrl3, 2, STOP, H, &s.dir.join("plain3-memory.csv"), &recording);
+    let plain2 = testkit::paper_loop(&s.plant, &s.ctrl, 2, STOP, H, &s.dir.join("plain2-memory.csv"), &recording);
+    assert_eq!(plain3, plain2);
+}

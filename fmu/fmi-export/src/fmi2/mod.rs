@@ -97,7 +97,6 @@ pub mod masks {
     pub const GET_NOMINALS: u32 = m(&[Instantiated, EventMode, ContinuousTimeMode, Terminated, Error]);
 }
 
-
 /// Runs a body on an FMI 2.0 instance (see [`common::with_instance`]).
 ///
 /// # Safety
@@ -203,13 +202,23 @@ pub unsafe fn setup_experiment<M: Model>(
 /// # Safety
 /// As for [`with_instance`].
 pub unsafe fn enter_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    with_instance::<M>(c, "fmi2EnterInitializationMode", allowed::ENTER_INITIALIZATION_MODE, common::enter_initialization_mode)
+    with_instance::<M>(
+        c,
+        "fmi2EnterInitializationMode",
+        allowed::ENTER_INITIALIZATION_MODE,
+        common::enter_initialization_mode,
+    )
 }
 
 /// # Safety
 /// As for [`with_instance`].
 pub unsafe fn exit_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    with_instance::<M>(c, "fmi2ExitInitializationMode", allowed::EXIT_INITIALIZATION_MODE, common::exit_initialization_mode)
+    with_instance::<M>(
+        c,
+        "fmi2ExitInitializationMode",
+        allowed::EXIT_INITIALIZATION_MODE,
+        common::exit_initialization_mode,
+    )
 }
 
 /// # Safety

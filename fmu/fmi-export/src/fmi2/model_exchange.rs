@@ -125,8 +125,8 @@ pub mod offered {
 /// never in a Model Exchange state, so most are refused by the state check first).
 pub mod refused {
     use crate::fmi2::masks as allowed;
-    use crate::fmi2::unsupported;
     use crate::fmi2::types::*;
+    use crate::fmi2::unsupported;
     use crate::Model;
 
     const WHY: &str = "this FMU offers Co-Simulation only";

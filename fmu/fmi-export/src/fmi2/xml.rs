@@ -2,9 +2,9 @@
 //! table gives the same bytes, and the GUID is a hash of the rest of the document.
 //! Numbers use Rust's formatting, which never depends on a locale.
 
+use crate::variables::{Causality, Dependencies, Kind, Variable};
 use crate::xml::Structure;
 pub use crate::xml::{escape, index_of, real};
-use crate::variables::{Causality, Dependencies, Kind, Variable};
 use crate::Model;
 use std::fmt::Write;
 

@@ -73,7 +73,8 @@ pub mod masks {
     ]);
     /// Which variables may be set in each of these states is checked per variable.
     pub const SET_VALUE: u32 = m(&[Instantiated, InitializationMode, EventMode, ContinuousTimeMode, StepComplete]);
-    pub const DIRECTIONAL_DERIVATIVE: u32 = m(&[InitializationMode, StepComplete, EventMode, ContinuousTimeMode, Terminated]);
+    pub const DIRECTIONAL_DERIVATIVE: u32 =
+        m(&[InitializationMode, StepComplete, EventMode, ContinuousTimeMode, Terminated]);
     pub const ENTER_CONFIGURATION_MODE: u32 = m(&[Instantiated, StepComplete, EventMode]);
     pub const UPDATE_DISCRETE_STATES: u32 = m(&[EventMode]);
     pub const ENTER_CONTINUOUS_TIME_MODE: u32 = m(&[EventMode]);
@@ -124,6 +125,7 @@ unsafe fn put<T>(slot: *mut T, value: T) {
 
 /// Instantiates for `interface` once `refusal` (the interface's own arguments) has
 /// found nothing to refuse.
+#[allow(clippy::too_many_arguments)]
 unsafe fn instantiate<M: Model>(
     function: &str,
     interface: Interface,
@@ -217,7 +219,10 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
         log_message,
         || {
             if boolean(event_mode_used) {
-                Some("eventModeUsed is true, but hasEventMode is false: this FMU has no Event Mode in Co-Simulation".into())
+                Some(
+                    "eventModeUsed is true, but hasEventMode is false: this FMU has no Event Mode in Co-Simulation"
+                        .into(),
+                )
             } else if n_required_intermediate_variables != 0 {
                 Some(format!(
                     "{n_required_intermediate_variables} intermediate variables required, but providesIntermediateUpdate is false"
@@ -289,7 +294,12 @@ pub unsafe fn enter_initialization_mode<M: Model>(
 /// # Safety
 /// As for [`with_instance`].
 pub unsafe fn exit_initialization_mode<M: Model>(c: Fmi3Instance) -> Fmi3Status {
-    with_instance::<M>(c, "fmi3ExitInitializationMode", allowed::EXIT_INITIALIZATION_MODE, common::exit_initialization_mode)
+    with_instance::<M>(
+        c,
+        "fmi3ExitInitializationMode",
+        allowed::EXIT_INITIALIZATION_MODE,
+        common::exit_initialization_mode,
+    )
 }
 
 /// # Safety
@@ -461,7 +471,9 @@ pub unsafe fn absent_type<M: Model>(
         let vrs = c_slice(vr, nvr, "valueReferences[]")?;
         match vrs.first() {
             None => Ok(Fmi2Status::Ok),
-            Some(&TIME_VALUE_REFERENCE) => err(format!("value reference {TIME_VALUE_REFERENCE} is 'time' of type Float64, not {type_name}")),
+            Some(&TIME_VALUE_REFERENCE) => {
+                err(format!("value reference {TIME_VALUE_REFERENCE} is 'time' of type Float64, not {type_name}"))
+            }
             Some(&r) => Err(common::bad_reference::<M>(r, M::variables().get(r as usize), type_name, inst.version)),
         }
     })
@@ -508,7 +520,12 @@ pub unsafe fn do_step<M: Stepped>(
 ///
 /// # Safety
 /// As for [`with_instance`].
-pub unsafe fn unsupported<M: Model>(c: Fmi3Instance, function: &'static str, mask: u32, why: &'static str) -> Fmi3Status {
+pub unsafe fn unsupported<M: Model>(
+    c: Fmi3Instance,
+    function: &'static str,
+    mask: u32,
+    why: &'static str,
+) -> Fmi3Status {
     with_instance::<M>(c, function, mask, move |_| err(format!("not supported: {why}")))
 }
 
@@ -536,7 +553,11 @@ pub unsafe fn free_fmu_state<M: Model>(c: Fmi3Instance, state: *mut Fmi3FmuState
 
 /// # Safety
 /// As for [`with_instance`]; `size` points to a writable size_t.
-pub unsafe fn serialized_fmu_state_size<M: Model>(c: Fmi3Instance, state: Fmi3FmuState, size: *mut usize) -> Fmi3Status {
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: Fmi3Instance,
+    state: Fmi3FmuState,
+    size: *mut usize,
+) -> Fmi3Status {
     with_instance::<M>(c, "fmi3SerializedFMUStateSize", allowed::ANY, move |inst| {
         common::serialized_fmu_state_size(inst, state, size)
     })

@@ -91,7 +91,11 @@ pub mod offered {
 
     /// # Safety
     /// As above; `x` holds `nx` values.
-    pub unsafe fn set_continuous_states<M: Continuous>(c: Fmi3Instance, x: *const Fmi3Float64, nx: usize) -> Fmi3Status {
+    pub unsafe fn set_continuous_states<M: Continuous>(
+        c: Fmi3Instance,
+        x: *const Fmi3Float64,
+        nx: usize,
+    ) -> Fmi3Status {
         with_instance::<M>(c, "fmi3SetContinuousStates", allowed::SET_CONTINUOUS_STATES, move |inst| {
             common::set_continuous_states(inst, x, nx)
         })

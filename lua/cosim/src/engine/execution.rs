@@ -227,7 +227,7 @@ impl System {
                         let end = reached.unwrap_or(now);
                         run.ended_early = Some(format!(
                             "{} asked to end the run at t = {end} (fmi2DoStep returned fmi2Discard with \
-                             fmi2Terminated true)",
+                             fmi2Terminated true, or fmi3DoStep set terminateSimulation)",
                             self.units[u].name()
                         ));
                         if let Some(time) = reached {

@@ -148,6 +148,7 @@ impl System {
             .position(|v| v.name == var)
             .ok_or_else(|| Error::new(format!("'{qualified}': {} has no variable '{var}'", md.model_name)))?;
         let v = &md.variables[index];
+        unit::check_carried(qualified, v)?;
         Ok(VarRef { unit, index, vr: v.value_reference, ty: v.ty, name: qualified.to_string() })
     }
 
@@ -275,6 +276,7 @@ fn value_type(v: &Value) -> &'static str {
         Value::Integer(_) => "an integer",
         Value::Boolean(_) => "a boolean",
         Value::String(_) => "a string",
+        Value::Other(_) => "a value of a type cosim does not carry",
     }
 }
 

@@ -9,7 +9,7 @@ use super::algorithm::StepSize;
 use super::signal::Signal;
 use super::table::Table;
 use super::trial::Trial;
-use super::unit::{FmuUnit, Integration, Tolerance, Unit};
+use super::unit::{check_carried, not_carried, FmuUnit, Integration, Tolerance, Unit};
 use super::System;
 use fmi_import::description::{Causality, Type, Validation, Value};
 use fmi_import::{Error, Result};
@@ -66,6 +66,7 @@ fn parse_setting(name: &str, text: &str, ty: Type) -> Result<Value> {
             _ => return Err(wrong()),
         }),
         Type::String => Value::String(text.to_string()),
+        other => return Err(not_carried(name, other)),
     })
 }
 
@@ -83,7 +84,9 @@ pub fn simulate(s: &Simulation) -> Result<Trial> {
         }
         h
     };
-    let step = s.step.unwrap_or_else(|| match (s.integration, experiment.step_size) {
+    // fmpy's rule: an FMI 3.0 FMU's fixedInternalStepSize first, then the DefaultExperiment's.
+    let fixed = md.co_simulation.as_ref().and_then(|cs| cs.fixed_internal_step_size).filter(|h| *h > 0.0);
+    let step = s.step.unwrap_or_else(|| match (s.integration, fixed.or(experiment.step_size)) {
         // fmpy's Model Exchange loop ignores the DefaultExperiment's step size.
         (Integration::ModelExchange(_), _) => at_most_1000_steps(10f64.powf((stop - start).log10().round() - 3.0)),
         (Integration::CoSimulation, Some(h)) if h > 0.0 => at_most_1000_steps(h),
@@ -98,8 +101,18 @@ pub fn simulate(s: &Simulation) -> Result<Trial> {
                 Type::Integer | Type::Enumeration => 1,
                 _ => 2,
             };
-            let mut outputs: Vec<_> =
-                md.variables.iter().filter(|v| v.causality == Causality::Output && v.ty != Type::String).collect();
+            let mut outputs: Vec<_> = md
+                .variables
+                .iter()
+                .filter(|v| v.causality == Causality::Output && v.ty != Type::String && !v.alias)
+                .filter(|v| match check_carried(&v.name, v) {
+                    Ok(()) => true,
+                    Err(e) => {
+                        eprintln!("cosim: warning: {e}; not recorded");
+                        false
+                    }
+                })
+                .collect();
             if outputs.is_empty() {
                 // fmpy's next choice: the first five continuous states (of Derivatives),
                 // in the order of the variables.

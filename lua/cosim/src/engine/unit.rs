@@ -5,7 +5,7 @@
 //! in-process mock is another, so ordering, Jacobi delay, observers and manipulators
 //! are tested without building FMUs.
 
-use fmi_import::description::{Causality, ModelDescription, Type, Validation, Value, Variability};
+use fmi_import::description::{Causality, ModelDescription, ScalarVariable, Type, Validation, Value, Variability};
 use fmi_import::instance::Instance;
 use fmi_import::{Error, Fmu, Interface, Result};
 use std::collections::HashSet;
@@ -121,6 +121,32 @@ pub fn read_number(unit: &mut dyn Unit, v: &VarRef) -> Result<f64> {
             Ok(x[0] as i32 as f64)
         }
         Type::String => Err(Error::new(format!("'{}' is a String, not a number", v.name))),
+        other => Err(not_carried(&v.name, other)),
+    }
+}
+
+/// The engine carries FMI 2.0's types, which FMI 3.0's Float64, Int32, Boolean,
+/// String and Enumeration are; FMI 3.0's other types are recognized and refused where
+/// a value would be needed.
+pub fn not_carried(name: &str, ty: Type) -> Error {
+    Error::new(format!(
+        "'{name}' is of the FMI 3.0 type {}; cosim carries Float64, Int32, Boolean, String and Enumeration values",
+        ty.name()
+    ))
+}
+
+/// Whether the engine can address the variable: one of its types, and a scalar
+/// (FMI 3.0 arrays are recognized and refused).
+pub fn check_carried(qualified: &str, v: &ScalarVariable) -> Result<()> {
+    if !v.dimensions.is_empty() {
+        return Err(Error::new(format!(
+            "'{qualified}' is an FMI 3.0 array ({} dimensions); cosim addresses scalar variables",
+            v.dimensions.len()
+        )));
+    }
+    match v.ty {
+        Type::Real | Type::Integer | Type::Boolean | Type::String | Type::Enumeration => Ok(()),
+        other => Err(not_carried(qualified, other)),
     }
 }
 
@@ -139,6 +165,9 @@ pub fn set_value(unit: &mut dyn Unit, v: &VarRef, value: &Value) -> Result<()> {
         Value::Integer(x) => unit.set_integer(&[v.vr], &[*x]),
         Value::Boolean(x) => unit.set_boolean(&[v.vr], &[*x]),
         Value::String(x) => unit.set_string(&[v.vr], &[x.as_str()]),
+        Value::Other(text) => {
+            Err(Error::new(format!("'{}': cosim cannot set the value '{text}' (a type it does not carry)", v.name)))
+        }
     }
 }
 
@@ -610,6 +639,9 @@ pub struct FmuUnit {
     no_reset: bool,
     /// Print what the FMU logs to stderr.
     pub echo_log: bool,
+    /// The value references of an FMI 3.0 FMU's Enumerations: Int64 values, which the
+    /// engine carries as Integers.
+    int64: HashSet<u32>,
 }
 
 impl FmuUnit {
@@ -630,6 +662,13 @@ impl FmuUnit {
         for warning in warnings {
             eprintln!("cosim: warning: {warning} (validation relaxed)");
         }
+        let md = &fmu.description;
+        let int64 = md
+            .variables
+            .iter()
+            .filter(|v| md.is_fmi3() && v.ty == Type::Enumeration)
+            .map(|v| v.value_reference)
+            .collect();
         Ok(FmuUnit {
             instance: None,
             integration,
@@ -641,6 +680,7 @@ impl FmuUnit {
             name: name.to_string(),
             no_reset: false,
             echo_log: true,
+            int64,
         })
     }
 
@@ -693,17 +733,8 @@ impl Unit for FmuUnit {
             // process-wide state that only a fresh load clears.
             self.fmu.load_fresh_copy()?;
         }
-        // As fmpy does: FMUs that read their resources need the folder's URI.
-        let resources = format!("file://{}/resources", self.fmu.archive.root().display());
-        let instance = Instance::instantiate_as(
-            self.fmu.binary.clone(),
-            self.fmu.interface.fmu_type(),
-            &self.name,
-            &self.fmu.description.guid,
-            Some(&resources),
-            false,
-            self.echo_log,
-        )?;
+        // As fmpy does: FMUs that read their resources are told where the folder is.
+        let instance = Instance::of_fmu(&self.fmu, &self.name, false, self.echo_log)?;
         self.instance = Some(instance);
         Ok(())
     }
@@ -736,19 +767,23 @@ impl Unit for FmuUnit {
         if let Some(integrator) = &mut self.integrator {
             return integrator.step(instance, t, h);
         }
-        match instance.do_step(t, h) {
-            Ok(_) => Ok(StepEnd::Completed),
-            Err(e) if e.status() == Some(fmi_import::binary::Status::Discard) => {
-                match instance.terminate_requested() {
-                    Ok(true) => {
-                        let reached = instance.last_successful_time().ok().filter(|&r| r > t && r <= t + h);
-                        Ok(StepEnd::TerminationRequested { reached })
-                    }
-                    // A Discard without a terminate request (or without an answer) stays an error.
-                    _ => Err(e),
-                }
+        // FMI 2.0 asks to end the run by a Discard and fmi2Terminated; FMI 3.0 by
+        // fmi3DoStep's terminateSimulation, with any status that lets the step count.
+        let outcome = instance.do_step(t, h);
+        match &outcome {
+            Ok(_) if !instance.is_fmi3() => return Ok(StepEnd::Completed),
+            Err(e) if e.status() != Some(fmi_import::binary::Status::Discard) => {
+                return outcome.map(|_| StepEnd::Completed)
             }
-            Err(e) => Err(e),
+            _ => {}
+        }
+        match instance.terminate_requested() {
+            Ok(true) => {
+                let reached = instance.last_successful_time().ok().filter(|&r| r > t && r <= t + h);
+                Ok(StepEnd::TerminationRequested { reached })
+            }
+            // A Discard without a terminate request (or without an answer) stays an error.
+            _ => outcome.map(|_| StepEnd::Completed),
         }
     }
 
@@ -784,12 +819,36 @@ impl Unit for FmuUnit {
     }
 
     fn get_integer(&mut self, vr: &[u32], out: &mut [i32]) -> Result<()> {
-        self.instance().get_integer(vr, out)
+        if !vr.iter().any(|r| self.int64.contains(r)) {
+            return self.instance().get_integer(vr, out);
+        }
+        for (r, slot) in vr.iter().zip(out.iter_mut()) {
+            if self.int64.contains(r) {
+                let mut x = [0i64];
+                self.instance().get_int64(&[*r], &mut x)?;
+                *slot = i32::try_from(x[0]).map_err(|_| {
+                    Error::new(format!("{}: the Enumeration value {} (vr {r}) exceeds an Integer", self.name, x[0]))
+                })?;
+            } else {
+                self.instance().get_integer(std::slice::from_ref(r), std::slice::from_mut(slot))?;
+            }
+        }
+        Ok(())
     }
 
     fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> Result<()> {
         self.before_set(vr, false)?;
-        self.instance().set_integer(vr, values)
+        if !vr.iter().any(|r| self.int64.contains(r)) {
+            return self.instance().set_integer(vr, values);
+        }
+        for (r, value) in vr.iter().zip(values) {
+            if self.int64.contains(r) {
+                self.instance().set_int64(&[*r], &[i64::from(*value)])?;
+            } else {
+                self.instance().set_integer(&[*r], &[*value])?;
+            }
+        }
+        Ok(())
     }
 
     fn get_boolean(&mut self, vr: &[u32], out: &mut [bool]) -> Result<()> {

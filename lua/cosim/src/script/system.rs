@@ -194,7 +194,7 @@ fn describing<M: UserDataMethods<LuaSystem>>(methods: &mut M) {
                 Some(Value::Real(x)) => LuaValue::Number(*x),
                 Some(Value::Integer(i)) => LuaValue::Integer((*i).into()),
                 Some(Value::Boolean(b)) => LuaValue::Boolean(*b),
-                Some(Value::String(text)) => LuaValue::String(lua.create_string(text)?),
+                Some(Value::String(text) | Value::Other(text)) => LuaValue::String(lua.create_string(text)?),
             };
             entry.set("start", start)?;
             list.set(k + 1, entry)?;
@@ -248,7 +248,7 @@ fn results<M: UserDataMethods<LuaSystem>>(methods: &mut M) {
             Value::Real(x) => LuaValue::Number(x),
             Value::Integer(i) => LuaValue::Integer(i.into()),
             Value::Boolean(b) => LuaValue::Boolean(b),
-            Value::String(text) => LuaValue::String(lua.create_string(&text)?),
+            Value::String(text) | Value::Other(text) => LuaValue::String(lua.create_string(&text)?),
         })
     });
 }

@@ -35,6 +35,8 @@ fn start_mismatches(inst: &mut Instance, variables: &[&ScalarVariable]) -> Vec<S
                 inst.get_boolean(&[v.value_reference], &mut x).map(|_| Value::Boolean(x[0]))
             }
             Type::String => inst.get_string(&[v.value_reference]).map(|x| Value::String(x[0].clone())),
+            // FMI 3.0's other types do not occur in an FMI 2.0 description.
+            _ => continue,
         };
         match read {
             Ok(value) if same(&value, start) => {}
@@ -221,7 +223,7 @@ impl Probe {
         }
         let function = self.name().split(' ').next().expect("a name");
         // A library without the Co-Simulation functions fails `exports`; nothing to probe.
-        let cs = inst.binary().co_simulation().ok()?;
+        let cs = inst.binary()?.co_simulation().ok()?;
         // SAFETY: the arguments are valid pointers to locals of the right types.
         Some(inst.call_raw(function, |f, c| unsafe {
             match self {
@@ -361,10 +363,10 @@ pub(super) fn invalid_arguments(s: &Subject) -> Checked {
     let (mut wrong, mut probed) = (Vec::new(), 0);
     for (index, (t, h, what)) in steps.into_iter().enumerate() {
         let unexported = std::cell::Cell::new(false);
-        let step = |inst: &Instance| match inst.binary().co_simulation() {
+        let step = |inst: &Instance| match inst.binary().map(|b| b.co_simulation()) {
             // SAFETY: a live component of this binary; the arguments are values of the C types the function takes.
-            Ok(cs) => inst.call_raw("fmi2DoStep", |_, c| unsafe { (cs.fmi2DoStep)(c, t, h, 1) }),
-            Err(_) => {
+            Some(Ok(cs)) => inst.call_raw("fmi2DoStep", |_, c| unsafe { (cs.fmi2DoStep)(c, t, h, 1) }),
+            _ => {
                 unexported.set(true);
                 fmi_import::binary::Status::Error as i32
             }

@@ -71,7 +71,7 @@ fn c_str(p: *const std::os::raw::c_char) -> String {
 }
 
 pub(super) fn platform(s: &Subject) -> Checked {
-    let binary = &s.fmu.binary;
+    let binary = &s.binary;
     // SAFETY: a live component of this binary; the arguments are locals of the C types the function takes.
     let platform = c_str(binary.call("fmi2GetTypesPlatform", |f| unsafe { (f.fmi2GetTypesPlatform)() }));
     // SAFETY: a live component of this binary; the arguments are locals of the C types the function takes.

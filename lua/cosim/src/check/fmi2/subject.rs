@@ -10,6 +10,8 @@ use std::sync::Arc;
 /// The FMU a scenario drives, with the step and stop it runs at.
 pub struct Subject {
     pub(super) fmu: Fmu,
+    /// Its FMI 2.0 library.
+    pub(super) binary: Arc<fmi_import::binary::Binary>,
     pub(super) path: std::path::PathBuf,
     pub(super) step: f64,
     pub(super) stop: f64,
@@ -38,15 +40,7 @@ impl Subject {
         fmu_type: fmi2::Fmi2Type,
         guid: &str,
     ) -> fmi_import::Result<Instance> {
-        Instance::instantiate_as(
-            Arc::clone(&self.fmu.binary),
-            fmu_type,
-            name,
-            guid,
-            Some(&self.resources),
-            false,
-            false,
-        )
+        Instance::instantiate_as(Arc::clone(&self.binary), fmu_type, name, guid, Some(&self.resources), false, false)
     }
 
     /// Instantiated, set up, initialized; for Model Exchange also through the initial
@@ -171,6 +165,13 @@ impl Subject {
             None => Interface::ModelExchange,
         };
         let (fmu, _) = Fmu::open_choosing(path, Validation::Lenient, choose)?;
+        let binary = Arc::clone(fmu.library.fmi2().ok_or_else(|| {
+            fmi_import::Error::new(format!(
+                "{}: an FMI {} FMU; cosim check's scenarios drive FMI 2.0 FMUs (its FMI 3.0 checks are not built yet)",
+                path.display(),
+                fmu.description.fmi_version
+            ))
+        })?);
         let interface = fmu.interface;
         let de = fmu.description.default_experiment.clone().unwrap_or_default();
         let step = de.step_size.filter(|s| *s > 0.0).unwrap_or(1e-3).min(0.01);
@@ -184,7 +185,7 @@ impl Subject {
             }
         }
         .unwrap_or(false);
-        Ok(Subject { fmu, path: path.to_path_buf(), step, stop, resources, once_per_process, interface })
+        Ok(Subject { fmu, binary, path: path.to_path_buf(), step, stop, resources, once_per_process, interface })
     }
 }
 
