@@ -292,6 +292,74 @@ fn fmi_calls(quick: bool) -> Result<(), String> {
     println!();
     println!("AILCController through its C ABI, ns per call (fastest of {ROUNDS} rounds of {calls} calls):");
     println!("fmi2SetReal of 6 inputs {set6:.1}, of 1 input {set1:.1}; fmi2GetReal of 3 outputs {get3:.1}");
+    versions(quick)
+}
+
+/// The FMI 3.0 archives against the FMI 2.0 ones, through the importer both versions
+/// share (its status checks and tracing cost the same for both): ns per set, get and
+/// step, in one run.
+fn versions(quick: bool) -> Result<(), String> {
+    crate::package::build_fmus()?;
+    let fmus = crate::root().join("target/fmu");
+    let calls = if quick { 2_000 } else { 200_000 };
+    let steps = if quick { 200 } else { 20_000 };
+    let mut rows = Vec::new();
+    for (version, folder) in [("FMI 2.0", fmus.clone()), ("FMI 3.0", fmus.join("fmi3"))] {
+        let open = |name: &str| fmi_import::Fmu::open(&folder.join(name)).map_err(|e| e.to_string());
+        let (ctrl_fmu, plant_fmu) = (open("AILCController.fmu")?, open("RigidFlexManipulator3D.fmu")?);
+        let ready = |fmu: &fmi_import::Fmu, name: &str| -> Result<fmi_import::instance::Instance, String> {
+            let mut inst = fmi_import::instance::Instance::of_fmu(fmu, name, false, false).map_err(|e| e.to_string())?;
+            inst.setup_experiment(None, 0.0, None).map_err(|e| e.to_string())?;
+            inst.enter_initialization_mode().map_err(|e| e.to_string())?;
+            inst.exit_initialization_mode().map_err(|e| e.to_string())?;
+            Ok(inst)
+        };
+        let (mut ctrl, mut plant) = (ready(&ctrl_fmu, "ctrl")?, ready(&plant_fmu, "plant")?);
+        let vr = |fmu: &fmi_import::Fmu, n: &str| fmu.description.variable(n).map(|v| v.value_reference).unwrap_or(0);
+        // Torques that move the arm, so each step integrates (at rest the plant does little).
+        let torques: Vec<u32> = ["tau1", "tau2", "tau3"].iter().map(|n| vr(&plant_fmu, n)).collect();
+        plant.set_real(&torques, &[1.0, -0.5, 0.2]).map_err(|e| e.to_string())?;
+        let measured: Vec<u32> =
+            ["theta1", "theta2", "theta3", "dtheta1", "dtheta2", "dtheta3"].iter().map(|n| vr(&ctrl_fmu, n)).collect();
+        let commands: Vec<u32> = ["tau1", "tau2", "tau3"].iter().map(|n| vr(&ctrl_fmu, n)).collect();
+        let fastest = |f: &mut dyn FnMut(usize) -> Result<(), String>, n: usize| -> Result<f64, String> {
+            let mut best = f64::INFINITY;
+            for _ in 0..ROUNDS {
+                let start = Instant::now();
+                for i in 0..n {
+                    f(i)?;
+                }
+                best = best.min(start.elapsed().as_secs_f64() / n as f64 * 1e9);
+            }
+            Ok(best)
+        };
+        let set6 = fastest(&mut |i| ctrl.set_real(&measured, &[i as f64 * 1e-9; 6]).map_err(|e| e.to_string()), calls)?;
+        let mut out = [0.0; 3];
+        let get3 = fastest(&mut |_| ctrl.get_real(&commands, &mut out).map_err(|e| e.to_string()), calls)?;
+        let mut t = 0.0;
+        let step = fastest(
+            &mut |_| {
+                let result = plant.do_step(t, 2.5e-4).map(drop).map_err(|e| e.to_string());
+                t += 2.5e-4;
+                result
+            },
+            steps,
+        )?;
+        rows.push((version, set6, get3, step));
+    }
+    println!();
+    println!("The FMUs through fmi-import's Instance, FMI 3.0 archives against FMI 2.0 (same binary), ns per call:");
+    println!("{:<8} {:>22} {:>22} {:>26}", "version", "controller set 6 reals", "controller get 3 reals", "plant step (0.25 ms, 4 modes)");
+    for (version, set6, get3, step) in &rows {
+        println!("{version:<8} {set6:>22.1} {get3:>22.1} {step:>26.0}");
+    }
+    let (two, three) = (rows[0], rows[1]);
+    println!(
+        "FMI 3.0 / FMI 2.0: set {:.3}, get {:.3}, step {:.3} (fastest of {ROUNDS} rounds)",
+        three.1 / two.1,
+        three.2 / two.2,
+        three.3 / two.3
+    );
     Ok(())
 }
 
@@ -426,12 +494,13 @@ fn campaign(quick: bool) -> Result<(), String> {
     // Another cosim build (say, before a change) timed in the same rounds, so the two
     // masters' own times are compared within one run.
     let baseline = std::env::var_os("COSIM_BASELINE").map(std::path::PathBuf::from);
-    let cosim_run = |binary: &std::path::Path, script: &str| {
+    let fmus3 = fmus.join("fmi3");
+    let cosim_in = |binary: &std::path::Path, script: &str, folder: &std::path::Path| {
         timed(|| {
             let status = std::process::Command::new(binary)
                 .args(["--output", scratch.join("cosim").to_str().unwrap(), script, &trials_s, &stop_s])
                 .current_dir(&root)
-                .env("COSIM_FMU_DIR", &fmus)
+                .env("COSIM_FMU_DIR", folder)
                 .stdout(std::process::Stdio::null())
                 .status()
                 .map_err(|e| e.to_string())?;
@@ -439,6 +508,7 @@ fn campaign(quick: bool) -> Result<(), String> {
         })
         .map(|(_, seconds)| seconds)
     };
+    let cosim_run = |binary: &std::path::Path, script: &str| cosim_in(binary, script, &fmus);
     // paper.lua runs the PD baseline and then the AILC trials (trials + 1 in all) and
     // writes CSVs and figures; trials.lua runs the AILC trials alone, as the loops do.
     let memory = scratch.join("plain-memory.csv");
@@ -453,11 +523,12 @@ fn campaign(quick: bool) -> Result<(), String> {
     recorded.extend((1..=10).map(|k| format!("plant.w_{k:02}")));
     let recorded: Vec<&str> = recorded.iter().map(String::as_str).collect();
     let recording = testkit::Recording { variables: &recorded, decimation: 4 };
-    let plain_loop = || {
+    let plain_loop_of = |plant: &std::path::Path, ctrl: &std::path::Path| {
         let _ = std::fs::remove_file(&memory);
-        timed(|| Ok(testkit::paper_loop(&plant, &ctrl, trials, stop, h, &memory, &recording)))
-            .map(|(_, seconds)| seconds)
+        timed(|| Ok(testkit::paper_loop(plant, ctrl, trials, stop, h, &memory, &recording))).map(|(_, seconds)| seconds)
     };
+    let plain_loop = || plain_loop_of(&plant, &ctrl);
+    let (plant3, ctrl3) = (fmus3.join("RigidFlexManipulator3D.fmu"), fmus3.join("AILCController.fmu"));
     let python = crate::venv_python()?;
     let fmpy_memory = scratch.join("fmpy-memory.csv");
     let code = format!(
@@ -480,7 +551,7 @@ fn campaign(quick: bool) -> Result<(), String> {
     };
     // Rounds over the four drivers; each keeps its fastest round (as for the plant).
     let rounds = if quick { 1 } else { CAMPAIGN_ROUNDS };
-    let (mut fastest, mut slowest) = ([f64::INFINITY; 5], [0.0f64; 5]);
+    let (mut fastest, mut slowest) = ([f64::INFINITY; 7], [0.0f64; 7]);
     for _ in 0..rounds {
         let baseline_s = match &baseline {
             Some(binary) => cosim_run(binary, "examples/trials.lua")?,
@@ -492,13 +563,15 @@ fn campaign(quick: bool) -> Result<(), String> {
             plain_loop()?,
             fmpy_loop()?,
             baseline_s,
+            cosim_in(&cosim, "examples/trials.lua", &fmus3)?,
+            plain_loop_of(&plant3, &ctrl3)?,
         ];
         for (i, s) in seconds.into_iter().enumerate() {
             fastest[i] = fastest[i].min(s);
             slowest[i] = slowest[i].max(s);
         }
     }
-    let [cosim_s, paper_s, plain_s, fmpy_s, baseline_s] = fastest;
+    let [cosim_s, paper_s, plain_s, fmpy_s, baseline_s, cosim3_s, plain3_s] = fastest;
     let noise = (0..4).map(|i| slowest[i] / fastest[i]).fold(1.0, f64::max);
     let steps = (stop / h).round();
     let (paper_trial, cosim_trial, plain_trial, fmpy_trial) =
@@ -540,6 +613,14 @@ fn campaign(quick: bool) -> Result<(), String> {
         "the FMUs alone (plain loop) take {:.2} us per step: a master that cost nothing would be {:.1}x faster than fmpy",
         plain_trial / steps * 1e6,
         fmpy_trial / plain_trial
+    );
+    println!(
+        "FMI 3.0 archives of the same FMUs: cosim trials.lua {:.3} s per trial ({:.3}x the FMI 2.0 units), \
+         plain loop {:.3} s ({:.3}x)",
+        cosim3_s / trials as f64,
+        cosim3_s / cosim_s,
+        plain3_s / trials as f64,
+        plain3_s / plain_s
     );
     println!("fastest of {rounds} rounds; slowest round over fastest, worst driver: {noise:.2}");
     Ok(())

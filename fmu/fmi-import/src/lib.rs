@@ -220,19 +220,8 @@ impl Fmu {
                 path.display(),
             )));
         }
-        let mut warnings: Vec<String> = warnings;
         let library = Self::load(&library, &description, interface)
             .map_err(|e| Error::new(format!("{}: {} declared, but {}", path.display(), interface.name(), e.message)))?;
-        if let Library::Fmi3(binary) = &library {
-            if !binary.missing.is_empty() {
-                warnings.push(format!(
-                    "{}: the binary lacks {} of FMI 3.0's 75 functions ({}); it runs while none of them is called",
-                    path.display(),
-                    binary.missing.len(),
-                    binary.missing.join(", ")
-                ));
-            }
-        }
         if let Ok(mut opened) = OPENED.lock() {
             let file = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
             if !opened.iter().any(|(p, _)| *p == file) {
@@ -240,6 +229,15 @@ impl Fmu {
             }
         }
         Ok((Fmu { library, description, archive, interface }, warnings))
+    }
+
+    /// The FMI 3.0 functions the binary does not export (none for FMI 2.0, whose
+    /// binaries must export their interface's functions to load at all).
+    pub fn missing_functions(&self) -> &[&'static str] {
+        match &self.library {
+            Library::Fmi2(_) => &[],
+            Library::Fmi3(binary) => &binary.missing,
+        }
     }
 
     /// The platform folder of 64-bit Linux in the description's FMI version.

@@ -2,6 +2,8 @@
 //! same FMI calls, evaluation order, algebraic loops, broken scripts, FMU errors
 //! mid-run and hostile archives.
 
+mod common;
+
 use ailc_controller::Controller;
 use cosim::script::{run_file, Output};
 use rigid_flex_manipulator::Plant;
@@ -703,4 +705,47 @@ fn fmi3_and_fmi2_units_run_side_by_side_in_one_system_cs_and_me() {
     let plain3 = testkit::paper_loop(&plant3, &ctrl3, 2, STOP, H, &s.dir.join("plain3-memory.csv"), &recording);
     let plain2 = testkit::paper_loop(&s.plant, &s.ctrl, 2, STOP, H, &s.dir.join("plain2-memory.csv"), &recording);
     assert_eq!(plain3, plain2);
+}
+
+/// `cosim simulate` on the FMI 3.0 probe: (exit status, stdout + stderr, the CSV).
+fn simulate_probe3(s: &Scratch, fmu: &Path, args: &[&str]) -> (bool, String, Option<(Vec<String>, Vec<Vec<f64>>)>) {
+    let csv = s.dir.join("probe3.csv");
+    let _ = std::fs::remove_file(&csv);
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .args(["simulate", fmu.to_str().unwrap(), "--output", csv.to_str().unwrap()])
+        .args(args)
+        .output()
+        .unwrap();
+    let text = format!("{}{}", String::from_utf8_lossy(&output.stdout), String::from_utf8_lossy(&output.stderr));
+    (output.status.success(), text, csv.exists().then(|| read_csv(&csv)))
+}
+
+#[test]
+fn an_fmi3_fmu_of_other_types_runs_with_what_the_engine_carries_and_says_what_it_leaves_out() {
+    let s = Scratch::new("probe3");
+    let fmu = common::probe3_fmu(&s.dir, "probe3");
+    let (ok, text, table) = simulate_probe3(&s, &fmu, &["--set", "u=2", "--set", "y0=1"]);
+    assert!(ok, "{text}");
+    // It exports 10 of the 75 functions: the others are listed, and it runs, since none is called.
+    assert!(text.contains("lacks 65 of FMI 3.0's 75 functions") && text.contains("fmi3GetFloat32"), "{text}");
+    // The Binary output and the Float32 array are named and left out of the recording.
+    assert!(text.contains("'blob' is of the FMI 3.0 type Binary") && text.contains("'samples' is an FMI 3.0 array"), "{text}");
+    let (header, rows) = table.unwrap();
+    assert_eq!(header, ["time", "y", "mode"]);
+    // fixedInternalStepSize 0.1 is the default step (fmpy's rule), not the DefaultExperiment's 0.5.
+    assert_eq!(rows.len(), 21);
+    for (k, row) in rows.iter().enumerate() {
+        assert!((row[0] - 0.1 * k as f64).abs() < 1e-12);
+        assert!((row[1] - (1.0 + 2.0 * row[0])).abs() < 1e-12, "y = y0 + u t: {row:?}");
+        // The Enumeration arrives through fmi3GetInt64 as an integer.
+        assert_eq!(row[2], (k % 3) as f64);
+    }
+    // terminateSimulation from fmi3DoStep ends the run where the FMU got to.
+    let (ok, text, table) = simulate_probe3(&s, &fmu, &["--set", "stop_at=1.05"]);
+    assert!(ok, "{text}");
+    assert!(text.contains("asked to end the run at t = 1.1"), "{text}");
+    assert!((table.unwrap().1.last().unwrap()[0] - 1.1).abs() < 1e-12);
+    // Asking for a value the engine does not carry is an error naming the type.
+    let (ok, text, _) = simulate_probe3(&s, &fmu, &["--record", "blob"]);
+    assert!(!ok && text.contains("'fmu.blob' is of the FMI 3.0 type Binary"), "{text}");
 }

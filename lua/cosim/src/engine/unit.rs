@@ -662,6 +662,14 @@ impl FmuUnit {
         for warning in warnings {
             eprintln!("cosim: warning: {warning} (validation relaxed)");
         }
+        if !fmu.missing_functions().is_empty() {
+            eprintln!(
+                "cosim: warning: {}: the binary lacks {} of FMI 3.0's 75 functions ({}); it runs while none of them is called",
+                path.display(),
+                fmu.missing_functions().len(),
+                fmu.missing_functions().join(", ")
+            );
+        }
         let md = &fmu.description;
         let int64 = md
             .variables
