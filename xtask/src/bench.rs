@@ -308,7 +308,8 @@ fn versions(quick: bool) -> Result<(), String> {
         let open = |name: &str| fmi_import::Fmu::open(&folder.join(name)).map_err(|e| e.to_string());
         let (ctrl_fmu, plant_fmu) = (open("AILCController.fmu")?, open("RigidFlexManipulator3D.fmu")?);
         let ready = |fmu: &fmi_import::Fmu, name: &str| -> Result<fmi_import::instance::Instance, String> {
-            let mut inst = fmi_import::instance::Instance::of_fmu(fmu, name, false, false).map_err(|e| e.to_string())?;
+            let mut inst =
+                fmi_import::instance::Instance::of_fmu(fmu, name, false, false).map_err(|e| e.to_string())?;
             inst.setup_experiment(None, 0.0, None).map_err(|e| e.to_string())?;
             inst.enter_initialization_mode().map_err(|e| e.to_string())?;
             inst.exit_initialization_mode().map_err(|e| e.to_string())?;
@@ -349,7 +350,10 @@ fn versions(quick: bool) -> Result<(), String> {
     }
     println!();
     println!("The FMUs through fmi-import's Instance, FMI 3.0 archives against FMI 2.0 (same binary), ns per call:");
-    println!("{:<8} {:>22} {:>22} {:>26}", "version", "controller set 6 reals", "controller get 3 reals", "plant step (0.25 ms, 4 modes)");
+    println!(
+        "{:<8} {:>22} {:>22} {:>26}",
+        "version", "controller set 6 reals", "controller get 3 reals", "plant step (0.25 ms, 4 modes)"
+    );
     for (version, set6, get3, step) in &rows {
         println!("{version:<8} {set6:>22.1} {get3:>22.1} {step:>26.0}");
     }

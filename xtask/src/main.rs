@@ -67,8 +67,16 @@ fn test() -> Result<(), String> {
     memcheck::run()?;
     run(&cargo(), &["build", "--release", "-p", "cosim"])?;
     let cosim = root().join("target/release/cosim");
-    let fmus = ["target/fmu/RigidFlexManipulator3D.fmu", "target/fmu/AILCController.fmu"];
-    run(cosim.to_str().unwrap(), &["check", fmus[0], fmus[1]])?;
+    // The FMI 3.0 archives get the static checks (their runtime scenarios are not built yet).
+    let fmus = [
+        "target/fmu/RigidFlexManipulator3D.fmu",
+        "target/fmu/AILCController.fmu",
+        "target/fmu/fmi3/RigidFlexManipulator3D.fmu",
+        "target/fmu/fmi3/AILCController.fmu",
+    ];
+    let mut check = vec!["check"];
+    check.extend(fmus);
+    run(cosim.to_str().unwrap(), &check)?;
     fmpy_suite()?;
     for &(script, short) in EXAMPLES {
         let mut args = vec![script];

@@ -145,6 +145,8 @@ pub struct ScalarVariable {
     /// An FMI 3.0 `<Alias>` of the variable before it: the same value reference and
     /// value under another name.
     pub alias: bool,
+    /// FMI 3.0: the variable is clocked (it has a `clocks` attribute).
+    pub clocked: bool,
     /// Line in modelDescription.xml.
     pub line: usize,
 }
@@ -287,7 +289,9 @@ impl ModelDescription {
                 let (default, _) = initial_rule(v.causality, v.variability, self.is_fmi3());
                 let initial = v.initial.or(default);
                 let unknown_at_start = matches!(initial, Some(Initial::Approx | Initial::Calculated));
-                (v.causality == Causality::Output && unknown_at_start)
+                // FMI 3.0 leaves clocked variables and aliases out (fmpy's rule too).
+                let listable = !v.alias && !v.clocked;
+                listable && (v.causality == Causality::Output && unknown_at_start)
                     || v.causality == Causality::CalculatedParameter
                     || (derivatives.contains(&(i + 1)) && unknown_at_start)
             })
@@ -330,7 +334,8 @@ impl ModelDescription {
                     && v.causality != Causality::Independent)
         };
         let mut sets: HashMap<(Type, u32), Vec<&ScalarVariable>> = HashMap::new();
-        for v in &self.variables {
+        // An FMI 3.0 <Alias> is the variable itself under another name, not a set of its own.
+        for v in self.variables.iter().filter(|v| !v.alias) {
             sets.entry((v.ty, v.value_reference)).or_default().push(v);
         }
         let mut keys: Vec<_> = sets.keys().copied().collect();
@@ -397,7 +402,8 @@ impl ModelDescription {
         }
         // Only InitialUnknowns has an order (2.2.8); that of Outputs and Derivatives "is
         // defined by the exporting tool".
-        if let Some(w) = self.initial_unknowns.windows(2).find(|w| w[1].index <= w[0].index) {
+        let sorted_by_index = !self.is_fmi3();
+        if let Some(w) = self.initial_unknowns.windows(2).find(|w| sorted_by_index && w[1].index <= w[0].index) {
             problems.push(format!(":{}: ModelStructure/InitialUnknowns is not sorted by index (2.2.8)", w[1].line));
         }
         if let Some(de) = &self.default_experiment {
@@ -926,6 +932,7 @@ fn finish_fmi3_variable(md: &mut ModelDescription, v: Fmi3Variable, references: 
         can_handle_multiple_set_per_time_instant: a.boolean("canHandleMultipleSetPerTimeInstant")?,
         dimensions: v.dimensions,
         alias: false,
+        clocked: a.get("clocks").is_some(),
         line: a.line,
     };
     if let Some(state) = a.number::<u32>("derivative")? {
@@ -987,6 +994,7 @@ fn finish_variable(
         can_handle_multiple_set_per_time_instant: v.boolean("canHandleMultipleSetPerTimeInstant")?,
         dimensions: Vec::new(),
         alias: false,
+        clocked: false,
         line: v.line,
     });
     Ok(())

@@ -524,3 +524,26 @@ fn switched_off_probes_make_no_calls() {
     assert!(found(&findings, "wrong_fmu_type").detail.contains("SIGSEGV"), "{findings:?}");
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn fmi3_fmus_get_the_fmi3_static_checks_and_say_their_runtime_checks_are_not_run() {
+    let dir = scratch("fmi3");
+    let plant = testkit::pack_built_fmi3::<Plant>("rigid-flex-manipulator", &dir);
+    let text = check_text(&plant);
+    assert!(text.contains("PASS binary: present [FMI 3.0 §2.5.1.4 (binaries/x86_64-linux/"), "{text}");
+    assert!(text.contains("SKIP runtime: not run") && text.contains("6 passed, 0 failed, 1 skipped"), "{text}");
+    // The probe's Binary, array and Enumeration variables, its aliases-free structure:
+    // the static checks apply FMI 3.0's rules without false findings.
+    let probe = common::probe3_fmu(&dir, "probe3");
+    let text = check_text(&probe);
+    assert!(text.contains("6 passed, 0 failed, 1 skipped"), "{text}");
+    // An FMI 2.0 rule that FMI 3.0 does not have is not applied: an <Alias> is the
+    // variable itself (the Reference FMU BouncingBall's h_ft), not a second settable one.
+    let xml = common::PROBE3_XML.replace("start=\"1e300\"/>", "start=\"1e300\"><Alias name=\"stop_alias\"/></Float64>");
+    let aliased = dir.join("aliased");
+    std::fs::create_dir_all(&aliased).unwrap();
+    let fmu = common::probe3_fmu_described(&aliased, "aliased", &xml);
+    let text = check_text(&fmu);
+    assert!(text.contains("PASS model_consistency"), "{text}");
+    let _ = std::fs::remove_dir_all(dir);
+}

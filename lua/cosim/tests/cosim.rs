@@ -707,8 +707,11 @@ fn fmi3_and_fmi2_units_run_side_by_side_in_one_system_cs_and_me() {
     assert_eq!(plain3, plain2);
 }
 
+/// A CSV read back: its header and rows.
+type Csv = (Vec<String>, Vec<Vec<f64>>);
+
 /// `cosim simulate` on the FMI 3.0 probe: (exit status, stdout + stderr, the CSV).
-fn simulate_probe3(s: &Scratch, fmu: &Path, args: &[&str]) -> (bool, String, Option<(Vec<String>, Vec<Vec<f64>>)>) {
+fn simulate_probe3(s: &Scratch, fmu: &Path, args: &[&str]) -> (bool, String, Option<Csv>) {
     let csv = s.dir.join("probe3.csv");
     let _ = std::fs::remove_file(&csv);
     let output = std::process::Command::new(env!("CARGO_BIN_EXE_cosim"))
@@ -729,7 +732,10 @@ fn an_fmi3_fmu_of_other_types_runs_with_what_the_engine_carries_and_says_what_it
     // It exports 10 of the 75 functions: the others are listed, and it runs, since none is called.
     assert!(text.contains("lacks 65 of FMI 3.0's 75 functions") && text.contains("fmi3GetFloat32"), "{text}");
     // The Binary output and the Float32 array are named and left out of the recording.
-    assert!(text.contains("'blob' is of the FMI 3.0 type Binary") && text.contains("'samples' is an FMI 3.0 array"), "{text}");
+    assert!(
+        text.contains("'blob' is of the FMI 3.0 type Binary") && text.contains("'samples' is an FMI 3.0 array"),
+        "{text}"
+    );
     let (header, rows) = table.unwrap();
     assert_eq!(header, ["time", "y", "mode"]);
     // fixedInternalStepSize 0.1 is the default step (fmpy's rule), not the DefaultExperiment's 0.5.

@@ -91,25 +91,38 @@ pub struct Options {
     pub policy: bool,
 }
 
-const ARCHIVE: Check = Check::standard("archive", "FMI 2.0 §2.3 (FMU distribution, zip)");
-const MODEL_DESCRIPTION: Check = Check::standard("model_description", "FMI 2.0 §2.2 (modelDescription.xml rules)");
-const MODEL_STRUCTURE: Check = Check::standard("model_structure", "FMI 2.0 §2.2.8 (InitialUnknowns), §2.2.7 (names)");
+const ARCHIVE: Check = Check::standard("archive", "FMI 2.0 §2.3, FMI 3.0 §2.5 (FMU distribution, zip)");
+const MODEL_DESCRIPTION: Check =
+    Check::standard("model_description", "FMI 2.0 §2.2, FMI 3.0 §2.4 (modelDescription.xml rules)");
+const MODEL_STRUCTURE: Check =
+    Check::standard("model_structure", "FMI 2.0 §2.2.8, FMI 3.0 §2.4.8 (InitialUnknowns), §2.2.7 (names)");
 const MODEL_CONSISTENCY: Check = Check::standard(
     "model_consistency",
     "FMI 2.0 §2.2.7, §2.2.8 (alias sets, start in range, unique names, sorted ModelStructure, DefaultExperiment)",
 );
 const INITIAL_DEPENDENCIES: Check =
-    Check::policy("initial_dependencies", "FMI 2.0 §2.2.8 (InitialUnknowns dependencies)");
+    Check::policy("initial_dependencies", "FMI 2.0 §2.2.8, FMI 3.0 §2.4.8 (InitialUnknowns dependencies)");
 const CO_SIMULATION: Check =
     Check::standard("co_simulation", "FMI 2.0 §2.2.1 (a CoSimulation or ModelExchange element), §4.3");
 const BINARY: Check = Check::standard("binary", "FMI 2.0 §2.3 (binaries/linux64/<modelIdentifier>.so)");
+const BINARY3: Check = Check::standard("binary", "FMI 3.0 §2.5.1.4 (binaries/x86_64-linux/<modelIdentifier>.so)");
+/// For an FMI 3.0 FMU the runtime scenarios are not built yet: said, not passed.
+const RUNTIME3: Check = Check::standard("runtime", "FMI 3.0 §2.3, §3, §4 (the runtime scenarios of an FMI 3.0 FMU)");
 
 /// Runs every check on one FMU.
 pub fn check(path: &Path, options: &Options) -> Vec<Finding> {
     let mut findings = Vec::new();
     let declared = static_checks(path, &mut findings);
     switch_off(&mut findings, options);
-    if let Some(declared) = declared {
+    if let Some((_, true)) = declared {
+        findings.push(RUNTIME3.finding(
+            Outcome::Skip,
+            "not run: cosim check's runtime scenarios drive FMI 2.0 FMUs; FMI 3.0's are not built yet \
+             (the static checks above apply the FMI 3.0 rules)",
+        ));
+        return findings;
+    }
+    if let Some((declared, _)) = declared {
         for scenario in fmi2::SCENARIOS {
             if scenario.interface.is_some_and(|i| !declared.contains(&i)) {
                 continue;
@@ -158,9 +171,9 @@ fn switch_off(findings: &mut [Finding], options: &Options) {
 }
 
 /// The archive, the modelDescription and the binary's presence (no FMU code runs in
-/// the checker): the interfaces the FMU declares, or None when a failure leaves
-/// nothing to run (then the list ends).
-fn static_checks(path: &Path, findings: &mut Vec<Finding>) -> Option<Vec<fmi_import::Interface>> {
+/// the checker): the interfaces the FMU declares and whether it is FMI 3.0, or None
+/// when a failure leaves nothing to run (then the list ends).
+fn static_checks(path: &Path, findings: &mut Vec<Finding>) -> Option<(Vec<fmi_import::Interface>, bool)> {
     let extracted = match archive::extract(path) {
         Ok(e) => {
             findings.push(ARCHIVE.finding(Outcome::Pass, "extracts safely"));
@@ -227,20 +240,25 @@ fn static_checks(path: &Path, findings: &mut Vec<Finding>) -> Option<Vec<fmi_imp
         .into_iter()
         .filter_map(|i| md.model_identifier(i).map(|id| (i, id.to_string())))
         .collect();
+    if identifiers.is_empty() && md.scheduled_execution {
+        findings.push(RUNTIME3.finding(Outcome::Skip, "not run: the FMU offers Scheduled Execution only"));
+        return None;
+    }
     if identifiers.is_empty() {
         findings
             .push(CO_SIMULATION.finding(Outcome::Fail, "neither a CoSimulation nor a ModelExchange element (§2.2.1)"));
         return None;
     }
+    let (platform, binary) = if md.is_fmi3() { ("x86_64-linux", BINARY3) } else { ("linux64", BINARY) };
     let missing: Vec<String> = identifiers
         .iter()
-        .filter(|(_, id)| !extracted.root().join(format!("binaries/linux64/{id}.so")).is_file())
-        .map(|(i, id)| format!("binaries/linux64/{id}.so ({}) is missing", i.name()))
+        .filter(|(_, id)| !extracted.root().join(format!("binaries/{platform}/{id}.so")).is_file())
+        .map(|(i, id)| format!("binaries/{platform}/{id}.so ({}) is missing", i.name()))
         .collect();
     if !missing.is_empty() {
-        findings.push(BINARY.finding(Outcome::Fail, missing.join("; ")));
+        findings.push(binary.finding(Outcome::Fail, missing.join("; ")));
         return None;
     }
-    findings.push(BINARY.finding(Outcome::Pass, "present"));
-    Some(identifiers.into_iter().map(|(interface, _)| interface).collect())
+    findings.push(binary.finding(Outcome::Pass, "present"));
+    Some((identifiers.into_iter().map(|(interface, _)| interface).collect(), md.is_fmi3()))
 }

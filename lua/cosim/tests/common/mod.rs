@@ -89,7 +89,12 @@ pub const PROBE3_XML: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
 
 /// The FMI 3.0 probe compiled and packed as `name`.fmu.
 pub fn probe3_fmu(dir: &Path, name: &str) -> PathBuf {
-    c_fmu(dir, "tests/fmi3/probe3.c", name, PROBE3_XML, &[], "Probe3", fmu_pack::FMI3_LINUX)
+    probe3_fmu_described(dir, name, PROBE3_XML)
+}
+
+/// The FMI 3.0 probe packed with another modelDescription.
+pub fn probe3_fmu_described(dir: &Path, name: &str, xml: &str) -> PathBuf {
+    c_fmu(dir, "tests/fmi3/probe3.c", name, xml, &[], "Probe3", fmu_pack::FMI3_LINUX)
 }
 
 /// Compiles one of the tests' C FMUs with the system's C compiler and packs it.
