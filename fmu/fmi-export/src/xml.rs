@@ -1,7 +1,7 @@
 //! What modelDescription.xml looks the same in FMI 2.0 and 3.0: text escaping, numbers,
 //! variable positions, and the unit, log category and default experiment sections.
 
-use crate::variables::{Causality, Variable};
+use crate::variables::{Causality, Kind, Variable};
 use crate::{Model, ModelInfo};
 use std::fmt::Write;
 
@@ -34,6 +34,38 @@ pub fn index_of<M: Model>(name: &str) -> usize {
         .iter()
         .position(|v| v.name == name)
         .unwrap_or_else(|| panic!("{}: no variable named {name}", M::INFO.model_identifier))
+}
+
+/// The attributes of a Real (FMI 3.0: Float64) variable, which both versions spell alike
+/// but for how `derivative` names the state (a position or a value reference), given
+/// here as written.
+pub(crate) fn real_attributes<M>(kind: &Kind<M>, derivative: Option<usize>) -> String {
+    let mut a = String::new();
+    let Kind::Real { start, min, max, unit, nominal, .. } = kind else { return a };
+    if let Some(u) = unit {
+        let _ = write!(a, " unit=\"{}\"", escape(u));
+    }
+    for (name, value) in [("min", min), ("max", max), ("nominal", nominal), ("start", start)] {
+        if let Some(value) = value {
+            let _ = write!(a, " {name}=\"{}\"", real(*value));
+        }
+    }
+    if let Some(state) = derivative {
+        let _ = write!(a, " derivative=\"{state}\"");
+    }
+    a
+}
+
+/// The attributes of an Integer (FMI 3.0: Int32) variable.
+pub(crate) fn integer_attributes<M>(kind: &Kind<M>) -> String {
+    let mut a = String::new();
+    let Kind::Integer { start, min, max, .. } = kind else { return a };
+    for (name, value) in [("min", min), ("max", max), ("start", start)] {
+        if let Some(value) = value {
+            let _ = write!(a, " {name}=\"{value}\"");
+        }
+    }
+    a
 }
 
 /// UnitDefinitions, LogCategories and DefaultExperiment, which both versions spell alike.

@@ -809,8 +809,7 @@ impl Instance {
         Ok(value)
     }
 
-    /// A typed get or set: FMI 2.0's function, or FMI 3.0's with nValues (every
-    /// variable the engine addresses is a scalar, so nValues is the count).
+    /// A typed get or set: FMI 2.0's function, or FMI 3.0's with nValues.
     fn typed<P: Copy>(
         &self,
         vr: &[ValueReference],
@@ -819,22 +818,50 @@ impl Instance {
         fmi3: Lookup3<Typed3<P>>,
     ) -> Result<()> {
         match &self.api {
-            Api::Fmi2(binary) => {
-                let f = (fmi2.1)(binary)?;
-                // SAFETY: a live component; the caller passes `values` with one element per value reference.
-                self.call(fmi2.0, format_args!("{}", trace::References(vr)), || unsafe {
-                    f(self.component, vr.as_ptr(), vr.len(), values)
-                })
-            }
-            Api::Fmi3 { binary, .. } => {
-                let f = bound((fmi3.1)(binary), fmi3.0, binary)?;
-                // SAFETY: as above; nValues = nValueReferences for scalars.
-                self.call(fmi3.0, format_args!("{}", trace::References(vr)), || unsafe {
-                    f(self.component, vr.as_ptr(), vr.len(), values, vr.len())
-                })
-            }
+            Api::Fmi2(binary) => self.typed2(binary, vr, values, fmi2),
+            Api::Fmi3 { binary, .. } => self.typed3(binary, vr, values, fmi3),
         }
+    }
+
+    /// An FMI 2.0 typed get or set.
+    fn typed2<P: Copy>(
+        &self,
+        binary: &Binary,
+        vr: &[ValueReference],
+        values: P,
+        fmi2: Lookup2<Typed2<P>>,
+    ) -> Result<()> {
+        let f = (fmi2.1)(binary)?;
+        // SAFETY: a live component; the caller passes `values` with one element per value reference.
+        self.call(fmi2.0, format_args!("{}", trace::References(vr)), || unsafe {
+            f(self.component, vr.as_ptr(), vr.len(), values)
+        })
         .map(drop)
+    }
+
+    /// An FMI 3.0 typed get or set; every variable the engine addresses is a scalar, so
+    /// nValues is the count of value references.
+    fn typed3<P: Copy>(
+        &self,
+        binary: &Binary3,
+        vr: &[ValueReference],
+        values: P,
+        fmi3: Lookup3<Typed3<P>>,
+    ) -> Result<()> {
+        let f = bound((fmi3.1)(binary), fmi3.0, binary)?;
+        // SAFETY: a live component; the caller passes `values` with one element per value reference.
+        self.call(fmi3.0, format_args!("{}", trace::References(vr)), || unsafe {
+            f(self.component, vr.as_ptr(), vr.len(), values, vr.len())
+        })
+        .map(drop)
+    }
+
+    /// The FMI 3.0 library, or the error that `what` is FMI 3.0's only.
+    fn fmi3_only(&self, what: &str) -> Result<&Binary3> {
+        match &self.api {
+            Api::Fmi3 { binary, .. } => Ok(binary),
+            Api::Fmi2(_) => Err(Error::new(format!("{}: {what} is an FMI 3.0 type", self.name))),
+        }
     }
 
     pub fn get_real(&mut self, vr: &[ValueReference], out: &mut [f64]) -> Result<()> {
@@ -880,72 +907,47 @@ impl Instance {
     /// FMI 3.0's Enumerations are Int64 (FMI 2.0's are Integers, read with get_integer).
     pub fn get_int64(&mut self, vr: &[ValueReference], out: &mut [i64]) -> Result<()> {
         assert_eq!(vr.len(), out.len());
-        let Api::Fmi3 { binary, .. } = &self.api else {
-            return Err(Error::new(format!("{}: Int64 is an FMI 3.0 type", self.name)));
-        };
-        let f = bound(binary.functions().fmi3GetInt64, "fmi3GetInt64", binary)?;
-        // SAFETY: a live component; `out` has one element per value reference.
-        self.call("fmi3GetInt64", format_args!("{}", trace::References(vr)), || unsafe {
-            f(self.component, vr.as_ptr(), vr.len(), out.as_mut_ptr(), vr.len())
-        })
-        .map(drop)
+        let binary = self.fmi3_only("Int64")?;
+        self.typed3(binary, vr, out.as_mut_ptr(), ("fmi3GetInt64", |b| b.functions().fmi3GetInt64))
     }
 
     pub fn set_int64(&mut self, vr: &[ValueReference], values: &[i64]) -> Result<()> {
         assert_eq!(vr.len(), values.len());
-        let Api::Fmi3 { binary, .. } = &self.api else {
-            return Err(Error::new(format!("{}: Int64 is an FMI 3.0 type", self.name)));
-        };
-        let f = bound(binary.functions().fmi3SetInt64, "fmi3SetInt64", binary)?;
-        // SAFETY: a live component; `values` has one element per value reference.
-        self.call("fmi3SetInt64", format_args!("{}", trace::References(vr)), || unsafe {
-            f(self.component, vr.as_ptr(), vr.len(), values.as_ptr(), vr.len())
-        })
-        .map(drop)
+        let binary = self.fmi3_only("Int64")?;
+        self.typed3(binary, vr, values.as_ptr(), ("fmi3SetInt64", |b| b.functions().fmi3SetInt64))
     }
 
+    /// Booleans are C ints in FMI 2.0 and C bools (bytes) in FMI 3.0.
     pub fn get_boolean(&mut self, vr: &[ValueReference], out: &mut [bool]) -> Result<()> {
         assert_eq!(vr.len(), out.len());
-        if self.is_fmi3() {
-            let mut raw = vec![0u8; vr.len()];
-            self.typed(
-                vr,
-                raw.as_mut_ptr(),
-                ("fmi2GetBoolean", |_| unreachable!("an FMI 3.0 instance")),
-                ("fmi3GetBoolean", |b| b.functions().fmi3GetBoolean),
-            )?;
-            out.iter_mut().zip(raw).for_each(|(o, r)| *o = r != 0);
-            return Ok(());
-        }
-        let mut raw = vec![0; vr.len()];
-        self.typed(
-            vr,
-            raw.as_mut_ptr(),
-            ("fmi2GetBoolean", |b| Ok(b.functions().fmi2GetBoolean)),
-            ("fmi3GetBoolean", |_| None),
-        )?;
+        let raw: Vec<c_int> = match &self.api {
+            Api::Fmi2(binary) => {
+                let mut raw = vec![0; vr.len()];
+                self.typed2(binary, vr, raw.as_mut_ptr(), ("fmi2GetBoolean", |b| Ok(b.functions().fmi2GetBoolean)))?;
+                raw
+            }
+            Api::Fmi3 { binary, .. } => {
+                let mut raw = vec![0u8; vr.len()];
+                self.typed3(binary, vr, raw.as_mut_ptr(), ("fmi3GetBoolean", |b| b.functions().fmi3GetBoolean))?;
+                raw.into_iter().map(c_int::from).collect()
+            }
+        };
         out.iter_mut().zip(raw).for_each(|(o, r)| *o = r != 0);
         Ok(())
     }
 
     pub fn set_boolean(&mut self, vr: &[ValueReference], values: &[bool]) -> Result<()> {
         assert_eq!(vr.len(), values.len());
-        if self.is_fmi3() {
-            let raw = bool_bytes(values);
-            return self.typed(
-                vr,
-                raw.as_ptr(),
-                ("fmi2SetBoolean", |_| unreachable!("an FMI 3.0 instance")),
-                ("fmi3SetBoolean", |b| b.functions().fmi3SetBoolean),
-            );
+        match &self.api {
+            Api::Fmi2(binary) => {
+                let raw: Vec<c_int> = values.iter().map(|&b| b as c_int).collect();
+                self.typed2(binary, vr, raw.as_ptr(), ("fmi2SetBoolean", |b| Ok(b.functions().fmi2SetBoolean)))
+            }
+            Api::Fmi3 { binary, .. } => {
+                let raw = bool_bytes(values);
+                self.typed3(binary, vr, raw.as_ptr(), ("fmi3SetBoolean", |b| b.functions().fmi3SetBoolean))
+            }
         }
-        let raw: Vec<c_int> = values.iter().map(|&b| b as c_int).collect();
-        self.typed(
-            vr,
-            raw.as_ptr(),
-            ("fmi2SetBoolean", |b| Ok(b.functions().fmi2SetBoolean)),
-            ("fmi3SetBoolean", |_| None),
-        )
     }
 
     pub fn get_string(&mut self, vr: &[ValueReference]) -> Result<Vec<String>> {

@@ -3,8 +3,8 @@
 //! Numbers use Rust's formatting, which never depends on a locale.
 
 use crate::variables::{Causality, Dependencies, Kind, Variable};
-use crate::xml::Structure;
 pub use crate::xml::{escape, index_of, real};
+use crate::xml::{integer_attributes, real_attributes, Structure};
 use crate::Model;
 use std::fmt::Write;
 
@@ -125,41 +125,10 @@ fn scalar_variable<M: Model>(vr: usize, v: &Variable<M>) -> String {
         v.variability.xml(),
     );
     let body = match &v.kind {
-        Kind::Real { start, min, max, unit, nominal, derivative, .. } => {
-            let mut a = String::new();
-            if let Some(u) = unit {
-                let _ = write!(a, " unit=\"{}\"", escape(u));
-            }
-            if let Some(m) = min {
-                let _ = write!(a, " min=\"{}\"", real(*m));
-            }
-            if let Some(m) = max {
-                let _ = write!(a, " max=\"{}\"", real(*m));
-            }
-            if let Some(n) = nominal {
-                let _ = write!(a, " nominal=\"{}\"", real(*n));
-            }
-            if let Some(s) = start {
-                let _ = write!(a, " start=\"{}\"", real(*s));
-            }
-            if let Some(state) = derivative {
-                let _ = write!(a, " derivative=\"{}\"", index_of::<M>(state) + 1);
-            }
-            format!("<Real{a}/>")
+        Kind::Real { derivative, .. } => {
+            format!("<Real{}/>", real_attributes(&v.kind, derivative.map(|state| index_of::<M>(state) + 1)))
         }
-        Kind::Integer { start, min, max, .. } => {
-            let mut a = String::new();
-            if let Some(m) = min {
-                let _ = write!(a, " min=\"{m}\"");
-            }
-            if let Some(m) = max {
-                let _ = write!(a, " max=\"{m}\"");
-            }
-            if let Some(s) = start {
-                let _ = write!(a, " start=\"{s}\"");
-            }
-            format!("<Integer{a}/>")
-        }
+        Kind::Integer { .. } => format!("<Integer{}/>", integer_attributes(&v.kind)),
         Kind::Boolean { start, .. } => match start {
             Some(s) => format!("<Boolean start=\"{s}\"/>"),
             None => "<Boolean/>".to_string(),

@@ -5,7 +5,7 @@
 
 use super::TIME_VALUE_REFERENCE;
 use crate::variables::{Causality, Dependencies, Kind, Variable};
-use crate::xml::{escape, index_of, real, Structure};
+use crate::xml::{escape, index_of, integer_attributes, real_attributes, Structure};
 use crate::Model;
 use std::fmt::Write;
 
@@ -110,33 +110,12 @@ fn variable<M: Model>(vr: usize, v: &Variable<M>) -> String {
     );
     let mut a = String::new();
     let element = match &v.kind {
-        Kind::Real { start, min, max, unit, nominal, derivative, .. } => {
-            if let Some(u) = unit {
-                let _ = write!(a, " unit=\"{}\"", escape(u));
-            }
-            if let Some(m) = min {
-                let _ = write!(a, " min=\"{}\"", real(*m));
-            }
-            if let Some(m) = max {
-                let _ = write!(a, " max=\"{}\"", real(*m));
-            }
-            if let Some(n) = nominal {
-                let _ = write!(a, " nominal=\"{}\"", real(*n));
-            }
-            if let Some(s) = start {
-                let _ = write!(a, " start=\"{}\"", real(*s));
-            }
-            if let Some(state) = derivative {
-                let _ = write!(a, " derivative=\"{}\"", index_of::<M>(state));
-            }
+        Kind::Real { derivative, .. } => {
+            a = real_attributes(&v.kind, derivative.map(index_of::<M>));
             "Float64"
         }
-        Kind::Integer { start, min, max, .. } => {
-            for (name, value) in [("min", min), ("max", max), ("start", start)] {
-                if let Some(value) = value {
-                    let _ = write!(a, " {name}=\"{value}\"");
-                }
-            }
+        Kind::Integer { .. } => {
+            a = integer_attributes(&v.kind);
             "Int32"
         }
         Kind::Boolean { start, .. } => {
