@@ -67,7 +67,7 @@ fn test() -> Result<(), String> {
     memcheck::run()?;
     run(&cargo(), &["build", "--release", "-p", "cosim"])?;
     let cosim = root().join("target/release/cosim");
-    // The FMI 3.0 archives get the static checks (their runtime scenarios are not built yet).
+    // The FMI 3.0 archives too: their static and runtime checks.
     let fmus = [
         "target/fmu/RigidFlexManipulator3D.fmu",
         "target/fmu/AILCController.fmu",

@@ -52,6 +52,7 @@ pub struct Functions3 {
         Option<unsafe extern "C" fn(Instance, Fmi3Boolean, f64, f64, Fmi3Boolean, f64) -> Status>,
     pub fmi3ExitInitializationMode: Option<unsafe extern "C" fn(Instance) -> Status>,
     pub fmi3EnterEventMode: Option<unsafe extern "C" fn(Instance) -> Status>,
+    pub fmi3EnterStepMode: Option<unsafe extern "C" fn(Instance) -> Status>,
     pub fmi3Terminate: Option<unsafe extern "C" fn(Instance) -> Status>,
     pub fmi3Reset: Option<unsafe extern "C" fn(Instance) -> Status>,
     pub fmi3GetFloat64: Option<unsafe extern "C" fn(Instance, Vr, usize, *mut f64, usize) -> Status>,
@@ -91,6 +92,10 @@ pub struct Functions3 {
     pub fmi3GetEventIndicators: Option<unsafe extern "C" fn(Instance, *mut f64, usize) -> Status>,
     pub fmi3GetContinuousStates: Option<unsafe extern "C" fn(Instance, *mut f64, usize) -> Status>,
     pub fmi3GetNominalsOfContinuousStates: Option<unsafe extern "C" fn(Instance, *mut f64, usize) -> Status>,
+    pub fmi3GetNumberOfContinuousStates: Option<unsafe extern "C" fn(Instance, *mut usize) -> Status>,
+    pub fmi3GetNumberOfEventIndicators: Option<unsafe extern "C" fn(Instance, *mut usize) -> Status>,
+    pub fmi3GetOutputDerivatives:
+        Option<unsafe extern "C" fn(Instance, Vr, usize, *const i32, *mut f64, usize) -> Status>,
     #[allow(clippy::type_complexity)]
     pub fmi3DoStep: Option<
         unsafe extern "C" fn(
@@ -147,6 +152,7 @@ impl Binary3 {
             fmi3EnterInitializationMode,
             fmi3ExitInitializationMode,
             fmi3EnterEventMode,
+            fmi3EnterStepMode,
             fmi3Terminate,
             fmi3Reset,
             fmi3GetFloat64,
@@ -174,6 +180,9 @@ impl Binary3 {
             fmi3GetEventIndicators,
             fmi3GetContinuousStates,
             fmi3GetNominalsOfContinuousStates,
+            fmi3GetNumberOfContinuousStates,
+            fmi3GetNumberOfEventIndicators,
+            fmi3GetOutputDerivatives,
             fmi3DoStep,
         );
         let missing = crate::binary::Binary::missing_functions(path, &FUNCTION_NAMES)?;
@@ -183,5 +192,12 @@ impl Binary3 {
     /// The bound functions (calling one is unsafe: the caller vouches for its arguments).
     pub fn functions(&self) -> &Functions3 {
         &self.functions
+    }
+
+    /// A call outside any instance's checks (fmi3GetVersion, or a probe of what an FMU
+    /// refuses): traced like every other call, its result returned as is.
+    pub fn call<R>(&self, function: &'static str, f: impl FnOnce(&Binary3) -> R) -> R {
+        crate::trace::calling(function, format_args!(""));
+        f(self)
     }
 }

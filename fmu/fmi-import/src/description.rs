@@ -239,6 +239,33 @@ impl ModelDescription {
         self.fmi_version.starts_with("3.")
     }
 
+    /// How many values a variable holds: 1 for a scalar, the product of an FMI 3.0
+    /// array's dimensions, each its fixed start or the start of the structural parameter
+    /// or constant that sizes it. None if a size cannot be told from the description.
+    pub fn elements(&self, v: &ScalarVariable) -> Option<u64> {
+        v.dimensions.iter().try_fold(1u64, |n, d| {
+            let size = match (d.start, d.value_reference) {
+                (Some(size), _) => size,
+                (None, Some(vr)) => match &self.variables.iter().find(|s| s.value_reference == vr && !s.alias)?.start {
+                    Some(Value::Integer(size)) => u64::try_from(*size).ok()?,
+                    Some(Value::Other(size)) => size.trim().parse().ok()?,
+                    _ => return None,
+                },
+                (None, None) => return None,
+            };
+            n.checked_mul(size)
+        })
+    }
+
+    /// The number of continuous states: one per ContinuousStateDerivative (Derivatives
+    /// in FMI 2.0), an array's counted by its elements.
+    pub fn continuous_states(&self) -> usize {
+        self.derivatives
+            .iter()
+            .map(|d| self.variables.get(d.index.wrapping_sub(1)).and_then(|v| self.elements(v)).unwrap_or(1) as usize)
+            .sum()
+    }
+
     /// The modelIdentifier of an interface the FMU declares.
     pub fn model_identifier(&self, interface: crate::Interface) -> Option<&str> {
         match interface {
@@ -870,6 +897,9 @@ impl References {
             md.variables[derivative].derivative = Some(index(vr, line, "derivative"));
         }
         let mut event_indicators = 0;
+        let elements = |md: &ModelDescription, index: usize| {
+            md.variables.get(index.wrapping_sub(1)).and_then(|v| md.elements(v)).unwrap_or(1) as u32
+        };
         for (kind, vr, dependencies, line) in self.unknowns {
             let what = format!("ModelStructure/{kind}");
             let unknown = Unknown {
@@ -881,7 +911,8 @@ impl References {
                 "Output" => md.outputs.push(unknown),
                 "ContinuousStateDerivative" => md.derivatives.push(unknown),
                 "InitialUnknown" => md.initial_unknowns.push(unknown),
-                "EventIndicator" => event_indicators += 1,
+                // An array of indicators counts its elements, as fmi3GetNumberOfEventIndicators does.
+                "EventIndicator" => event_indicators += elements(md, unknown.index),
                 _ => {}
             }
         }

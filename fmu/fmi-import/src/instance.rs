@@ -333,25 +333,39 @@ impl Instance {
         Self::instantiate_as(binary, fmi2::FMI2_CO_SIMULATION, name, guid, resource_uri, logging_on, echo)
     }
 
-    /// An instance of an FMU as it was opened (its version, its interface), with
-    /// its resources where the version says: FMI 2.0 a file URI, FMI 3.0 a path.
+    /// An instance of an FMU as it was opened (its version, its interface).
     pub fn of_fmu(fmu: &crate::Fmu, name: &str, logging_on: bool, echo: bool) -> Result<Instance> {
         let resources = fmu.archive.root().join("resources");
-        match &fmu.library {
+        Self::of_library(&fmu.library, fmu.interface, name, &fmu.description.guid, &resources, logging_on, echo)
+    }
+
+    /// An instance of either version's library, with the extracted `resources` folder
+    /// passed where the version says: FMI 2.0 as a file URI, FMI 3.0 as a path ending
+    /// in a slash. `token` is the GUID or instantiationToken.
+    pub fn of_library(
+        library: &crate::Library,
+        interface: Interface,
+        name: &str,
+        token: &str,
+        resources: &std::path::Path,
+        logging_on: bool,
+        echo: bool,
+    ) -> Result<Instance> {
+        match library {
             crate::Library::Fmi2(binary) => Self::instantiate_as(
                 Arc::clone(binary),
-                fmu.interface.fmu_type(),
+                interface.fmu_type(),
                 name,
-                &fmu.description.guid,
+                token,
                 Some(&format!("file://{}", resources.display())),
                 logging_on,
                 echo,
             ),
             crate::Library::Fmi3(binary) => Self::instantiate3(
                 Arc::clone(binary),
-                fmu.interface,
+                interface,
                 name,
-                &fmu.description.guid,
+                token,
                 &format!("{}/", resources.display()),
                 logging_on,
                 echo,
@@ -520,13 +534,62 @@ impl Instance {
     }
 
     /// A call whose status the caller judges itself (a probe of what an FMU refuses):
-    /// traced like every other, its raw code returned. FMI 2.0 instances only: the
-    /// probes are FMI 2.0's; an FMI 3.0 instance answers fmi2Error without a call.
+    /// traced like every other, its raw code returned. FMI 2.0 instances only; an FMI
+    /// 3.0 instance answers fmi2Error without a call (its probes use [`Self::call_raw3`]).
     pub fn call_raw(&self, function: &'static str, f: impl FnOnce(&Binary, Component) -> c_int) -> c_int {
         match &self.api {
             Api::Fmi2(binary) => binary.call(function, |binary| f(binary, self.component)),
             Api::Fmi3 { .. } => Status::Error as c_int,
         }
+    }
+
+    /// [`Self::call_raw`] for an FMI 3.0 instance; an FMI 2.0 one answers Error.
+    pub fn call_raw3(&self, function: &'static str, f: impl FnOnce(&Binary3, Component) -> c_int) -> c_int {
+        match &self.api {
+            Api::Fmi3 { binary, .. } => binary.call(function, |binary| f(binary, self.component)),
+            Api::Fmi2(_) => Status::Error as c_int,
+        }
+    }
+
+    /// Debug logging on or off for the given categories (all when empty).
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<()> {
+        let owned = c_strings(&self.name, categories)?;
+        let raw: Vec<*const c_char> = owned.iter().map(|s| s.as_ptr()).collect();
+        let arguments = format_args!("{on}, {categories:?}");
+        match &self.api {
+            Api::Fmi2(binary) => {
+                let f = binary.functions().fmi2SetDebugLogging;
+                // SAFETY: a live component; the category strings outlive the call.
+                self.call("fmi2SetDebugLogging", arguments, || unsafe {
+                    f(self.component, on as c_int, raw.len(), raw.as_ptr())
+                })
+            }
+            Api::Fmi3 { binary, .. } => {
+                let f = bound(binary.functions().fmi3SetDebugLogging, "fmi3SetDebugLogging", binary)?;
+                // SAFETY: as above.
+                self.call("fmi3SetDebugLogging", arguments, || unsafe {
+                    f(self.component, on as u8, raw.len(), raw.as_ptr())
+                })
+            }
+        }
+        .map(drop)
+    }
+
+    /// FMI 3.0's fmi3GetNumberOfContinuousStates and fmi3GetNumberOfEventIndicators:
+    /// (nx, nz) as the FMU counts them.
+    pub fn sizes3(&mut self) -> Result<(usize, usize)> {
+        let binary = self.fmi3_only("fmi3GetNumberOfContinuousStates")?;
+        let f = binary.functions();
+        let states = bound(f.fmi3GetNumberOfContinuousStates, "fmi3GetNumberOfContinuousStates", binary)?;
+        let indicators = bound(f.fmi3GetNumberOfEventIndicators, "fmi3GetNumberOfEventIndicators", binary)?;
+        let (mut nx, mut nz) = (0usize, 0usize);
+        // SAFETY: a live component; the counts are locals the FMU writes.
+        self.call("fmi3GetNumberOfContinuousStates", format_args!(""), || unsafe { states(self.component, &mut nx) })?;
+        // SAFETY: as above.
+        self.call("fmi3GetNumberOfEventIndicators", format_args!(""), || unsafe {
+            indicators(self.component, &mut nz)
+        })?;
+        Ok((nx, nz))
     }
 
     pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<()> {
@@ -860,7 +923,7 @@ impl Instance {
     fn fmi3_only(&self, what: &str) -> Result<&Binary3> {
         match &self.api {
             Api::Fmi3 { binary, .. } => Ok(binary),
-            Api::Fmi2(_) => Err(Error::new(format!("{}: {what} is an FMI 3.0 type", self.name))),
+            Api::Fmi2(_) => Err(Error::new(format!("{}: {what} is FMI 3.0's", self.name))),
         }
     }
 

@@ -486,6 +486,33 @@ fn fmi3_types_arrays_aliases_and_value_references_are_read() {
     assert_eq!(md.co_simulation.unwrap().fixed_internal_step_size, Some(0.01));
 }
 
+/// An array state and an array of event indicators count their elements, sized by the
+/// structural parameter's start (what fmi3GetNumberOfContinuousStates must then say).
+#[test]
+fn fmi3_array_states_and_indicators_count_their_elements() {
+    let xml = FMI3
+        .replace(
+            "<Binary name",
+            "<Float64 name=\"x\" valueReference=\"11\" causality=\"local\"><Dimension valueReference=\"3\"/></Float64>\n    \
+             <Float64 name=\"der(x)\" valueReference=\"12\" causality=\"local\" derivative=\"11\"><Dimension valueReference=\"3\"/></Float64>\n    \
+             <Float64 name=\"z\" valueReference=\"13\" causality=\"local\"><Dimension start=\"2\"/><Dimension start=\"3\"/></Float64>\n    \
+             <Binary name",
+        )
+        .replace(
+            "<InitialUnknown",
+            "<ContinuousStateDerivative valueReference=\"12\"/>\n    <EventIndicator valueReference=\"13\"/>\n    <InitialUnknown",
+        );
+    let md = ModelDescription::parse(&xml).unwrap();
+    assert_eq!(md.derivatives.len(), 1);
+    assert_eq!(md.continuous_states(), 4, "n = 4 elements of der(x)");
+    assert_eq!(md.number_of_event_indicators, Some(6), "z is 2 × 3");
+    assert_eq!(md.elements(md.variable("time").unwrap()), Some(1));
+    // A size the description cannot tell: a dimension naming no variable.
+    let mut unsized_ = md.variable("z").unwrap().clone();
+    unsized_.dimensions[0] = fmi_import::description::Dimension { start: None, value_reference: Some(99) };
+    assert_eq!(md.elements(&unsized_), None);
+}
+
 #[test]
 fn fmi3_rules_refuse_with_the_line() {
     let cases = [

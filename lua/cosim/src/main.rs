@@ -44,13 +44,13 @@ enum Verb {
     /// simulate's defaults (DefaultExperiment start, stop and step; every output)
     #[command(after_help = EXIT_CODES)]
     Simulate(SimulateArgs),
-    /// Check FMUs for compliance with FMI 2.0 Co-Simulation (each runtime scenario in
-    /// its own process)
+    /// Check FMUs for compliance with FMI 2.0 or 3.0, Co-Simulation and Model Exchange
+    /// (each runtime scenario in its own process)
     #[command(after_help = CHECK_EXIT_CODES)]
     Check(CheckArgs),
     /// A scenario child of `check` (internal)
     #[command(name = "__check-scenario", hide = true)]
-    CheckScenario { scenario: String, fmu: PathBuf },
+    CheckScenario { version: String, scenario: String, fmu: PathBuf },
     /// Restores a serialized state in a fresh process for `check` (internal)
     #[command(name = "__check-restore", hide = true)]
     CheckRestore { fmu: PathBuf, state: PathBuf },
@@ -176,7 +176,9 @@ fn main() -> ExitCode {
         Some(Verb::Run(args)) => run_task(args),
         Some(Verb::Simulate(args)) => simulate(args),
         Some(Verb::Check(args)) => check_fmus(&args),
-        Some(Verb::CheckScenario { scenario, fmu }) => ExitCode::from(check::child(&scenario, &fmu) as u8),
+        Some(Verb::CheckScenario { version, scenario, fmu }) => {
+            ExitCode::from(check::child(&version, &scenario, &fmu) as u8)
+        }
         Some(Verb::CheckRestore { fmu, state }) => ExitCode::from(check::restore_child(&fmu, &state) as u8),
         None => run_script(cli.script),
     }

@@ -526,24 +526,79 @@ fn switched_off_probes_make_no_calls() {
 }
 
 #[test]
-fn fmi3_fmus_get_the_fmi3_static_checks_and_say_their_runtime_checks_are_not_run() {
+fn our_fmi3_fmus_pass_every_check_and_the_fmi3_static_rules_are_applied() {
     let dir = scratch("fmi3");
     let plant = testkit::pack_built_fmi3::<Plant>("rigid-flex-manipulator", &dir);
-    let text = check_text(&plant);
-    assert!(text.contains("PASS binary: present [FMI 3.0 §2.5.1.4 (binaries/x86_64-linux/"), "{text}");
-    assert!(text.contains("SKIP runtime: not run") && text.contains("6 passed, 0 failed, 1 skipped"), "{text}");
-    // The probe's Binary, array and Enumeration variables, its aliases-free structure:
-    // the static checks apply FMI 3.0's rules without false findings.
-    let probe = common::probe3_fmu(&dir, "probe3");
-    let text = check_text(&probe);
-    assert!(text.contains("6 passed, 0 failed, 1 skipped"), "{text}");
+    for fmu in [plant.clone(), testkit::pack_built_fmi3::<Controller>("ailc-controller", &dir)] {
+        let (findings, ok) = check(&fmu, "none");
+        assert!(ok, "{}: {findings:?}", fmu.display());
+        for id in ["exports", "version", "calling_sequence", "n_values", "invalid_step", "wrong_guid", "fmu_state"] {
+            assert_eq!(outcome(&findings, id), "PASS", "{id}: {findings:?}");
+        }
+        let text = check_text(&fmu);
+        assert!(text.contains("PASS binary: present [FMI 3.0 §2.5.1.4 (binaries/x86_64-linux/"), "{text}");
+    }
+    let (findings, _) = check(&plant, "none");
+    for id in ["me_state_vectors", "me_event_iteration", "me_calling_sequence", "me_normal_run"] {
+        assert_eq!(outcome(&findings, id), "PASS", "{id}: {findings:?}");
+    }
     // An FMI 2.0 rule that FMI 3.0 does not have is not applied: an <Alias> is the
     // variable itself (the Reference FMU BouncingBall's h_ft), not a second settable one.
     let xml = common::PROBE3_XML.replace("start=\"1e300\"/>", "start=\"1e300\"><Alias name=\"stop_alias\"/></Float64>");
     let aliased = dir.join("aliased");
     std::fs::create_dir_all(&aliased).unwrap();
-    let fmu = common::probe3_fmu_described(&aliased, "aliased", &xml);
+    let fmu = common::probe3_fmu_built(&aliased, "aliased", &xml, &["-DALL_EXPORTS"]);
     let text = check_text(&fmu);
     assert!(text.contains("PASS model_consistency"), "{text}");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+/// The FMI 3.0 probe with all 75 exports passes; each deliberate fault fails the
+/// check meant for it, which FMI 3.0 makes the standard's (FMI 2.0's are policy).
+#[test]
+fn each_fmi3_fault_is_caught_by_its_standard_check() {
+    let dir = scratch("fmi3-faults");
+    let fmu = common::probe3_fmu_built(&dir, "probe3", common::PROBE3_XML, &["-DALL_EXPORTS"]);
+    let (clean, ok) = check(&fmu, "none");
+    assert!(ok, "the fault-free probe passes: {clean:?}");
+    assert_eq!(outcome(&clean, "fmu_state"), "SKIP", "canGetAndSetFMUState is not declared");
+    for (fault, caught_by) in [
+        ("accepts_illegal_calls", "calling_sequence"),
+        ("accepts_wrong_token", "wrong_guid"),
+        ("ignores_n_values", "n_values"),
+        ("accepts_unknown_references", "invalid_value_reference"),
+        ("accepts_bad_steps", "invalid_step"),
+    ] {
+        let (findings, ok) = check_with(&fmu, fault, &["--no-policy"], "3");
+        assert!(!ok, "{fault}: exit code must be non-zero");
+        let f = found(&findings, caught_by);
+        assert_eq!(f.outcome, "FAIL", "{fault} not caught by {caught_by}: {findings:?}");
+        assert_eq!(outcome(&clean, caught_by), "PASS", "{caught_by} passes without the fault");
+        // A standard check of FMI 3.0: --no-policy does not switch it off.
+        assert!(!f.detail.contains("policy check switched off"), "{}", f.detail);
+    }
+    let (findings, _) = check_with(&fmu, "accepts_illegal_calls", &[], "3");
+    let detail = &found(&findings, "calling_sequence").detail;
+    for call in ["fmi3DoStep in Instantiated", "fmi3Terminate in Initialization Mode", "fmi3EnterStepMode in Step Mode"]
+    {
+        assert!(detail.contains(call), "{call} not named: {detail}");
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+/// An FMI 3.0 binary that lacks some of the 75 functions fails `exports`, naming
+/// them, and the scenarios still run on what it has (the master runs such an FMU).
+#[test]
+fn an_fmi3_fmu_that_lacks_exports_fails_that_check_and_the_rest_still_run() {
+    let dir = scratch("fmi3-missing");
+    let fmu = common::probe3_fmu(&dir, "probe3");
+    let (findings, ok) = check_with(&fmu, "none", &[], "3");
+    assert!(!ok);
+    let exports = found(&findings, "exports");
+    assert_eq!(exports.outcome, "FAIL");
+    assert!(exports.detail.contains("fmi3GetVersion") && exports.detail.contains("65 of 75"), "{}", exports.detail);
+    for id in ["normal_run", "reset", "independent_instances", "invalid_step", "wrong_guid"] {
+        assert_eq!(found(&findings, id).outcome, "PASS", "{id}: {findings:?}");
+    }
     let _ = std::fs::remove_dir_all(dir);
 }

@@ -1,20 +1,29 @@
-//! `cosim check FMU`: a runtime compliance checker for any FMI 2.0 Co-Simulation FMU.
+//! `cosim check FMU`: a runtime compliance checker for any FMI 2.0 or 3.0 FMU, Co-Simulation
+//! and Model Exchange.
 //!
-//! Static checks (archive, modelDescription, exported functions) run here, in this
-//! process; every runtime scenario ([`fmi2`]) runs in a child process
-//! ([`protocol`]), so a crash, abort, hang or exit becomes a failure naming the
+//! Static checks (archive, modelDescription, the binary's presence) run here, in this
+//! process; every runtime scenario runs in a child process ([`protocol`]), from the
+//! table of the FMU's version ([`fmi2`], [`fmi3`]; most scenarios are shared by both:
+//! [`common`], [`co_simulation`], [`model_exchange`], driving a [`subject::Subject`]), so a crash, abort, hang or exit becomes a failure naming the
 //! signal and the last FMI call, and never takes the checker down. Each finding
 //! names the part of the standard it checks; findings that are policy beyond the
 //! standard are marked and can be switched off with `--no-policy`. [`report`] writes
 //! them as text, JSON or JUnit XML.
 
 mod channel;
+mod co_simulation;
+mod common;
 mod fmi2;
+mod fmi3;
+mod model_exchange;
 mod protocol;
 pub mod report;
+mod scenario;
+mod subject;
 
-pub use fmi2::restore_child;
+pub use common::restore_child;
 pub use protocol::child;
+use scenario::Version;
 
 use fmi_import::archive;
 use fmi_import::description::{ModelDescription, Validation};
@@ -106,24 +115,17 @@ const CO_SIMULATION: Check =
     Check::standard("co_simulation", "FMI 2.0 §2.2.1 (a CoSimulation or ModelExchange element), §4.3");
 const BINARY: Check = Check::standard("binary", "FMI 2.0 §2.3 (binaries/linux64/<modelIdentifier>.so)");
 const BINARY3: Check = Check::standard("binary", "FMI 3.0 §2.5.1.4 (binaries/x86_64-linux/<modelIdentifier>.so)");
-/// For an FMI 3.0 FMU the runtime scenarios are not built yet: said, not passed.
-const RUNTIME3: Check = Check::standard("runtime", "FMI 3.0 §2.3, §3, §4 (the runtime scenarios of an FMI 3.0 FMU)");
+/// An FMI 3.0 FMU that offers Scheduled Execution only: its runtime is not checked.
+const SCHEDULED_EXECUTION: Check =
+    Check::standard("runtime", "FMI 3.0 §5 (Scheduled Execution, which cosim check does not drive)");
 
 /// Runs every check on one FMU.
 pub fn check(path: &Path, options: &Options) -> Vec<Finding> {
     let mut findings = Vec::new();
     let declared = static_checks(path, &mut findings);
     switch_off(&mut findings, options);
-    if let Some((_, true)) = declared {
-        findings.push(RUNTIME3.finding(
-            Outcome::Skip,
-            "not run: cosim check's runtime scenarios drive FMI 2.0 FMUs; FMI 3.0's are not built yet \
-             (the static checks above apply the FMI 3.0 rules)",
-        ));
-        return findings;
-    }
-    if let Some((declared, _)) = declared {
-        for scenario in fmi2::SCENARIOS {
+    if let Some((declared, version)) = declared {
+        for scenario in version.scenarios() {
             if scenario.interface.is_some_and(|i| !declared.contains(&i)) {
                 continue;
             }
@@ -132,7 +134,7 @@ pub fn check(path: &Path, options: &Options) -> Vec<Finding> {
                 findings.extend(scenario.checks.iter().map(not_run));
                 continue;
             }
-            let mut found = protocol::run_scenario(path, scenario, options.policy);
+            let mut found = protocol::run_scenario(path, version, scenario, options.policy);
             switch_off(&mut found, options);
             // Policy checks whose probes were not made.
             let unreported: Vec<Finding> = scenario
@@ -142,9 +144,13 @@ pub fn check(path: &Path, options: &Options) -> Vec<Finding> {
                 .map(not_run)
                 .collect();
             found.extend(unreported);
-            // A binary that cannot be loaded, or lacks functions (the importer binds all
-            // of them), leaves nothing to run: one failure, not one per scenario.
-            let unloadable = found.iter().any(|f| f.id == fmi2::EXPORTS.id && f.outcome != Outcome::Pass);
+            // A binary that cannot be loaded, or (FMI 2.0, whose importer binds them all)
+            // lacks functions, leaves nothing to run: one failure, not one per scenario.
+            let unloadable = found.iter().any(|f| {
+                f.id == scenario::EXPORTS
+                    && f.outcome != Outcome::Pass
+                    && (version == Version::Fmi2 || !f.detail.starts_with(scenario::MISSING))
+            });
             findings.extend(found);
             if unloadable {
                 break;
@@ -171,9 +177,9 @@ fn switch_off(findings: &mut [Finding], options: &Options) {
 }
 
 /// The archive, the modelDescription and the binary's presence (no FMU code runs in
-/// the checker): the interfaces the FMU declares and whether it is FMI 3.0, or None
-/// when a failure leaves nothing to run (then the list ends).
-fn static_checks(path: &Path, findings: &mut Vec<Finding>) -> Option<(Vec<fmi_import::Interface>, bool)> {
+/// the checker): the interfaces the FMU declares and its version, or None when a
+/// failure leaves nothing to run (then the list ends).
+fn static_checks(path: &Path, findings: &mut Vec<Finding>) -> Option<(Vec<fmi_import::Interface>, Version)> {
     let extracted = match archive::extract(path) {
         Ok(e) => {
             findings.push(ARCHIVE.finding(Outcome::Pass, "extracts safely"));
@@ -241,7 +247,7 @@ fn static_checks(path: &Path, findings: &mut Vec<Finding>) -> Option<(Vec<fmi_im
         .filter_map(|i| md.model_identifier(i).map(|id| (i, id.to_string())))
         .collect();
     if identifiers.is_empty() && md.scheduled_execution {
-        findings.push(RUNTIME3.finding(Outcome::Skip, "not run: the FMU offers Scheduled Execution only"));
+        findings.push(SCHEDULED_EXECUTION.finding(Outcome::Skip, "not run: the FMU offers Scheduled Execution only"));
         return None;
     }
     if identifiers.is_empty() {
@@ -260,5 +266,6 @@ fn static_checks(path: &Path, findings: &mut Vec<Finding>) -> Option<(Vec<fmi_im
         return None;
     }
     findings.push(binary.finding(Outcome::Pass, "present"));
-    Some((identifiers.into_iter().map(|(interface, _)| interface).collect(), md.is_fmi3()))
+    let version = if md.is_fmi3() { Version::Fmi3 } else { Version::Fmi2 };
+    Some((identifiers.into_iter().map(|(interface, _)| interface).collect(), version))
 }

@@ -1,5 +1,5 @@
 //! The parent and child sides of a scenario run. The child (`cosim __check-scenario
-//! NAME FMU`) writes `CALL function arguments` before each FMI call (the importer's
+//! VERSION NAME FMU`, the scenario NAME of FMI VERSION's table) writes `CALL function arguments` before each FMI call (the importer's
 //! own names, through its trace listener), `PROBE check index description` before
 //! each probe of a check that probes many calls, and `RESULT outcome id detail` per
 //! check, or `ERROR section detail`; the parent reads the lines, enforces the time
@@ -17,7 +17,8 @@
 //! loaded: a line without it is not the checker's and is ignored.
 
 use super::channel::{announce_call, error, open_channel, report, CHANNEL_FD, FIRST_PROBE, SWITCHED_OFF_CHECKS};
-use super::fmi2::{self, Run, Scenario, Subject};
+use super::scenario::{Run, Scenario, Version};
+use super::subject::Subject;
 use super::{Finding, Outcome};
 use std::io::{BufRead, BufReader, Write};
 use std::path::Path;
@@ -34,14 +35,14 @@ fn call_timeout() -> Duration {
 /// How many per-call limits a whole scenario may take.
 const SCENARIO_CALLS: u32 = 10;
 
-/// The entry point of `cosim __check-scenario NAME FMU`.
-pub fn child(name: &str, path: &Path) -> i32 {
+/// The entry point of `cosim __check-scenario VERSION NAME FMU`.
+pub fn child(version: &str, name: &str, path: &Path) -> i32 {
     if !open_channel() {
         eprintln!("cosim: __check-scenario is started by `cosim check`, with its channel");
         return 2;
     }
-    let Some(scenario) = fmi2::scenario(name) else {
-        error("scenario", &format!("unknown scenario {name}"));
+    let Some(scenario) = Version::parse(version).and_then(|v| v.scenario(name)) else {
+        error("scenario", &format!("unknown scenario {name} of FMI {version}"));
         return 0;
     };
     fmi_import::trace::listen(announce_call);
@@ -108,7 +109,7 @@ struct ChildRun {
 
 /// Parent side: runs one scenario in child processes (a new one after a probe that
 /// hangs or crashes) and collects its findings.
-pub fn run_scenario(path: &Path, scenario: &Scenario, policy: bool) -> Vec<Finding> {
+pub fn run_scenario(path: &Path, version: Version, scenario: &Scenario, policy: bool) -> Vec<Finding> {
     let limit = call_timeout();
     let limits = Limits { started: Instant::now(), call: limit, scenario: limit * SCENARIO_CALLS };
     let switched_off: Vec<&str> = scenario.checks.iter().filter(|c| c.policy && !policy).map(|c| c.id).collect();
@@ -117,7 +118,7 @@ pub fn run_scenario(path: &Path, scenario: &Scenario, policy: bool) -> Vec<Findi
     let mut failed_probes: Vec<(String, String)> = Vec::new();
     let mut first_probe = 0;
     loop {
-        let run = run_child(path, scenario, first_probe, &switched_off.join(","), &limits, &mut findings);
+        let run = run_child(path, version, scenario, first_probe, &switched_off.join(","), &limits, &mut findings);
         match (run.ending, run.probe) {
             (Ending::Exited, _) => break,
             (Ending::Hung(what) | Ending::Died(what), Some(probe)) => {
@@ -159,6 +160,7 @@ pub fn run_scenario(path: &Path, scenario: &Scenario, policy: bool) -> Vec<Findi
 /// reports; a check an earlier child of the scenario reported is not reported again.
 fn run_child(
     path: &Path,
+    version: Version,
     scenario: &Scenario,
     first_probe: usize,
     switched_off: &str,
@@ -178,7 +180,7 @@ fn run_child(
     };
     let mut command = Command::new(exe);
     command
-        .args(["__check-scenario", scenario.name])
+        .args(["__check-scenario", version.number(), scenario.name])
         .arg(path)
         .env("TMPDIR", &temp.0)
         .env(FIRST_PROBE, first_probe.to_string())

@@ -291,7 +291,7 @@ fn isclose(a: f64, b: f64) -> bool {
 
 impl Integrator {
     fn new(md: &ModelDescription, solver: Solver, rtol: f64) -> Integrator {
-        let nx = md.derivatives.len();
+        let nx = md.continuous_states();
         let nz = md.number_of_event_indicators.unwrap_or(0) as usize;
         let continuous_inputs = md
             .variables

@@ -94,7 +94,12 @@ pub fn probe3_fmu(dir: &Path, name: &str) -> PathBuf {
 
 /// The FMI 3.0 probe packed with another modelDescription.
 pub fn probe3_fmu_described(dir: &Path, name: &str, xml: &str) -> PathBuf {
-    c_fmu(dir, "tests/fmi3/probe3.c", name, xml, &[], "Probe3", fmu_pack::FMI3_LINUX)
+    probe3_fmu_built(dir, name, xml, &[])
+}
+
+/// The FMI 3.0 probe compiled with extra C flags (`-DALL_EXPORTS`).
+pub fn probe3_fmu_built(dir: &Path, name: &str, xml: &str, flags: &[&str]) -> PathBuf {
+    c_fmu(dir, "tests/fmi3/probe3.c", name, xml, flags, "Probe3", fmu_pack::FMI3_LINUX)
 }
 
 /// Compiles one of the tests' C FMUs with the system's C compiler and packs it.

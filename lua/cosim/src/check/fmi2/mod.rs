@@ -1,51 +1,27 @@
-//! The runtime scenarios for FMI 2.0 FMUs, each run in a child process, and the one table they are listed in: every scenario with the checks it
-//! reports, each check with its id, the part of the standard it checks and whether it
-//! is policy beyond the standard. The list, the ids, the sections and the reports all
-//! come from it. The scenarios live with the part of the standard they check:
-//! [`common`] (§2.1, the functions every FMU has), [`co_simulation`] (§4) and
-//! [`model_exchange`] (§3).
+//! The runtime scenarios of an FMI 2.0 FMU, in the one table they are listed in:
+//! every scenario with the checks it reports, each check with its id, the part of
+//! FMI 2.0 it checks and whether it is policy beyond the standard. Most scenarios are
+//! the versions' shared ones ([`super::common`], [`super::co_simulation`],
+//! [`super::model_exchange`]); FMI 2.0's own raw probes live here: [`common`] (§2.1,
+//! the exports and platform) and [`co_simulation`] (§4.2, the forbidden calls and bad
+//! arguments).
 
 mod co_simulation;
 mod common;
-mod model_exchange;
-mod subject;
 
-pub use common::restore_child;
-pub use subject::Subject;
-
-use super::{Check, Checked};
-use co_simulation::{calling_sequence, invalid_arguments, normal_run};
-use common::{
-    cycles, exports, fmu_state, instantiation, interleaved, logging, nan_inputs, out_of_range, platform, reset,
-};
+use super::co_simulation::normal_run;
+use super::common::{cycles, fmu_state, instantiation, interleaved, logging, nan_inputs, out_of_range, reset};
+use super::model_exchange::{me_calling_sequence, me_normal_run};
+use super::scenario::{Run, Scenario};
+use super::Check;
+use co_simulation::{calling_sequence, invalid_arguments};
+use common::{exports, platform};
 use fmi_import::Interface;
-use model_exchange::{me_calling_sequence, me_normal_run};
-use std::path::Path;
-
-/// How a scenario runs: on the archive alone, or on the loaded FMU.
-pub enum Run {
-    Archive(fn(&Path) -> Checked),
-    Subject(fn(&Subject) -> Checked),
-}
-
-/// A runtime scenario: its name (the child's argument), what it reports, and how.
-pub struct Scenario {
-    pub name: &'static str,
-    pub checks: &'static [Check],
-    pub run: Run,
-    /// It needs more than one instance in one process (skipped for an FMU that
-    /// declares canBeInstantiatedOnlyOncePerProcess).
-    pub several_instances: bool,
-    /// The interface it drives (it runs when the FMU declares it), or None for a
-    /// scenario of the common functions, which drives Co-Simulation if the FMU
-    /// declares it, else Model Exchange.
-    pub interface: Option<Interface>,
-}
 
 /// The exports check, first: it loads the binary (its constructors run), so it runs in
 /// a child like the rest, never in the checker.
-pub const EXPORTS: Check = Check::standard(
-    "exports",
+const EXPORTS: Check = Check::standard(
+    super::scenario::EXPORTS,
     "FMI 2.0 §2.1, §3.2, §4.2 (the common functions and each declared interface's exported)",
 );
 
@@ -209,7 +185,3 @@ pub const SCENARIOS: &[Scenario] = &[
         run: Run::Subject(me_calling_sequence),
     },
 ];
-
-pub fn scenario(name: &str) -> Option<&'static Scenario> {
-    SCENARIOS.iter().find(|s| s.name == name)
-}

@@ -1,22 +1,17 @@
-//! The FMU a scenario drives, and what probes of refused calls share.
+//! The FMU a scenario drives, FMI 2.0 or 3.0, and what probes of refused calls share.
 
 use fmi_import::binary::Status;
 use fmi_import::description::{Causality, ModelDescription, ScalarVariable, Type, Validation, Value};
 use fmi_import::instance::Instance;
-use fmi_import::{Fmu, Interface};
+use fmi_import::{Fmu, Interface, Library};
 use std::path::Path;
-use std::sync::Arc;
 
 /// The FMU a scenario drives, with the step and stop it runs at.
 pub struct Subject {
     pub(super) fmu: Fmu,
-    /// Its FMI 2.0 library.
-    pub(super) binary: Arc<fmi_import::binary::Binary>,
     pub(super) path: std::path::PathBuf,
     pub(super) step: f64,
     pub(super) stop: f64,
-    /// The extracted resources folder's URI, as fmpy and the engine pass it.
-    pub(super) resources: String,
     /// canBeInstantiatedOnlyOncePerProcess.
     pub once_per_process: bool,
     /// The interface the scenario drives.
@@ -28,35 +23,60 @@ impl Subject {
         &self.fmu.description
     }
 
-    pub(super) fn instantiate(&self, name: &str) -> fmi_import::Result<Instance> {
-        self.instantiate_as(name, self.interface.fmu_type(), &self.md().guid)
+    /// Whether the FMU is FMI 3.0.
+    pub(super) fn fmi3(&self) -> bool {
+        matches!(self.fmu.library, Library::Fmi3(_))
     }
 
-    /// The one way scenarios instantiate: the resource URI, callbacks and loggingOn
-    /// are always these, whatever a probe varies.
-    pub(super) fn instantiate_as(
-        &self,
-        name: &str,
-        fmu_type: fmi2::Fmi2Type,
-        guid: &str,
-    ) -> fmi_import::Result<Instance> {
-        Instance::instantiate_as(Arc::clone(&self.binary), fmu_type, name, guid, Some(&self.resources), false, false)
+    /// A function's name in the FMU's version: `fmi2` or `fmi3`.
+    pub(super) fn named(&self, fmi2: &'static str, fmi3: &'static str) -> &'static str {
+        if self.fmi3() {
+            fmi3
+        } else {
+            fmi2
+        }
+    }
+
+    /// The function that instantiates `interface` in the FMU's version.
+    pub(super) fn instantiate_function(&self, interface: Interface) -> &'static str {
+        match interface {
+            Interface::CoSimulation => self.named("fmi2Instantiate", "fmi3InstantiateCoSimulation"),
+            Interface::ModelExchange => self.named("fmi2Instantiate", "fmi3InstantiateModelExchange"),
+        }
+    }
+
+    pub(super) fn instantiate(&self, name: &str) -> fmi_import::Result<Instance> {
+        self.instantiate_as(name, self.interface, &self.md().guid)
+    }
+
+    /// The one way scenarios instantiate: the resources (FMI 2.0 a file URI, FMI 3.0
+    /// a path, as fmpy and the engine pass them), callbacks and loggingOn are always
+    /// these, whatever a probe varies (the interface, the GUID or instantiationToken).
+    pub(super) fn instantiate_as(&self, name: &str, interface: Interface, token: &str) -> fmi_import::Result<Instance> {
+        let resources = self.fmu.archive.root().join("resources");
+        Instance::of_library(&self.fmu.library, interface, name, token, &resources, false, false)
     }
 
     /// Instantiated, set up, initialized; for Model Exchange also through the initial
     /// event iteration into Continuous-Time Mode.
     pub(super) fn ready(&self, name: &str) -> fmi_import::Result<Instance> {
         let mut inst = self.instantiate(name)?;
+        self.initialize(&mut inst)?;
+        Ok(inst)
+    }
+
+    /// Takes an instance in Instantiated where [`Self::ready`] leaves one.
+    pub(super) fn initialize(&self, inst: &mut Instance) -> fmi_import::Result<()> {
         inst.setup_experiment(None, 0.0, None)?;
         inst.enter_initialization_mode()?;
         inst.exit_initialization_mode()?;
         if self.interface == Interface::ModelExchange {
-            if let Err(why) = super::model_exchange::iterate(&mut inst)? {
+            if let Err(why) = super::model_exchange::iterate(inst)? {
                 return Err(fmi_import::Error::new(format!("the initial event iteration: {why}")));
             }
             inst.enter_continuous_time_mode()?;
         }
-        Ok(inst)
+        Ok(())
     }
 
     /// The capabilities of the interface driven: (canGetAndSetFMUstate, canSerializeFMUstate).
@@ -74,9 +94,17 @@ impl Subject {
         }
     }
 
-    /// The Real variables of one causality, in the description's order.
+    /// The scalar Real (FMI 3.0 Float64) variables of one causality, in the
+    /// description's order; FMI 3.0's arrays, clocked variables and aliases left out
+    /// (a scalar call cannot address an array, a clocked variable is read only at its
+    /// clock, an alias is its variable again).
     pub(super) fn reals(&self, causality: Causality) -> Vec<&ScalarVariable> {
-        self.md().variables.iter().filter(|v| v.causality == causality && v.ty == Type::Real).collect()
+        self.md()
+            .variables
+            .iter()
+            .filter(|v| v.causality == causality && v.ty == Type::Real)
+            .filter(|v| v.dimensions.is_empty() && !v.clocked && !v.alias)
+            .collect()
     }
 
     pub(super) fn real_inputs(&self) -> Vec<&ScalarVariable> {
@@ -117,7 +145,7 @@ impl Subject {
                 inst.do_step(i as f64 * self.step, self.step)?;
             }
             Interface::ModelExchange => {
-                let nx = self.md().derivatives.len();
+                let nx = self.md().continuous_states();
                 let (mut x, mut dx) = (vec![0.0; nx], vec![0.0; nx]);
                 inst.set_time(i as f64 * self.step)?;
                 inst.get_continuous_states(&mut x)?;
@@ -165,18 +193,10 @@ impl Subject {
             None => Interface::ModelExchange,
         };
         let (fmu, _) = Fmu::open_choosing(path, Validation::Lenient, choose)?;
-        let binary = Arc::clone(fmu.library.fmi2().ok_or_else(|| {
-            fmi_import::Error::new(format!(
-                "{}: an FMI {} FMU; cosim check's scenarios drive FMI 2.0 FMUs (its FMI 3.0 checks are not built yet)",
-                path.display(),
-                fmu.description.fmi_version
-            ))
-        })?);
         let interface = fmu.interface;
         let de = fmu.description.default_experiment.clone().unwrap_or_default();
         let step = de.step_size.filter(|s| *s > 0.0).unwrap_or(1e-3).min(0.01);
         let stop = de.stop_time.unwrap_or(1.0);
-        let resources = format!("file://{}/resources", fmu.archive.root().display());
         let md = &fmu.description;
         let once_per_process = match interface {
             Interface::CoSimulation => md.co_simulation.as_ref().map(|cs| cs.can_be_instantiated_only_once_per_process),
@@ -185,11 +205,18 @@ impl Subject {
             }
         }
         .unwrap_or(false);
-        Ok(Subject { fmu, binary, path: path.to_path_buf(), step, stop, resources, once_per_process, interface })
+        Ok(Subject { fmu, path: path.to_path_buf(), step, stop, once_per_process, interface })
     }
 }
 
-/// A raw call that must be refused: fmi2Error (or worse), never OK.
+/// A raw call that must be refused: Error (or worse), never OK. FMI 2.0 and 3.0 give
+/// their statuses the same codes.
 pub(super) fn refused(code: i32) -> bool {
     matches!(Status::from_code(code), Some(Status::Error | Status::Fatal | Status::Discard))
+}
+
+/// [`refused`] for a call made through the importer: an error with one of those
+/// statuses (not one of its own, such as a function the library lacks).
+pub(super) fn refused_call<T>(result: &fmi_import::Result<T>) -> bool {
+    matches!(result, Err(e) if matches!(e.status(), Some(Status::Error | Status::Fatal | Status::Discard)))
 }

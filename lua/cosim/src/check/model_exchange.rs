@@ -1,17 +1,17 @@
-//! Scenarios of the Model Exchange interface (FMI 2.0 §3): a normal run that a
-//! master's solver would make, and the state machine's forbidden calls.
+//! Scenarios of the Model Exchange interface, the same in FMI 2.0 (§3) and 3.0 (§3):
+//! a normal run that a master's solver would make, and the state machine's forbidden
+//! calls (a few differ between the versions, said where).
 
-use super::subject::Subject;
-use crate::check::channel::{probe, report, verdict};
-use crate::check::{Checked, Outcome};
-use fmi_import::binary::Status;
+use super::channel::{probe, report, verdict};
+use super::subject::{refused_call, Subject};
+use super::{Checked, Outcome};
 use fmi_import::instance::Instance;
 
-/// Rounds of fmi2NewDiscreteStates a converging event iteration may take.
+/// Rounds of the event iteration a converging event iteration may take.
 const MAX_ROUNDS: usize = 100;
 
-/// The event iteration: Ok(rounds) once converged, Err(why) if it does not or the
-/// FMU asks to terminate.
+/// The event iteration (fmi2NewDiscreteStates, fmi3UpdateDiscreteStates): Ok(rounds)
+/// once converged, Err(why) if it does not or the FMU asks to terminate.
 pub(super) fn iterate(inst: &mut Instance) -> fmi_import::Result<Result<usize, String>> {
     for round in 1..=MAX_ROUNDS {
         let info = inst.new_discrete_states()?;
@@ -30,28 +30,53 @@ fn not_finite(what: &str, values: &[f64], t: f64) -> Option<String> {
     values.iter().position(|v| !v.is_finite()).map(|i| format!("{what}[{i}] = {} at t = {t}", values[i]))
 }
 
-/// A master's run: instantiate, the initial state read in Initialization Mode, the
-/// event iteration, then forward Euler over 20 steps with the event indicators read,
-/// fmi2CompletedIntegratorStep called (unless declared not needed) and the events it
-/// asks for handled, then terminate.
+/// A master's run: instantiate, the nominals and the initial state read, the event
+/// iteration, then forward Euler over 20 steps with the event indicators read,
+/// CompletedIntegratorStep called (unless declared not needed) and the events it asks
+/// for handled, then terminate.
 pub(super) fn me_normal_run(s: &Subject) -> Checked {
     let md = s.md();
-    let nx = md.derivatives.len();
+    let nx = md.continuous_states();
     let nz = md.number_of_event_indicators.unwrap_or(0) as usize;
     let step_needed = !md.model_exchange.as_ref().is_some_and(|me| me.completed_integrator_step_not_needed);
+    let name = |fmi2, fmi3| s.named(fmi2, fmi3);
     let mut inst = s.instantiate("me")?;
     let mut vector_problems = Vec::new();
     let mut nominals = vec![f64::NAN; nx];
-    match inst.get_nominals_of_continuous_states(&mut nominals) {
-        Ok(()) if nominals.iter().all(|n| n.is_finite() && *n > 0.0) => {}
-        Ok(()) => vector_problems.push(format!("nominals {nominals:?} are not all positive and finite")),
-        Err(e) => vector_problems.push(format!("fmi2GetNominalsOfContinuousStates(nx = {nx}): {e}")),
+    let mut read_nominals = |inst: &mut Instance, problems: &mut Vec<String>| {
+        let function = name("fmi2GetNominalsOfContinuousStates", "fmi3GetNominalsOfContinuousStates");
+        match inst.get_nominals_of_continuous_states(&mut nominals) {
+            Ok(()) if nominals.iter().all(|n| n.is_finite() && *n > 0.0) => {}
+            Ok(()) => problems.push(format!("nominals {nominals:?} are not all positive and finite")),
+            Err(e) => problems.push(format!("{function}(nx = {nx}): {e}")),
+        }
+    };
+    // FMI 2.0 allows the nominals in Instantiated, FMI 3.0 from Initialization Mode on.
+    if !s.fmi3() {
+        read_nominals(&mut inst, &mut vector_problems);
     }
     inst.setup_experiment(None, 0.0, Some(s.stop))?;
     inst.enter_initialization_mode()?;
+    if s.fmi3() {
+        read_nominals(&mut inst, &mut vector_problems);
+        // FMI 3.0 has the FMU count its states and indicators (§3.2.1); they must be
+        // the description's.
+        match inst.sizes3() {
+            Ok(counted) if counted == (nx, nz) => {}
+            Ok((x, z)) => vector_problems.push(format!(
+                "fmi3GetNumberOfContinuousStates = {x}, fmi3GetNumberOfEventIndicators = {z}; the modelDescription \
+                 gives {nx} continuous states and {nz} event indicators (the elements of its \
+                 ContinuousStateDerivatives and EventIndicators)"
+            )),
+            Err(e) => vector_problems.push(e.to_string()),
+        }
+    }
     let mut x = vec![0.0; nx];
     if let Err(e) = inst.get_continuous_states(&mut x) {
-        vector_problems.push(format!("fmi2GetContinuousStates(nx = {nx}) in Initialization Mode: {e}"));
+        vector_problems.push(format!(
+            "{}(nx = {nx}) in Initialization Mode: {e}",
+            name("fmi2GetContinuousStates", "fmi3GetContinuousStates")
+        ));
     }
     inst.exit_initialization_mode()?;
     let mut iteration = match iterate(&mut inst)? {
@@ -75,7 +100,10 @@ pub(super) fn me_normal_run(s: &Subject) -> Checked {
             break;
         }
         if let Err(e) = inst.get_event_indicators(&mut z) {
-            vector_problems.push(format!("fmi2GetEventIndicators(nz = {nz}) at t = {t}: {e}"));
+            vector_problems.push(format!(
+                "{}(nz = {nz}) at t = {t}: {e}",
+                name("fmi2GetEventIndicators", "fmi3GetEventIndicators")
+            ));
             break;
         }
         infinite = infinite
@@ -142,9 +170,9 @@ impl Mode {
     }
 }
 
-/// The calls §3.2.3's state machine does not allow, in each of its states, each in a
-/// fresh instance (an FMU that wrongly accepts one would leave the next probe in an
-/// unknown state).
+/// The calls the state machine (FMI 2.0 §3.2.3, FMI 3.0 §3.2) does not allow, in each
+/// of its states, each in a fresh instance (an FMU that wrongly accepts one would
+/// leave the next probe in an unknown state).
 pub(super) fn me_calling_sequence(s: &Subject) -> Checked {
     type Call = fn(&mut Instance, usize) -> fmi_import::Result<()>;
     let derivatives: Call = |inst, nx| inst.get_derivatives(&mut vec![0.0; nx]);
@@ -154,21 +182,29 @@ pub(super) fn me_calling_sequence(s: &Subject) -> Checked {
     let enter_event_mode: Call = |inst, _| inst.enter_event_mode();
     let enter_continuous: Call = |inst, _| inst.enter_continuous_time_mode();
     let set_time: Call = |inst, _| inst.set_time(0.0);
-    let probes: [(Mode, &str, Call); 12] = [
-        (Mode::Instantiated, "fmi2GetDerivatives", derivatives),
-        (Mode::Instantiated, "fmi2SetContinuousStates", set_states),
-        (Mode::Instantiated, "fmi2EnterEventMode", enter_event_mode),
-        (Mode::Instantiated, "fmi2NewDiscreteStates", new_discrete_states),
-        (Mode::Initialization, "fmi2GetDerivatives", derivatives),
-        (Mode::Initialization, "fmi2SetTime", set_time),
-        (Mode::Event, "fmi2SetContinuousStates", set_states),
-        (Mode::Event, "fmi2CompletedIntegratorStep", completed_step),
-        (Mode::ContinuousTime, "fmi2NewDiscreteStates", new_discrete_states),
-        (Mode::ContinuousTime, "fmi2EnterContinuousTimeMode", enter_continuous),
-        (Mode::Terminated, "fmi2SetContinuousStates", set_states),
-        (Mode::Terminated, "fmi2EnterEventMode", enter_event_mode),
-    ];
-    let nx = s.md().derivatives.len();
+    let get_derivatives = s.named("fmi2GetDerivatives", "fmi3GetContinuousStateDerivatives");
+    let set_continuous_states = s.named("fmi2SetContinuousStates", "fmi3SetContinuousStates");
+    let enter = s.named("fmi2EnterEventMode", "fmi3EnterEventMode");
+    let discrete = s.named("fmi2NewDiscreteStates", "fmi3UpdateDiscreteStates");
+    let probes: Vec<(Mode, &str, Call)> = [
+        (Mode::Instantiated, get_derivatives, derivatives),
+        (Mode::Instantiated, set_continuous_states, set_states),
+        (Mode::Instantiated, enter, enter_event_mode),
+        (Mode::Instantiated, discrete, new_discrete_states),
+        // FMI 3.0 allows the derivatives in Initialization Mode.
+        (Mode::Initialization, get_derivatives, derivatives),
+        (Mode::Initialization, s.named("fmi2SetTime", "fmi3SetTime"), set_time),
+        (Mode::Event, set_continuous_states, set_states),
+        (Mode::Event, s.named("fmi2CompletedIntegratorStep", "fmi3CompletedIntegratorStep"), completed_step),
+        (Mode::ContinuousTime, discrete, new_discrete_states),
+        (Mode::ContinuousTime, s.named("fmi2EnterContinuousTimeMode", "fmi3EnterContinuousTimeMode"), enter_continuous),
+        (Mode::Terminated, set_continuous_states, set_states),
+        (Mode::Terminated, enter, enter_event_mode),
+    ]
+    .into_iter()
+    .filter(|(mode, function, _)| !(s.fmi3() && matches!(mode, Mode::Initialization) && *function == get_derivatives))
+    .collect();
+    let nx = s.md().continuous_states();
     let (mut accepted, mut probed) = (Vec::new(), 0);
     for (index, (mode, function, call)) in probes.into_iter().enumerate() {
         let what = format!("{function} in {}", mode.name());
@@ -194,8 +230,8 @@ pub(super) fn me_calling_sequence(s: &Subject) -> Checked {
             inst.terminate()?;
         }
         match call(&mut inst, nx) {
-            Ok(()) => accepted.push(format!("{what} returned fmi2OK")),
-            Err(e) if matches!(e.status(), Some(Status::Error | Status::Fatal | Status::Discard)) => {}
+            Ok(()) => accepted.push(format!("{what} returned {}", s.named("fmi2OK", "fmi3OK"))),
+            refused if refused_call(&refused) => {}
             Err(e) => accepted.push(format!("{what}: {e}")),
         }
     }
