@@ -14,6 +14,12 @@ type Instance = Fmi3Instance;
 type Vr = *const Fmi3ValueReference;
 type Status = c_int;
 
+/// FMI 3.0's `fmi3Boolean`, a C `bool` (one byte), kept apart from UInt8's byte so the
+/// typed calls cannot mix them up.
+#[repr(transparent)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Bool3(pub u8);
+
 /// The functions an importer calls, named as in the standard; None if not exported.
 #[allow(non_snake_case)]
 pub struct Functions3 {
@@ -55,15 +61,32 @@ pub struct Functions3 {
     pub fmi3EnterStepMode: Option<unsafe extern "C" fn(Instance) -> Status>,
     pub fmi3Terminate: Option<unsafe extern "C" fn(Instance) -> Status>,
     pub fmi3Reset: Option<unsafe extern "C" fn(Instance) -> Status>,
+    pub fmi3GetFloat32: Option<unsafe extern "C" fn(Instance, Vr, usize, *mut f32, usize) -> Status>,
     pub fmi3GetFloat64: Option<unsafe extern "C" fn(Instance, Vr, usize, *mut f64, usize) -> Status>,
+    pub fmi3GetInt8: Option<unsafe extern "C" fn(Instance, Vr, usize, *mut i8, usize) -> Status>,
+    pub fmi3GetUInt8: Option<unsafe extern "C" fn(Instance, Vr, usize, *mut u8, usize) -> Status>,
+    pub fmi3GetInt16: Option<unsafe extern "C" fn(Instance, Vr, usize, *mut i16, usize) -> Status>,
+    pub fmi3GetUInt16: Option<unsafe extern "C" fn(Instance, Vr, usize, *mut u16, usize) -> Status>,
+    pub fmi3GetUInt32: Option<unsafe extern "C" fn(Instance, Vr, usize, *mut u32, usize) -> Status>,
+    pub fmi3GetUInt64: Option<unsafe extern "C" fn(Instance, Vr, usize, *mut u64, usize) -> Status>,
+    pub fmi3GetBinary: Option<unsafe extern "C" fn(Instance, Vr, usize, *mut usize, *mut Fmi3Binary, usize) -> Status>,
     pub fmi3GetInt32: Option<unsafe extern "C" fn(Instance, Vr, usize, *mut i32, usize) -> Status>,
     pub fmi3GetInt64: Option<unsafe extern "C" fn(Instance, Vr, usize, *mut i64, usize) -> Status>,
-    pub fmi3GetBoolean: Option<unsafe extern "C" fn(Instance, Vr, usize, *mut Fmi3Boolean, usize) -> Status>,
+    pub fmi3GetBoolean: Option<unsafe extern "C" fn(Instance, Vr, usize, *mut Bool3, usize) -> Status>,
     pub fmi3GetString: Option<unsafe extern "C" fn(Instance, Vr, usize, *mut Fmi3String, usize) -> Status>,
+    pub fmi3SetFloat32: Option<unsafe extern "C" fn(Instance, Vr, usize, *const f32, usize) -> Status>,
     pub fmi3SetFloat64: Option<unsafe extern "C" fn(Instance, Vr, usize, *const f64, usize) -> Status>,
+    pub fmi3SetInt8: Option<unsafe extern "C" fn(Instance, Vr, usize, *const i8, usize) -> Status>,
+    pub fmi3SetUInt8: Option<unsafe extern "C" fn(Instance, Vr, usize, *const u8, usize) -> Status>,
+    pub fmi3SetInt16: Option<unsafe extern "C" fn(Instance, Vr, usize, *const i16, usize) -> Status>,
+    pub fmi3SetUInt16: Option<unsafe extern "C" fn(Instance, Vr, usize, *const u16, usize) -> Status>,
+    pub fmi3SetUInt32: Option<unsafe extern "C" fn(Instance, Vr, usize, *const u32, usize) -> Status>,
+    pub fmi3SetUInt64: Option<unsafe extern "C" fn(Instance, Vr, usize, *const u64, usize) -> Status>,
+    pub fmi3SetBinary:
+        Option<unsafe extern "C" fn(Instance, Vr, usize, *const usize, *const Fmi3Binary, usize) -> Status>,
     pub fmi3SetInt32: Option<unsafe extern "C" fn(Instance, Vr, usize, *const i32, usize) -> Status>,
     pub fmi3SetInt64: Option<unsafe extern "C" fn(Instance, Vr, usize, *const i64, usize) -> Status>,
-    pub fmi3SetBoolean: Option<unsafe extern "C" fn(Instance, Vr, usize, *const Fmi3Boolean, usize) -> Status>,
+    pub fmi3SetBoolean: Option<unsafe extern "C" fn(Instance, Vr, usize, *const Bool3, usize) -> Status>,
     pub fmi3SetString: Option<unsafe extern "C" fn(Instance, Vr, usize, *const Fmi3String, usize) -> Status>,
     pub fmi3GetFMUState: Option<unsafe extern "C" fn(Instance, *mut Fmi3FmuState) -> Status>,
     pub fmi3SetFMUState: Option<unsafe extern "C" fn(Instance, Fmi3FmuState) -> Status>,
@@ -155,12 +178,28 @@ impl Binary3 {
             fmi3EnterStepMode,
             fmi3Terminate,
             fmi3Reset,
+            fmi3GetFloat32,
             fmi3GetFloat64,
+            fmi3GetInt8,
+            fmi3GetUInt8,
+            fmi3GetInt16,
+            fmi3GetUInt16,
+            fmi3GetUInt32,
+            fmi3GetUInt64,
+            fmi3GetBinary,
             fmi3GetInt32,
             fmi3GetInt64,
             fmi3GetBoolean,
             fmi3GetString,
+            fmi3SetFloat32,
             fmi3SetFloat64,
+            fmi3SetInt8,
+            fmi3SetUInt8,
+            fmi3SetInt16,
+            fmi3SetUInt16,
+            fmi3SetUInt32,
+            fmi3SetUInt64,
+            fmi3SetBinary,
             fmi3SetInt32,
             fmi3SetInt64,
             fmi3SetBoolean,

@@ -239,22 +239,28 @@ impl ModelDescription {
         self.fmi_version.starts_with("3.")
     }
 
-    /// How many values a variable holds: 1 for a scalar, the product of an FMI 3.0
-    /// array's dimensions, each its fixed start or the start of the structural parameter
-    /// or constant that sizes it. None if a size cannot be told from the description.
-    pub fn elements(&self, v: &ScalarVariable) -> Option<u64> {
-        v.dimensions.iter().try_fold(1u64, |n, d| {
-            let size = match (d.start, d.value_reference) {
-                (Some(size), _) => size,
+    /// The sizes of an FMI 3.0 array's dimensions (empty for a scalar), each its fixed
+    /// start or the start of the structural parameter or constant that sizes it. None if
+    /// a size cannot be told from the description.
+    pub fn dimension_sizes(&self, v: &ScalarVariable) -> Option<Vec<u64>> {
+        v.dimensions
+            .iter()
+            .map(|d| match (d.start, d.value_reference) {
+                (Some(size), _) => Some(size),
                 (None, Some(vr)) => match &self.variables.iter().find(|s| s.value_reference == vr && !s.alias)?.start {
-                    Some(Value::Integer(size)) => u64::try_from(*size).ok()?,
-                    Some(Value::Other(size)) => size.trim().parse().ok()?,
-                    _ => return None,
+                    Some(Value::Integer(size)) => u64::try_from(*size).ok(),
+                    Some(Value::Other(size)) => size.trim().parse().ok(),
+                    _ => None,
                 },
-                (None, None) => return None,
-            };
-            n.checked_mul(size)
-        })
+                (None, None) => None,
+            })
+            .collect()
+    }
+
+    /// How many values a variable holds: 1 for a scalar, the product of an array's
+    /// [`Self::dimension_sizes`].
+    pub fn elements(&self, v: &ScalarVariable) -> Option<u64> {
+        self.dimension_sizes(v)?.into_iter().try_fold(1u64, u64::checked_mul)
     }
 
     /// The number of continuous states: one per ContinuousStateDerivative (Derivatives

@@ -6,6 +6,7 @@ use crate::binary::{
     Binary, Boolean, CallbackFunctions, Component, Environment, FmuState as RawState, Status, ValueReference,
 };
 use crate::binary3::Binary3;
+pub use crate::binary3::Bool3;
 use crate::Interface;
 use crate::{trace, Call, Error, Result};
 use std::ffi::{c_void, CStr, CString};
@@ -288,14 +289,38 @@ type Typed3<P> = unsafe extern "C" fn(Component, *const ValueReference, usize, P
 type Lookup2<F> = (&'static str, fn(&Binary) -> Result<F>);
 type Lookup3<F> = (&'static str, fn(&Binary3) -> Option<F>);
 
+/// A C type of FMI 3.0's typed get and set functions, with the pair that takes it.
+pub trait Native3: Copy + Default {
+    const GET: Lookup3<Typed3<*mut Self>>;
+    const SET: Lookup3<Typed3<*const Self>>;
+}
+
+macro_rules! native3 {
+    ($($t:ty => $get:ident, $set:ident;)+) => {
+        $(impl Native3 for $t {
+            const GET: Lookup3<Typed3<*mut $t>> = (stringify!($get), |b| b.functions().$get);
+            const SET: Lookup3<Typed3<*const $t>> = (stringify!($set), |b| b.functions().$set);
+        })+
+    };
+}
+
+native3! {
+    f32 => fmi3GetFloat32, fmi3SetFloat32;
+    f64 => fmi3GetFloat64, fmi3SetFloat64;
+    i8 => fmi3GetInt8, fmi3SetInt8;
+    u8 => fmi3GetUInt8, fmi3SetUInt8;
+    i16 => fmi3GetInt16, fmi3SetInt16;
+    u16 => fmi3GetUInt16, fmi3SetUInt16;
+    i32 => fmi3GetInt32, fmi3SetInt32;
+    u32 => fmi3GetUInt32, fmi3SetUInt32;
+    i64 => fmi3GetInt64, fmi3SetInt64;
+    u64 => fmi3GetUInt64, fmi3SetUInt64;
+    Bool3 => fmi3GetBoolean, fmi3SetBoolean;
+}
+
 /// An FMI 3.0 function the library may lack: the function, or an error naming it.
 fn bound<F>(f: Option<F>, name: &'static str, binary: &Binary3) -> Result<F> {
     f.ok_or_else(|| Error::new(format!("{}: does not export {name}, which this call needs", binary.path.display())))
-}
-
-/// Booleans as FMI 3.0's C `bool` bytes.
-fn bool_bytes(values: &[bool]) -> Vec<u8> {
-    values.iter().map(|&b| b as u8).collect()
 }
 
 /// Strings as C strings for a set call.
@@ -882,7 +907,7 @@ impl Instance {
     ) -> Result<()> {
         match &self.api {
             Api::Fmi2(binary) => self.typed2(binary, vr, values, fmi2),
-            Api::Fmi3 { binary, .. } => self.typed3(binary, vr, values, fmi3),
+            Api::Fmi3 { binary, .. } => self.typed3(binary, vr, values, vr.len(), fmi3),
         }
     }
 
@@ -902,19 +927,67 @@ impl Instance {
         .map(drop)
     }
 
-    /// An FMI 3.0 typed get or set; every variable the engine addresses is a scalar, so
-    /// nValues is the count of value references.
+    /// An FMI 3.0 typed get or set of `n_values` values: the count of value references
+    /// for scalars, the elements of the variables named for arrays.
     fn typed3<P: Copy>(
         &self,
         binary: &Binary3,
         vr: &[ValueReference],
         values: P,
+        n_values: usize,
         fmi3: Lookup3<Typed3<P>>,
     ) -> Result<()> {
         let f = bound((fmi3.1)(binary), fmi3.0, binary)?;
-        // SAFETY: a live component; the caller passes `values` with one element per value reference.
+        // SAFETY: a live component; the caller passes `values` with n_values elements.
         self.call(fmi3.0, format_args!("{}", trace::References(vr)), || unsafe {
-            f(self.component, vr.as_ptr(), vr.len(), values, vr.len())
+            f(self.component, vr.as_ptr(), vr.len(), values, n_values)
+        })
+        .map(drop)
+    }
+
+    /// FMI 3.0's get of any numeric or Boolean C type, scalars and whole arrays alike:
+    /// `out` holds every element of the variables named, in order (nValues = its length).
+    pub fn get3<T: Native3>(&mut self, vr: &[ValueReference], out: &mut [T]) -> Result<()> {
+        let binary = self.fmi3_only(T::GET.0)?;
+        self.typed3(binary, vr, out.as_mut_ptr(), out.len(), T::GET)
+    }
+
+    /// FMI 3.0's set of any numeric or Boolean C type, as [`Self::get3`].
+    pub fn set3<T: Native3>(&mut self, vr: &[ValueReference], values: &[T]) -> Result<()> {
+        let binary = self.fmi3_only(T::SET.0)?;
+        self.typed3(binary, vr, values.as_ptr(), values.len(), T::SET)
+    }
+
+    /// fmi3GetBinary of `n_values` values (one per scalar, an array's elements): each
+    /// value's bytes, copied (the FMU's buffers live only until its next call).
+    pub fn get_binary(&mut self, vr: &[ValueReference], n_values: usize) -> Result<Vec<Vec<u8>>> {
+        let binary = self.fmi3_only("fmi3GetBinary")?;
+        let f = bound(binary.functions().fmi3GetBinary, "fmi3GetBinary", binary)?;
+        let (mut sizes, mut values) = (vec![0usize; n_values], vec![ptr::null::<u8>(); n_values]);
+        // SAFETY: a live component; both buffers hold n_values elements the FMU writes.
+        self.call("fmi3GetBinary", format_args!("{}", trace::References(vr)), || unsafe {
+            f(self.component, vr.as_ptr(), vr.len(), sizes.as_mut_ptr(), values.as_mut_ptr(), n_values)
+        })?;
+        Ok(values
+            .into_iter()
+            .zip(sizes)
+            .map(|(p, size)| match p.is_null() || size == 0 {
+                true => Vec::new(),
+                // SAFETY: the FMU returned `size` readable bytes at `p`, valid until its next call.
+                false => unsafe { std::slice::from_raw_parts(p, size) }.to_vec(),
+            })
+            .collect())
+    }
+
+    /// fmi3SetBinary, one byte string per value.
+    pub fn set_binary(&mut self, vr: &[ValueReference], values: &[&[u8]]) -> Result<()> {
+        let binary = self.fmi3_only("fmi3SetBinary")?;
+        let f = bound(binary.functions().fmi3SetBinary, "fmi3SetBinary", binary)?;
+        let sizes: Vec<usize> = values.iter().map(|v| v.len()).collect();
+        let pointers: Vec<*const u8> = values.iter().map(|v| v.as_ptr()).collect();
+        // SAFETY: a live component; sizes and pointers describe the caller's slices, alive for the call.
+        self.call("fmi3SetBinary", format_args!("{}", trace::References(vr)), || unsafe {
+            f(self.component, vr.as_ptr(), vr.len(), sizes.as_ptr(), pointers.as_ptr(), values.len())
         })
         .map(drop)
     }
@@ -967,19 +1040,6 @@ impl Instance {
         )
     }
 
-    /// FMI 3.0's Enumerations are Int64 (FMI 2.0's are Integers, read with get_integer).
-    pub fn get_int64(&mut self, vr: &[ValueReference], out: &mut [i64]) -> Result<()> {
-        assert_eq!(vr.len(), out.len());
-        let binary = self.fmi3_only("Int64")?;
-        self.typed3(binary, vr, out.as_mut_ptr(), ("fmi3GetInt64", |b| b.functions().fmi3GetInt64))
-    }
-
-    pub fn set_int64(&mut self, vr: &[ValueReference], values: &[i64]) -> Result<()> {
-        assert_eq!(vr.len(), values.len());
-        let binary = self.fmi3_only("Int64")?;
-        self.typed3(binary, vr, values.as_ptr(), ("fmi3SetInt64", |b| b.functions().fmi3SetInt64))
-    }
-
     /// Booleans are C ints in FMI 2.0 and C bools (bytes) in FMI 3.0.
     pub fn get_boolean(&mut self, vr: &[ValueReference], out: &mut [bool]) -> Result<()> {
         assert_eq!(vr.len(), out.len());
@@ -990,9 +1050,9 @@ impl Instance {
                 raw
             }
             Api::Fmi3 { binary, .. } => {
-                let mut raw = vec![0u8; vr.len()];
-                self.typed3(binary, vr, raw.as_mut_ptr(), ("fmi3GetBoolean", |b| b.functions().fmi3GetBoolean))?;
-                raw.into_iter().map(c_int::from).collect()
+                let mut raw = vec![Bool3(0); vr.len()];
+                self.typed3(binary, vr, raw.as_mut_ptr(), vr.len(), Bool3::GET)?;
+                raw.into_iter().map(|b| c_int::from(b.0)).collect()
             }
         };
         out.iter_mut().zip(raw).for_each(|(o, r)| *o = r != 0);
@@ -1007,8 +1067,8 @@ impl Instance {
                 self.typed2(binary, vr, raw.as_ptr(), ("fmi2SetBoolean", |b| Ok(b.functions().fmi2SetBoolean)))
             }
             Api::Fmi3 { binary, .. } => {
-                let raw = bool_bytes(values);
-                self.typed3(binary, vr, raw.as_ptr(), ("fmi3SetBoolean", |b| b.functions().fmi3SetBoolean))
+                let raw: Vec<Bool3> = values.iter().map(|&b| Bool3(b as u8)).collect();
+                self.typed3(binary, vr, raw.as_ptr(), vr.len(), Bool3::SET)
             }
         }
     }

@@ -544,7 +544,8 @@ fn our_fmi3_fmus_pass_every_check_and_the_fmi3_static_rules_are_applied() {
     }
     // An FMI 2.0 rule that FMI 3.0 does not have is not applied: an <Alias> is the
     // variable itself (the Reference FMU BouncingBall's h_ft), not a second settable one.
-    let xml = common::PROBE3_XML.replace("start=\"1e300\"/>", "start=\"1e300\"><Alias name=\"stop_alias\"/></Float64>");
+    let xml =
+        common::probe3_xml().replace("start=\"1e300\"/>", "start=\"1e300\"><Alias name=\"stop_alias\"/></Float64>");
     let aliased = dir.join("aliased");
     std::fs::create_dir_all(&aliased).unwrap();
     let fmu = common::probe3_fmu_built(&aliased, "aliased", &xml, &["-DALL_EXPORTS"]);
@@ -558,7 +559,7 @@ fn our_fmi3_fmus_pass_every_check_and_the_fmi3_static_rules_are_applied() {
 #[test]
 fn each_fmi3_fault_is_caught_by_its_standard_check() {
     let dir = scratch("fmi3-faults");
-    let fmu = common::probe3_fmu_built(&dir, "probe3", common::PROBE3_XML, &["-DALL_EXPORTS"]);
+    let fmu = common::probe3_fmu_built(&dir, "probe3", &common::probe3_xml(), &["-DALL_EXPORTS"]);
     let (clean, ok) = check(&fmu, "none");
     assert!(ok, "the fault-free probe passes: {clean:?}");
     assert_eq!(outcome(&clean, "fmu_state"), "SKIP", "canGetAndSetFMUState is not declared");

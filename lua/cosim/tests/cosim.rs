@@ -707,11 +707,8 @@ fn fmi3_and_fmi2_units_run_side_by_side_in_one_system_cs_and_me() {
     assert_eq!(plain3, plain2);
 }
 
-/// A CSV read back: its header and rows.
-type Csv = (Vec<String>, Vec<Vec<f64>>);
-
-/// `cosim simulate` on the FMI 3.0 probe: (exit status, stdout + stderr, the CSV).
-fn simulate_probe3(s: &Scratch, fmu: &Path, args: &[&str]) -> (bool, String, Option<Csv>) {
+/// `cosim simulate` on the FMI 3.0 probe: (exit status, stdout + stderr, the CSV's path).
+fn simulate_probe3(s: &Scratch, fmu: &Path, args: &[&str]) -> (bool, String, PathBuf) {
     let csv = s.dir.join("probe3.csv");
     let _ = std::fs::remove_file(&csv);
     let output = std::process::Command::new(env!("CARGO_BIN_EXE_cosim"))
@@ -720,23 +717,19 @@ fn simulate_probe3(s: &Scratch, fmu: &Path, args: &[&str]) -> (bool, String, Opt
         .output()
         .unwrap();
     let text = format!("{}{}", String::from_utf8_lossy(&output.stdout), String::from_utf8_lossy(&output.stderr));
-    (output.status.success(), text, csv.exists().then(|| read_csv(&csv)))
+    (output.status.success(), text, csv)
 }
 
 #[test]
-fn an_fmi3_fmu_of_other_types_runs_with_what_the_engine_carries_and_says_what_it_leaves_out() {
+fn an_fmi3_fmu_that_lacks_exports_runs_while_none_of_them_is_called() {
     let s = Scratch::new("probe3");
     let fmu = common::probe3_fmu(&s.dir, "probe3");
-    let (ok, text, table) = simulate_probe3(&s, &fmu, &["--set", "u=2", "--set", "y0=1"]);
+    let only = ["--record", "y", "--record", "mode"];
+    let (ok, text, csv) = simulate_probe3(&s, &fmu, &[&only[..], &["--set", "u=2", "--set", "y0=1"]].concat());
     assert!(ok, "{text}");
     // It exports 10 of the 75 functions: the others are listed, and it runs, since none is called.
     assert!(text.contains("lacks 65 of FMI 3.0's 75 functions") && text.contains("fmi3GetFloat32"), "{text}");
-    // The Binary output and the Float32 array are named and left out of the recording.
-    assert!(
-        text.contains("'blob' is of the FMI 3.0 type Binary") && text.contains("'samples' is an FMI 3.0 array"),
-        "{text}"
-    );
-    let (header, rows) = table.unwrap();
+    let (header, rows) = read_csv(&csv);
     assert_eq!(header, ["time", "y", "mode"]);
     // fixedInternalStepSize 0.1 is the default step (fmpy's rule), not the DefaultExperiment's 0.5.
     assert_eq!(rows.len(), 21);
@@ -747,11 +740,149 @@ fn an_fmi3_fmu_of_other_types_runs_with_what_the_engine_carries_and_says_what_it
         assert_eq!(row[2], (k % 3) as f64);
     }
     // terminateSimulation from fmi3DoStep ends the run where the FMU got to.
-    let (ok, text, table) = simulate_probe3(&s, &fmu, &["--set", "stop_at=1.05"]);
+    let (ok, text, csv) = simulate_probe3(&s, &fmu, &[&only[..], &["--set", "stop_at=1.05"]].concat());
     assert!(ok, "{text}");
     assert!(text.contains("asked to end the run at t = 1.1"), "{text}");
-    assert!((table.unwrap().1.last().unwrap()[0] - 1.1).abs() < 1e-12);
-    // Asking for a value the engine does not carry is an error naming the type.
-    let (ok, text, _) = simulate_probe3(&s, &fmu, &["--record", "blob"]);
-    assert!(!ok && text.contains("'fmu.blob' is of the FMI 3.0 type Binary"), "{text}");
+    assert!((read_csv(&csv).1.last().unwrap()[0] - 1.1).abs() < 1e-12);
+    // A call to a function the FMU lacks is an error naming it.
+    let (ok, text, _) = simulate_probe3(&s, &fmu, &["--record", "samples"]);
+    assert!(!ok && text.contains("does not export fmi3GetFloat32"), "{text}");
+}
+
+/// A CSV of numbers and texts read back: the header and each row's fields as written.
+fn read_fields(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let split = |line: &str| {
+        let (mut fields, mut field, mut quoted) = (Vec::new(), String::new(), false);
+        for c in line.chars() {
+            match c {
+                '"' => quoted = !quoted,
+                ',' if !quoted => fields.push(std::mem::take(&mut field)),
+                c => field.push(c),
+            }
+        }
+        fields.push(field);
+        fields
+    };
+    let mut lines = text.lines();
+    (split(lines.next().unwrap()), lines.map(split).collect())
+}
+
+/// Arrays of every FMI 3.0 type, a matrix and Binary: recorded element by element in
+/// fmpy's order of types, set by element, and values no 64-bit float holds refused.
+#[test]
+fn fmi3_arrays_of_every_type_binary_and_wide_integers_are_carried_exactly() {
+    let s = Scratch::new("types3");
+    let fmu = common::probe3_fmu_built(&s.dir, "types3", &common::probe3_xml(), &["-DALL_EXPORTS"]);
+    let (ok, text, csv) = simulate_probe3(
+        &s,
+        &fmu,
+        &["--set", "u_Int8[2]=-5", "--set", "u_UInt64[3]=9007199254740991", "--set", "u_Boolean[2]=true"],
+    );
+    assert!(ok, "{text}");
+    let (header, rows) = read_fields(&csv);
+    let element = |name: &str| (1..=3).map(|i| format!("{name}[{i}]")).collect::<Vec<_>>();
+    // fmpy's order: Float32, Float64, Int8, ..., UInt64 (an Enumeration among Int64), Boolean.
+    let mut expected = vec!["time".to_string()];
+    expected.extend(element("samples"));
+    expected.extend(element("y_Float32"));
+    expected.push("y".into());
+    expected.extend((1..=2).flat_map(|i| (1..=3).map(move |j| format!("m[{i},{j}]"))));
+    expected.extend(element("y_Float64"));
+    for ty in &common::PROBE3_TYPES[2..] {
+        if *ty == "Int64" {
+            expected.push("mode".into());
+        }
+        expected.extend(element(&format!("y_{ty}")));
+    }
+    assert_eq!(header, expected);
+    let at = |row: &[String], name: &str| row[header.iter().position(|h| h == name).unwrap()].clone();
+    let last = rows.last().unwrap();
+    let t: f64 = at(last, "time").parse().unwrap();
+    assert_eq!(at(last, "y_Int8[2]"), "-4", "an element set, y = u + 1");
+    assert_eq!(at(last, "y_UInt8[3]"), "4");
+    assert_eq!(at(last, "y_UInt64[3]"), "9007199254740992", "2^53, the largest whole number carried");
+    assert_eq!(at(last, "y_Boolean[1]"), "0");
+    assert_eq!(at(last, "y_Boolean[2]"), "0", "u_Boolean[2] set true");
+    assert_eq!(at(last, "m[2,3]").parse::<f64>().unwrap(), 23.0 + t, "row-major: m[i,j] = 10 i + j + t");
+    assert_eq!(at(last, "samples[2]").parse::<f64>().unwrap(), (2.0 * t) as f32 as f64, "a Float32, widened");
+    // Beyond 2^53 a value is refused, not rounded: read (y = 2^53 + 1) and set.
+    let (ok, text, _) = simulate_probe3(&s, &fmu, &["--set", "u_UInt64[3]=9007199254740992"]);
+    assert!(!ok && text.contains("UInt64 value of vr [209] is beyond 2^53"), "{text}");
+    let (ok, text, _) = simulate_probe3(&s, &fmu, &["--record", "big"]);
+    assert!(!ok && text.contains("beyond 2^53"), "{text}");
+    let (ok, text, _) = simulate_probe3(&s, &fmu, &["--set", "u_UInt64[1]=9007199254740993"]);
+    assert!(!ok && text.contains("is not a UInt64 value cosim carries exactly"), "{text}");
+    // Out of range, or not whole: refused with the type's name.
+    let (ok, text, _) = simulate_probe3(&s, &fmu, &["--set", "u_UInt8[1]=256"]);
+    assert!(!ok && text.contains("UInt8"), "{text}");
+    // Subscripts count from 1 and stay within the dimensions; an array is named by element.
+    let (ok, text, _) = simulate_probe3(&s, &fmu, &["--set", "u_Int16[0]=1"]);
+    assert!(!ok && text.contains("'u_Int16' is [3]; subscripts count from 1"), "{text}");
+    let (ok, text, _) = simulate_probe3(&s, &fmu, &["--set", "u_Int16=1"]);
+    assert!(!ok && text.contains("name an element, as fmu.u_Int16[1]"), "{text}");
+    // Binary in hex, both ways: blob is blob_in reversed.
+    let (ok, text, _) =
+        simulate_probe3(&s, &fmu, &["--set", "blob_in=0A0b0c", "--record", "blob", "--record", "blob_in"]);
+    assert!(ok, "{text}");
+    let (header, rows) = read_fields(&csv);
+    assert_eq!(header, ["time", "blob", "blob_in"]);
+    assert_eq!(rows.last().unwrap()[1..], ["0c0b0a".to_string(), "0a0b0c".to_string()]);
+    let (ok, text, _) = simulate_probe3(&s, &fmu, &["--set", "blob_in=xyz"]);
+    assert!(!ok && text.contains("hex"), "{text}");
+}
+
+/// Arrays connect whole or by element; a connection must not lose values: Float32 to
+/// Float64 and Int8 to Int16 widen and are taken, the other way round refused.
+#[test]
+fn fmi3_connections_widen_and_never_narrow() {
+    let s = Scratch::new("connect3");
+    let fmu = common::probe3_fmu_built(&s.dir, "types3", &common::probe3_xml(), &["-DALL_EXPORTS"]);
+    let script = |connections: &str| {
+        format!(
+            "local sys = cosim.system{{ stop = 0.3, step = 0.1 }}\n\
+             sys:add('a', '{0}')\nsys:add('b', '{0}')\n{connections}\n\
+             sys:record{{'b.y_Float64', 'b.y_Int16[3]', 'b.y_Int64[3]'}}\nsys:run():csv('out.csv')\n",
+            fmu.display()
+        )
+    };
+    let out = s
+        .run(
+            "widen.lua",
+            &script("sys:connect('a.y_Float32', 'b.u_Float64')\nsys:connect('a.y_Int8', 'b.u_Int16')\nsys:connect('a.y_Int32[1]', 'b.u_Int64[3]')"),
+        )
+        .unwrap();
+    let (header, rows) = read_fields(&out.join("out.csv"));
+    assert_eq!(header, ["time", "b.y_Float64[1]", "b.y_Float64[2]", "b.y_Float64[3]", "b.y_Int16[3]", "b.y_Int64[3]"]);
+    // a's outputs are u + 1 = (2, 3, 4); b's are those + 1, one step later (a Gauss-Seidel step).
+    assert_eq!(rows.last().unwrap()[1..], ["3.0", "4.0", "5.0", "5", "3"].map(String::from));
+    // Whole arrays set and read from Lua as tables; an Int64 beyond an Int32 stays exact;
+    // a Float32 element takes the nearest Float32 and reads back widened.
+    let float32 = (0.1f32 as f64 + 1.0) as f32 as f64;
+    s.run(
+        "tables.lua",
+        &format!(
+            "local sys = cosim.system{{ stop = 0.2, step = 0.1 }}\nsys:add('a', '{}')\n\
+             sys:set('a.u_Int64', {{1, 5000000000, -3}})\nsys:set{{['a.u_Float32[2]'] = 0.1}}\nsys:run()\n\
+             local y = sys:get('a.y_Int64')\nlocal f = sys:get('a.y_Float32')\n\
+             local out = io.open('{}', 'w')\n\
+             out:write(#y, ' ', y[1], ' ', string.format('%d', y[2]), ' ', y[3], ' ', tostring(f[2] == {float32:?}), ' ', sys:get('a.y_Int64[3]'))\n\
+             out:close()\n",
+            fmu.display(),
+            s.dir.join("got.txt").display()
+        ),
+    )
+    .unwrap();
+    let got = std::fs::read_to_string(s.dir.join("got.txt")).unwrap();
+    assert_eq!(got, "3 2 5000000001 -2 true -2");
+    for (connection, refused) in [
+        ("sys:connect('a.y_Float64', 'b.u_Float32')", "(Real) to 'b.u_Float32[1]' (Float32)"),
+        ("sys:connect('a.y_Int16', 'b.u_Int8')", "(Int16) to 'b.u_Int8[1]' (Int8)"),
+        ("sys:connect('a.y_Int64[1]', 'b.u_Float64[1]')", "(Int64) to 'b.u_Float64[1]' (Real)"),
+        ("sys:connect('a.samples', 'b.u_Float64[1]')", "'a.samples' (3 values) to 'b.u_Float64[1]' (1 values)"),
+        ("sys:connect('a.blob', 'b.blob_in')", "Binary variables cannot be connected"),
+    ] {
+        let e = s.run("narrow.lua", &script(connection)).unwrap_err();
+        assert!(e.contains(refused), "{connection}: {e}");
+    }
 }

@@ -4,9 +4,10 @@
 //! communication points themselves. Free functions and plain data over units and
 //! connections, so execution, observers and manipulators do not import each other.
 
+use super::carried::{read_number, representable, set_number, wanted};
 use super::manipulator::Changes;
-use super::unit::{read_number, set_discrete, Unit, VarRef};
-use fmi_import::description::{Causality, ModelDescription, Type};
+use super::unit::{Unit, VarRef};
+use fmi_import::description::{Causality, ModelDescription};
 use fmi_import::{Error, Result};
 
 /// An output connected to an input.
@@ -276,7 +277,8 @@ impl Plan {
             let mut p = UnitPlan { unit, ..UnitPlan::default() };
             for (k, c) in connections.iter().enumerate().filter(|(_, c)| c.to.unit == unit) {
                 let early = jacobi || !feeds_through(units[c.from.unit].description(), &c.from);
-                if c.from.ty != Type::Real {
+                // Scalar Reals go in batches; everything else value by value.
+                if !(c.from.is_scalar_real() && c.to.is_scalar_real()) {
                     p.discrete.push((k, early));
                     continue;
                 }
@@ -289,7 +291,7 @@ impl Plan {
             for (manipulator, variables) in targets.iter().enumerate() {
                 for (index, v) in variables.iter().enumerate().filter(|(_, v)| v.unit == unit) {
                     let target = Target { manipulator, index };
-                    if v.ty == Type::Real {
+                    if v.is_scalar_real() {
                         p.manipulated.push((target, p.set_vrs.len()));
                         p.set_vrs.push(v.vr);
                     } else {
@@ -381,22 +383,16 @@ impl Plan {
             for &(k, early) in &p.discrete {
                 let c = &connections[k];
                 let value = if early { self.snapshot[k] } else { read_number(&mut *units[c.from.unit], &c.from)? };
-                set_discrete(&mut *units[c.to.unit], &c.to, value)?;
+                set_number(&mut *units[c.to.unit], &c.to, value)?;
             }
             for (target, to) in &p.discrete_manipulated {
                 let Some(value) = changes[target.manipulator].get(target.index) else { continue };
-                // A signal gives any number; an Integer or Boolean input takes only its own
+                // A signal gives any number; an integer or Boolean input takes only its own
                 // values, never a silently rounded one.
-                let in_range = match to.ty {
-                    Type::Boolean => value == 0.0 || value == 1.0,
-                    _ => value.fract() == 0.0 && value.abs() <= i32::MAX as f64,
-                };
-                if !in_range {
-                    let wanted =
-                        if to.ty == Type::Boolean { "a boolean (true, false, 1 or 0)" } else { "a whole number" };
-                    return Err(Error::new(format!("input {} at t = {t} is {value}, not {wanted}", to.name)));
+                if !representable(to.ty, value) {
+                    return Err(Error::new(format!("input {} at t = {t} is {value}, not {}", to.name, wanted(to.ty))));
                 }
-                set_discrete(&mut *units[to.unit], to, value)?;
+                set_number(&mut *units[to.unit], to, value)?;
             }
         }
         Ok(())

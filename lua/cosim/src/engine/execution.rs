@@ -8,7 +8,7 @@ use super::algorithm::{evaluation_order, Next, Plan, Point};
 use super::manipulator::{Changes, Manipulator};
 use super::observer::{Observer, Recorder};
 use super::trial::Trial;
-use super::unit::{self, StateHandle, StepEnd, VarRef};
+use super::unit::{StateHandle, StepEnd, VarRef};
 use super::System;
 use fmi_import::{Error, Result};
 use std::sync::Arc;
@@ -133,7 +133,7 @@ impl System {
         for (k, u) in self.units.iter_mut().enumerate() {
             u.prepare()?;
             for (v, value) in self.settings.iter().filter(|(v, _)| v.unit == k) {
-                unit::set_value(&mut **u, v, value)?;
+                super::carried::set_value(&mut **u, v, value)?;
             }
         }
         let (start, stop, tolerance) = (self.grid.start, self.grid.stop, self.tolerance);

@@ -14,6 +14,7 @@
 //! - [`simulate`]: one FMU from start to stop in one call, as fmpy's simulate_fmu.
 
 pub mod algorithm;
+pub mod carried;
 pub mod convergence;
 pub mod execution;
 pub mod manipulator;
@@ -131,8 +132,39 @@ impl System {
         Ok(())
     }
 
-    /// Resolves "instance.variable".
+    /// Resolves "instance.variable", or "instance.variable[i]" ("[i,j]", ...) for one
+    /// element of an FMI 3.0 array (1-based, as fmpy and Modelica count).
     pub fn resolve(&self, qualified: &str) -> Result<VarRef> {
+        let (unit, index, element) = self.locate(qualified)?;
+        let v = &self.units[unit].description().variables[index];
+        carried::check_carried(qualified, v, element.is_some())?;
+        Ok(VarRef { unit, index, vr: v.value_reference, ty: v.ty, name: qualified.to_string(), element })
+    }
+
+    /// Every variable `qualified` names: itself, or an array's elements in order
+    /// ("y" gives y[1], y[2], ...; a matrix row by row).
+    pub fn expand(&self, qualified: &str) -> Result<Vec<VarRef>> {
+        let (unit, index, element) = self.locate(qualified)?;
+        let md = self.units[unit].description();
+        let v = &md.variables[index];
+        if v.dimensions.is_empty() || element.is_some() {
+            return Ok(vec![self.resolve(qualified)?]);
+        }
+        let sizes = md
+            .dimension_sizes(v)
+            .ok_or_else(|| Error::new(format!("'{qualified}': the description does not tell its size")))?;
+        let mut names = vec![String::new()];
+        for size in sizes {
+            names = names
+                .iter()
+                .flat_map(|n| (1..=size).map(move |i| format!("{n}{}{i}", if n.is_empty() { "" } else { "," })))
+                .collect();
+        }
+        names.iter().map(|n| self.resolve(&format!("{qualified}[{n}]"))).collect()
+    }
+
+    /// The unit, the variable's position and (for "name[i,j]") the element.
+    fn locate(&self, qualified: &str) -> Result<(usize, usize, Option<unit::Element>)> {
         let (unit_name, var) = qualified
             .split_once('.')
             .ok_or_else(|| Error::new(format!("'{qualified}' is not of the form instance.variable")))?;
@@ -142,14 +174,33 @@ impl System {
             .position(|u| u.name() == unit_name)
             .ok_or_else(|| Error::new(format!("'{qualified}': no instance named '{unit_name}'")))?;
         let md = self.units[unit].description();
-        let index = md
-            .variables
-            .iter()
-            .position(|v| v.name == var)
-            .ok_or_else(|| Error::new(format!("'{qualified}': {} has no variable '{var}'", md.model_name)))?;
+        let position = |name: &str| md.variables.iter().position(|v| v.name == name);
+        // A name may itself end in brackets (an FMI 2.0 exporter's scalarized "x[1]").
+        if let Some(index) = position(var) {
+            return Ok((unit, index, None));
+        }
+        let no_variable = || Error::new(format!("'{qualified}': {} has no variable '{var}'", md.model_name));
+        let (base, subscripts) = var.strip_suffix(']').and_then(|v| v.split_once('[')).ok_or_else(no_variable)?;
+        let index = position(base).ok_or_else(no_variable)?;
         let v = &md.variables[index];
-        unit::check_carried(qualified, v)?;
-        Ok(VarRef { unit, index, vr: v.value_reference, ty: v.ty, name: qualified.to_string() })
+        let sizes = md
+            .dimension_sizes(v)
+            .filter(|s| !s.is_empty())
+            .ok_or_else(|| Error::new(format!("'{qualified}': '{base}' is not an array of known size")))?;
+        let subscripts: Vec<u64> = subscripts
+            .split(',')
+            .map(|i| i.trim().parse::<u64>().ok())
+            .collect::<Option<_>>()
+            .filter(|i: &Vec<u64>| i.len() == sizes.len() && i.iter().zip(&sizes).all(|(i, n)| (1..=*n).contains(i)))
+            .ok_or_else(|| {
+                let shape: Vec<String> = sizes.iter().map(u64::to_string).collect();
+                Error::new(format!("'{qualified}': '{base}' is [{}]; subscripts count from 1", shape.join(",")))
+            })?;
+        // Row-major, as FMI 3.0 serializes arrays.
+        let position = subscripts.iter().zip(&sizes).fold(0u64, |p, (i, n)| p * n + (i - 1));
+        let count = sizes.iter().product::<u64>();
+        let element = unit::Element { position: position as usize, count: count as usize };
+        Ok((unit, index, Some(element)))
     }
 
     /// The modelDescription of the instance `name`.
@@ -169,8 +220,10 @@ impl System {
     pub fn set(&mut self, qualified: &str, value: Value) -> Result<()> {
         let v = self.resolve(qualified)?;
         let sv = self.variable(&v);
-        let value = coerce(&value, sv.ty)
-            .ok_or_else(|| Error::new(format!("'{qualified}' is {}, not {}", sv.ty.name(), value_type(&value))))?;
+        let value = coerce(&value, sv.ty).ok_or_else(|| {
+            let wanted = if sv.ty == Type::Binary { " (hex bytes as a string)" } else { "" };
+            Error::new(format!("'{qualified}' is {}{wanted}, not {}", sv.ty.name(), value_type(&value)))
+        })?;
         let settable = matches!(sv.causality, Causality::Parameter | Causality::Input)
             || (sv.variability != Variability::Constant && sv.start.is_some());
         if !settable {
@@ -179,13 +232,31 @@ impl System {
                 sv.causality.xml()
             )));
         }
-        self.settings.retain(|(w, _)| w.unit != v.unit || w.index != v.index);
+        self.settings.retain(|(w, _)| (w.unit, w.index, w.element) != (v.unit, v.index, v.element));
         self.settings.push((v, value));
         Ok(())
     }
 
+    /// Connects an output to an input: scalars or elements, or two arrays of the same
+    /// size element by element. The value must reach the input unchanged
+    /// ([`carried::widens`]: Float32 to Float64, Int8 to Int16, ...; never narrower).
     pub fn connect(&mut self, from: &str, to: &str) -> Result<()> {
-        let (f, t) = (self.resolve(from)?, self.resolve(to)?);
+        let (sources, targets) = (self.expand(from)?, self.expand(to)?);
+        if sources.len() != targets.len() {
+            return Err(Error::new(format!(
+                "cannot connect '{from}' ({} values) to '{to}' ({} values)",
+                sources.len(),
+                targets.len()
+            )));
+        }
+        for (f, t) in sources.into_iter().zip(targets) {
+            self.connect_one(f, t)?;
+        }
+        Ok(())
+    }
+
+    fn connect_one(&mut self, f: VarRef, t: VarRef) -> Result<()> {
+        let (from, to) = (&f.name, &t.name);
         let (fv, tv) = (self.variable(&f), self.variable(&t));
         if fv.causality != Causality::Output {
             return Err(Error::new(format!(
@@ -196,11 +267,15 @@ impl System {
         if tv.causality != Causality::Input {
             return Err(Error::new(format!("cannot connect to '{to}': it is a {}, not an input", tv.causality.xml())));
         }
-        if fv.ty != tv.ty {
-            return Err(Error::new(format!("cannot connect '{from}' ({}) to '{to}' ({})", fv.ty.name(), tv.ty.name())));
+        if matches!(fv.ty, Type::String | Type::Binary) {
+            return Err(Error::new(format!("{} variables cannot be connected ('{from}')", fv.ty.name())));
         }
-        if fv.ty == Type::String {
-            return Err(Error::new(format!("String variables cannot be connected ('{from}')")));
+        if !carried::widens(fv.ty, tv.ty) {
+            return Err(Error::new(format!(
+                "cannot connect '{from}' ({}) to '{to}' ({}): not every value of the one is a value of the other",
+                fv.ty.name(),
+                tv.ty.name()
+            )));
         }
         if let (Some(a), Some(b)) = (&fv.unit, &tv.unit) {
             if a != b {
@@ -222,11 +297,11 @@ impl System {
     pub fn input(&mut self, to: &str, signal: Signal) -> Result<()> {
         let t = self.resolve(to)?;
         let tv = self.variable(&t);
-        if tv.causality != Causality::Input || tv.ty == Type::String {
-            return Err(Error::new(format!("'{to}' is not a Real, Integer or Boolean input")));
+        if tv.causality != Causality::Input || matches!(tv.ty, Type::String | Type::Binary) {
+            return Err(Error::new(format!("'{to}' is not a numeric or Boolean input")));
         }
-        // Integer, Boolean and discrete Real inputs hold each table value (as fmpy does).
-        let discrete = tv.ty != Type::Real || tv.variability == Variability::Discrete;
+        // Integer, Boolean and discrete float inputs hold each table value (as fmpy does).
+        let discrete = !tv.ty.is_float() || tv.variability == Variability::Discrete;
         self.check_no_source(&t, to)?;
         self.inputs.add(t, if discrete { signal.in_steps() } else { signal });
         Ok(())
@@ -246,9 +321,11 @@ impl System {
         self.set(to, text)
     }
 
+    /// Records a variable, or every element of an array.
     pub fn record(&mut self, qualified: &str) -> Result<()> {
-        let v = self.resolve(qualified)?;
-        self.recorder.record(v);
+        for v in self.expand(qualified)? {
+            self.recorder.record(v);
+        }
         Ok(())
     }
 
@@ -258,13 +335,14 @@ impl System {
         if !unit.is_instantiated() {
             return Err(Error::new(format!("'{}': the system has not run yet", v.name)));
         }
-        if v.ty == Type::String {
-            return Ok(Value::String(unit.get_string(&[v.vr])?.remove(0)));
+        if matches!(v.ty, Type::String | Type::Binary) {
+            return Ok(Value::String(carried::read_text(unit, v)?));
         }
-        let number = unit::read_number(unit, v)?;
+        let number = carried::read_number(unit, v)?;
         Ok(match v.ty {
-            Type::Integer | Type::Enumeration => Value::Integer(number as i32),
             Type::Boolean => Value::Boolean(number != 0.0),
+            // Integers in an Integer's range as such; wider ones (exact below 2^53) as numbers.
+            ty if !ty.is_float() && carried::representable(Type::Integer, number) => Value::Integer(number as i32),
             _ => Value::Real(number),
         })
     }
@@ -280,17 +358,21 @@ fn value_type(v: &Value) -> &'static str {
     }
 }
 
-/// Converts a script value to the variable's type where that loses nothing.
+/// Converts a script value to the variable's type where that loses nothing (a float
+/// takes any number, rounded to its precision; a Binary takes hex text).
 fn coerce(v: &Value, ty: Type) -> Option<Value> {
     match (v, ty) {
-        (Value::Real(x), Type::Real) => Some(Value::Real(*x)),
-        (Value::Integer(x), Type::Real) => Some(Value::Real(*x as f64)),
         (Value::Integer(x), Type::Integer | Type::Enumeration) => Some(Value::Integer(*x)),
-        (Value::Real(x), Type::Integer | Type::Enumeration) if x.fract() == 0.0 && x.abs() < 2.0e9 => {
+        (Value::Real(x), Type::Integer | Type::Enumeration) if carried::representable(ty, *x) => {
             Some(Value::Integer(*x as i32))
+        }
+        (Value::Real(x), _) if carried::representable(ty, *x) && ty != Type::Boolean => Some(Value::Real(*x)),
+        (Value::Integer(x), _) if carried::representable(ty, f64::from(*x)) && ty != Type::Boolean => {
+            Some(Value::Real(f64::from(*x)))
         }
         (Value::Boolean(b), Type::Boolean) => Some(Value::Boolean(*b)),
         (Value::String(s), Type::String) => Some(Value::String(s.clone())),
+        (Value::String(s), Type::Binary) if carried::unhex(s).is_some() => Some(Value::String(s.clone())),
         _ => None,
     }
 }

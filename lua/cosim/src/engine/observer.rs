@@ -4,8 +4,9 @@
 //! without touching the stepping loop.
 
 use super::algorithm::{independent_of_inputs, Gather, Point};
+use super::carried::{read_number, read_text};
 use super::trial::{About, Kind, Source, Trial};
-use super::unit::{read_number, Unit, VarRef};
+use super::unit::{Unit, VarRef};
 use fmi_import::description::Type;
 use fmi_import::Result;
 
@@ -85,8 +86,8 @@ impl Recorder {
         }
         for &(k, _) in self.discrete.iter().filter(|(_, e)| early.is_none_or(|wanted| *e == wanted)) {
             let v = &self.variables[k];
-            if v.ty == Type::String {
-                let text = units[v.unit].get_string(&[v.vr])?.remove(0);
+            if matches!(v.ty, Type::String | Type::Binary) {
+                let text = read_text(&mut *units[v.unit], v)?;
                 self.trial.texts[k].push(text);
             } else {
                 self.trial.columns[k].push(read_number(&mut *units[v.unit], v)?);
@@ -106,10 +107,15 @@ impl Observer for Recorder {
     fn trial_started(&mut self, units: &mut [Box<dyn Unit>], at: Point) -> Result<()> {
         let all = self.before_inputs;
         let early = |v: &VarRef| all || independent_of_inputs(units[v.unit].description(), v);
-        let real = self.variables.iter().enumerate().filter(|(_, v)| v.ty == Type::Real);
+        let real = self.variables.iter().enumerate().filter(|(_, v)| v.is_scalar_real());
         self.gathers = Gather::by_unit(real.map(|(k, v)| (k, v, early(v))));
-        self.discrete =
-            self.variables.iter().enumerate().filter(|(_, v)| v.ty != Type::Real).map(|(k, v)| (k, early(v))).collect();
+        self.discrete = self
+            .variables
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| !v.is_scalar_real())
+            .map(|(k, v)| (k, early(v)))
+            .collect();
         self.trial = Trial {
             names: self.variables.iter().map(|v| v.name.clone()).collect(),
             time: vec![at.time],
@@ -119,8 +125,8 @@ impl Observer for Recorder {
                 .variables
                 .iter()
                 .map(|v| match v.ty {
-                    Type::Real => Kind::Real,
-                    Type::String => Kind::Text,
+                    Type::Real | Type::Float32 => Kind::Real,
+                    Type::String | Type::Binary => Kind::Text,
                     _ => Kind::Whole,
                 })
                 .collect(),

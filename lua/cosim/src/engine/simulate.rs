@@ -2,14 +2,16 @@
 //! its results diff directly against fmpy's: start, stop and step from the
 //! DefaultExperiment (the step doubled until at most 1000 steps remain, or fmpy's
 //! automatic interval without one), inputs from a CSV whose columns name inputs,
-//! every output but Strings recorded (without outputs, the first five continuous
-//! states), columns named without an instance prefix.
+//! every output but Strings and Binaries recorded in fmpy's order of types (without
+//! outputs, the first five continuous states), an array as its elements ("y[1]", ...),
+//! columns named without an instance prefix.
 
 use super::algorithm::StepSize;
+use super::carried::{not_carried, representable};
 use super::signal::Signal;
 use super::table::Table;
 use super::trial::Trial;
-use super::unit::{check_carried, not_carried, FmuUnit, Integration, Tolerance, Unit};
+use super::unit::{FmuUnit, Integration, Tolerance, Unit};
 use super::System;
 use fmi_import::description::{Causality, Type, Validation, Value};
 use fmi_import::{Error, Result};
@@ -58,16 +60,46 @@ fn auto_interval(span: f64) -> f64 {
 fn parse_setting(name: &str, text: &str, ty: Type) -> Result<Value> {
     let wrong = || Error::new(format!("'{name}' is {}; '{text}' is not one", ty.name()));
     Ok(match ty {
-        Type::Real => Value::Real(text.parse().map_err(|_| wrong())?),
+        Type::Real | Type::Float32 => Value::Real(text.parse().map_err(|_| wrong())?),
         Type::Integer | Type::Enumeration => Value::Integer(text.parse().map_err(|_| wrong())?),
         Type::Boolean => Value::Boolean(match text {
             "true" | "1" => true,
             "false" | "0" => false,
             _ => return Err(wrong()),
         }),
-        Type::String => Value::String(text.to_string()),
-        other => return Err(not_carried(name, other)),
+        Type::String | Type::Binary => Value::String(text.to_string()),
+        Type::Clock => return Err(not_carried(name, ty)),
+        // Read as an integer first: a float would round 2^53 + 1 silently.
+        integer => {
+            let x = text.parse::<i128>().map_err(|_| wrong())?;
+            if !representable(integer, x as f64) || (x as f64) as i128 != x {
+                return Err(Error::new(format!("'{name}': {text} is not a {} value cosim carries exactly", ty.name())));
+            }
+            Value::Real(x as f64)
+        }
     })
+}
+
+/// fmpy's order of the recorded types (FMI 3.0: an Enumeration is an Int64).
+fn fmpy_group(ty: Type, fmi3: bool) -> usize {
+    let order: &[&[Type]] = if fmi3 {
+        &[
+            &[Type::Float32],
+            &[Type::Real],
+            &[Type::Int8],
+            &[Type::UInt8],
+            &[Type::Int16],
+            &[Type::UInt16],
+            &[Type::Integer],
+            &[Type::UInt32],
+            &[Type::Int64, Type::Enumeration],
+            &[Type::UInt64],
+            &[Type::Boolean],
+        ]
+    } else {
+        &[&[Type::Real], &[Type::Integer, Type::Enumeration], &[Type::Boolean]]
+    };
+    order.iter().position(|g| g.contains(&ty)).unwrap_or(order.len())
 }
 
 pub fn simulate(s: &Simulation) -> Result<Trial> {
@@ -95,22 +127,17 @@ pub fn simulate(s: &Simulation) -> Result<Trial> {
     let record: Vec<String> = match &s.record {
         Some(names) => names.clone(),
         None => {
-            // fmpy's order: Reals, then Integers (Enumerations among them), then Booleans.
-            let group = |ty: Type| match ty {
-                Type::Real => 0,
-                Type::Integer | Type::Enumeration => 1,
-                _ => 2,
-            };
             let mut outputs: Vec<_> = md
                 .variables
                 .iter()
-                .filter(|v| v.causality == Causality::Output && v.ty != Type::String && !v.alias)
-                .filter(|v| match check_carried(&v.name, v) {
-                    Ok(()) => true,
-                    Err(e) => {
-                        eprintln!("cosim: warning: {e}; not recorded");
+                .filter(|v| v.causality == Causality::Output && !v.alias)
+                .filter(|v| !matches!(v.ty, Type::String | Type::Binary))
+                .filter(|v| match v.ty {
+                    Type::Clock => {
+                        eprintln!("cosim: warning: {}; not recorded", not_carried(&v.name, v.ty));
                         false
                     }
+                    _ => true,
                 })
                 .collect();
             if outputs.is_empty() {
@@ -126,7 +153,8 @@ pub fn simulate(s: &Simulation) -> Result<Trial> {
                     .map(|(_, v)| v)
                     .collect();
             }
-            outputs.sort_by_key(|v| group(v.ty));
+            let fmi3 = md.is_fmi3();
+            outputs.sort_by_key(|v| fmpy_group(v.ty, fmi3));
             outputs.iter().map(|v| v.name.clone()).collect()
         }
     };
@@ -156,6 +184,8 @@ pub fn simulate(s: &Simulation) -> Result<Trial> {
     }
     let trial = system.run_trial()?;
     let mut trial = Trial::clone(&trial);
-    trial.names = record;
+    for name in &mut trial.names {
+        *name = name.strip_prefix("fmu.").unwrap_or(name).to_string();
+    }
     Ok(trial)
 }

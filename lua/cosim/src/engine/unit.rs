@@ -5,7 +5,7 @@
 //! in-process mock is another, so ordering, Jacobi delay, observers and manipulators
 //! are tested without building FMUs.
 
-use fmi_import::description::{Causality, ModelDescription, ScalarVariable, Type, Validation, Value, Variability};
+use fmi_import::description::{Causality, ModelDescription, Type, Validation, Variability};
 use fmi_import::instance::Instance;
 use fmi_import::{Error, Fmu, Interface, Result};
 use std::collections::HashSet;
@@ -66,6 +66,24 @@ pub trait Unit {
     fn set_boolean(&mut self, vr: &[u32], values: &[bool]) -> Result<()>;
     fn get_string(&mut self, vr: &[u32]) -> Result<Vec<String>>;
     fn set_string(&mut self, vr: &[u32], values: &[&str]) -> Result<()>;
+    /// FMI 3.0's numeric types (and Booleans as 0 and 1) in their own C types, carried
+    /// as numbers: `out` holds every element of the variables named (nValues). A value a
+    /// 64-bit float does not hold exactly is an error, never a rounded number. Units
+    /// without FMI 3.0's types refuse.
+    fn get_numbers(&mut self, ty: Type, _vr: &[u32], _out: &mut [f64]) -> Result<()> {
+        Err(Error::new(format!("{}: no {} variables", self.name(), ty.name())))
+    }
+    /// As [`Unit::get_numbers`]; a number the type does not hold is an error.
+    fn set_numbers(&mut self, ty: Type, _vr: &[u32], _values: &[f64]) -> Result<()> {
+        Err(Error::new(format!("{}: no {} variables", self.name(), ty.name())))
+    }
+    /// FMI 3.0 Binary values, `n_values` of them.
+    fn get_binary(&mut self, _vr: &[u32], _n_values: usize) -> Result<Vec<Vec<u8>>> {
+        Err(Error::new(format!("{}: no Binary variables", self.name())))
+    }
+    fn set_binary(&mut self, _vr: &[u32], _values: &[&[u8]]) -> Result<()> {
+        Err(Error::new(format!("{}: no Binary variables", self.name())))
+    }
     fn save_state(&mut self) -> Result<StateHandle>;
     /// Returns to a saved state; the state stays saved (it may be restored again).
     fn restore_state(&mut self, state: StateHandle) -> Result<()>;
@@ -90,7 +108,7 @@ fn declares_variable_steps(md: &ModelDescription) -> bool {
     md.co_simulation.as_ref().is_some_and(|cs| cs.can_handle_variable_communication_step_size)
 }
 
-/// A variable of one unit, resolved.
+/// A variable of one unit, resolved: a scalar, or one element of an FMI 3.0 array.
 #[derive(Debug, Clone, PartialEq)]
 pub struct VarRef {
     pub unit: usize,
@@ -98,76 +116,24 @@ pub struct VarRef {
     pub index: usize,
     pub vr: u32,
     pub ty: Type,
-    /// "instance.variable", as the script names it.
+    /// "instance.variable", or "instance.variable[i,j]" for an element, as the script names it.
     pub name: String,
+    /// For an array's element: which one, and how many the array holds.
+    pub element: Option<Element>,
 }
 
-/// A value of any type but String, as f64 (Booleans as 0 and 1).
-pub fn read_number(unit: &mut dyn Unit, v: &VarRef) -> Result<f64> {
-    match v.ty {
-        Type::Real => {
-            let mut x = [0.0];
-            unit.get_real(&[v.vr], &mut x)?;
-            Ok(x[0])
-        }
-        Type::Integer | Type::Enumeration => {
-            let mut x = [0];
-            unit.get_integer(&[v.vr], &mut x)?;
-            Ok(x[0] as f64)
-        }
-        Type::Boolean => {
-            let mut x = [false];
-            unit.get_boolean(&[v.vr], &mut x)?;
-            Ok(x[0] as i32 as f64)
-        }
-        Type::String => Err(Error::new(format!("'{}' is a String, not a number", v.name))),
-        other => Err(not_carried(&v.name, other)),
-    }
+/// One element of an array: its 0-based position in the row-major order FMI 3.0's
+/// getters and setters use, and the array's number of elements.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Element {
+    pub position: usize,
+    pub count: usize,
 }
 
-/// The engine carries FMI 2.0's types, which FMI 3.0's Float64, Int32, Boolean,
-/// String and Enumeration are; FMI 3.0's other types are recognized and refused where
-/// a value would be needed.
-pub fn not_carried(name: &str, ty: Type) -> Error {
-    Error::new(format!(
-        "'{name}' is of the FMI 3.0 type {}; cosim carries Float64, Int32, Boolean, String and Enumeration values",
-        ty.name()
-    ))
-}
-
-/// Whether the engine can address the variable: one of its types, and a scalar
-/// (FMI 3.0 arrays are recognized and refused).
-pub fn check_carried(qualified: &str, v: &ScalarVariable) -> Result<()> {
-    if !v.dimensions.is_empty() {
-        return Err(Error::new(format!(
-            "'{qualified}' is an FMI 3.0 array ({} dimensions); cosim addresses scalar variables",
-            v.dimensions.len()
-        )));
-    }
-    match v.ty {
-        Type::Real | Type::Integer | Type::Boolean | Type::String | Type::Enumeration => Ok(()),
-        other => Err(not_carried(qualified, other)),
-    }
-}
-
-/// Sets an Integer or Boolean input from a value carried as a number.
-pub fn set_discrete(unit: &mut dyn Unit, to: &VarRef, value: f64) -> Result<()> {
-    match to.ty {
-        Type::Boolean => unit.set_boolean(&[to.vr], &[value != 0.0]),
-        _ => unit.set_integer(&[to.vr], &[value as i32]),
-    }
-}
-
-/// Sets a parameter or start value of any type.
-pub fn set_value(unit: &mut dyn Unit, v: &VarRef, value: &Value) -> Result<()> {
-    match value {
-        Value::Real(x) => unit.set_real(&[v.vr], &[*x]),
-        Value::Integer(x) => unit.set_integer(&[v.vr], &[*x]),
-        Value::Boolean(x) => unit.set_boolean(&[v.vr], &[*x]),
-        Value::String(x) => unit.set_string(&[v.vr], &[x.as_str()]),
-        Value::Other(text) => {
-            Err(Error::new(format!("'{}': cosim cannot set the value '{text}' (a type it does not carry)", v.name)))
-        }
+impl VarRef {
+    /// A scalar Real (Float64): the engine reads and sets these in batches.
+    pub fn is_scalar_real(&self) -> bool {
+        self.ty == Type::Real && self.element.is_none()
     }
 }
 
@@ -833,7 +799,7 @@ impl Unit for FmuUnit {
         for (r, slot) in vr.iter().zip(out.iter_mut()) {
             if self.int64.contains(r) {
                 let mut x = [0i64];
-                self.instance().get_int64(&[*r], &mut x)?;
+                self.instance().get3(&[*r], &mut x)?;
                 *slot = i32::try_from(x[0]).map_err(|_| {
                     Error::new(format!("{}: the Enumeration value {} (vr {r}) exceeds an Integer", self.name, x[0]))
                 })?;
@@ -851,7 +817,7 @@ impl Unit for FmuUnit {
         }
         for (r, value) in vr.iter().zip(values) {
             if self.int64.contains(r) {
-                self.instance().set_int64(&[*r], &[i64::from(*value)])?;
+                self.instance().set3(&[*r], &[i64::from(*value)])?;
             } else {
                 self.instance().set_integer(&[*r], &[*value])?;
             }
@@ -875,6 +841,26 @@ impl Unit for FmuUnit {
     fn set_string(&mut self, vr: &[u32], values: &[&str]) -> Result<()> {
         self.before_set(vr, false)?;
         self.instance().set_string(vr, values)
+    }
+
+    fn get_numbers(&mut self, ty: Type, vr: &[u32], out: &mut [f64]) -> Result<()> {
+        let fmi3 = self.fmu.description.is_fmi3();
+        super::carried::get_numbers(self.instance(), ty, fmi3, vr, out)
+    }
+
+    fn set_numbers(&mut self, ty: Type, vr: &[u32], values: &[f64]) -> Result<()> {
+        self.before_set(vr, ty == Type::Real)?;
+        let fmi3 = self.fmu.description.is_fmi3();
+        super::carried::set_numbers(self.instance(), ty, fmi3, vr, values)
+    }
+
+    fn get_binary(&mut self, vr: &[u32], n_values: usize) -> Result<Vec<Vec<u8>>> {
+        self.instance().get_binary(vr, n_values)
+    }
+
+    fn set_binary(&mut self, vr: &[u32], values: &[&[u8]]) -> Result<()> {
+        self.before_set(vr, false)?;
+        self.instance().set_binary(vr, values)
     }
 
     fn save_state(&mut self) -> Result<StateHandle> {

@@ -94,9 +94,12 @@ pub fn integration(options: Option<&Table>) -> mlua::Result<Integration> {
 pub fn to_value(v: &LuaValue) -> mlua::Result<Value> {
     Ok(match v {
         LuaValue::Boolean(b) => Value::Boolean(*b),
-        LuaValue::Integer(i) => {
-            Value::Integer(i32::try_from(*i).map_err(|_| runtime(format!("{i} does not fit an FMI Integer")))?)
-        }
+        // Beyond an Integer's range (for an Int64 or UInt64), exactly as a number up to 2^53.
+        LuaValue::Integer(i) => match i32::try_from(*i) {
+            Ok(i) => Value::Integer(i),
+            Err(_) if i.unsigned_abs() <= 1 << 53 => Value::Real(*i as f64),
+            Err(_) => return Err(runtime(format!("{i} is beyond 2^53, which cosim does not carry exactly"))),
+        },
         LuaValue::Number(x) => Value::Real(*x),
         LuaValue::String(s) => Value::String(s.to_str()?.to_string()),
         other => return Err(runtime(format!("cannot set a {} as an FMI value", other.type_name()))),
@@ -149,7 +152,24 @@ fn building<M: UserDataMethods<LuaSystem>>(methods: &mut M) {
         this.system.add_fmu(&name, Path::new(&path), validation, integration).map(drop).map_err(|e| lua_error(lua, e))
     });
     methods.add_method_mut("set", |lua, this, (target, value): (LuaValue, Option<LuaValue>)| {
-        let mut set = |name: &str, v: &LuaValue| this.system.set(name, to_value(v)?).map_err(|e| lua_error(lua, e));
+        // A table for an array sets its elements in order (a matrix row by row).
+        let mut set = |name: &str, v: &LuaValue| match v {
+            LuaValue::Table(values) => {
+                let elements = this.system.expand(name).map_err(|e| lua_error(lua, e))?;
+                let values: Vec<LuaValue> = values.sequence_values().collect::<mlua::Result<_>>()?;
+                if values.len() != elements.len() {
+                    return Err(runtime(format!(
+                        "'{name}' has {} elements, the table {}",
+                        elements.len(),
+                        values.len()
+                    )));
+                }
+                elements.iter().zip(&values).try_for_each(|(element, v)| {
+                    this.system.set(&element.name, to_value(v)?).map_err(|e| lua_error(lua, e))
+                })
+            }
+            v => this.system.set(name, to_value(v)?).map_err(|e| lua_error(lua, e)),
+        };
         match (target, value) {
             (LuaValue::String(name), Some(v)) => set(&name.to_str()?, &v),
             (LuaValue::Table(t), None) => {
@@ -242,13 +262,21 @@ fn results<M: UserDataMethods<LuaSystem>>(methods: &mut M) {
         Ok(this.trial(Arc::clone(trial), k))
     });
     methods.add_method("trials", |_, this, ()| Ok(this.system.trials.len()));
+    // A scalar or element as its value; an array as a table of its elements in order.
     methods.add_method_mut("get", |lua, this, name: String| {
-        let v = this.system.resolve(&name).map_err(|e| lua_error(lua, e))?;
-        Ok(match this.system.read(&v).map_err(|e| lua_error(lua, e))? {
-            Value::Real(x) => LuaValue::Number(x),
-            Value::Integer(i) => LuaValue::Integer(i.into()),
-            Value::Boolean(b) => LuaValue::Boolean(b),
-            Value::String(text) | Value::Other(text) => LuaValue::String(lua.create_string(&text)?),
-        })
+        let elements = this.system.expand(&name).map_err(|e| lua_error(lua, e))?;
+        let mut values = Vec::with_capacity(elements.len());
+        for v in &elements {
+            values.push(match this.system.read(v).map_err(|e| lua_error(lua, e))? {
+                Value::Real(x) => LuaValue::Number(x),
+                Value::Integer(i) => LuaValue::Integer(i.into()),
+                Value::Boolean(b) => LuaValue::Boolean(b),
+                Value::String(text) | Value::Other(text) => LuaValue::String(lua.create_string(&text)?),
+            });
+        }
+        match elements.first() {
+            Some(v) if v.name == name => Ok(values.remove(0)),
+            _ => Ok(LuaValue::Table(lua.create_sequence_from(values)?)),
+        }
     });
 }

@@ -55,9 +55,29 @@ fn faulty_fmu_packed(dir: &Path, name: &str, xml: &str, flags: &[&str], model_id
     c_fmu(dir, "tests/faulty/faulty.c", name, xml, flags, model_identifier, fmu_pack::FMI2_LINUX)
 }
 
+/// The types of the FMI 3.0 probe's arrays, in the order of their value references
+/// (u_<T> is 100 + the position, y_<T> 200 + it).
+pub const PROBE3_TYPES: [&str; 11] =
+    ["Float32", "Float64", "Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64", "UInt64", "Boolean"];
+
 /// The FMI 3.0 probe's modelDescription (tests/fmi3/probe3.c says what each variable does).
-pub const PROBE3_XML: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="Probe3" instantiationToken="{probe3-0000-0000-0000-000000000003}">
+pub fn probe3_xml() -> String {
+    let mut arrays = String::new();
+    let mut structure = String::new();
+    for (k, ty) in PROBE3_TYPES.iter().enumerate() {
+        let start = if *ty == "Boolean" { "true false true" } else { "1 2 3" };
+        arrays += &format!(
+            "    <{ty} name=\"u_{ty}\" valueReference=\"{}\" causality=\"input\" variability=\"discrete\" start=\"{start}\"><Dimension valueReference=\"8\"/></{ty}>\n\
+             \x20   <{ty} name=\"y_{ty}\" valueReference=\"{}\" causality=\"output\" variability=\"discrete\"><Dimension valueReference=\"8\"/></{ty}>\n",
+            100 + k,
+            200 + k
+        );
+        structure += &format!("    <Output valueReference=\"{}\" dependencies=\"\"/>\n", 200 + k);
+    }
+    let initial: String = structure.replace("<Output", "<InitialUnknown");
+    format!(
+        r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="3.0" modelName="Probe3" instantiationToken="{{probe3-0000-0000-0000-000000000003}}">
   <CoSimulation modelIdentifier="Probe3" canHandleVariableCommunicationStepSize="true" fixedInternalStepSize="0.1"/>
   <TypeDefinitions>
     <EnumerationType name="Modes"><Item name="a" value="0"/><Item name="b" value="1"/><Item name="c" value="2"/></EnumerationType>
@@ -73,23 +93,31 @@ pub const PROBE3_XML: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
     <Float32 name="samples" valueReference="5" causality="output" variability="discrete"><Dimension start="3"/></Float32>
     <Float64 name="stop_at" valueReference="6" causality="parameter" variability="fixed" start="1e300"/>
     <Float64 name="y0" valueReference="7" causality="parameter" variability="fixed" start="0"/>
-  </ModelVariables>
+    <UInt64 name="n" valueReference="8" causality="structuralParameter" variability="fixed" start="3"/>
+    <Float64 name="m" valueReference="9" causality="output" variability="continuous"><Dimension start="2"/><Dimension valueReference="8"/></Float64>
+    <Binary name="blob_in" valueReference="10" causality="input" variability="discrete"><Start value="0102"/></Binary>
+    <UInt64 name="big" valueReference="11" causality="local" variability="discrete"/>
+{arrays}  </ModelVariables>
   <ModelStructure>
     <Output valueReference="1" dependencies=""/>
     <Output valueReference="3" dependencies=""/>
     <Output valueReference="4" dependencies=""/>
     <Output valueReference="5" dependencies=""/>
-    <InitialUnknown valueReference="1" dependencies="7"/>
+    <Output valueReference="9" dependencies=""/>
+{structure}    <InitialUnknown valueReference="1" dependencies="7"/>
     <InitialUnknown valueReference="3" dependencies=""/>
     <InitialUnknown valueReference="4" dependencies=""/>
     <InitialUnknown valueReference="5" dependencies=""/>
-  </ModelStructure>
+    <InitialUnknown valueReference="9" dependencies=""/>
+{initial}  </ModelStructure>
 </fmiModelDescription>
-"#;
+"#
+    )
+}
 
 /// The FMI 3.0 probe compiled and packed as `name`.fmu.
 pub fn probe3_fmu(dir: &Path, name: &str) -> PathBuf {
-    probe3_fmu_described(dir, name, PROBE3_XML)
+    probe3_fmu_described(dir, name, &probe3_xml())
 }
 
 /// The FMI 3.0 probe packed with another modelDescription.
