@@ -157,7 +157,7 @@ fn a_model_exchange_only_fmu_gets_the_model_exchange_scenarios() {
     // This small FMU keeps no state machine: every forbidden call is accepted.
     assert_eq!(outcome(&well, "me_calling_sequence"), "FAIL");
     let sequence = &well.iter().find(|f| f.0 == "me_calling_sequence").unwrap().2;
-    assert!(sequence.contains("fmi2GetDerivatives in Instantiated returned fmi2OK"), "{sequence}");
+    assert!(sequence.contains("fmi2GetDerivatives in Instantiated was accepted"), "{sequence}");
     // No Co-Simulation scenario runs on an FMU that does not declare it; the common
     // ones drive Model Exchange.
     assert!(well.iter().all(|f| f.0 != "normal_run" && f.0 != "co_simulation"), "{well:?}");

@@ -230,7 +230,8 @@ pub(super) fn me_calling_sequence(s: &Subject) -> Checked {
             inst.terminate()?;
         }
         match call(&mut inst, nx) {
-            Ok(()) => accepted.push(format!("{what} returned {}", s.named("fmi2OK", "fmi3OK"))),
+            Ok(()) => accepted
+                .push(format!("{what} was accepted ({})", s.named("fmi2OK or fmi2Warning", "fmi3OK or fmi3Warning"))),
             refused if refused_call(&refused) => {}
             Err(e) => accepted.push(format!("{what}: {e}")),
         }

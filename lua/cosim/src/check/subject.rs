@@ -94,6 +94,14 @@ impl Subject {
         }
     }
 
+    /// A value reference no variable has: 1000 past the largest, or (when that is near
+    /// u32::MAX, as Dymola's `time` at 4294967295) the first gap from 0.
+    pub(super) fn unused_value_reference(&self) -> u32 {
+        let used: std::collections::HashSet<u32> = self.md().variables.iter().map(|v| v.value_reference).collect();
+        let beyond = used.iter().max().and_then(|max| max.checked_add(1000)).unwrap_or(0);
+        (beyond..=u32::MAX).chain(0..beyond).find(|vr| !used.contains(vr)).unwrap_or(u32::MAX)
+    }
+
     /// The scalar Real (FMI 3.0 Float64) variables of one causality, in the
     /// description's order; FMI 3.0's arrays, clocked variables and aliases left out
     /// (a scalar call cannot address an array, a clocked variable is read only at its

@@ -130,7 +130,7 @@ pub fn simulate(s: &Simulation) -> Result<Trial> {
             let mut outputs: Vec<_> = md
                 .variables
                 .iter()
-                .filter(|v| v.causality == Causality::Output && !v.alias)
+                .filter(|v| v.causality == Causality::Output)
                 .filter(|v| !matches!(v.ty, Type::String | Type::Binary))
                 .filter(|v| match v.ty {
                     Type::Clock => {
@@ -154,7 +154,8 @@ pub fn simulate(s: &Simulation) -> Result<Trial> {
                     .collect();
             }
             let fmi3 = md.is_fmi3();
-            outputs.sort_by_key(|v| fmpy_group(v.ty, fmi3));
+            // fmpy lists an FMI 3.0 variable's <Alias>es after all the variables.
+            outputs.sort_by_key(|v| (fmpy_group(v.ty, fmi3), v.alias));
             outputs.iter().map(|v| v.name.clone()).collect()
         }
     };

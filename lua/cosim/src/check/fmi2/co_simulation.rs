@@ -182,7 +182,7 @@ pub(super) fn calling_sequence(s: &Subject) -> Checked {
 pub(super) fn invalid_arguments(s: &Subject) -> Checked {
     let ready = || s.ready("arguments");
     let instances = ProbeInstances::new(s, ready)?;
-    let unknown = s.md().variables.iter().map(|v| v.value_reference).max().unwrap_or(0).saturating_add(1000);
+    let unknown = s.unused_value_reference();
     // SAFETY (each call): the arguments are valid pointers to locals of the right types.
     let get = |inst: &Instance| {
         let mut x = [0.0];

@@ -8,7 +8,7 @@ use crate::check::subject::{refused, Subject};
 use crate::check::{Checked, Outcome};
 use fmi3::Fmi3Status;
 use fmi_import::binary3::Binary3;
-use fmi_import::description::Type;
+use fmi_import::description::{Causality, Type};
 use fmi_import::instance::Instance;
 
 /// One call the calling-sequence check probes.
@@ -60,8 +60,7 @@ impl Call {
 
     /// Makes the call raw, with the first Float64 variable where one is needed.
     fn call(self, s: &Subject, inst: &Instance) -> i32 {
-        let first_float64 =
-            s.reals(fmi_import::description::Causality::Output).first().map_or(0, |v| v.value_reference);
+        let first_float64 = s.reals(Causality::Output).first().map_or(0, |v| v.value_reference);
         let step = s.step;
         let plain = |f: fn(&Binary3) -> Option<unsafe extern "C" fn(fmi3::Fmi3Instance) -> i32>| {
             inst.call_raw3(self.name(), |b, c| match f(b) {
@@ -175,7 +174,7 @@ pub(super) fn calling_sequence(s: &Subject) -> Checked {
 pub(super) fn invalid_arguments(s: &Subject) -> Checked {
     let ready = || s.ready("arguments");
     let instances = ProbeInstances::new(s, ready)?;
-    let unknown = s.md().variables.iter().map(|v| v.value_reference).max().unwrap_or(0).saturating_add(1000);
+    let unknown = s.unused_value_reference();
     let get = |vr: u32, n_values: usize| {
         move |inst: &Instance| {
             inst.call_raw3("fmi3GetFloat64", |b, c| match b.functions().fmi3GetFloat64 {
@@ -198,7 +197,9 @@ pub(super) fn invalid_arguments(s: &Subject) -> Checked {
         );
     }
     // A scalar Float64 read with room for two values: nValues must be 1 (§2.2.6.1).
-    let scalar = s.md().variables.iter().find(|v| v.ty == Type::Real && v.dimensions.is_empty() && !v.clocked);
+    // A model variable rather than the independent `time`, which an FMU may treat apart.
+    let scalars = || s.md().variables.iter().filter(|v| v.ty == Type::Real && v.dimensions.is_empty() && !v.clocked);
+    let scalar = scalars().find(|v| v.causality != Causality::Independent).or_else(|| scalars().next());
     if let Some(v) = scalar {
         let what = format!("fmi3GetFloat64 of the scalar {} with nValues = 2", v.name);
         if probe("n_values", 1, &what) {
