@@ -796,6 +796,16 @@ fn fmi3_arrays_of_every_type_binary_and_wide_integers_are_carried_exactly() {
         expected.extend(element(&format!("y_{ty}")));
     }
     assert_eq!(header, expected);
+    // An <Alias> of an output comes after all the variables of its type, as in fmpy.
+    let xml = common::probe3_xml().replace(
+        r#"causality="output" variability="continuous"/>"#,
+        r#"causality="output" variability="continuous"><Alias name="y_alias"/></Float64>"#,
+    );
+    let aliased = common::probe3_fmu_built(&s.dir, "aliased", &xml, &["-DALL_EXPORTS"]);
+    let (ok, text, aliased_csv) = simulate_probe3(&s, &aliased, &[]);
+    assert!(ok, "{text}");
+    let float64_end = expected.iter().position(|n| n == "y_Float64[3]").unwrap() + 1;
+    assert_eq!(read_fields(&aliased_csv).0[float64_end], "y_alias");
     let at = |row: &[String], name: &str| row[header.iter().position(|h| h == name).unwrap()].clone();
     let last = rows.last().unwrap();
     let t: f64 = at(last, "time").parse().unwrap();

@@ -97,9 +97,7 @@ impl Subject {
     /// A value reference no variable has: 1000 past the largest, or (when that is near
     /// u32::MAX, as Dymola's `time` at 4294967295) the first gap from 0.
     pub(super) fn unused_value_reference(&self) -> u32 {
-        let used: std::collections::HashSet<u32> = self.md().variables.iter().map(|v| v.value_reference).collect();
-        let beyond = used.iter().max().and_then(|max| max.checked_add(1000)).unwrap_or(0);
-        (beyond..=u32::MAX).chain(0..beyond).find(|vr| !used.contains(vr)).unwrap_or(u32::MAX)
+        unused_value_reference(self.md().variables.iter().map(|v| v.value_reference))
     }
 
     /// The scalar Real (FMI 3.0 Float64) variables of one causality, in the
@@ -227,4 +225,23 @@ pub(super) fn refused(code: i32) -> bool {
 /// statuses (not one of its own, such as a function the library lacks).
 pub(super) fn refused_call<T>(result: &fmi_import::Result<T>) -> bool {
     matches!(result, Err(e) if matches!(e.status(), Some(Status::Error | Status::Fatal | Status::Discard)))
+}
+
+/// A value reference not among `used`: 1000 past the largest, or the first gap from 0.
+fn unused_value_reference(used: impl Iterator<Item = u32>) -> u32 {
+    let used: std::collections::HashSet<u32> = used.collect();
+    let beyond = used.iter().max().and_then(|max| max.checked_add(1000)).unwrap_or(0);
+    (beyond..=u32::MAX).chain(0..beyond).find(|vr| !used.contains(vr)).unwrap_or(u32::MAX)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn an_unused_value_reference_is_found_even_next_to_u32_max() {
+        use super::unused_value_reference as unused;
+        assert_eq!(unused([0, 1, 7].into_iter()), 1007);
+        // Dymola gives `time` 4294967295 and its variables 0x8000000 | index.
+        assert_eq!(unused([u32::MAX, 0, 1, 134217728].into_iter()), 2);
+        assert_eq!(unused(std::iter::empty()), 0);
+    }
 }
