@@ -230,6 +230,23 @@ unsafe extern "C" fn libc_free(p: *mut c_void) {
     unsafe { libc::free(p) }
 }
 
+/// The optional modes of FMI 3.0 Co-Simulation a master may ask for when it
+/// instantiates (eventModeUsed, earlyReturnAllowed); none by default, as fmpy.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct CoSimulationModes {
+    pub event_mode: bool,
+    pub early_return: bool,
+}
+
+/// What the last fmi3DoStep said through its out-arguments.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Step3 {
+    pub event_handling_needed: bool,
+    pub terminate_simulation: bool,
+    pub early_return: bool,
+    pub last_successful_time: f64,
+}
+
 /// What fmi2NewDiscreteStates reports.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EventInfo {
@@ -257,8 +274,8 @@ enum Api {
         binary: Arc<Binary3>,
         /// fmi3EnterInitializationMode takes the experiment fmi2SetupExperiment set.
         experiment: (Option<f64>, f64, Option<f64>),
-        /// What the last fmi3DoStep said: (terminateSimulation, lastSuccessfulTime).
-        step: (bool, f64),
+        /// What the last fmi3DoStep said.
+        step: Step3,
     },
 }
 
@@ -360,23 +377,40 @@ impl Instance {
 
     /// An instance of an FMU as it was opened (its version, its interface).
     pub fn of_fmu(fmu: &crate::Fmu, name: &str, logging_on: bool, echo: bool) -> Result<Instance> {
+        Self::of_fmu_with(fmu, name, logging_on, echo, CoSimulationModes::default())
+    }
+
+    /// As [`Self::of_fmu`], an FMI 3.0 Co-Simulation instance in the modes asked for.
+    pub fn of_fmu_with(
+        fmu: &crate::Fmu,
+        name: &str,
+        logging_on: bool,
+        echo: bool,
+        modes: CoSimulationModes,
+    ) -> Result<Instance> {
         let resources = fmu.archive.root().join("resources");
-        Self::of_library(&fmu.library, fmu.interface, name, &fmu.description.guid, &resources, logging_on, echo)
+        let token = &fmu.description.guid;
+        Self::of_library(&fmu.library, fmu.interface, name, token, &resources, (logging_on, echo), modes)
     }
 
     /// An instance of either version's library, with the extracted `resources` folder
     /// passed where the version says: FMI 2.0 as a file URI, FMI 3.0 as a path ending
     /// in a slash. `token` is the GUID or instantiationToken.
+    /// `logging` is (loggingOn, echo the FMU's messages); `modes` apply to FMI 3.0
+    /// Co-Simulation only (FMI 2.0 has none).
     pub fn of_library(
         library: &crate::Library,
         interface: Interface,
         name: &str,
         token: &str,
         resources: &std::path::Path,
-        logging_on: bool,
-        echo: bool,
+        (logging_on, echo): (bool, bool),
+        modes: CoSimulationModes,
     ) -> Result<Instance> {
         match library {
+            crate::Library::Fmi2(_) if modes != CoSimulationModes::default() => Err(Error::new(format!(
+                "{name}: Event Mode and early return in Co-Simulation are FMI 3.0's; this is an FMI 2.0 FMU"
+            ))),
             crate::Library::Fmi2(binary) => Self::instantiate_as(
                 Arc::clone(binary),
                 interface.fmu_type(),
@@ -392,8 +426,8 @@ impl Instance {
                 name,
                 token,
                 &format!("{}/", resources.display()),
-                logging_on,
-                echo,
+                (logging_on, echo),
+                modes,
             ),
         }
     }
@@ -429,16 +463,16 @@ impl Instance {
         Self::made(Api::Fmi2(binary), component, name, callbacks, "fmi2Instantiate")
     }
 
-    /// An FMI 3.0 instance for `interface` (Event Mode, early return and intermediate
-    /// update not used).
+    /// An FMI 3.0 instance for `interface`; a Co-Simulation one in the `modes` asked for
+    /// (intermediate update is never used: this importer does nothing inside a step).
     pub fn instantiate3(
         binary: Arc<Binary3>,
         interface: Interface,
         name: &str,
         token: &str,
         resource_path: &str,
-        logging_on: bool,
-        echo: bool,
+        (logging_on, echo): (bool, bool),
+        modes: CoSimulationModes,
     ) -> Result<Instance> {
         let callbacks = Callbacks::new(name, echo);
         let c_name = CString::new(name).map_err(|_| Error::new("instance names cannot contain NUL"))?;
@@ -448,7 +482,13 @@ impl Instance {
         let (function, component) = match interface {
             Interface::CoSimulation => {
                 let instantiate = bound(f.fmi3InstantiateCoSimulation, "fmi3InstantiateCoSimulation", &binary)?;
-                trace::calling("fmi3InstantiateCoSimulation", format_args!("{name:?}, {token:?}, {resource_path:?}"));
+                trace::calling(
+                    "fmi3InstantiateCoSimulation",
+                    format_args!(
+                        "{name:?}, {token:?}, {resource_path:?}, eventModeUsed {}, earlyReturnAllowed {}",
+                        modes.event_mode, modes.early_return
+                    ),
+                );
                 // SAFETY: every string is NUL-terminated and outlives the call; the
                 // environment token lives in the Instance as long as the component does.
                 let component = unsafe {
@@ -458,8 +498,8 @@ impl Instance {
                         c_path.as_ptr(),
                         0,
                         logging_on as u8,
-                        0,
-                        0,
+                        modes.event_mode as u8,
+                        modes.early_return as u8,
                         ptr::null(),
                         0,
                         callbacks.environment(),
@@ -487,7 +527,7 @@ impl Instance {
                 ("fmi3InstantiateModelExchange", component)
             }
         };
-        let api = Api::Fmi3 { binary, experiment: (None, 0.0, None), step: (false, 0.0) };
+        let api = Api::Fmi3 { binary, experiment: (None, 0.0, None), step: Step3::default() };
         Self::made(api, component, name, callbacks, function)
     }
 
@@ -718,7 +758,12 @@ impl Instance {
             f(self.component, t, h, 1, &mut event, &mut terminate, &mut early, &mut reached)
         });
         if let Api::Fmi3 { step, .. } = &mut self.api {
-            *step = (terminate != 0, reached);
+            *step = Step3 {
+                event_handling_needed: event != 0,
+                terminate_simulation: terminate != 0,
+                early_return: early != 0,
+                last_successful_time: reached,
+            };
         }
         status
     }
@@ -735,6 +780,22 @@ impl Instance {
             ("fmi2EnterContinuousTimeMode", |b| Ok(b.model_exchange()?.fmi2EnterContinuousTimeMode)),
             ("fmi3EnterContinuousTimeMode", |b| b.functions().fmi3EnterContinuousTimeMode),
         )
+    }
+
+    /// FMI 3.0 Co-Simulation's fmi3EnterStepMode (from Initialization or Event Mode).
+    pub fn enter_step_mode(&mut self) -> Result<()> {
+        let binary = self.fmi3_only("fmi3EnterStepMode")?;
+        let f = bound(binary.functions().fmi3EnterStepMode, "fmi3EnterStepMode", binary)?;
+        // SAFETY: the component is live (owned by this instance, from this binary).
+        self.call("fmi3EnterStepMode", format_args!(""), || unsafe { f(self.component) }).map(drop)
+    }
+
+    /// What the last fmi3DoStep said; None for an FMI 2.0 instance.
+    pub fn last_step3(&self) -> Option<Step3> {
+        match &self.api {
+            Api::Fmi3 { step, .. } => Some(*step),
+            Api::Fmi2(_) => None,
+        }
     }
 
     /// One round of the event iteration (fmi2NewDiscreteStates, fmi3UpdateDiscreteStates).
@@ -869,7 +930,7 @@ impl Instance {
     pub fn terminate_requested(&mut self) -> Result<bool> {
         let binary = match &self.api {
             Api::Fmi2(binary) => binary,
-            Api::Fmi3 { step, .. } => return Ok(step.0),
+            Api::Fmi3 { step, .. } => return Ok(step.terminate_simulation),
         };
         let f = binary.co_simulation()?.fmi2GetBooleanStatus;
         let mut value: Boolean = 0;
@@ -886,7 +947,7 @@ impl Instance {
     pub fn last_successful_time(&mut self) -> Result<f64> {
         let binary = match &self.api {
             Api::Fmi2(binary) => binary,
-            Api::Fmi3 { step, .. } => return Ok(step.1),
+            Api::Fmi3 { step, .. } => return Ok(step.last_successful_time),
         };
         let f = binary.co_simulation()?.fmi2GetRealStatus;
         let mut value = f64::NAN;

@@ -7,6 +7,7 @@ use cosim::engine::unit::{Integration, Tolerance};
 use cosim::script::{run_file, Output};
 use cosim::task::{self, Task};
 use fmi_import::description::Validation;
+use fmi_import::instance::CoSimulationModes;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -119,6 +120,14 @@ struct SimulateArgs {
     /// communication step)
     #[arg(long, value_name = "NAME")]
     solver: Option<String>,
+    /// FMI 3.0 Co-Simulation: instantiate with eventModeUsed and handle the events the
+    /// FMU signals (a row before each and one after), as fmpy's use_event_mode
+    #[arg(long)]
+    event_mode: bool,
+    /// FMI 3.0 Co-Simulation: allow the FMU to return early from fmi3DoStep (a row where
+    /// it got to, and on from there), as fmpy's early_return_allowed
+    #[arg(long)]
+    early_return: bool,
     /// Tolerance for fmi2SetupExperiment [default: DefaultExperiment tolerance]
     #[arg(long, conflicts_with = "no_tolerance")]
     tolerance: Option<f64>,
@@ -276,7 +285,8 @@ fn simulate(args: SimulateArgs) -> ExitCode {
         let stem = args.fmu.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "fmu".into());
         PathBuf::from(format!("{stem}_out.csv"))
     });
-    let integration = match Integration::parse(Some(&args.interface), args.solver.as_deref()) {
+    let modes = CoSimulationModes { event_mode: args.event_mode, early_return: args.early_return };
+    let integration = match Integration::parse(Some(&args.interface), args.solver.as_deref(), modes) {
         Ok(integration) => integration,
         Err(e) => {
             eprintln!("cosim: {e}");

@@ -544,8 +544,10 @@ fn our_fmi3_fmus_pass_every_check_and_the_fmi3_static_rules_are_applied() {
     }
     // An FMI 2.0 rule that FMI 3.0 does not have is not applied: an <Alias> is the
     // variable itself (the Reference FMU BouncingBall's h_ft), not a second settable one.
-    let xml =
-        common::probe3_xml().replace("start=\"1e300\"/>", "start=\"1e300\"><Alias name=\"stop_alias\"/></Float64>");
+    let xml = common::probe3_xml().replace(
+        r#"valueReference="6" causality="parameter" variability="fixed" start="1e300"/>"#,
+        r#"valueReference="6" causality="parameter" variability="fixed" start="1e300"><Alias name="stop_alias"/></Float64>"#,
+    );
     let aliased = dir.join("aliased");
     std::fs::create_dir_all(&aliased).unwrap();
     let fmu = common::probe3_fmu_built(&aliased, "aliased", &xml, &["-DALL_EXPORTS"]);

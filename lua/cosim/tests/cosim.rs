@@ -790,8 +790,10 @@ fn fmi3_arrays_of_every_type_binary_and_wide_integers_are_carried_exactly() {
     expected.extend((1..=2).flat_map(|i| (1..=3).map(move |j| format!("m[{i},{j}]"))));
     expected.extend(element("y_Float64"));
     for ty in &common::PROBE3_TYPES[2..] {
-        if *ty == "Int64" {
-            expected.push("mode".into());
+        match *ty {
+            "Int32" => expected.push("events".into()),
+            "Int64" => expected.push("mode".into()),
+            _ => {}
         }
         expected.extend(element(&format!("y_{ty}")));
     }
@@ -840,6 +842,60 @@ fn fmi3_arrays_of_every_type_binary_and_wide_integers_are_carried_exactly() {
     assert_eq!(rows.last().unwrap()[1..], ["0c0b0a".to_string(), "0a0b0c".to_string()]);
     let (ok, text, _) = simulate_probe3(&s, &fmu, &["--set", "blob_in=xyz"]);
     assert!(!ok && text.contains("hex"), "{text}");
+}
+
+/// FMI 3.0 Co-Simulation's Event Mode and early return, as options: an FMU that asks for
+/// an event gets it (a row before and one after, as fmpy records them), and one that
+/// returns early goes on from where it got to; in a system the events are handled inside
+/// the step, and an early return is refused.
+#[test]
+fn fmi3_event_mode_and_early_return_are_options_and_follow_fmpy() {
+    let s = Scratch::new("events3");
+    let fmu = common::probe3_fmu_built(&s.dir, "events3", &common::probe3_xml(), &["-DALL_EXPORTS"]);
+    let run = |flags: &[&str]| {
+        let args = [&["--set", "u=1", "--set", "event_at=0.55", "--record", "y", "--record", "events"][..], flags];
+        let (ok, text, csv) = simulate_probe3(&s, &fmu, &args.concat());
+        assert!(ok, "{text}");
+        read_csv(&csv).1
+    };
+    // Without the options the FMU is asked for neither: y = u t throughout.
+    let plain = run(&[]);
+    assert_eq!(plain.len(), 21);
+    assert!(plain.iter().all(|r| (r[1] - r[0]).abs() < 1e-12 && r[2] == 0.0), "{plain:?}");
+    // Event Mode: the step to 0.6 reaches the event; a row before it (y = 0.6), one after (y reset).
+    let events = run(&["--event-mode"]);
+    assert_eq!(events.len(), 22);
+    let at = events.iter().position(|r| r[0] > 0.59).unwrap();
+    assert_eq!((events[at][0], events[at][2]), (events[at + 1][0], 0.0));
+    assert!((events[at][1] - 0.6).abs() < 1e-12 && events[at + 1][1] == 0.0 && events[at + 1][2] == 1.0);
+    assert!((events.last().unwrap()[1] - 1.4).abs() < 1e-12, "y = t - 0.6 after the event");
+    // And early return: the step stops at 0.55, the event is handled there, and the run
+    // goes on from 0.55 to the grid's 0.6.
+    let early = run(&["--event-mode", "--early-return"]);
+    assert_eq!(early.len(), 23);
+    let at = early.iter().position(|r| r[0] > 0.54).unwrap();
+    assert!((early[at][0] - 0.55).abs() < 1e-12 && (early[at][1] - 0.55).abs() < 1e-12, "{:?}", early[at]);
+    assert_eq!((early[at + 1][1], early[at + 1][2]), (0.0, 1.0));
+    assert!((early[at + 2][0] - 0.6).abs() < 1e-12 && (early[at + 2][1] - 0.05).abs() < 1e-12);
+    // An FMU without Event Mode is refused the option; a system handles events inside
+    // its steps and refuses an early return.
+    let (ok, text, _) = simulate_probe3(&s, &s.ctrl, &["--event-mode"]);
+    assert!(!ok && text.contains("does not offer Event Mode (hasEventMode)"), "{text}");
+    let system = |options: &str| {
+        format!(
+            "local sys = cosim.system{{ stop = 1, step = 0.1 }}\nsys:add('a', '{}', {{ {options} }})\n\
+             sys:add('b', '{}')\nsys:set{{['a.u'] = 1, ['a.event_at'] = 0.55}}\nsys:connect('a.y', 'b.u')\n\
+             sys:record{{'a.y', 'a.events'}}\nsys:run():csv('out.csv')\n",
+            fmu.display(),
+            fmu.display()
+        )
+    };
+    let out = s.run("system.lua", &system("event_mode = true")).unwrap();
+    let (_, rows) = read_csv(&out.join("out.csv"));
+    assert_eq!(rows.len(), 11, "no extra rows in a system");
+    assert_eq!((rows[6][1], rows[6][2]), (0.0, 1.0), "the event at 0.6 handled inside the step");
+    let e = s.run("early.lua", &system("event_mode = true, early_return = true")).unwrap_err();
+    assert!(e.contains("returned early at t = 0.55") && e.contains("run alone"), "{e}");
 }
 
 /// Arrays connect whole or by element; a connection must not lose values: Float32 to

@@ -54,7 +54,7 @@ impl Subject {
     /// these, whatever a probe varies (the interface, the GUID or instantiationToken).
     pub(super) fn instantiate_as(&self, name: &str, interface: Interface, token: &str) -> fmi_import::Result<Instance> {
         let resources = self.fmu.archive.root().join("resources");
-        Instance::of_library(&self.fmu.library, interface, name, token, &resources, false, false)
+        Instance::of_library(&self.fmu.library, interface, name, token, &resources, (false, false), Default::default())
     }
 
     /// Instantiated, set up, initialized; for Model Exchange also through the initial

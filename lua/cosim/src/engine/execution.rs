@@ -223,6 +223,12 @@ impl System {
                         self.observe_row(point, last)?;
                         continue 'points;
                     }
+                    if let StepEnd::ReturnedEarly { at: early } = end {
+                        // Only a unit run alone: the row where it got to, and on from there.
+                        let point = Point { time: early, ..run.now };
+                        self.arrive(&mut run, point, false)?;
+                        continue 'points;
+                    }
                     if let StepEnd::TerminationRequested { reached } = end {
                         let end = reached.unwrap_or(now);
                         run.ended_early = Some(format!(

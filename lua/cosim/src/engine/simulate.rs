@@ -121,8 +121,8 @@ pub fn simulate(s: &Simulation) -> Result<Trial> {
     let step = s.step.unwrap_or_else(|| match (s.integration, fixed.or(experiment.step_size)) {
         // fmpy's Model Exchange loop ignores the DefaultExperiment's step size.
         (Integration::ModelExchange(_), _) => at_most_1000_steps(10f64.powf((stop - start).log10().round() - 3.0)),
-        (Integration::CoSimulation, Some(h)) if h > 0.0 => at_most_1000_steps(h),
-        (Integration::CoSimulation, _) => auto_interval(stop - start),
+        (Integration::CoSimulation(_), Some(h)) if h > 0.0 => at_most_1000_steps(h),
+        (Integration::CoSimulation(_), _) => auto_interval(stop - start),
     });
     let record: Vec<String> = match &s.record {
         Some(names) => names.clone(),

@@ -6,7 +6,7 @@
 //! are tested without building FMUs.
 
 use fmi_import::description::{Causality, ModelDescription, Type, Validation, Variability};
-use fmi_import::instance::Instance;
+use fmi_import::instance::{CoSimulationModes, Instance};
 use fmi_import::{Error, Fmu, Interface, Result};
 use std::collections::HashSet;
 
@@ -23,10 +23,15 @@ pub enum StepEnd {
     TerminationRequested {
         reached: Option<f64>,
     },
-    /// A Model Exchange unit that stops at events stopped at `at` (at most the
-    /// step's end) before an event: its values there are the ones before it, and
-    /// `complete_event` handles it.
+    /// A unit that stops at events (Model Exchange, or FMI 3.0 Co-Simulation in Event
+    /// Mode) stopped at `at` (at most the step's end) before an event: its values there
+    /// are the ones before it, and `complete_event` handles it.
     Event {
+        at: f64,
+    },
+    /// An FMI 3.0 Co-Simulation unit run alone returned early, at `at` before the
+    /// step's end, without an event: the run goes on from there.
+    ReturnedEarly {
         at: f64,
     },
 }
@@ -103,6 +108,25 @@ pub trait Unit {
     }
 }
 
+/// FMI 3.0 Co-Simulation's Event Mode (entered first if `enter`): the event iteration,
+/// then Step Mode. False if the FMU asks to end the run.
+fn co_simulation_event(instance: &mut Instance, enter: bool) -> Result<bool> {
+    if enter {
+        instance.enter_event_mode()?;
+    }
+    loop {
+        let info = instance.new_discrete_states()?;
+        if info.terminate_simulation {
+            return Ok(false);
+        }
+        if !info.new_discrete_states_needed {
+            break;
+        }
+    }
+    instance.enter_step_mode()?;
+    Ok(true)
+}
+
 /// canHandleVariableCommunicationStepSize.
 fn declares_variable_steps(md: &ModelDescription) -> bool {
     md.co_simulation.as_ref().is_some_and(|cs| cs.can_handle_variable_communication_step_size)
@@ -140,8 +164,9 @@ impl VarRef {
 /// How a unit runs its FMU.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Integration {
-    /// Co-Simulation: the FMU integrates itself in fmi2DoStep.
-    CoSimulation,
+    /// Co-Simulation: the FMU integrates itself in its doStep; FMI 3.0's Event Mode and
+    /// early return if asked for.
+    CoSimulation(CoSimulationModes),
     /// Model Exchange, integrated between communication points by the master.
     ModelExchange(Solver),
 }
@@ -178,13 +203,18 @@ impl Solver {
 impl Integration {
     /// From the script's or the command line's words: `interface` "cs" (the default)
     /// or "me", and for "me" a `solver`.
-    pub fn parse(interface: Option<&str>, solver: Option<&str>) -> Result<Integration> {
+    /// The `interface`, `solver` and (Co-Simulation only) FMI 3.0 `modes` a script or
+    /// the command line names.
+    pub fn parse(interface: Option<&str>, solver: Option<&str>, modes: CoSimulationModes) -> Result<Integration> {
         let solvers = || Solver::ALL.map(|s| format!("\"{}\"", s.name())).join(", ");
         match (interface.unwrap_or("cs"), solver) {
-            ("cs", None) => Ok(Integration::CoSimulation),
+            ("cs", None) => Ok(Integration::CoSimulation(modes)),
             ("cs", Some(s)) => Err(Error::new(format!(
                 "solver \"{s}\" is for Model Exchange (interface \"me\"); a Co-Simulation FMU integrates itself"
             ))),
+            ("me", _) if modes != CoSimulationModes::default() => {
+                Err(Error::new("Event Mode and early return are options of Co-Simulation (interface \"cs\")"))
+            }
             ("me", Some(s)) => Solver::from_name(s)
                 .map(Integration::ModelExchange)
                 .ok_or_else(|| Error::new(format!("solver \"{s}\" is unknown: use one of {}", solvers()))),
@@ -195,7 +225,7 @@ impl Integration {
 
     fn interface(self) -> Interface {
         match self {
-            Integration::CoSimulation => Interface::CoSimulation,
+            Integration::CoSimulation(_) => Interface::CoSimulation,
             Integration::ModelExchange(_) => Interface::ModelExchange,
         }
     }
@@ -593,8 +623,12 @@ pub struct FmuUnit {
     integrator: Option<Integrator>,
     /// The relative tolerance the adaptive solver takes: the one set up, else fmpy's 1e-5.
     solver_tolerance: f64,
-    /// Model Exchange steps end at events (`Unit::stop_at_events`).
+    /// Steps end at events (`Unit::stop_at_events`): Model Exchange's, and FMI 3.0
+    /// Co-Simulation's in Event Mode, or where it returns early.
     stops_at_events: bool,
+    /// An FMI 3.0 Co-Simulation step ended before an event (at this time), which
+    /// `complete_event` handles.
+    pending_event: Option<f64>,
     /// Saved states by handle, with the integrator's own; None once freed with the
     /// instance they belonged to.
     states: Vec<Option<(fmi_import::instance::FmuState, Option<Integrator>)>>,
@@ -614,7 +648,7 @@ impl FmuUnit {
     /// Opens an FMU; with `Validation::Lenient`, harmless modelDescription problems
     /// are printed as warnings instead of refusing it (fmpy's validate=False).
     pub fn open(name: &str, path: &std::path::Path, validation: Validation) -> Result<FmuUnit> {
-        Self::open_as(name, path, validation, Integration::CoSimulation)
+        Self::open_as(name, path, validation, Integration::CoSimulation(CoSimulationModes::default()))
     }
 
     /// As `open`, run through the given interface.
@@ -649,6 +683,7 @@ impl FmuUnit {
             integrator: None,
             solver_tolerance: DEFAULT_SOLVER_TOLERANCE,
             stops_at_events: false,
+            pending_event: None,
             states: Vec::new(),
             fmu,
             name: name.to_string(),
@@ -656,6 +691,37 @@ impl FmuUnit {
             echo_log: true,
             int64,
         })
+    }
+
+    /// After an FMI 3.0 Co-Simulation step, with Event Mode or early return asked for:
+    /// an event the FMU needs handled, or a step that ended early at lastSuccessfulTime.
+    /// Run alone, the step ends there (and `complete_event` handles the event: a row
+    /// before it and one after, as fmpy records them); in a system the event is handled
+    /// at once, and an early return, which the other units cannot follow, is an error.
+    fn after_step3(&mut self, t: f64, h: f64) -> Result<StepEnd> {
+        let Integration::CoSimulation(modes) = self.integration else { return Ok(StepEnd::Completed) };
+        let Some(step) = self.instance().last_step3() else { return Ok(StepEnd::Completed) };
+        let event = modes.event_mode && step.event_handling_needed;
+        let early = modes.early_return && step.early_return && step.last_successful_time < t + h;
+        let at = if early { step.last_successful_time } else { t + h };
+        match (event, early, self.stops_at_events) {
+            (false, false, _) => Ok(StepEnd::Completed),
+            (true, _, true) => {
+                self.pending_event = Some(at);
+                Ok(StepEnd::Event { at })
+            }
+            (false, true, true) => Ok(StepEnd::ReturnedEarly { at }),
+            (_, true, false) => Err(Error::new(format!(
+                "{}: fmi3DoStep returned early at t = {at}, before {}; a unit in a system of several cannot \
+                 (early return is for a unit run alone)",
+                self.name,
+                t + h
+            ))),
+            (true, false, false) => match co_simulation_event(self.instance(), true)? {
+                true => Ok(StepEnd::Completed),
+                false => Ok(StepEnd::TerminationRequested { reached: Some(at) }),
+            },
+        }
     }
 
     /// Before a value is set: a Model Exchange unit past initialization goes to
@@ -708,7 +774,15 @@ impl Unit for FmuUnit {
             self.fmu.load_fresh_copy()?;
         }
         // As fmpy does: FMUs that read their resources are told where the folder is.
-        let instance = Instance::of_fmu(&self.fmu, &self.name, false, self.echo_log)?;
+        let modes = match self.integration {
+            Integration::CoSimulation(modes) => modes,
+            Integration::ModelExchange(_) => CoSimulationModes::default(),
+        };
+        let declared = self.fmu.description.co_simulation.as_ref().is_some_and(|cs| cs.has_event_mode);
+        if modes.event_mode && !declared {
+            return Err(Error::new(format!("{}: the FMU does not offer Event Mode (hasEventMode)", self.name)));
+        }
+        let instance = Instance::of_fmu_with(&self.fmu, &self.name, false, self.echo_log, modes)?;
         self.instance = Some(instance);
         Ok(())
     }
@@ -726,8 +800,16 @@ impl Unit for FmuUnit {
     }
 
     fn exit_initialization(&mut self) -> Result<()> {
-        let Integration::ModelExchange(solver) = self.integration else {
-            return self.instance().exit_initialization_mode();
+        let solver = match self.integration {
+            Integration::ModelExchange(solver) => solver,
+            Integration::CoSimulation(modes) => {
+                self.instance().exit_initialization_mode()?;
+                // With Event Mode the FMU leaves initialization in Event Mode (FMI 3.0 §4.2).
+                if modes.event_mode && !co_simulation_event(self.instance(), false)? {
+                    return Err(Error::new(format!("{}: asked to end the run during initialization", self.name)));
+                }
+                return Ok(());
+            }
         };
         let mut integrator = Integrator::new(&self.fmu.description, solver, self.solver_tolerance);
         integrator.stop_at_events = self.stops_at_events;
@@ -757,7 +839,8 @@ impl Unit for FmuUnit {
                 Ok(StepEnd::TerminationRequested { reached })
             }
             // A Discard without a terminate request (or without an answer) stays an error.
-            _ => outcome.map(|_| StepEnd::Completed),
+            _ if outcome.is_err() => outcome.map(|_| StepEnd::Completed),
+            _ => self.after_step3(t, h),
         }
     }
 
@@ -871,7 +954,7 @@ impl Unit for FmuUnit {
 
     fn can_vary_step(&self) -> bool {
         match self.integration {
-            Integration::CoSimulation => declares_variable_steps(&self.fmu.description),
+            Integration::CoSimulation(_) => declares_variable_steps(&self.fmu.description),
             Integration::ModelExchange(_) => true,
         }
     }
@@ -885,6 +968,12 @@ impl Unit for FmuUnit {
             (Some(integrator), Some(instance)) => match integrator.pending_event {
                 Some(at) => integrator.handle_event(instance, at),
                 None => Ok(StepEnd::Completed),
+            },
+            (None, Some(instance)) => match self.pending_event.take() {
+                Some(at) if !co_simulation_event(instance, true)? => {
+                    Ok(StepEnd::TerminationRequested { reached: Some(at) })
+                }
+                _ => Ok(StepEnd::Completed),
             },
             _ => Ok(StepEnd::Completed),
         }

@@ -11,6 +11,7 @@ use crate::engine::observer::Progress;
 use crate::engine::unit::{Integration, Tolerance};
 use crate::engine::{System, Trial};
 use fmi_import::description::{Validation, Value};
+use fmi_import::instance::CoSimulationModes;
 use mlua::{Lua, MultiValue, Table, UserData, UserDataMethods, Value as LuaValue};
 use std::io::IsTerminal;
 use std::path::Path;
@@ -74,7 +75,7 @@ pub fn tolerance(value: LuaValue) -> mlua::Result<Tolerance> {
 }
 
 /// The options `sys:add` takes.
-const ADD_OPTIONS: &[&str] = &["validate", "interface", "solver"];
+const ADD_OPTIONS: &[&str] = &["validate", "interface", "solver", "event_mode", "early_return"];
 
 /// The `validate` option: true (the default) refuses an FMU whose modelDescription
 /// breaks any rule; false waives the harmless ones with a warning (fmpy's
@@ -84,10 +85,14 @@ pub fn validation(options: Option<&Table>) -> mlua::Result<Validation> {
     Ok(if validate { Validation::Strict } else { Validation::Lenient })
 }
 
-/// The `interface` ("cs", the default, or "me") and `solver` options.
+/// The `interface` ("cs", the default, or "me") and `solver` options, and FMI 3.0
+/// Co-Simulation's `event_mode` and `early_return` (false by default, as fmpy's).
 pub fn integration(options: Option<&Table>) -> mlua::Result<Integration> {
     let text = |key: &str| options.map(|o| o.get::<Option<String>>(key)).transpose().map(Option::flatten);
-    Integration::parse(text("interface")?.as_deref(), text("solver")?.as_deref())
+    let flag =
+        |key: &str| options.map(|o| o.get::<Option<bool>>(key)).transpose().map(|v| v.flatten().unwrap_or(false));
+    let modes = CoSimulationModes { event_mode: flag("event_mode")?, early_return: flag("early_return")? };
+    Integration::parse(text("interface")?.as_deref(), text("solver")?.as_deref(), modes)
         .map_err(|e| runtime(e.message.clone()))
 }
 

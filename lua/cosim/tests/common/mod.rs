@@ -78,7 +78,8 @@ pub fn probe3_xml() -> String {
     format!(
         r#"<?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="3.0" modelName="Probe3" instantiationToken="{{probe3-0000-0000-0000-000000000003}}">
-  <CoSimulation modelIdentifier="Probe3" canHandleVariableCommunicationStepSize="true" fixedInternalStepSize="0.1"/>
+  <CoSimulation modelIdentifier="Probe3" canHandleVariableCommunicationStepSize="true" fixedInternalStepSize="0.1"
+    hasEventMode="true" mightReturnEarlyFromDoStep="true"/>
   <TypeDefinitions>
     <EnumerationType name="Modes"><Item name="a" value="0"/><Item name="b" value="1"/><Item name="c" value="2"/></EnumerationType>
   </TypeDefinitions>
@@ -97,6 +98,8 @@ pub fn probe3_xml() -> String {
     <Float64 name="m" valueReference="9" causality="output" variability="continuous"><Dimension start="2"/><Dimension valueReference="8"/></Float64>
     <Binary name="blob_in" valueReference="10" causality="input" variability="discrete"><Start value="0102"/></Binary>
     <UInt64 name="big" valueReference="11" causality="local" variability="discrete"/>
+    <Float64 name="event_at" valueReference="12" causality="parameter" variability="fixed" start="1e300"/>
+    <Int32 name="events" valueReference="13" causality="output" variability="discrete"/>
 {arrays}  </ModelVariables>
   <ModelStructure>
     <Output valueReference="1" dependencies=""/>
@@ -104,11 +107,13 @@ pub fn probe3_xml() -> String {
     <Output valueReference="4" dependencies=""/>
     <Output valueReference="5" dependencies=""/>
     <Output valueReference="9" dependencies=""/>
+    <Output valueReference="13" dependencies=""/>
 {structure}    <InitialUnknown valueReference="1" dependencies="7"/>
     <InitialUnknown valueReference="3" dependencies=""/>
     <InitialUnknown valueReference="4" dependencies=""/>
     <InitialUnknown valueReference="5" dependencies=""/>
     <InitialUnknown valueReference="9" dependencies=""/>
+    <InitialUnknown valueReference="13" dependencies=""/>
 {initial}  </ModelStructure>
 </fmiModelDescription>
 "#

@@ -9,7 +9,10 @@
  *   samples  Float32 output array: (1, 2, 3) times the time;
  *   m        Float64 output matrix [2, n]: m[i, j] = 10 i + j + time (1-based);
  *   blob_in, blob  Binary input and output: blob is blob_in reversed, after each step;
- *   big      UInt64 local 2^60 + 1, a value no 64-bit float holds.
+ *   big      UInt64 local 2^60 + 1, a value no 64-bit float holds;
+ *   event_at Float64 parameter: with eventModeUsed the step that reaches it asks for
+ *            Event Mode (with earlyReturnAllowed it returns early there), and the event
+ *            resets y to y0 and counts itself in the Int32 output `events`.
  * Built plainly it exports only the ten functions its first tests call (FMI 3.0 asks for
  * all 75): the importer lists the missing ones and runs it while none of them is called.
  * Compiled with -DALL_EXPORTS it exports all 75: the getters and setters of every type,
@@ -42,7 +45,8 @@ typedef void (*fmi3LogMessageCallback)(fmi3InstanceEnvironment, fmi3Status, fmi3
 
 enum {
     VR_TIME = 0, VR_Y = 1, VR_U = 2, VR_MODE = 3, VR_BLOB = 4, VR_SAMPLES = 5, VR_STOP_AT = 6, VR_Y0 = 7,
-    VR_N = 8, VR_M = 9, VR_BLOB_IN = 10, VR_BIG = 11, VR_INPUTS = 100, VR_OUTPUTS = 200
+    VR_N = 8, VR_M = 9, VR_BLOB_IN = 10, VR_BIG = 11, VR_EVENT_AT = 12, VR_EVENTS = 13, VR_INPUTS = 100,
+    VR_OUTPUTS = 200
 };
 enum { N = 3, BLOB_MAX = 64 };
 
@@ -60,11 +64,13 @@ enum { N = 3, BLOB_MAX = 64 };
     X(UInt64, uint64_t, 9)                                                                                            \
     X(Boolean, bool, 10)
 
-enum { INSTANTIATED = 1, INITIALIZATION_MODE = 2, STEP_MODE = 4, TERMINATED = 8 };
+enum { INSTANTIATED = 1, INITIALIZATION_MODE = 2, STEP_MODE = 4, TERMINATED = 8, EVENT_MODE = 16 };
 
 #define ARRAYS(T, C, K) C u_##T[N], y_##T[N];
 typedef struct {
-    double time, y, u, stop_at, y0, m[2 * N];
+    double time, y, u, stop_at, y0, event_at, m[2 * N];
+    bool event_mode_used, early_return_allowed, event_pending;
+    int32_t events;
     float samples[N];
     int64_t mode, steps;
     uint64_t n, big;
@@ -110,10 +116,13 @@ static int allowed(Probe *p, int states, const char *function) {
 static void start(Probe *p) {
     fmi3InstanceEnvironment environment = p->environment;
     fmi3LogMessageCallback log = p->log;
+    bool event_mode_used = p->event_mode_used, early_return_allowed = p->early_return_allowed;
     memset(p, 0, sizeof *p);
     p->environment = environment;
     p->log = log;
+    p->event_mode_used = event_mode_used, p->early_return_allowed = early_return_allowed;
     p->stop_at = 1e300;
+    p->event_at = 1e300;
     p->n = N;
     p->big = (UINT64_C(1) << 60) + 1;
     TYPES(STARTS)
@@ -141,9 +150,9 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String name, fmi3String token, fmi3
                                          fmi3LogMessageCallback log, void *intermediateUpdate) {
     (void)name, (void)resources, (void)visible, (void)logging, (void)earlyReturnAllowed, (void)required,
         (void)nRequired, (void)intermediateUpdate;
-    if (token == NULL || (strcmp(token, TOKEN) != 0 && !fault("accepts_wrong_token")) || eventModeUsed) {
+    if (token == NULL || (strcmp(token, TOKEN) != 0 && !fault("accepts_wrong_token"))) {
         if (log) {
-            log(environment, 3, "logStatusError", "wrong instantiationToken or eventModeUsed");
+            log(environment, 3, "logStatusError", "wrong instantiationToken");
         }
         return NULL;
     }
@@ -153,6 +162,7 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String name, fmi3String token, fmi3
     }
     p->environment = environment;
     p->log = log;
+    p->event_mode_used = eventModeUsed, p->early_return_allowed = earlyReturnAllowed;
     start(p);
     return p;
 }
@@ -174,13 +184,13 @@ fmi3Status fmi3ExitInitializationMode(fmi3Instance instance) {
     Probe *p = instance;
     if (!allowed(p, INITIALIZATION_MODE, "fmi3ExitInitializationMode")) return 3;
     compute(p);
-    p->state = STEP_MODE;
+    p->state = p->event_mode_used ? EVENT_MODE : STEP_MODE;
     return 0;
 }
 
 fmi3Status fmi3Terminate(fmi3Instance instance) {
     Probe *p = instance;
-    if (!allowed(p, STEP_MODE, "fmi3Terminate")) return 3;
+    if (!allowed(p, STEP_MODE | EVENT_MODE, "fmi3Terminate")) return 3;
     p->state = TERMINATED;
     return 0;
 }
@@ -200,6 +210,7 @@ static double *other_Float64(Probe *p, fmi3ValueReference vr, size_t *n, bool se
     case VR_U: return &p->u;
     case VR_STOP_AT: return &p->stop_at;
     case VR_Y0: return &p->y0;
+    case VR_EVENT_AT: return &p->event_at;
     case VR_M: *n = 2 * N; return set ? NULL : p->m;
     default: return NULL;
     }
@@ -226,7 +237,10 @@ NO_OTHERS(Int8, int8_t)
 NO_OTHERS(UInt8, uint8_t)
 NO_OTHERS(Int16, int16_t)
 NO_OTHERS(UInt16, uint16_t)
-NO_OTHERS(Int32, int32_t)
+static inline int32_t *other_Int32(Probe *p, fmi3ValueReference vr, size_t *n, bool set) {
+    *n = 1;
+    return vr == VR_EVENTS && !set ? &p->events : NULL;
+}
 NO_OTHERS(UInt32, uint32_t)
 NO_OTHERS(Boolean, bool)
 
@@ -294,12 +308,17 @@ fmi3Status fmi3DoStep(fmi3Instance instance, fmi3Float64 t, fmi3Float64 h, fmi3B
     if (!fault("accepts_bad_steps") && (h <= 0 || off > 1e-9 * scale)) {
         return refuse(p, "a step size <= 0, or a communication point the FMU is not at");
     }
-    p->y += p->u * h;
-    p->time = t + h;
+    /* A step that reaches event_at ends there if it may return early. */
+    bool event = p->event_mode_used && t < p->event_at && p->event_at <= t + h;
+    bool early = event && p->early_return_allowed && p->event_at < t + h;
+    double reached = early ? p->event_at : t + h;
+    p->y += p->u * (reached - t);
+    p->time = reached;
     p->steps += 1;
+    p->event_pending = event;
     compute(p);
-    *eventHandlingNeeded = false;
-    *earlyReturn = false;
+    *eventHandlingNeeded = event;
+    *earlyReturn = early;
     *terminateSimulation = p->time >= p->stop_at;
     *lastSuccessfulTime = p->time;
     return 0;
@@ -370,12 +389,41 @@ fmi3Status fmi3SetBinary(fmi3Instance instance, const fmi3ValueReference vr[], s
     return 0;
 }
 
-/* The mode changes a Co-Simulation FMU without Event Mode never allows. */
-#define NEVER(name)                                                                                                   \
-    fmi3Status name(fmi3Instance instance) { return allowed(instance, 0, #name) ? 0 : 3; }
-NEVER(fmi3EnterEventMode)
-NEVER(fmi3EnterStepMode)
-NEVER(fmi3EnterContinuousTimeMode)
+/* Event Mode, when the instance was made with eventModeUsed. */
+fmi3Status fmi3EnterEventMode(fmi3Instance instance) {
+    Probe *p = instance;
+    if (!allowed(p, p->event_mode_used ? STEP_MODE : 0, "fmi3EnterEventMode")) return 3;
+    p->state = EVENT_MODE;
+    return 0;
+}
+
+fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance, fmi3Boolean *discreteStatesNeedUpdate,
+                                    fmi3Boolean *terminateSimulation, fmi3Boolean *nominalsChanged,
+                                    fmi3Boolean *valuesChanged, fmi3Boolean *nextEventTimeDefined,
+                                    fmi3Float64 *nextEventTime) {
+    Probe *p = instance;
+    if (!allowed(p, EVENT_MODE, "fmi3UpdateDiscreteStates")) return 3;
+    if (p->event_pending) {
+        p->y = p->y0;
+        p->events += 1;
+        p->event_pending = false;
+    }
+    *discreteStatesNeedUpdate = false, *terminateSimulation = false, *nominalsChanged = false;
+    *valuesChanged = false, *nextEventTimeDefined = false, *nextEventTime = 0;
+    return 0;
+}
+
+fmi3Status fmi3EnterStepMode(fmi3Instance instance) {
+    Probe *p = instance;
+    if (!allowed(p, EVENT_MODE, "fmi3EnterStepMode")) return 3;
+    p->state = STEP_MODE;
+    return 0;
+}
+
+/* Model Exchange's, which a Co-Simulation FMU never allows. */
+fmi3Status fmi3EnterContinuousTimeMode(fmi3Instance instance) {
+    return allowed(instance, 0, "fmi3EnterContinuousTimeMode") ? 0 : 3;
+}
 
 fmi3Status fmi3GetOutputDerivatives(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr,
                                     const int32_t orders[], fmi3Float64 values[], size_t nValues) {
@@ -412,7 +460,6 @@ REFUSED(fmi3SetIntervalFraction)
 REFUSED(fmi3SetShiftDecimal)
 REFUSED(fmi3SetShiftFraction)
 REFUSED(fmi3EvaluateDiscreteStates)
-REFUSED(fmi3UpdateDiscreteStates)
 REFUSED(fmi3CompletedIntegratorStep)
 REFUSED(fmi3SetTime)
 REFUSED(fmi3SetContinuousStates)
