@@ -938,7 +938,19 @@ fn finish_fmi3_variable(md: &mut ModelDescription, v: Fmi3Variable, references: 
         (Type::Real | Type::Float32, true) => a.real("start")?.map(Value::Real),
         (Type::Integer, true) => a.number::<i32>("start")?.map(Value::Integer),
         (Type::Boolean, true) => a.boolean("start")?.map(Value::Boolean),
-        (Type::String, true) => v.start.as_ref().and_then(|s| s.first()).map(|s| Value::String(s.clone())),
+        (Type::String, true) => v.start.as_ref().and_then(|s| s.first()).map(|s| Value::String(s.clone())).or_else(|| {
+            // Dymola 2023x writes a String's start as an attribute, which FMI 3.0 does not
+            // have: read, and listed.
+            let text = a.get("start")?;
+            md.parse_problems.push(Problem::harmless(
+                a.line,
+                format!(
+                    "variable '{}': a String's start is given as an attribute; FMI 3.0 puts it in <Start value=\"...\"/> (§2.4.7)",
+                    a.get("name").unwrap_or("?")
+                ),
+            ));
+            Some(Value::String(text.to_string()))
+        }),
         _ => written().map(Value::Other),
     };
     let declared_type = a.get("declaredType").map(str::to_string);
@@ -1278,6 +1290,21 @@ fn fmi3_problems(md: &ModelDescription) -> Vec<Problem> {
         )
     };
     for v in &md.variables {
+        // An array's start is one value for all its elements, or one per element (§2.4.7).
+        if let (Some(Value::Other(start)), Some(elements), false) =
+            (&v.start, md.elements(v), matches!(v.ty, Type::String | Type::Binary))
+        {
+            let given = start.split_whitespace().count() as u64;
+            if !v.dimensions.is_empty() && given != 1 && given != elements {
+                found.push(Problem::harmless(
+                    v.line,
+                    format!(
+                        "variable '{}': {given} start values for an array of {elements} (one, or one per element)",
+                        v.name
+                    ),
+                ));
+            }
+        }
         for d in &v.dimensions {
             let sized = match (d.start, d.value_reference) {
                 (Some(_), None) => true,

@@ -486,6 +486,34 @@ fn fmi3_types_arrays_aliases_and_value_references_are_read() {
     assert_eq!(md.co_simulation.unwrap().fixed_internal_step_size, Some(0.01));
 }
 
+/// What other exporters write that FMI 3.0 does not have, read and listed (Lenient), or
+/// refused (Strict): a String's start as an attribute (Dymola 2023x), and an array with
+/// a number of start values that is neither one nor one per element.
+#[test]
+fn fmi3_string_start_attributes_and_array_start_counts_are_listed() {
+    let xml = FMI3.replace(
+        r#"<String name="s" valueReference="9" causality="parameter" variability="fixed"><Start value="x"/></String>"#,
+        r#"<String name="s" valueReference="9" causality="parameter" variability="fixed" start="Hello World!"/>"#,
+    );
+    let (md, waived) = ModelDescription::parse_with(&xml, Validation::Lenient).unwrap();
+    assert_eq!(md.variable("s").unwrap().start, Some(Value::String("Hello World!".into())));
+    assert!(waived.iter().any(|w| w.contains("'s': a String's start is given as an attribute")), "{waived:?}");
+    assert!(ModelDescription::parse(&xml).is_err());
+    let arrays = FMI3.replace(
+        r#"causality="output" variability="continuous">"#,
+        r#"causality="output" variability="continuous" initial="exact" start="1 2">"#,
+    );
+    let (_, waived) = ModelDescription::parse_with(&arrays, Validation::Lenient).unwrap();
+    assert!(waived.iter().any(|w| w.contains("'a': 2 start values for an array of 4")), "{waived:?}");
+    for fine in ["1", "1 2 3 4"] {
+        let xml = FMI3.replace(
+            r#"causality="output" variability="continuous">"#,
+            &format!(r#"causality="output" variability="continuous" initial="exact" start="{fine}">"#),
+        );
+        assert!(ModelDescription::parse(&xml).is_ok(), "{fine}: {:?}", ModelDescription::parse(&xml).err());
+    }
+}
+
 /// An array state and an array of event indicators count their elements, sized by the
 /// structural parameter's start (what fmi3GetNumberOfContinuousStates must then say).
 #[test]
