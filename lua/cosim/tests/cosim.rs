@@ -831,6 +831,8 @@ fn fmi3_arrays_of_every_type_binary_and_wide_integers_are_carried_exactly() {
     // Subscripts count from 1 and stay within the dimensions; an array is named by element.
     let (ok, text, _) = simulate_probe3(&s, &fmu, &["--set", "u_Int16[0]=1"]);
     assert!(!ok && text.contains("'u_Int16' is [3]; subscripts count from 1"), "{text}");
+    let (ok, text, _) = simulate_probe3(&s, &fmu, &["--set", "n=4"]);
+    assert!(!ok && text.contains("'fmu.n' is a structural parameter"), "{text}");
     let (ok, text, _) = simulate_probe3(&s, &fmu, &["--set", "u_Int16=1"]);
     assert!(!ok && text.contains("name an element, as fmu.u_Int16[1]"), "{text}");
     // Binary in hex, both ways: blob is blob_in reversed.

@@ -113,7 +113,7 @@ pub(super) fn cycles(s: &Subject) -> Checked {
 pub(super) fn fmu_state(s: &Subject) -> Checked {
     let (can_get_and_set, can_serialize) = s.state_capabilities();
     if !can_get_and_set {
-        report("fmu_state", Outcome::Skip, "canGetAndSetFMUstate is false");
+        report("fmu_state", Outcome::Skip, s.named("canGetAndSetFMUstate is false", "canGetAndSetFMUState is false"));
         return Ok(());
     }
     let mut inst = s.ready("state")?;
@@ -132,7 +132,11 @@ pub(super) fn fmu_state(s: &Subject) -> Checked {
         },
     );
     if !can_serialize {
-        report("serialized_state", Outcome::Skip, "canSerializeFMUstate is false");
+        report(
+            "serialized_state",
+            Outcome::Skip,
+            s.named("canSerializeFMUstate is false", "canSerializeFMUState is false"),
+        );
         return inst.free_state(state);
     }
     // Each serialized use is a probe: a crash in it fails that check, not the ones before.

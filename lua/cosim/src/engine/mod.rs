@@ -224,6 +224,14 @@ impl System {
             let wanted = if sv.ty == Type::Binary { " (hex bytes as a string)" } else { "" };
             Error::new(format!("'{qualified}' is {}{wanted}, not {}", sv.ty.name(), value_type(&value)))
         })?;
+        // Structural parameters change only in Configuration Mode, which cosim does not
+        // use: the sizes it reads from the description are the FMU's.
+        if sv.causality == Causality::StructuralParameter {
+            return Err(Error::new(format!(
+                "'{qualified}' is a structural parameter: cosim keeps it at its start (it does not use \
+                 Configuration Mode)"
+            )));
+        }
         let settable = matches!(sv.causality, Causality::Parameter | Causality::Input)
             || (sv.variability != Variability::Constant && sv.start.is_some());
         if !settable {

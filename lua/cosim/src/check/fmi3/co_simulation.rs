@@ -179,8 +179,8 @@ pub(super) fn invalid_arguments(s: &Subject) -> Checked {
         move |inst: &Instance| {
             inst.call_raw3("fmi3GetFloat64", |b, c| match b.functions().fmi3GetFloat64 {
                 Some(f) => {
-                    let mut values = [0.0; 2];
-                    // SAFETY: a live instance; `values` holds the n_values (at most 2) asked for.
+                    let mut values = vec![0.0; n_values];
+                    // SAFETY: a live instance; `values` holds the n_values asked for.
                     unsafe { f(c, &vr, 1, values.as_mut_ptr(), n_values) }
                 }
                 None => NOT_EXPORTED,
@@ -196,18 +196,35 @@ pub(super) fn invalid_arguments(s: &Subject) -> Checked {
             &problem.unwrap_or_else(|| format!("refused{}", instances.note())),
         );
     }
-    // A scalar Float64 read with room for two values: nValues must be 1 (§2.2.6.1).
-    // A model variable rather than the independent `time`, which an FMU may treat apart.
-    let scalars = || s.md().variables.iter().filter(|v| v.ty == Type::Real && v.dimensions.is_empty() && !v.clocked);
+    // nValues one more than the variable's values (§2.2.6): a scalar Float64's, a model
+    // variable rather than the independent `time`, which an FMU may treat apart; and an
+    // array's, if the FMU has a Float64 array of a size the description tells.
+    let md = s.md();
+    let scalars = || md.variables.iter().filter(|v| v.ty == Type::Real && v.dimensions.is_empty() && !v.clocked);
     let scalar = scalars().find(|v| v.causality != Causality::Independent).or_else(|| scalars().next());
-    if let Some(v) = scalar {
-        let what = format!("fmi3GetFloat64 of the scalar {} with nValues = 2", v.name);
-        if probe("n_values", 1, &what) {
-            let problem = judged(&what, instances.probe(ready, get(v.value_reference, 2))?);
-            verdict("n_values", problem.is_none(), &problem.unwrap_or_else(|| format!("refused{}", instances.note())));
+    let array = md
+        .variables
+        .iter()
+        .filter(|v| v.ty == Type::Real && !v.dimensions.is_empty() && !v.clocked)
+        .find_map(|v| Some((v, md.elements(v)? as usize)).filter(|(_, n)| *n < 64));
+    let probes: Vec<(&str, u32, usize)> = scalar
+        .map(|v| (v.name.as_str(), v.value_reference, 1))
+        .into_iter()
+        .chain(array.map(|(v, n)| (v.name.as_str(), v.value_reference, n)))
+        .collect();
+    let (mut wrong, mut made) = (Vec::new(), 0);
+    for (k, (name, vr, n)) in probes.iter().enumerate() {
+        let what = format!("fmi3GetFloat64 of {name} ({n} value(s)) with nValues = {}", n + 1);
+        if probe("n_values", 1 + k, &what) {
+            made += 1;
+            wrong.extend(judged(&what, instances.probe(ready, get(*vr, n + 1))?));
         }
-    } else if probe("n_values", 1, "no scalar Float64 variable to probe") {
-        report("n_values", Outcome::Skip, "no scalar Float64 variable to probe");
+    }
+    if probes.is_empty() {
+        report("n_values", Outcome::Skip, "no Float64 variable to probe");
+    } else if made > 0 {
+        let detail = if wrong.is_empty() { format!("refused{}", instances.note()) } else { wrong.join("; ") };
+        verdict("n_values", wrong.is_empty(), &detail);
     }
     let steps = [
         (0.0, 0.0, "a step size of 0"),
@@ -218,7 +235,7 @@ pub(super) fn invalid_arguments(s: &Subject) -> Checked {
     let (mut wrong, mut probed) = (Vec::new(), 0);
     for (index, (t, h, what)) in steps.into_iter().enumerate() {
         let what = format!("fmi3DoStep with {what}");
-        if !probe("invalid_step", index + 2, &what) {
+        if !probe("invalid_step", index + 3, &what) {
             continue;
         }
         probed += 1;
