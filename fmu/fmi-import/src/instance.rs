@@ -306,15 +306,21 @@ type Typed3<P> = unsafe extern "C" fn(Component, *const ValueReference, usize, P
 type Lookup2<F> = (&'static str, fn(&Binary) -> Result<F>);
 type Lookup3<F> = (&'static str, fn(&Binary3) -> Option<F>);
 
+/// Only the C types below are FMI 3.0's: the trait cannot be implemented elsewhere.
+mod sealed {
+    pub trait Sealed {}
+}
+
 /// A C type of FMI 3.0's typed get and set functions, with the pair that takes it.
-pub trait Native3: Copy + Default {
+pub trait Native3: sealed::Sealed + Copy + Default {
     const GET: Lookup3<Typed3<*mut Self>>;
     const SET: Lookup3<Typed3<*const Self>>;
 }
 
 macro_rules! native3 {
     ($($t:ty => $get:ident, $set:ident;)+) => {
-        $(impl Native3 for $t {
+        $(impl sealed::Sealed for $t {}
+        impl Native3 for $t {
             const GET: Lookup3<Typed3<*mut $t>> = (stringify!($get), |b| b.functions().$get);
             const SET: Lookup3<Typed3<*const $t>> = (stringify!($set), |b| b.functions().$set);
         })+
@@ -782,7 +788,7 @@ impl Instance {
         )
     }
 
-    /// FMI 3.0 Co-Simulation's fmi3EnterStepMode (from Initialization or Event Mode).
+    /// FMI 3.0 Co-Simulation's fmi3EnterStepMode (from Event Mode).
     pub fn enter_step_mode(&mut self) -> Result<()> {
         let binary = self.fmi3_only("fmi3EnterStepMode")?;
         let f = bound(binary.functions().fmi3EnterStepMode, "fmi3EnterStepMode", binary)?;
@@ -1029,15 +1035,17 @@ impl Instance {
         self.call("fmi3GetBinary", format_args!("{}", trace::References(vr)), || unsafe {
             f(self.component, vr.as_ptr(), vr.len(), sizes.as_mut_ptr(), values.as_mut_ptr(), n_values)
         })?;
-        Ok(values
+        values
             .into_iter()
             .zip(sizes)
-            .map(|(p, size)| match p.is_null() || size == 0 {
-                true => Vec::new(),
-                // SAFETY: the FMU returned `size` readable bytes at `p`, valid until its next call.
-                false => unsafe { std::slice::from_raw_parts(p, size) }.to_vec(),
+            .map(|(p, size)| match (p.is_null() || size == 0, size > isize::MAX as usize) {
+                (true, _) => Ok(Vec::new()),
+                (false, true) => Err(Error::new(format!("{}: fmi3GetBinary gave a size of {size} bytes", self.name))),
+                // SAFETY: the FMU returned `size` readable bytes at `p` (at most isize::MAX),
+                // valid until its next call.
+                (false, false) => Ok(unsafe { std::slice::from_raw_parts(p, size) }.to_vec()),
             })
-            .collect())
+            .collect()
     }
 
     /// fmi3SetBinary, one byte string per value.

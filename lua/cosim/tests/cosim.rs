@@ -882,6 +882,9 @@ fn fmi3_event_mode_and_early_return_are_options_and_follow_fmpy() {
     // An FMU without Event Mode is refused the option; a system handles events inside
     // its steps and refuses an early return.
     let (ok, text, _) = simulate_probe3(&s, &s.ctrl, &["--event-mode"]);
+    assert!(!ok && text.contains("this is an FMI 2.0 FMU"), "{text}");
+    let ctrl3 = testkit::pack_built_fmi3::<Controller>("ailc-controller", &s.dir);
+    let (ok, text, _) = simulate_probe3(&s, &ctrl3, &["--event-mode"]);
     assert!(!ok && text.contains("does not offer Event Mode (hasEventMode)"), "{text}");
     let system = |options: &str| {
         format!(
@@ -934,7 +937,7 @@ fn fmi3_connections_widen_and_never_narrow() {
              sys:set('a.u_Int64', {{1, 5000000000, -3}})\nsys:set{{['a.u_Float32[2]'] = 0.1}}\nsys:run()\n\
              local y = sys:get('a.y_Int64')\nlocal f = sys:get('a.y_Float32')\n\
              local out = io.open('{}', 'w')\n\
-             out:write(#y, ' ', y[1], ' ', string.format('%d', y[2]), ' ', y[3], ' ', tostring(f[2] == {float32:?}), ' ', sys:get('a.y_Int64[3]'))\n\
+             out:write(#y, ' ', y[1], ' ', string.format('%d', y[2]), ' ', y[3], ' ', tostring(f[2] == {float32:?}), ' ', sys:get('a.y_Int64[3]'), ' ', math.type(y[2]))\n\
              out:close()\n",
             fmu.display(),
             s.dir.join("got.txt").display()
@@ -942,7 +945,7 @@ fn fmi3_connections_widen_and_never_narrow() {
     )
     .unwrap();
     let got = std::fs::read_to_string(s.dir.join("got.txt")).unwrap();
-    assert_eq!(got, "3 2 5000000001 -2 true -2");
+    assert_eq!(got, "3 2 5000000001 -2 true -2 integer");
     for (connection, refused) in [
         ("sys:connect('a.y_Float64', 'b.u_Float32')", "(Real) to 'b.u_Float32[1]' (Float32)"),
         ("sys:connect('a.y_Int16', 'b.u_Int8')", "(Int16) to 'b.u_Int8[1]' (Int8)"),

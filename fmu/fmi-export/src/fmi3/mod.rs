@@ -82,7 +82,9 @@ pub mod masks {
     pub const SET_TIME: u32 = m(&[EventMode, ContinuousTimeMode]);
     pub const SET_CONTINUOUS_STATES: u32 = m(&[ContinuousTimeMode]);
     pub const GET_CONTINUOUS_STATES: u32 = m(&[InitializationMode, EventMode, ContinuousTimeMode, Terminated, Error]);
-    pub const ENTER_STEP_MODE: u32 = m(&[InitializationMode, EventMode]);
+    // Event Mode only (FMI 3.0 lists it there; the Reference FMUs also take it in
+    // Initialization Mode).
+    pub const ENTER_STEP_MODE: u32 = m(&[EventMode]);
     pub const GET_OUTPUT_DERIVATIVES: u32 = m(&[StepComplete, StepFailed, Terminated]);
     pub const DO_STEP: u32 = m(&[StepComplete]);
 }

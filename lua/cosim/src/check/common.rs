@@ -113,7 +113,10 @@ pub(super) fn cycles(s: &Subject) -> Checked {
 pub(super) fn fmu_state(s: &Subject) -> Checked {
     let (can_get_and_set, can_serialize) = s.state_capabilities();
     if !can_get_and_set {
-        report("fmu_state", Outcome::Skip, s.named("canGetAndSetFMUstate is false", "canGetAndSetFMUState is false"));
+        let why = s.named("canGetAndSetFMUstate is false", "canGetAndSetFMUState is false");
+        for id in ["fmu_state", "serialized_state", "serialized_state_process"] {
+            report(id, Outcome::Skip, why);
+        }
         return Ok(());
     }
     let mut inst = s.ready("state")?;
@@ -132,11 +135,9 @@ pub(super) fn fmu_state(s: &Subject) -> Checked {
         },
     );
     if !can_serialize {
-        report(
-            "serialized_state",
-            Outcome::Skip,
-            s.named("canSerializeFMUstate is false", "canSerializeFMUState is false"),
-        );
+        let why = s.named("canSerializeFMUstate is false", "canSerializeFMUState is false");
+        report("serialized_state", Outcome::Skip, why);
+        report("serialized_state_process", Outcome::Skip, why);
         return inst.free_state(state);
     }
     // Each serialized use is a probe: a crash in it fails that check, not the ones before.

@@ -107,12 +107,12 @@ const MODEL_STRUCTURE: Check =
     Check::standard("model_structure", "FMI 2.0 §2.2.8, FMI 3.0 §2.4.8 (InitialUnknowns), §2.2.7 (names)");
 const MODEL_CONSISTENCY: Check = Check::standard(
     "model_consistency",
-    "FMI 2.0 §2.2.7, §2.2.8 (alias sets, start in range, unique names, sorted ModelStructure, DefaultExperiment)",
+    "FMI 2.0 §2.2.7, §2.2.8, FMI 3.0 §2.4.7, §2.4.8 (alias sets, start in range, unique names, ModelStructure order, DefaultExperiment)",
 );
 const INITIAL_DEPENDENCIES: Check =
     Check::policy("initial_dependencies", "FMI 2.0 §2.2.8, FMI 3.0 §2.4.8 (InitialUnknowns dependencies)");
 const CO_SIMULATION: Check =
-    Check::standard("co_simulation", "FMI 2.0 §2.2.1 (a CoSimulation or ModelExchange element), §4.3");
+    Check::standard("co_simulation", "FMI 2.0 §2.2.1, FMI 3.0 §2.4.1 (a CoSimulation or ModelExchange element)");
 const BINARY: Check = Check::standard("binary", "FMI 2.0 §2.3 (binaries/linux64/<modelIdentifier>.so)");
 const BINARY3: Check = Check::standard("binary", "FMI 3.0 §2.5.1.4 (binaries/x86_64-linux/<modelIdentifier>.so)");
 /// An FMI 3.0 FMU that offers Scheduled Execution only: its runtime is not checked.

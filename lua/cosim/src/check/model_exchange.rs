@@ -82,7 +82,12 @@ pub(super) fn me_normal_run(s: &Subject) -> Checked {
     let mut iteration = match iterate(&mut inst)? {
         Ok(rounds) => Ok(format!("the initial one converged in {rounds} round(s)")),
         Err(why) => {
-            verdict("me_event_iteration", false, &format!("the initial event iteration: {why}"));
+            // Nothing to integrate: every check of the scenario says so.
+            let why = format!("the initial event iteration: {why}");
+            verdict("me_event_iteration", false, &why);
+            report("me_state_vectors", Outcome::Skip, &format!("not reached: {why}"));
+            report("me_finite", Outcome::Skip, &format!("not reached: {why}"));
+            report("me_normal_run", Outcome::Fail, &why);
             return Ok(());
         }
     };

@@ -82,7 +82,8 @@ pub fn widens(from: Type, to: Type) -> bool {
 pub fn representable(ty: Type, x: f64) -> bool {
     let whole = |min: f64, max: f64| x.fract() == 0.0 && x >= min && x <= max;
     match ty {
-        Type::Real | Type::Float32 => true,
+        Type::Real => true,
+        Type::Float32 => !x.is_finite() || x.abs() <= f32::MAX.into(),
         Type::Boolean => x == 0.0 || x == 1.0,
         Type::Int8 => whole(i8::MIN.into(), i8::MAX.into()),
         Type::UInt8 => whole(0.0, u8::MAX.into()),
@@ -153,6 +154,57 @@ pub fn set_number(unit: &mut dyn Unit, v: &VarRef, value: f64) -> Result<()> {
     }
 }
 
+/// Sets elements of one array before initialization: the array from its declared start
+/// (one value for all, or one per element), or as the FMU reads it if the description
+/// gives none, with `changes` (position, value) applied, set in one call. (FMI 3.0 has no
+/// call for one element, and an FMU may refuse reads in Instantiated.)
+pub fn set_elements(unit: &mut dyn Unit, v: &VarRef, changes: &[(usize, f64)]) -> Result<()> {
+    let Some(element) = v.element else {
+        return Err(Error::new(format!("'{}' is not an array element", v.name)));
+    };
+    let declared = &unit.description().variables[v.index];
+    let mut all = match declared_start(declared.start.as_ref(), element.count) {
+        Some(all) => all,
+        None => {
+            let mut all = vec![0.0; element.count];
+            unit.get_numbers(v.ty, &[v.vr], &mut all)?;
+            all
+        }
+    };
+    for &(position, value) in changes {
+        all[position] = value;
+    }
+    unit.set_numbers(v.ty, &[v.vr], &all)
+}
+
+/// An array's declared start as numbers (Booleans as 0 and 1), one per element.
+fn declared_start(start: Option<&Value>, count: usize) -> Option<Vec<f64>> {
+    let Some(Value::Other(text)) = start else { return None };
+    let values: Vec<f64> = text
+        .split_whitespace()
+        .map(|x| match x {
+            "true" => Some(1.0),
+            "false" => Some(0.0),
+            x => x.parse().ok(),
+        })
+        .collect::<Option<_>>()?;
+    match values.len() {
+        1 => Some(vec![values[0]; count]),
+        n if n == count => Some(values),
+        _ => None,
+    }
+}
+
+/// A script's value as a number, for a numeric or Boolean variable.
+pub fn as_number(v: &VarRef, value: &Value) -> Result<f64> {
+    match value {
+        Value::Real(x) => Ok(*x),
+        Value::Integer(x) => Ok(f64::from(*x)),
+        Value::Boolean(x) => Ok(if *x { 1.0 } else { 0.0 }),
+        Value::String(_) | Value::Other(_) => Err(Error::new(format!("'{}' takes a number", v.name))),
+    }
+}
+
 /// Sets a parameter or start value of any type (Binary from its hex text).
 pub fn set_value(unit: &mut dyn Unit, v: &VarRef, value: &Value) -> Result<()> {
     match (value, v.ty) {
@@ -162,12 +214,10 @@ pub fn set_value(unit: &mut dyn Unit, v: &VarRef, value: &Value) -> Result<()> {
             unit.set_binary(&[v.vr], &[&bytes])
         }
         (Value::String(x), _) => unit.set_string(&[v.vr], &[x.as_str()]),
-        (Value::Real(x), _) => set_number(unit, v, *x),
-        (Value::Integer(x), _) => set_number(unit, v, f64::from(*x)),
-        (Value::Boolean(x), _) => set_number(unit, v, if *x { 1.0 } else { 0.0 }),
         (Value::Other(text), _) => {
             Err(Error::new(format!("'{}': cosim cannot set the value '{text}' (a type it does not carry)", v.name)))
         }
+        (number, _) => set_number(unit, v, as_number(v, number)?),
     }
 }
 
@@ -227,9 +277,11 @@ impl Carried for f32 {
         Some(self.into())
     }
     /// Rounded to the nearest Float32, as any master that hands a Float32 input a
-    /// double does (a connection from a Float64 is refused instead: it would narrow).
+    /// double does (a connection from a Float64 is refused instead: it would narrow);
+    /// a finite number beyond Float32's range is refused, not made infinite.
     fn from_number(x: f64) -> Option<f32> {
-        Some(x as f32)
+        let rounded = x as f32;
+        (rounded.is_finite() || !x.is_finite()).then_some(rounded)
     }
 }
 
@@ -356,6 +408,18 @@ mod tests {
         assert_eq!(i64::MIN.number(), None);
         assert_eq!(Bool3::from_number(2.0), None);
         assert_eq!(f32::from_number(0.1), Some(0.1f32));
+        assert_eq!(f32::from_number(1e300), None, "finite beyond Float32: refused");
+        assert!(f32::from_number(f64::INFINITY).is_some_and(f32::is_infinite));
+    }
+
+    #[test]
+    fn an_array_start_is_one_value_for_all_or_one_each() {
+        let start = |text: &str| Some(Value::Other(text.into()));
+        assert_eq!(declared_start(start("1 2 3").as_ref(), 3), Some(vec![1.0, 2.0, 3.0]));
+        assert_eq!(declared_start(start("7").as_ref(), 2), Some(vec![7.0, 7.0]));
+        assert_eq!(declared_start(start("true false").as_ref(), 2), Some(vec![1.0, 0.0]));
+        assert_eq!(declared_start(start("1 2").as_ref(), 3), None, "read from the FMU instead");
+        assert_eq!(declared_start(None, 3), None);
     }
 
     #[test]

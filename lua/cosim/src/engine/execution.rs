@@ -10,6 +10,7 @@ use super::observer::{Observer, Recorder};
 use super::trial::Trial;
 use super::unit::{StateHandle, StepEnd, VarRef};
 use super::System;
+use fmi_import::description::Value;
 use fmi_import::{Error, Result};
 use std::sync::Arc;
 
@@ -132,8 +133,21 @@ impl System {
     fn prepare(&mut self) -> Result<()> {
         for (k, u) in self.units.iter_mut().enumerate() {
             u.prepare()?;
-            for (v, value) in self.settings.iter().filter(|(v, _)| v.unit == k) {
+            let mine = || self.settings.iter().filter(move |(v, _)| v.unit == k);
+            for (v, value) in mine().filter(|(v, _)| v.element.is_none()) {
                 super::carried::set_value(&mut **u, v, value)?;
+            }
+            // An array's elements together, in one set of the whole array.
+            let mut arrays: Vec<usize> = mine().filter(|(v, _)| v.element.is_some()).map(|(v, _)| v.index).collect();
+            arrays.sort_unstable();
+            arrays.dedup();
+            for index in arrays {
+                let elements: Vec<&(VarRef, Value)> = mine().filter(|(v, _)| v.index == index).collect();
+                let changes = elements
+                    .iter()
+                    .map(|(v, value)| Ok((v.element.map_or(0, |e| e.position), super::carried::as_number(v, value)?)))
+                    .collect::<Result<Vec<_>>>()?;
+                super::carried::set_elements(&mut **u, &elements[0].0, &changes)?;
             }
         }
         let (start, stop, tolerance) = (self.grid.start, self.grid.stop, self.tolerance);
@@ -224,10 +238,13 @@ impl System {
                         continue 'points;
                     }
                     if let StepEnd::ReturnedEarly { at: early } = end {
-                        // Only a unit run alone: the row where it got to, and on from there.
-                        let point = Point { time: early, ..run.now };
-                        self.arrive(&mut run, point, false)?;
-                        continue 'points;
+                        // Only a unit run alone: the row where it got to, and on from there
+                        // (at the grid point if that is where it got to, within tolerance).
+                        if (early - next).abs() > tolerance {
+                            let point = Point { time: early, ..run.now };
+                            self.arrive(&mut run, point, false)?;
+                            continue 'points;
+                        }
                     }
                     if let StepEnd::TerminationRequested { reached } = end {
                         let end = reached.unwrap_or(now);

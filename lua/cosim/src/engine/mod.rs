@@ -138,7 +138,13 @@ impl System {
         let (unit, index, element) = self.locate(qualified)?;
         let v = &self.units[unit].description().variables[index];
         carried::check_carried(qualified, v, element.is_some())?;
-        Ok(VarRef { unit, index, vr: v.value_reference, ty: v.ty, name: qualified.to_string(), element })
+        // An element by its canonical name ("x[1,2]" however it was spelled).
+        let name = match &element {
+            Some(e) => format!("{}.{}[{}]", self.units[unit].name(), v.name, e.subscripts.join(",")),
+            None => qualified.to_string(),
+        };
+        let element = element.map(|e| e.element);
+        Ok(VarRef { unit, index, vr: v.value_reference, ty: v.ty, name, element })
     }
 
     /// Every variable `qualified` names: itself, or an array's elements in order
@@ -164,7 +170,7 @@ impl System {
     }
 
     /// The unit, the variable's position and (for "name[i,j]") the element.
-    fn locate(&self, qualified: &str) -> Result<(usize, usize, Option<unit::Element>)> {
+    fn locate(&self, qualified: &str) -> Result<(usize, usize, Option<Subscripted>)> {
         let (unit_name, var) = qualified
             .split_once('.')
             .ok_or_else(|| Error::new(format!("'{qualified}' is not of the form instance.variable")))?;
@@ -180,7 +186,7 @@ impl System {
             return Ok((unit, index, None));
         }
         let no_variable = || Error::new(format!("'{qualified}': {} has no variable '{var}'", md.model_name));
-        let (base, subscripts) = var.strip_suffix(']').and_then(|v| v.split_once('[')).ok_or_else(no_variable)?;
+        let (base, subscripts) = var.strip_suffix(']').and_then(|v| v.rsplit_once('[')).ok_or_else(no_variable)?;
         let index = position(base).ok_or_else(no_variable)?;
         let v = &md.variables[index];
         let sizes = md
@@ -198,9 +204,13 @@ impl System {
             })?;
         // Row-major, as FMI 3.0 serializes arrays.
         let position = subscripts.iter().zip(&sizes).fold(0u64, |p, (i, n)| p * n + (i - 1));
-        let count = sizes.iter().product::<u64>();
-        let element = unit::Element { position: position as usize, count: count as usize };
-        Ok((unit, index, Some(element)))
+        let count = md
+            .elements(v)
+            .and_then(|n| usize::try_from(n).ok())
+            .ok_or_else(|| Error::new(format!("'{qualified}': '{base}' has more elements than cosim addresses")))?;
+        let element = unit::Element { position: position as usize, count };
+        let subscripts = subscripts.iter().map(u64::to_string).collect();
+        Ok((unit, index, Some(Subscripted { element, subscripts })))
     }
 
     /// The modelDescription of the instance `name`.
@@ -296,7 +306,8 @@ impl System {
     }
 
     fn check_no_source(&self, t: &VarRef, to: &str) -> Result<()> {
-        if self.connections.iter().any(|c| c.to == *t) || self.inputs.targets().contains(t) {
+        let same = |v: &VarRef| (v.unit, v.index, v.element) == (t.unit, t.index, t.element);
+        if self.connections.iter().any(|c| same(&c.to)) || self.inputs.targets().iter().any(same) {
             return Err(Error::new(format!("'{to}' already has a source")));
         }
         Ok(())
@@ -354,6 +365,12 @@ impl System {
             _ => Value::Real(number),
         })
     }
+}
+
+/// An array element as located: where it is, and its subscripts as written canonically.
+struct Subscripted {
+    element: unit::Element,
+    subscripts: Vec<String>,
 }
 
 fn value_type(v: &Value) -> &'static str {

@@ -99,7 +99,8 @@ pub trait Unit {
     }
     /// Whether `do_step` ends at each event, before handling it (for one unit run
     /// alone, whose rows at events a master records, as fmpy does); otherwise
-    /// events are handled inside the step. Only Model Exchange units have events.
+    /// events are handled inside the step. Model Exchange units have events, and FMI
+    /// 3.0 Co-Simulation units in Event Mode.
     fn stop_at_events(&mut self, _on: bool) {}
     /// Handles the event a step ended before (`StepEnd::Event`): Completed, or
     /// TerminationRequested if the unit asks to end the run there.
@@ -703,6 +704,15 @@ impl FmuUnit {
         let Some(step) = self.instance().last_step3() else { return Ok(StepEnd::Completed) };
         let event = modes.event_mode && step.event_handling_needed;
         let early = modes.early_return && step.early_return && step.last_successful_time < t + h;
+        // An early return must get somewhere: at or before the step's start the run would
+        // repeat the step for ever, or go back in time.
+        if early && step.last_successful_time <= t {
+            return Err(Error::new(format!(
+                "{}: fmi3DoStep from t = {t} returned early at lastSuccessfulTime = {}, which is not past the \
+                 step's start",
+                self.name, step.last_successful_time
+            )));
+        }
         let at = if early { step.last_successful_time } else { t + h };
         match (event, early, self.stops_at_events) {
             (false, false, _) => Ok(StepEnd::Completed),
@@ -712,8 +722,8 @@ impl FmuUnit {
             }
             (false, true, true) => Ok(StepEnd::ReturnedEarly { at }),
             (_, true, false) => Err(Error::new(format!(
-                "{}: fmi3DoStep returned early at t = {at}, before {}; a unit in a system of several cannot \
-                 (early return is for a unit run alone)",
+                "{}: fmi3DoStep returned early at t = {at}, before {}; a unit in a system cannot (early return \
+                 is for a unit run alone, as by cosim simulate)",
                 self.name,
                 t + h
             ))),
@@ -779,6 +789,12 @@ impl Unit for FmuUnit {
             Integration::ModelExchange(_) => CoSimulationModes::default(),
         };
         let declared = self.fmu.description.co_simulation.as_ref().is_some_and(|cs| cs.has_event_mode);
+        if modes != CoSimulationModes::default() && !self.fmu.description.is_fmi3() {
+            return Err(Error::new(format!(
+                "{}: Event Mode and early return are FMI 3.0 Co-Simulation's; this is an FMI 2.0 FMU",
+                self.name
+            )));
+        }
         if modes.event_mode && !declared {
             return Err(Error::new(format!("{}: the FMU does not offer Event Mode (hasEventMode)", self.name)));
         }
@@ -932,7 +948,7 @@ impl Unit for FmuUnit {
     }
 
     fn set_numbers(&mut self, ty: Type, vr: &[u32], values: &[f64]) -> Result<()> {
-        self.before_set(vr, ty == Type::Real)?;
+        self.before_set(vr, ty.is_float())?;
         let fmi3 = self.fmu.description.is_fmi3();
         super::carried::set_numbers(self.instance(), ty, fmi3, vr, values)
     }

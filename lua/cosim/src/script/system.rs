@@ -273,6 +273,8 @@ fn results<M: UserDataMethods<LuaSystem>>(methods: &mut M) {
         let mut values = Vec::with_capacity(elements.len());
         for v in &elements {
             values.push(match this.system.read(v).map_err(|e| lua_error(lua, e))? {
+                // A whole number of an integer type stays a Lua integer (exact below 2^53).
+                Value::Real(x) if !v.ty.is_float() && x.fract() == 0.0 => LuaValue::Integer(x as i64),
                 Value::Real(x) => LuaValue::Number(x),
                 Value::Integer(i) => LuaValue::Integer(i.into()),
                 Value::Boolean(b) => LuaValue::Boolean(b),

@@ -183,7 +183,6 @@ pub(super) fn invalid_arguments(s: &Subject) -> Checked {
     let ready = || s.ready("arguments");
     let instances = ProbeInstances::new(s, ready)?;
     let unknown = s.unused_value_reference();
-    // SAFETY (each call): the arguments are valid pointers to locals of the right types.
     let get = |inst: &Instance| {
         let mut x = [0.0];
         // SAFETY: a live component of this binary; the arguments are locals of the C types the function takes.

@@ -28,9 +28,10 @@ enum Call {
 const NOT_EXPORTED: i32 = -1;
 
 /// The forbidden calls in the four states a master passes through in order. The
-/// instance is made with eventModeUsed = false, so Event Mode is never allowed; calls
-/// FMI 3.0 allows in more states than FMI 2.0 did (gets and sets in Terminated, say)
-/// are not probed.
+/// instance is made with eventModeUsed = false, so fmi3EnterEventMode is never allowed
+/// (§4.2: "must not be called") and fmi3EnterStepMode neither (it leaves Event Mode
+/// only); calls FMI 3.0 allows in more states than FMI 2.0 did (gets and sets in
+/// Terminated, say) are not probed.
 const FORBIDDEN: [(&str, &[Call]); 4] = {
     use Call::*;
     [
@@ -38,9 +39,18 @@ const FORBIDDEN: [(&str, &[Call]); 4] = {
             "Instantiated",
             &[ExitInitializationMode, Terminate, DoStep, EnterEventMode, EnterStepMode, GetOutputDerivatives],
         ),
-        ("Initialization Mode", &[EnterInitializationMode, Terminate, DoStep, EnterEventMode, GetOutputDerivatives]),
-        ("Step Mode", &[EnterInitializationMode, ExitInitializationMode, EnterStepMode, EnterContinuousTimeMode]),
-        ("Terminated", &[EnterInitializationMode, ExitInitializationMode, Terminate, DoStep, EnterStepMode]),
+        (
+            "Initialization Mode",
+            &[EnterInitializationMode, Terminate, DoStep, EnterEventMode, EnterStepMode, GetOutputDerivatives],
+        ),
+        (
+            "Step Mode",
+            &[EnterInitializationMode, ExitInitializationMode, EnterEventMode, EnterStepMode, EnterContinuousTimeMode],
+        ),
+        (
+            "Terminated",
+            &[EnterInitializationMode, ExitInitializationMode, Terminate, DoStep, EnterEventMode, EnterStepMode],
+        ),
     ]
 };
 
