@@ -264,11 +264,12 @@ impl ModelDescription {
     }
 
     /// The number of continuous states: one per ContinuousStateDerivative (Derivatives
-    /// in FMI 2.0), an array's counted by its elements.
-    pub fn continuous_states(&self) -> usize {
+    /// in FMI 2.0), an array's counted by its elements; None if an array's size cannot
+    /// be told from the description.
+    pub fn continuous_states(&self) -> Option<usize> {
         self.derivatives
             .iter()
-            .map(|d| self.variables.get(d.index.wrapping_sub(1)).and_then(|v| self.elements(v)).unwrap_or(1) as usize)
+            .map(|d| self.variables.get(d.index.wrapping_sub(1)).and_then(|v| self.elements(v)).map(|n| n as usize))
             .sum()
     }
 

@@ -247,6 +247,17 @@ pub struct Step3 {
     pub last_successful_time: f64,
 }
 
+/// How an event iteration ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Iteration {
+    /// No more discrete states to update, after this many rounds.
+    Converged { rounds: usize },
+    /// The FMU asked to end the run, in this round.
+    TerminationRequested { round: usize },
+    /// Still asking for more rounds after the most allowed.
+    NotConverged { rounds: usize },
+}
+
 /// What fmi2NewDiscreteStates reports.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EventInfo {
@@ -802,6 +813,23 @@ impl Instance {
             Api::Fmi3 { step, .. } => Some(*step),
             Api::Fmi2(_) => None,
         }
+    }
+
+    /// The event iteration: rounds of fmi2NewDiscreteStates or fmi3UpdateDiscreteStates
+    /// (each one's report to `each`) until no more are needed, the FMU asks to end the
+    /// run, or `max_rounds` have passed (an FMU that never settles cannot hang a master).
+    pub fn event_iteration(&mut self, max_rounds: usize, mut each: impl FnMut(&EventInfo)) -> Result<Iteration> {
+        for round in 1..=max_rounds {
+            let info = self.new_discrete_states()?;
+            each(&info);
+            if info.terminate_simulation {
+                return Ok(Iteration::TerminationRequested { round });
+            }
+            if !info.new_discrete_states_needed {
+                return Ok(Iteration::Converged { rounds: round });
+            }
+        }
+        Ok(Iteration::NotConverged { rounds: max_rounds })
     }
 
     /// One round of the event iteration (fmi2NewDiscreteStates, fmi3UpdateDiscreteStates).

@@ -532,7 +532,7 @@ fn fmi3_array_states_and_indicators_count_their_elements() {
         );
     let md = ModelDescription::parse(&xml).unwrap();
     assert_eq!(md.derivatives.len(), 1);
-    assert_eq!(md.continuous_states(), 4, "n = 4 elements of der(x)");
+    assert_eq!(md.continuous_states(), Some(4), "n = 4 elements of der(x)");
     assert_eq!(md.number_of_event_indicators, Some(6), "z is 2 × 3");
     assert_eq!(md.elements(md.variable("time").unwrap()), Some(1));
     // A size the description cannot tell: a dimension naming no variable.

@@ -5,7 +5,7 @@
 use super::channel::{probe, report, verdict};
 use super::subject::{refused_call, Subject};
 use super::{Checked, Outcome};
-use fmi_import::instance::Instance;
+use fmi_import::instance::{Instance, Iteration};
 
 /// Rounds of the event iteration a converging event iteration may take.
 const MAX_ROUNDS: usize = 100;
@@ -13,16 +13,11 @@ const MAX_ROUNDS: usize = 100;
 /// The event iteration (fmi2NewDiscreteStates, fmi3UpdateDiscreteStates): Ok(rounds)
 /// once converged, Err(why) if it does not or the FMU asks to terminate.
 pub(super) fn iterate(inst: &mut Instance) -> fmi_import::Result<Result<usize, String>> {
-    for round in 1..=MAX_ROUNDS {
-        let info = inst.new_discrete_states()?;
-        if info.terminate_simulation {
-            return Ok(Err(format!("the FMU asked to terminate in round {round}")));
-        }
-        if !info.new_discrete_states_needed {
-            return Ok(Ok(round));
-        }
-    }
-    Ok(Err(format!("newDiscreteStatesNeeded still true after {MAX_ROUNDS} rounds")))
+    Ok(match inst.event_iteration(MAX_ROUNDS, |_| {})? {
+        Iteration::Converged { rounds } => Ok(rounds),
+        Iteration::TerminationRequested { round } => Err(format!("the FMU asked to terminate in round {round}")),
+        Iteration::NotConverged { rounds } => Err(format!("newDiscreteStatesNeeded still true after {rounds} rounds")),
+    })
 }
 
 /// The first value that is not a finite number, named.
@@ -36,7 +31,14 @@ fn not_finite(what: &str, values: &[f64], t: f64) -> Option<String> {
 /// for handled, then terminate.
 pub(super) fn me_normal_run(s: &Subject) -> Checked {
     let md = s.md();
-    let nx = md.continuous_states();
+    let Some(nx) = md.continuous_states() else {
+        let why = "the size of a continuous-state array cannot be told from the modelDescription";
+        report("me_state_vectors", Outcome::Fail, why);
+        for id in ["me_event_iteration", "me_finite", "me_normal_run"] {
+            report(id, Outcome::Skip, &format!("not run: {why}"));
+        }
+        return Ok(());
+    };
     let nz = md.number_of_event_indicators.unwrap_or(0) as usize;
     let step_needed = !md.model_exchange.as_ref().is_some_and(|me| me.completed_integrator_step_not_needed);
     let name = |fmi2, fmi3| s.named(fmi2, fmi3);
@@ -209,7 +211,7 @@ pub(super) fn me_calling_sequence(s: &Subject) -> Checked {
     .into_iter()
     .filter(|(mode, function, _)| !(s.fmi3() && matches!(mode, Mode::Initialization) && *function == get_derivatives))
     .collect();
-    let nx = s.md().continuous_states();
+    let nx = s.md().continuous_states().unwrap_or(0);
     let (mut accepted, mut probed) = (Vec::new(), 0);
     for (index, (mode, function, call)) in probes.into_iter().enumerate() {
         let what = format!("{function} in {}", mode.name());

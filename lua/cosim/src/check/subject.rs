@@ -151,7 +151,7 @@ impl Subject {
                 inst.do_step(i as f64 * self.step, self.step)?;
             }
             Interface::ModelExchange => {
-                let nx = self.md().continuous_states();
+                let nx = self.md().continuous_states().unwrap_or(0);
                 let (mut x, mut dx) = (vec![0.0; nx], vec![0.0; nx]);
                 inst.set_time(i as f64 * self.step)?;
                 inst.get_continuous_states(&mut x)?;

@@ -6,7 +6,7 @@
 //! are tested without building FMUs.
 
 use fmi_import::description::{Causality, ModelDescription, Type, Validation, Variability};
-use fmi_import::instance::{CoSimulationModes, Instance};
+use fmi_import::instance::{CoSimulationModes, Instance, Iteration};
 use fmi_import::{Error, Fmu, Interface, Result};
 use std::collections::HashSet;
 
@@ -109,20 +109,32 @@ pub trait Unit {
     }
 }
 
+/// Rounds an event iteration may take (a model whose discrete states never settle
+/// would otherwise hang the run).
+const MAX_EVENT_ROUNDS: usize = 1000;
+
+/// Whether an event iteration let the run go on: true once converged, false if the FMU
+/// asked to end the run; one that did not converge is an error.
+fn settled(instance: &Instance, iterated: Iteration) -> Result<bool> {
+    match iterated {
+        Iteration::Converged { .. } => Ok(true),
+        Iteration::TerminationRequested { .. } => Ok(false),
+        Iteration::NotConverged { rounds } => Err(Error::new(format!(
+            "{}: the event iteration asked for more rounds after {rounds} (discrete states that never settle)",
+            instance.name
+        ))),
+    }
+}
+
 /// FMI 3.0 Co-Simulation's Event Mode (entered first if `enter`): the event iteration,
 /// then Step Mode. False if the FMU asks to end the run.
 fn co_simulation_event(instance: &mut Instance, enter: bool) -> Result<bool> {
     if enter {
         instance.enter_event_mode()?;
     }
-    loop {
-        let info = instance.new_discrete_states()?;
-        if info.terminate_simulation {
-            return Ok(false);
-        }
-        if !info.new_discrete_states_needed {
-            break;
-        }
+    let iterated = instance.event_iteration(MAX_EVENT_ROUNDS, |_| {})?;
+    if !settled(instance, iterated)? {
+        return Ok(false);
     }
     instance.enter_step_mode()?;
     Ok(true)
@@ -288,7 +300,8 @@ fn isclose(a: f64, b: f64) -> bool {
 
 impl Integrator {
     fn new(md: &ModelDescription, solver: Solver, rtol: f64) -> Integrator {
-        let nx = md.continuous_states();
+        // open_as refuses a Model Exchange unit whose state count the description hides.
+        let nx = md.continuous_states().unwrap_or(0);
         let nz = md.number_of_event_indicators.unwrap_or(0) as usize;
         let continuous_inputs = md
             .variables
@@ -322,22 +335,18 @@ impl Integrator {
     /// fmi2NewDiscreteStates until the FMU needs no more rounds; false if it asks
     /// to terminate. The instance is in Event Mode.
     fn iterate_events(&mut self, instance: &mut Instance) -> Result<bool> {
-        loop {
-            let info = instance.new_discrete_states()?;
-            self.next_event_time = info.next_event_time;
-            if info.nominals_changed {
-                self.nominals = None;
-            }
-            if info.terminate_simulation {
-                return Ok(false);
-            }
-            if !info.new_discrete_states_needed {
-                return Ok(true);
-            }
+        let (mut next_event_time, mut nominals_changed) = (None, false);
+        let iterated = instance.event_iteration(MAX_EVENT_ROUNDS, |info| {
+            next_event_time = info.next_event_time;
+            nominals_changed |= info.nominals_changed;
+        })?;
+        self.next_event_time = next_event_time;
+        if nominals_changed {
+            self.nominals = None;
         }
+        settled(instance, iterated)
     }
 
-    /// From Initialization Mode to Continuous-Time Mode, as fmpy's loop begins.
     fn start(&mut self, instance: &mut Instance) -> Result<()> {
         instance.exit_initialization_mode()?;
         if !self.iterate_events(instance)? {
@@ -672,6 +681,12 @@ impl FmuUnit {
             );
         }
         let md = &fmu.description;
+        if matches!(integration, Integration::ModelExchange(_)) && md.continuous_states().is_none() {
+            return Err(Error::new(format!(
+                "{}: the size of a continuous-state array cannot be told from the modelDescription",
+                path.display()
+            )));
+        }
         let int64 = md
             .variables
             .iter()
