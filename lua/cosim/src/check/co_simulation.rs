@@ -1,7 +1,7 @@
 //! The Co-Simulation run both versions share (FMI 2.0 §4, FMI 3.0 §4), and the
 //! instances the versions' probes of forbidden calls and bad arguments are made on.
 
-use super::channel::{report, verdict};
+use super::channel::{probe, report, verdict};
 use super::subject::Subject;
 use super::{Checked, Outcome};
 use fmi_import::description::{Causality, Initial, ScalarVariable, Type, Value, Variability};
@@ -171,4 +171,54 @@ impl ProbeInstances {
             ""
         }
     }
+}
+
+/// The calling-sequence check both versions make: each forbidden call of each state in
+/// `forbidden` (the states a master passes through in order), made on an instance in
+/// that state (`in_state(k)`, or the one shared instance moved on by `transitions`),
+/// `judge` saying what is wrong with its answer, if anything. `done` starts the detail
+/// when every call was refused.
+pub(super) fn calling_sequence_of<C: Copy>(
+    s: &Subject,
+    forbidden: &[(&str, &[C])],
+    transitions: &[&[C]],
+    name: impl Fn(C) -> &'static str,
+    in_state: impl Fn(usize) -> fmi_import::Result<Instance>,
+    judge: impl Fn(C, &Instance, &str) -> Option<String>,
+    done: &str,
+) -> Checked {
+    let instances = ProbeInstances::new(s, || in_state(0))?;
+    let mut wrong = Vec::new();
+    let (mut index, mut probed) = (0, 0);
+    for (k, ((state, calls), next)) in forbidden.iter().zip(transitions).enumerate() {
+        for &call in calls.iter() {
+            index += 1;
+            let what = format!("{} in {state}", name(call));
+            if !probe("calling_sequence", index, &what) {
+                continue;
+            }
+            probed += 1;
+            wrong.extend(instances.probe(|| in_state(k), |inst| judge(call, inst, &what))?);
+        }
+        if let Some(inst) = &instances.shared {
+            for &step in next.iter() {
+                judge(step, inst, "");
+            }
+        }
+    }
+    if probed == 0 {
+        return Ok(()); // an earlier child of this scenario made them all
+    }
+    let states: Vec<&str> = forbidden.iter().map(|(state, _)| *state).collect();
+    let (last, others) = states.split_last().expect("states to probe");
+    verdict(
+        "calling_sequence",
+        wrong.is_empty(),
+        &if wrong.is_empty() {
+            format!("{done} {} and {last} was refused{}", others.join(", "), instances.note())
+        } else {
+            format!("{}{}", wrong.join("; "), instances.note())
+        },
+    );
+    Ok(())
 }

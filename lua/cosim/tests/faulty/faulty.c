@@ -58,17 +58,7 @@ typedef struct {
 
 static instance shared; /* used by the global_state fault */
 
-static int fault(const char *name) {
-    const char *f = getenv("FAULTY_FMU");
-    size_t n = strlen(name);
-    while (f != NULL && *f) {
-        const char *end = strchr(f, ',');
-        size_t len = end ? (size_t)(end - f) : strlen(f);
-        if (len == n && strncmp(f, name, n) == 0) return 1;
-        f = end ? end + 1 : NULL;
-    }
-    return 0;
-}
+#include "../common/fault.h"
 
 static int initialized_in_this_library; /* for once_per_library */
 

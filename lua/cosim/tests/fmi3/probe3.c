@@ -84,17 +84,7 @@ typedef struct {
 
 static const char *TOKEN = "{probe3-0000-0000-0000-000000000003}";
 
-static int fault(const char *name) {
-    const char *f = getenv("FAULTY_FMU");
-    size_t n = strlen(name);
-    while (f != NULL && *f) {
-        const char *end = strchr(f, ',');
-        size_t len = end ? (size_t)(end - f) : strlen(f);
-        if (len == n && strncmp(f, name, n) == 0) return 1;
-        f = end ? end + 1 : NULL;
-    }
-    return 0;
-}
+#include "../common/fault.h"
 
 static fmi3Status refuse(Probe *p, const char *message) {
     if (p->log) {

@@ -2,7 +2,7 @@
 //! invalid step arguments, each made raw, its status judged here.
 
 use crate::check::channel::{probe, verdict};
-use crate::check::co_simulation::ProbeInstances;
+use crate::check::co_simulation::{calling_sequence_of, ProbeInstances};
 use crate::check::subject::{refused, Subject};
 use crate::check::Checked;
 use fmi_import::binary::Status;
@@ -137,46 +137,20 @@ pub(super) fn calling_sequence(s: &Subject) -> Checked {
         }
         Ok(inst)
     };
-    let instances = ProbeInstances::new(s, || in_state(0))?;
-    let mut wrong = Vec::new();
-    let (mut index, mut probed) = (0, 0);
-    for (k, ((state, probes), next)) in FORBIDDEN.iter().zip(transitions).enumerate() {
-        for call in probes.iter() {
-            index += 1;
-            let what = format!("{} in {state}", call.name());
-            if !probe("calling_sequence", index, &what) {
-                continue;
-            }
-            probed += 1;
-            if let Some(code) = instances.probe(|| in_state(k), |inst| call.call(s, inst))? {
-                if !refused(code) {
-                    wrong.push(format!("{what} returned {}", Status::describe(code)));
-                }
-            }
-        }
-        if let Some(inst) = &instances.shared {
-            for step in next {
-                step.call(s, inst);
-            }
-        }
-    }
-    if probed == 0 {
-        return Ok(()); // an earlier child of this scenario made them all
-    }
-    verdict(
-        "calling_sequence",
-        wrong.is_empty(),
-        &if wrong.is_empty() {
-            format!(
-                "every forbidden call of the table in Instantiated, Initialization Mode, Step Complete and Terminated \
-                 was refused{}",
-                instances.note()
-            )
-        } else {
-            format!("{}{}", wrong.join("; "), instances.note())
-        },
-    );
-    Ok(())
+    // None: the FMU has nothing to probe the call with.
+    let judge = |call: Probe, inst: &Instance, what: &str| match call.call(s, inst) {
+        Some(code) if !refused(code) => Some(format!("{what} returned {}", Status::describe(code))),
+        _ => None,
+    };
+    calling_sequence_of(
+        s,
+        &FORBIDDEN,
+        &transitions,
+        Probe::name,
+        in_state,
+        judge,
+        "every forbidden call of the table in",
+    )
 }
 
 pub(super) fn invalid_arguments(s: &Subject) -> Checked {

@@ -3,7 +3,7 @@
 //! (§2.2.4), each made raw, its status judged here.
 
 use crate::check::channel::{probe, report, verdict};
-use crate::check::co_simulation::ProbeInstances;
+use crate::check::co_simulation::{calling_sequence_of, ProbeInstances};
 use crate::check::subject::{refused, Subject};
 use crate::check::{Checked, Outcome};
 use fmi3::Fmi3Status;
@@ -143,42 +143,8 @@ pub(super) fn calling_sequence(s: &Subject) -> Checked {
         }
         Ok(inst)
     };
-    let instances = ProbeInstances::new(s, || in_state(0))?;
-    let mut wrong = Vec::new();
-    let (mut index, mut probed) = (0, 0);
-    for (k, ((state, calls), next)) in FORBIDDEN.iter().zip(transitions).enumerate() {
-        for call in calls.iter() {
-            index += 1;
-            let what = format!("{} in {state}", call.name());
-            if !probe("calling_sequence", index, &what) {
-                continue;
-            }
-            probed += 1;
-            let code = instances.probe(|| in_state(k), |inst| call.call(s, inst))?;
-            wrong.extend(judged(&what, code));
-        }
-        if let Some(inst) = &instances.shared {
-            for step in next {
-                step.call(s, inst);
-            }
-        }
-    }
-    if probed == 0 {
-        return Ok(()); // an earlier child of this scenario made them all
-    }
-    verdict(
-        "calling_sequence",
-        wrong.is_empty(),
-        &if wrong.is_empty() {
-            format!(
-                "every forbidden call in Instantiated, Initialization Mode, Step Mode and Terminated was refused{}",
-                instances.note()
-            )
-        } else {
-            format!("{}{}", wrong.join("; "), instances.note())
-        },
-    );
-    Ok(())
+    let judge = |call: Call, inst: &Instance, what: &str| judged(what, call.call(s, inst));
+    calling_sequence_of(s, &FORBIDDEN, &transitions, Call::name, in_state, judge, "every forbidden call in")
 }
 
 pub(super) fn invalid_arguments(s: &Subject) -> Checked {
