@@ -11,8 +11,9 @@
 //! ignored (nothing a master runs depends on them); clocks are read as variables of
 //! type Clock, which the engine refuses.
 
+use crate::units::{BaseUnit, UnitDefinition};
+use crate::xml::{self, at, Attributes, Node};
 use crate::{Error, Result};
-use quick_xml::events::{BytesStart, Event};
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
 
@@ -214,8 +215,7 @@ pub struct ModelDescription {
     pub model_exchange: Option<ModelExchange>,
     /// FMI 3.0: the FMU declares Scheduled Execution (not run by cosim).
     pub scheduled_execution: bool,
-    /// Unit name → base-unit exponents as written (kg, m, s, A, K, mol, cd, rad).
-    pub units: Vec<(String, Vec<(String, i32)>)>,
+    pub units: Vec<UnitDefinition>,
     pub type_definitions: Vec<String>,
     /// The min and max a Real or Integer SimpleType declares, by type name.
     pub type_ranges: HashMap<String, (Option<f64>, Option<f64>)>,
@@ -279,6 +279,19 @@ impl ModelDescription {
             crate::Interface::CoSimulation => self.co_simulation.as_ref().map(|cs| cs.model_identifier.as_str()),
             crate::Interface::ModelExchange => self.model_exchange.as_ref().map(|me| me.model_identifier.as_str()),
         }
+    }
+
+    /// A variable's unit as UnitDefinitions define it (a unit they do not define has no
+    /// BaseUnit); None for a variable without a unit.
+    pub fn unit_of(&self, v: &ScalarVariable) -> Option<UnitDefinition> {
+        let name = v.unit.as_ref()?;
+        Some(
+            self.units
+                .iter()
+                .find(|u| &u.name == name)
+                .cloned()
+                .unwrap_or_else(|| UnitDefinition { name: name.clone(), base: None }),
+        )
     }
 
     pub fn variable(&self, name: &str) -> Option<&ScalarVariable> {
@@ -428,7 +441,7 @@ impl ModelDescription {
             let mut seen = HashSet::new();
             names.into_iter().filter(|n| !seen.insert(*n)).map(str::to_string).collect::<Vec<_>>()
         };
-        for name in duplicates(self.units.iter().map(|(n, _)| n.as_str()).collect()) {
+        for name in duplicates(self.units.iter().map(|u| u.name.as_str()).collect()) {
             problems.push(format!("unit '{name}' is defined twice in UnitDefinitions"));
         }
         for name in duplicates(self.log_categories.iter().map(String::as_str).collect()) {
@@ -471,95 +484,6 @@ impl ModelDescription {
     /// list them all.
     pub fn problems(&self) -> Vec<Problem> {
         problems(self)
-    }
-}
-
-fn at(line: usize, message: impl std::fmt::Display) -> Error {
-    Error::new(format!(":{line}: {message}"))
-}
-
-/// Attributes of one element as owned strings.
-struct Attributes {
-    element: String,
-    line: usize,
-    values: HashMap<String, String>,
-}
-
-impl Attributes {
-    fn read(e: &BytesStart, line: usize) -> Result<Attributes> {
-        let element = String::from_utf8_lossy(e.name().as_ref()).into_owned();
-        let mut values = HashMap::new();
-        for attribute in e.attributes() {
-            let attribute = attribute.map_err(|err| at(line, format!("malformed attribute in <{element}>: {err}")))?;
-            let key = String::from_utf8_lossy(attribute.key.as_ref()).into_owned();
-            let value = attribute
-                .unescape_value()
-                .map_err(|err| at(line, format!("malformed value of {key} in <{element}>: {err}")))?
-                .into_owned();
-            if values.insert(key.clone(), value).is_some() {
-                return Err(at(line, format!("<{element}> repeats attribute {key}")));
-            }
-        }
-        Ok(Attributes { element, line, values })
-    }
-
-    fn get(&self, key: &str) -> Option<&str> {
-        self.values.get(key).map(String::as_str)
-    }
-
-    fn required(&self, key: &str) -> Result<&str> {
-        self.get(key).ok_or_else(|| at(self.line, format!("<{}> lacks the required attribute {key}", self.element)))
-    }
-
-    fn number<T: std::str::FromStr>(&self, key: &str) -> Result<Option<T>> {
-        self.get(key)
-            .map(|v| {
-                v.trim().parse::<T>().map_err(|_| {
-                    at(
-                        self.line,
-                        format!(
-                            "{key}=\"{v}\" in <{}> is not a valid number (xs syntax, '.' decimal point)",
-                            self.element
-                        ),
-                    )
-                })
-            })
-            .transpose()
-    }
-
-    /// An xs:double: digits, sign, point and exponent, or exactly INF, -INF, NaN.
-    /// Rust's parser also takes `inf`, `infinity` and `nan` in any case, which
-    /// xs:double does not, and reads an overflow such as 1e999 as infinity.
-    fn real(&self, key: &str) -> Result<Option<f64>> {
-        let Some(text) = self.get(key).map(str::trim) else { return Ok(None) };
-        let refuse = |why: &str| at(self.line, format!("{key}=\"{text}\" in <{}> {why}", self.element));
-        match text {
-            "INF" => return Ok(Some(f64::INFINITY)),
-            "-INF" => return Ok(Some(f64::NEG_INFINITY)),
-            "NaN" => return Ok(Some(f64::NAN)),
-            _ => {}
-        }
-        if !text.chars().all(|c| c.is_ascii_digit() || matches!(c, '+' | '-' | '.' | 'e' | 'E')) {
-            return Err(refuse("is not an xs:double (digits, sign, '.', exponent, or INF, -INF, NaN)"));
-        }
-        let value: f64 = self.number(key)?.expect("present");
-        if !value.is_finite() {
-            return Err(refuse("overflows a double"));
-        }
-        Ok(Some(value))
-    }
-
-    fn boolean(&self, key: &str) -> Result<Option<bool>> {
-        match self.get(key) {
-            None => Ok(None),
-            Some("true") | Some("1") => Ok(Some(true)),
-            Some("false") | Some("0") => Ok(Some(false)),
-            Some(other) => Err(at(self.line, format!("{key}=\"{other}\" in <{}> is not a boolean", self.element))),
-        }
-    }
-
-    fn flag(&self, key: &str) -> Result<bool> {
-        Ok(self.boolean(key)?.unwrap_or(false))
     }
 }
 
@@ -622,32 +546,18 @@ fn dependencies(a: &Attributes) -> Result<Option<Vec<usize>>> {
 }
 
 fn parse(text: &str) -> Result<ModelDescription> {
-    let mut reader = quick_xml::Reader::from_str(text);
-    reader.config_mut().trim_text(true);
+    let mut reader = xml::Reader::new(text);
     let mut md = ModelDescription::default();
     let mut stack: Vec<String> = Vec::new();
     let mut pending: Option<Attributes> = None; // the open ScalarVariable
     let mut pending_fmi3: Option<Fmi3Variable> = None; // the open FMI 3.0 variable
     let mut references = References::default();
-    let mut pending_unit: Option<(String, Vec<(String, i32)>)> = None;
+    let mut pending_unit: Option<UnitDefinition> = None;
     let mut seen_root = false;
-    let (mut line, mut counted) = (1usize, 0usize);
-    loop {
-        let event_start = reader.buffer_position() as usize;
-        line += text.as_bytes()[counted..event_start.min(text.len())].iter().filter(|&&b| b == b'\n').count();
-        counted = event_start.min(text.len());
-        let event = reader.read_event().map_err(|e| at(line, format!("malformed XML: {e}")))?;
-        // Line of the element's '<' (skip leading whitespace of this event).
-        let here = line
-            + text.as_bytes()[counted..(reader.buffer_position() as usize).min(text.len())]
-                .iter()
-                .take_while(|b| b.is_ascii_whitespace())
-                .filter(|&&b| b == b'\n')
-                .count();
-        let (element, is_empty) = match &event {
-            Event::Start(e) => (Some(Attributes::read(e, here)?), false),
-            Event::Empty(e) => (Some(Attributes::read(e, here)?), true),
-            Event::End(_) => {
+    while let Some(node) = reader.next()? {
+        let (a, is_empty) = match node {
+            Node::Open { attributes, empty } => (attributes, empty),
+            Node::Close => {
                 let closed = stack.pop().unwrap_or_default();
                 if closed == "ScalarVariable" {
                     finish_variable(&mut md, pending.take(), None)?;
@@ -660,10 +570,7 @@ fn parse(text: &str) -> Result<ModelDescription> {
                 }
                 continue;
             }
-            Event::Eof => break,
-            _ => continue,
         };
-        let a = element.expect("start or empty");
         let parent = stack.last().map(String::as_str).unwrap_or("");
         match (parent, a.element.as_str()) {
             ("", "fmiModelDescription") if seen_root => {
@@ -726,7 +633,7 @@ fn parse(text: &str) -> Result<ModelDescription> {
             }
             ("fmiModelDescription", "ScheduledExecution") => md.scheduled_execution = true,
             ("UnitDefinitions", "Unit") => {
-                let unit = (a.required("name")?.to_string(), Vec::new());
+                let unit = UnitDefinition { name: a.required("name")?.to_string(), base: None };
                 if is_empty {
                     md.units.push(unit);
                 } else {
@@ -734,12 +641,8 @@ fn parse(text: &str) -> Result<ModelDescription> {
                 }
             }
             ("Unit", "BaseUnit") => {
-                if let Some((_, exponents)) = pending_unit.as_mut() {
-                    for key in ["kg", "m", "s", "A", "K", "mol", "cd", "rad"] {
-                        if let Some(e) = a.number::<i32>(key)? {
-                            exponents.push((key.to_string(), e));
-                        }
-                    }
+                if let Some(unit) = pending_unit.as_mut() {
+                    unit.base = Some(BaseUnit::read(&a)?);
                 }
             }
             ("TypeDefinitions", "SimpleType") => md.type_definitions.push(a.required("name")?.to_string()),
@@ -856,7 +759,7 @@ fn parse(text: &str) -> Result<ModelDescription> {
         return Err(at(1, "no <fmiModelDescription> element"));
     }
     if !stack.is_empty() {
-        return Err(at(line, format!("the document ends inside <{}>", stack.last().unwrap())));
+        return Err(at(reader.line(), format!("the document ends inside <{}>", stack.last().unwrap())));
     }
     if md.is_fmi3() {
         references.resolve(&mut md);
@@ -1204,7 +1107,7 @@ fn problems(md: &ModelDescription) -> Vec<Problem> {
             }
         }
         if let Some(unit) = &v.unit {
-            if !md.units.iter().any(|(name, _)| name == unit) {
+            if !md.units.iter().any(|u| &u.name == unit) {
                 found.push(Problem::harmless(line, text(format!("unit '{unit}' is not declared in UnitDefinitions"))));
             }
         }

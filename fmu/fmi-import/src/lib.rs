@@ -10,6 +10,8 @@ pub mod binary3;
 pub mod description;
 pub mod instance;
 pub mod trace;
+pub mod units;
+pub mod xml;
 
 use std::fmt;
 

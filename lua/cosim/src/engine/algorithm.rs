@@ -8,12 +8,53 @@ use super::carried::{read_number, representable, set_number, wanted};
 use super::manipulator::Changes;
 use super::unit::{Unit, VarRef};
 use fmi_import::description::{Causality, ModelDescription};
+use fmi_import::units::Linear;
 use fmi_import::{Error, Result};
 
-/// An output connected to an input.
+/// An output connected to an input, through what the connection does to the value.
 pub struct Connection {
     pub from: VarRef,
     pub to: VarRef,
+    pub transform: Transform,
+}
+
+/// What a connection does to a value on its way: nothing, a linear map (a unit
+/// conversion, SSP's LinearTransformation, or both composed), or a table of values
+/// (SSP's Boolean, Integer and Enumeration mappings: a value not in it passes unchanged).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum Transform {
+    #[default]
+    Identity,
+    Linear(Linear),
+    Map(Vec<(f64, f64)>),
+}
+
+impl Transform {
+    pub fn apply(&self, x: f64) -> f64 {
+        match self {
+            Transform::Identity => x,
+            Transform::Linear(l) => l.apply(x),
+            Transform::Map(entries) => entries.iter().find(|(s, _)| *s == x).map_or(x, |&(_, t)| t),
+        }
+    }
+
+    /// `self` after `first` (as a value passes `first`, then `self`).
+    pub fn after(&self, first: &Transform) -> Result<Transform> {
+        Ok(match (first, self) {
+            (Transform::Identity, t) | (t, Transform::Identity) => t.clone(),
+            (Transform::Linear(a), Transform::Linear(b)) => Transform::Linear(b.after(a)),
+            (Transform::Map(a), Transform::Map(_)) => {
+                // Every source the first maps, then what the second makes of the result; then
+                // the second's own entries for values the first passes unchanged.
+                let mut entries: Vec<(f64, f64)> = a.iter().map(|&(s, t)| (s, self.apply(t))).collect();
+                if let Transform::Map(b) = self {
+                    entries.extend(b.iter().filter(|(s, _)| !a.iter().any(|(x, _)| x == s)).copied());
+                }
+                Transform::Map(entries)
+            }
+            _ => return Err(Error::new("a linear transformation and a mapping cannot act on one value")),
+        })
+    }
 }
 
 /// The communication step: one size, or a function of the communication point t.
@@ -324,13 +365,14 @@ impl Plan {
         // What does not depend on any input, before any input is set.
         for p in &self.units {
             for &(k, _) in p.discrete.iter().filter(|(_, early)| *early) {
-                self.snapshot[k] = read_number(&mut *units[connections[k].from.unit], &connections[k].from)?;
+                let c = &connections[k];
+                self.snapshot[k] = c.transform.apply(read_number(&mut *units[c.from.unit], &c.from)?);
             }
             for g in p.sources.iter().filter(|g| g.early) {
                 self.buffer.resize(g.vrs.len(), 0.0);
                 units[g.unit].get_real(&g.vrs, &mut self.buffer)?;
                 for (&k, &x) in g.connections.iter().zip(&self.buffer) {
-                    self.snapshot[k] = x;
+                    self.snapshot[k] = connections[k].transform.apply(x);
                 }
             }
         }
@@ -343,8 +385,8 @@ impl Plan {
                 } else {
                     self.buffer.resize(g.vrs.len(), 0.0);
                     units[g.unit].get_real(&g.vrs, &mut self.buffer)?;
-                    for (&slot, &x) in g.slots.iter().zip(&self.buffer) {
-                        p.values[slot] = x;
+                    for ((&slot, &k), &x) in g.slots.iter().zip(&g.connections).zip(&self.buffer) {
+                        p.values[slot] = connections[k].transform.apply(x);
                     }
                 }
             }
@@ -382,7 +424,8 @@ impl Plan {
             }
             for &(k, early) in &p.discrete {
                 let c = &connections[k];
-                let value = if early { self.snapshot[k] } else { read_number(&mut *units[c.from.unit], &c.from)? };
+                let value =
+                    if early { self.snapshot[k] } else { c.transform.apply(read_number(&mut *units[c.from.unit], &c.from)?) };
                 set_number(&mut *units[c.to.unit], &c.to, value)?;
             }
             for (target, to) in &p.discrete_manipulated {

@@ -30,7 +30,9 @@ mod mock;
 #[cfg(test)]
 mod tests;
 
-use algorithm::{Connection, Grid, StepSize};
+use algorithm::{Connection, Grid, StepSize, Transform};
+use carried::{representable, wanted};
+use fmi_import::units::{self, Linear, UnitDefinition};
 use fmi_import::description::{Causality, ModelDescription, ScalarVariable, Type, Validation, Value, Variability};
 use fmi_import::{Error, Result};
 use manipulator::{ExternalInputs, Manipulator};
@@ -258,7 +260,15 @@ impl System {
     /// Connects an output to an input: scalars or elements, or two arrays of the same
     /// size element by element. The value must reach the input unchanged
     /// ([`carried::widens`]: Float32 to Float64, Int8 to Int16, ...; never narrower).
+    /// Values in different units are converted by the FMUs' UnitDefinitions
+    /// ([`unit_conversion`]); units that cannot be converted refuse the connection.
     pub fn connect(&mut self, from: &str, to: &str) -> Result<()> {
+        self.connect_through(from, to, None)
+    }
+
+    /// A connection whose transformation the caller worked out (SSP's, with its unit
+    /// conversion): `None` converts by the FMUs' units as [`System::connect`] does.
+    pub fn connect_through(&mut self, from: &str, to: &str, transform: Option<Transform>) -> Result<()> {
         let (sources, targets) = (self.expand(from)?, self.expand(to)?);
         if sources.len() != targets.len() {
             return Err(Error::new(format!(
@@ -268,12 +278,12 @@ impl System {
             )));
         }
         for (f, t) in sources.into_iter().zip(targets) {
-            self.connect_one(f, t)?;
+            self.connect_one(f, t, transform.clone())?;
         }
         Ok(())
     }
 
-    fn connect_one(&mut self, f: VarRef, t: VarRef) -> Result<()> {
+    fn connect_one(&mut self, f: VarRef, t: VarRef, transform: Option<Transform>) -> Result<()> {
         let (from, to) = (&f.name, &t.name);
         let (fv, tv) = (self.variable(&f), self.variable(&t));
         if fv.causality != Causality::Output {
@@ -295,13 +305,24 @@ impl System {
                 tv.ty.name()
             )));
         }
-        if let (Some(a), Some(b)) = (&fv.unit, &tv.unit) {
-            if a != b {
-                return Err(Error::new(format!("cannot connect '{from}' [{a}] to '{to}' [{b}]: the units differ")));
+        let transform = match transform {
+            Some(given) => given,
+            None => {
+                let unit = |v: &VarRef| self.units[v.unit].description().unit_of(self.variable(v));
+                unit_conversion(unit(&f).as_ref(), unit(&t).as_ref(), tv.ty)
+                    .map_err(|why| Error::new(format!("cannot connect '{from}' to '{to}': {why}")))?
+            }
+        };
+        if let Transform::Map(entries) = &transform {
+            if let Some((_, bad)) = entries.iter().find(|(_, x)| !representable(tv.ty, *x)) {
+                return Err(Error::new(format!("cannot connect to '{to}': the mapping gives {bad}, not {}", wanted(tv.ty))));
             }
         }
+        if matches!(transform, Transform::Linear(_)) && !tv.ty.is_float() {
+            return Err(Error::new(format!("cannot connect to '{to}': a linear transformation needs a float input, it is {}", tv.ty.name())));
+        }
         self.check_no_source(&t, to)?;
-        self.connections.push(Connection { from: f, to: t });
+        self.connections.push(Connection { from: f, to: t, transform });
         Ok(())
     }
 
@@ -365,6 +386,25 @@ impl System {
             _ => Value::Real(number),
         })
     }
+}
+
+/// How a value in unit `from` reaches an input in unit `to` (of type `ty`): unchanged
+/// when either has no unit or both the same, else converted by their BaseUnits (only
+/// into a float). The one rule for `sys:connect` and SSP connections.
+pub fn unit_conversion(
+    from: Option<&UnitDefinition>,
+    to: Option<&UnitDefinition>,
+    ty: Type,
+) -> std::result::Result<Transform, String> {
+    let (Some(a), Some(b)) = (from, to) else { return Ok(Transform::Identity) };
+    let linear = units::conversion(a, b)?;
+    if linear == Linear::IDENTITY {
+        return Ok(Transform::Identity);
+    }
+    if !ty.is_float() {
+        return Err(format!("units '{}' and '{}' differ and a {} cannot take a converted value", a.name, b.name, ty.name()));
+    }
+    Ok(Transform::Linear(linear))
 }
 
 /// An array element as located: where it is, and its subscripts as written canonically.
