@@ -30,7 +30,8 @@ function M.quintic(goal, rise)
   return angle, rate
 end
 
--- The closed loop. Options: T, h, learning, memory (file), smooth (quintic reference
+-- The closed loop. Options: T, h, learning, memory (file), disturbances (false: none,
+-- d = 0), smooth (quintic reference
 -- rising over `rise` s instead of the constant target), decimation, tables `plant`
 -- and `ctrl` of extra parameter values, `record`, more variables to record, and
 -- `plant_as`, the plant's sys:add options (say { interface = "me", solver = "bdf" })
@@ -58,7 +59,7 @@ function M.closed_loop(o)
     else
       sys:set("ctrl.theta_d" .. i, M.target[i])
     end
-    sys:input("plant.d" .. i, M.disturbance[i])
+    if o.disturbances ~= false then sys:input("plant.d" .. i, M.disturbance[i]) end
     sys:record("plant.theta" .. i, "ctrl.e" .. i, "ctrl.tau" .. i, "plant.tau_sat" .. i)
   end
   sys:record("plant.w_tip")

@@ -554,7 +554,7 @@ fn parse(text: &str) -> Result<ModelDescription> {
     let mut references = References::default();
     let mut pending_unit: Option<UnitDefinition> = None;
     let mut seen_root = false;
-    while let Some(node) = reader.next()? {
+    while let Some(node) = reader.next_node()? {
         let (a, is_empty) = match node {
             Node::Open { attributes, empty } => (attributes, empty),
             Node::Close => {

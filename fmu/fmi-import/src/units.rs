@@ -41,7 +41,11 @@ impl BaseUnit {
             .filter(|(_, e)| *e != 0)
             .map(|(u, e)| if e == 1 { u.to_string() } else { format!("{u}{e}") })
             .collect();
-        if parts.is_empty() { "1".into() } else { parts.join("·") }
+        if parts.is_empty() {
+            "1".into()
+        } else {
+            parts.join("·")
+        }
     }
 }
 

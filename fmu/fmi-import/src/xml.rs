@@ -42,7 +42,7 @@ impl<'a> Reader<'a> {
         self.line
     }
 
-    pub fn next(&mut self) -> Result<Option<Node>> {
+    pub fn next_node(&mut self) -> Result<Option<Node>> {
         loop {
             let event_start = self.position();
             self.line += self.newlines(self.counted, event_start);
@@ -56,7 +56,9 @@ impl<'a> Reader<'a> {
                     .filter(|&&b| b == b'\n')
                     .count();
             return Ok(Some(match &event {
-                Event::Start(e) => Node::Open { attributes: Attributes::read(e, here, self.local_names)?, empty: false },
+                Event::Start(e) => {
+                    Node::Open { attributes: Attributes::read(e, here, self.local_names)?, empty: false }
+                }
                 Event::Empty(e) => Node::Open { attributes: Attributes::read(e, here, self.local_names)?, empty: true },
                 Event::End(_) => Node::Close,
                 Event::Eof => return Ok(None),
@@ -111,7 +113,7 @@ pub fn tree(text: &str, local_names: bool) -> Result<Element> {
     reader.local_names = local_names;
     let mut open: Vec<Element> = Vec::new();
     let mut root = None;
-    while let Some(node) = reader.next()? {
+    while let Some(node) = reader.next_node()? {
         let finished = match node {
             Node::Open { attributes, empty } => {
                 let e = Element { attributes, children: Vec::new() };
@@ -220,4 +222,3 @@ impl Attributes {
         Ok(self.boolean(key)?.unwrap_or(false))
     }
 }
-

@@ -26,18 +26,25 @@ pub const FMI3_LINUX: &str = "x86_64-linux";
 /// leaves half a file. Entries carry a fixed date, so the same contents give the
 /// same bytes.
 pub fn write_fmu(path: &Path, contents: &Contents) -> Result<(), String> {
-    let partial = path.with_extension("fmu.partial");
+    let entries: [(String, &[u8]); 3] = [
+        ("modelDescription.xml".into(), contents.model_description.as_bytes()),
+        (format!("binaries/{}/{}.so", contents.platform, contents.model_identifier), contents.binary),
+        ("documentation/index.html".into(), contents.documentation.as_bytes()),
+    ];
+    write_archive(path, &entries)
+}
+
+/// A zip archive of `entries` (name, bytes), deflated, dated 1980-01-01 so the same
+/// entries give the same bytes, written aside and renamed into place. FMUs and SSPs
+/// (whose rules, SSP 2.0 §3, are the same: stored or deflated, no encryption) use it.
+pub fn write_archive(path: &Path, entries: &[(String, &[u8])]) -> Result<(), String> {
+    let partial = path.with_extension("partial");
     let file = std::fs::File::create(&partial).map_err(|e| format!("{}: {e}", partial.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     let options = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
         .unix_permissions(0o644)
         .last_modified_time(zip::DateTime::default());
-    let entries: [(String, &[u8]); 3] = [
-        ("modelDescription.xml".into(), contents.model_description.as_bytes()),
-        (format!("binaries/{}/{}.so", contents.platform, contents.model_identifier), contents.binary),
-        ("documentation/index.html".into(), contents.documentation.as_bytes()),
-    ];
     for (name, bytes) in entries {
         zip.start_file(name.as_str(), options).map_err(|e| format!("{name}: {e}"))?;
         zip.write_all(bytes).map_err(|e| format!("{name}: {e}"))?;

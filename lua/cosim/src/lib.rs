@@ -8,4 +8,5 @@ pub mod engine;
 pub mod plot;
 pub mod results;
 pub mod script;
+pub mod ssp;
 pub mod task;

@@ -99,8 +99,11 @@ struct RunArgs {
 
 #[derive(Args)]
 struct SimulateArgs {
-    /// The FMU to simulate
+    /// The FMU to simulate, or an SSP (an .ssp archive, an unpacked folder, an .ssd)
     fmu: PathBuf,
+    /// SSP: the variant to run (an SSD beside SystemStructure.ssd, by file or name)
+    #[arg(long)]
+    variant: Option<String>,
     /// Start time, s [default: DefaultExperiment startTime, or 0]
     #[arg(long)]
     start: Option<f64>,
@@ -275,7 +278,6 @@ fn usage(message: &str) -> ExitCode {
 }
 
 fn simulate(args: SimulateArgs) -> ExitCode {
-    let settings = args.settings.into_iter().map(|(name, value)| (name, Setting::Text(value))).collect();
     let tolerance = match (args.tolerance, args.no_tolerance) {
         (Some(x), _) => Tolerance::Given(x),
         (None, true) => Tolerance::Off,
@@ -285,6 +287,11 @@ fn simulate(args: SimulateArgs) -> ExitCode {
         let stem = args.fmu.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "fmu".into());
         PathBuf::from(format!("{stem}_out.csv"))
     });
+    let is_ssp = args.fmu.is_dir() || args.fmu.extension().is_some_and(|e| e == "ssp" || e == "ssd");
+    if is_ssp {
+        return simulate_ssp(args, tolerance, &output);
+    }
+    let settings = args.settings.into_iter().map(|(name, value)| (name, Setting::Text(value))).collect();
     let modes = CoSimulationModes { event_mode: args.event_mode, early_return: args.early_return };
     let integration = match Integration::parse(Some(&args.interface), args.solver.as_deref(), modes) {
         Ok(integration) => integration,
@@ -307,12 +314,39 @@ fn simulate(args: SimulateArgs) -> ExitCode {
         input_events: !args.no_input_events,
         record_before_inputs: args.record_before_inputs,
     };
-    let written = simulate::simulate(&simulation).and_then(|trial| {
+    write_trial(simulate::simulate(&simulation), &output)
+}
+
+/// `cosim simulate` of an SSP: the options that make sense for a system of FMUs.
+fn simulate_ssp(args: SimulateArgs, tolerance: Tolerance, output: &std::path::Path) -> ExitCode {
+    let not_for_ssp = [
+        (args.interface != "cs", "--interface (a component's implementation attribute chooses)"),
+        (args.solver.is_some(), "--solver"),
+        (args.event_mode || args.early_return, "--event-mode and --early-return"),
+        (args.input.is_some(), "--input"),
+        (args.no_input_events || args.record_before_inputs, "--no-input-events and --record-before-inputs"),
+    ];
+    if let Some((_, option)) = not_for_ssp.iter().find(|(given, _)| *given) {
+        return usage(&format!("{option} is for one FMU, not an SSP"));
+    }
+    let options = cosim::ssp::Options {
+        variant: args.variant.clone(),
+        start: args.start,
+        stop: args.stop,
+        step: args.step,
+        validation: if args.no_validate { Validation::Lenient } else { Validation::Strict },
+    };
+    let record = (!args.record.is_empty()).then_some(args.record.as_slice());
+    write_trial(cosim::ssp::simulate(&args.fmu, &options, &args.settings, record, tolerance), output)
+}
+
+/// The run's rows as CSV at `output` (a run that ended early says why).
+fn write_trial(result: fmi_import::Result<cosim::engine::Trial>, output: &std::path::Path) -> ExitCode {
+    let written = result.and_then(|trial| {
         if let Some(why) = &trial.ended_early {
             eprintln!("cosim: the run ended early: {why}");
         }
-        std::fs::write(&output, trial.to_csv())
-            .map_err(|e| fmi_import::Error::new(format!("{}: {e}", output.display())))
+        std::fs::write(output, trial.to_csv()).map_err(|e| fmi_import::Error::new(format!("{}: {e}", output.display())))
     });
     match written {
         Ok(()) => ExitCode::SUCCESS,

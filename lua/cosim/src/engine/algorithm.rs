@@ -95,6 +95,10 @@ impl Grid {
         Grid { start, stop, step, fixed_steps: 0, end: stop }
     }
 
+    pub fn step(&self) -> &StepSize {
+        &self.step
+    }
+
     pub fn is_variable(&self) -> bool {
         matches!(self.step, StepSize::Variable(_))
     }
@@ -424,8 +428,11 @@ impl Plan {
             }
             for &(k, early) in &p.discrete {
                 let c = &connections[k];
-                let value =
-                    if early { self.snapshot[k] } else { c.transform.apply(read_number(&mut *units[c.from.unit], &c.from)?) };
+                let value = if early {
+                    self.snapshot[k]
+                } else {
+                    c.transform.apply(read_number(&mut *units[c.from.unit], &c.from)?)
+                };
                 set_number(&mut *units[c.to.unit], &c.to, value)?;
             }
             for (target, to) in &p.discrete_manipulated {

@@ -32,8 +32,8 @@ mod tests;
 
 use algorithm::{Connection, Grid, StepSize, Transform};
 use carried::{representable, wanted};
-use fmi_import::units::{self, Linear, UnitDefinition};
 use fmi_import::description::{Causality, ModelDescription, ScalarVariable, Type, Validation, Value, Variability};
+use fmi_import::units::{self, Linear, UnitDefinition};
 use fmi_import::{Error, Result};
 use manipulator::{ExternalInputs, Manipulator};
 use observer::{Observer, Recorder};
@@ -124,11 +124,29 @@ impl System {
         Ok(self.units.len() - 1)
     }
 
+    /// A unit whose name is a path ("system.component", as SSP's nested systems name
+    /// their components). No name may be another's path prefix, so "a.b.x" names one
+    /// variable.
+    pub fn add_unit_at_path(&mut self, unit: Box<dyn Unit>) -> Result<usize> {
+        let name = unit.name();
+        if name.is_empty() || name.split('.').any(str::is_empty) {
+            return Err(Error::new(format!("instance path '{name}' has an empty part")));
+        }
+        let nested = |a: &str, b: &str| a.strip_prefix(b).is_some_and(|rest| rest.is_empty() || rest.starts_with('.'));
+        if let Some(other) = self.units.iter().map(|u| u.name()).find(|o| nested(name, o) || nested(o, name)) {
+            return Err(Error::new(format!(
+                "instances '{other}' and '{name}' cannot both be named: one is a prefix of the other's variables"
+            )));
+        }
+        self.units.push(unit);
+        Ok(self.units.len() - 1)
+    }
+
     fn check_new_name(&self, name: &str) -> Result<()> {
         if name.is_empty() || name.contains('.') {
             return Err(Error::new(format!("instance name '{name}' must be non-empty and contain no '.'")));
         }
-        if self.units.iter().any(|u| u.name() == name) {
+        if self.units.iter().any(|u| u.name() == name || u.name().starts_with(&format!("{name}."))) {
             return Err(Error::new(format!("an instance named '{name}' exists already")));
         }
         Ok(())
@@ -173,14 +191,16 @@ impl System {
 
     /// The unit, the variable's position and (for "name[i,j]") the element.
     fn locate(&self, qualified: &str) -> Result<(usize, usize, Option<Subscripted>)> {
-        let (unit_name, var) = qualified
+        let (unit_name, _) = qualified
             .split_once('.')
             .ok_or_else(|| Error::new(format!("'{qualified}' is not of the form instance.variable")))?;
+        // The instance whose name (a path for SSP's nested systems) the name starts with.
         let unit = self
             .units
             .iter()
-            .position(|u| u.name() == unit_name)
+            .position(|u| qualified.strip_prefix(u.name()).is_some_and(|rest| rest.starts_with('.')))
             .ok_or_else(|| Error::new(format!("'{qualified}': no instance named '{unit_name}'")))?;
+        let var = &qualified[self.units[unit].name().len() + 1..];
         let md = self.units[unit].description();
         let position = |name: &str| md.variables.iter().position(|v| v.name == name);
         // A name may itself end in brackets (an FMI 2.0 exporter's scalarized "x[1]").
@@ -315,11 +335,17 @@ impl System {
         };
         if let Transform::Map(entries) = &transform {
             if let Some((_, bad)) = entries.iter().find(|(_, x)| !representable(tv.ty, *x)) {
-                return Err(Error::new(format!("cannot connect to '{to}': the mapping gives {bad}, not {}", wanted(tv.ty))));
+                return Err(Error::new(format!(
+                    "cannot connect to '{to}': the mapping gives {bad}, not {}",
+                    wanted(tv.ty)
+                )));
             }
         }
         if matches!(transform, Transform::Linear(_)) && !tv.ty.is_float() {
-            return Err(Error::new(format!("cannot connect to '{to}': a linear transformation needs a float input, it is {}", tv.ty.name())));
+            return Err(Error::new(format!(
+                "cannot connect to '{to}': a linear transformation needs a float input, it is {}",
+                tv.ty.name()
+            )));
         }
         self.check_no_source(&t, to)?;
         self.connections.push(Connection { from: f, to: t, transform });
@@ -402,7 +428,12 @@ pub fn unit_conversion(
         return Ok(Transform::Identity);
     }
     if !ty.is_float() {
-        return Err(format!("units '{}' and '{}' differ and a {} cannot take a converted value", a.name, b.name, ty.name()));
+        return Err(format!(
+            "units '{}' and '{}' differ and a {} cannot take a converted value",
+            a.name,
+            b.name,
+            ty.name()
+        ));
     }
     Ok(Transform::Linear(linear))
 }

@@ -57,7 +57,7 @@ fn auto_interval(span: f64) -> f64 {
     }
 }
 
-fn parse_setting(name: &str, text: &str, ty: Type) -> Result<Value> {
+pub fn parse_setting(name: &str, text: &str, ty: Type) -> Result<Value> {
     let wrong = || Error::new(format!("'{name}' is {}; '{text}' is not one", ty.name()));
     Ok(match ty {
         Type::Real | Type::Float32 => Value::Real(text.parse().map_err(|_| wrong())?),
@@ -78,6 +78,20 @@ fn parse_setting(name: &str, text: &str, ty: Type) -> Result<Value> {
             Value::Real(x as f64)
         }
     })
+}
+
+/// `cosim simulate`'s communication step over `span`: a step size the model suggests,
+/// doubled until at most 1000 steps remain, or without one fmpy's automatic interval.
+pub fn communication_step(span: f64, suggested: Option<f64>) -> f64 {
+    match suggested {
+        Some(mut h) if h > 0.0 && h.is_finite() => {
+            while span / h > 1000.0 {
+                h *= 2.0;
+            }
+            h
+        }
+        _ => auto_interval(span),
+    }
 }
 
 /// fmpy's order of the recorded types (FMI 3.0: an Enumeration is an Int64).
@@ -110,19 +124,14 @@ pub fn simulate(s: &Simulation) -> Result<Trial> {
     let experiment = md.default_experiment.clone().unwrap_or_default();
     let start = s.start.or(experiment.start_time).unwrap_or(0.0);
     let stop = s.stop.or(experiment.stop_time).unwrap_or(start + 1.0);
-    let at_most_1000_steps = |mut h: f64| {
-        while (stop - start) / h > 1000.0 {
-            h *= 2.0;
-        }
-        h
-    };
     // fmpy's rule: an FMI 3.0 FMU's fixedInternalStepSize first, then the DefaultExperiment's.
     let fixed = md.co_simulation.as_ref().and_then(|cs| cs.fixed_internal_step_size).filter(|h| *h > 0.0);
-    let step = s.step.unwrap_or_else(|| match (s.integration, fixed.or(experiment.step_size)) {
+    let step = s.step.unwrap_or_else(|| match s.integration {
         // fmpy's Model Exchange loop ignores the DefaultExperiment's step size.
-        (Integration::ModelExchange(_), _) => at_most_1000_steps(10f64.powf((stop - start).log10().round() - 3.0)),
-        (Integration::CoSimulation(_), Some(h)) if h > 0.0 => at_most_1000_steps(h),
-        (Integration::CoSimulation(_), _) => auto_interval(stop - start),
+        Integration::ModelExchange(_) => {
+            communication_step(stop - start, Some(10f64.powf((stop - start).log10().round() - 3.0)))
+        }
+        Integration::CoSimulation(_) => communication_step(stop - start, fixed.or(experiment.step_size)),
     });
     let record: Vec<String> = match &s.record {
         Some(names) => names.clone(),

@@ -52,6 +52,11 @@ pub enum Tolerance {
 pub trait Unit {
     fn name(&self) -> &str;
     fn description(&self) -> &ModelDescription;
+    /// The FMU file the unit runs and how (what an SSP of the system names); None for
+    /// a unit that is no FMU.
+    fn source(&self) -> Option<(&std::path::Path, Interface)> {
+        None
+    }
     /// Whether the unit has an instance, i.e. a trial has started once.
     fn is_instantiated(&self) -> bool;
     /// The first time: instantiate; afterwards: fmi2Reset.
@@ -644,6 +649,7 @@ pub struct FmuUnit {
     states: Vec<Option<(fmi_import::instance::FmuState, Option<Integrator>)>>,
     fmu: Fmu,
     name: String,
+    source: std::path::PathBuf,
     /// The FMU refused fmi2Reset: each trial gets a new instance in a freshly loaded
     /// library instead.
     no_reset: bool,
@@ -703,6 +709,7 @@ impl FmuUnit {
             states: Vec::new(),
             fmu,
             name: name.to_string(),
+            source: path.to_path_buf(),
             no_reset: false,
             echo_log: true,
             int64,
@@ -766,6 +773,10 @@ impl FmuUnit {
 impl Unit for FmuUnit {
     fn name(&self) -> &str {
         &self.name
+    }
+
+    fn source(&self) -> Option<(&std::path::Path, Interface)> {
+        Some((&self.source, self.integration.interface()))
     }
 
     fn description(&self) -> &ModelDescription {

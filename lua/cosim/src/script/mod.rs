@@ -57,6 +57,7 @@ pub fn register(lua: &Lua, context: &Context) -> mlua::Result<()> {
         cosim.set("parallel", parallel::function(lua, context)?)?;
     }
     cosim.set("system", system::constructor(lua, context)?)?;
+    cosim.set("ssp", system::ssp_constructor(lua, context)?)?;
     cosim.set("simulate", simulate::function(lua, &context.output)?)?;
     figures::register(lua, &cosim, &context.output)?;
     signals::register(lua, &cosim)?;

@@ -59,6 +59,54 @@ pub fn constructor(lua: &Lua, context: &Context) -> mlua::Result<mlua::Function>
     })
 }
 
+/// The options `cosim.ssp` takes.
+const SSP_OPTIONS: &[&str] = &["variant", "start", "stop", "step", "validate", "jacobi", "tolerance", "record"];
+
+/// The function `cosim.ssp(path [, options])`: an SSP's system (an .ssp archive, an
+/// unpacked folder or a bare .ssd), recording the root system's components' output
+/// connectors unless `record` lists others.
+pub fn ssp_constructor(lua: &Lua, context: &Context) -> mlua::Result<mlua::Function> {
+    let (output, worker) = (context.output.clone(), context.worker);
+    lua.create_function(move |lua, (path, options): (String, Option<Table>)| {
+        let options = match options {
+            Some(table) => table,
+            None => lua.create_table()?,
+        };
+        for key in options.pairs::<LuaValue, LuaValue>().map(|pair| pair.map(|(k, _)| k)) {
+            let key = key?;
+            if !key.as_str().is_some_and(|k| SSP_OPTIONS.contains(&&*k)) {
+                return Err(runtime(format!(
+                    "ssp: unknown option {}; it takes {}",
+                    key.to_string()?,
+                    SSP_OPTIONS.join(", ")
+                )));
+            }
+        }
+        let ssp_options = crate::ssp::Options {
+            variant: options.get("variant")?,
+            start: options.get("start")?,
+            stop: options.get("stop")?,
+            step: options.get("step")?,
+            validation: validation(Some(&options))?,
+        };
+        let loaded = crate::ssp::load(Path::new(&path), &ssp_options).map_err(|e| lua_error(lua, e))?;
+        let mut system = loaded.system;
+        system.jacobi = options.get::<Option<bool>>("jacobi")?.unwrap_or(false);
+        system.tolerance = tolerance(options.get("tolerance")?)?;
+        let record = match options.get::<Option<Table>>("record")? {
+            Some(list) => list.sequence_values::<String>().collect::<mlua::Result<Vec<_>>>()?,
+            None => loaded.outputs,
+        };
+        for name in &record {
+            system.record(name).map_err(|e| lua_error(lua, e))?;
+        }
+        if std::io::stderr().is_terminal() && !worker {
+            system.observers.push(Box::new(Progress::new(loaded.start, loaded.stop)));
+        }
+        Ok(LuaSystem { system, output: output.clone() })
+    })
+}
+
 /// The `tolerance` option: absent (each FMU's DefaultExperiment), a positive number,
 /// or false for none.
 pub fn tolerance(value: LuaValue) -> mlua::Result<Tolerance> {
@@ -155,6 +203,16 @@ fn building<M: UserDataMethods<LuaSystem>>(methods: &mut M) {
         let validation = validation(options.as_ref())?;
         let integration = integration(options.as_ref())?;
         this.system.add_fmu(&name, Path::new(&path), validation, integration).map(drop).map_err(|e| lua_error(lua, e))
+    });
+    methods.add_method("export_ssp", |lua, this, (file, name): (String, Option<String>)| {
+        let path = this.output.path(&file)?;
+        let name =
+            name.unwrap_or_else(|| path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default());
+        let warnings = crate::ssp::export::write(&this.system, &name, &path).map_err(|e| lua_error(lua, e))?;
+        for warning in warnings {
+            eprintln!("cosim: warning: {}: {warning}", path.display());
+        }
+        Ok(path.display().to_string())
     });
     methods.add_method_mut("set", |lua, this, (target, value): (LuaValue, Option<LuaValue>)| {
         // A table for an array sets its elements in order (a matrix row by row).
