@@ -19,7 +19,8 @@ fn main() -> ExitCode {
             Some("memcheck") => memcheck::run(),
             Some("bench") => bench::run(&args[1..]),
             Some("paper") => paper(&args[1..]),
-            _ => Err("usage: cargo xtask <fmu | xml | test | memcheck | paper [TRIALS] [T] | bench [--quick] [--max-step X] [plant | fmi | campaign | sweep]>"
+            Some("ssp") => ssp(),
+            _ => Err("usage: cargo xtask <fmu | xml | test | memcheck | paper [TRIALS] [T] | ssp | bench [--quick] [--max-step X] [plant | fmi | campaign | sweep]>"
                 .to_string()),
         };
     match result {
@@ -141,6 +142,7 @@ const EXAMPLES: &[(&str, &[&str])] = &[
     ("examples/goal_steps.lua", &["2", "0.3"]),
     ("examples/sweep_gains_parallel.lua", &["2", "0.2", "0.5,2", "1", "2"]),
     ("examples/model_exchange.lua", &["1e-6", "0.5"]),
+    ("examples/ssp.lua", &["0.5"]),
 ];
 
 /// Builds the FMUs and the master, then runs `cosim` on a script with the packed FMUs.
@@ -161,6 +163,13 @@ fn run_example(args: &[&str], output: &str) -> Result<(), String> {
     } else {
         Err(format!("`cosim {}` failed ({status})", full.join(" ")))
     }
+}
+
+/// The paper's closed loop as SSP, target/ssp/paper_loop.ssp (examples/ssp.lua: written,
+/// read back and run against the loop wired in Lua, 0 to 10 s).
+fn ssp() -> Result<(), String> {
+    package::build_fmus()?;
+    run_example(&["examples/ssp.lua"], "target/ssp")
 }
 
 /// The paper's 15-trial campaign end to end: FMUs, master, CSVs and figures in out/paper.

@@ -63,9 +63,15 @@ pub fn write(system: &System, name: &str, path: &Path) -> Result<Vec<String>> {
         shown[c.from.unit].insert(c.from.index, ());
         shown[c.to.unit].insert(c.to.index, ());
     }
+    // Set parameters show as connectors too; set inputs do not (a binding reaches any
+    // variable by name, and fmpy's reader feeds an unconnected input connector from
+    // another connection's source).
     for (v, _) in &system.settings {
         scalar(v)?;
-        shown[v.unit].insert(v.index, ());
+        let causality = system.units[v.unit].description().variables[v.index].causality;
+        if causality != Causality::Input {
+            shown[v.unit].insert(v.index, ());
+        }
     }
     for v in system.inputs.targets() {
         warnings.push(format!(
