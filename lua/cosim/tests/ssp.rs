@@ -46,6 +46,11 @@ fn package(name: &str, ssd: &str, files: &[(&str, &str)], fmus: &[(&str, String)
     dir
 }
 
+/// What refuses the package (its error message).
+fn refusal(path: &Path, variant: Option<&str>) -> String {
+    loaded(path, variant).err().expect("refused").message.clone()
+}
+
 fn options() -> Options {
     Options { variant: None, start: None, stop: None, step: None, validation: Validation::Strict }
 }
@@ -69,21 +74,23 @@ fn component(name: &str, fmu: &str, connectors: &str, bindings: &str) -> String 
     )
 }
 
-fn inline(parameters: &[(&str, f64)]) -> String {
-    let list: String = parameters
+/// Real parameters as SSV <Parameter> elements.
+fn parameter_list(parameters: &[(&str, f64)]) -> String {
+    parameters
         .iter()
         .map(|(n, v)| format!(r#"<ssv:Parameter name="{n}"><ssv:Real value="{v}"/></ssv:Parameter>"#))
-        .collect();
+        .collect()
+}
+
+fn inline(parameters: &[(&str, f64)]) -> String {
+    let list = parameter_list(parameters);
     format!(
         r#"<ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet version="2.0" name="p"><ssv:Parameters>{list}</ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding>"#
     )
 }
 
 fn ssv(parameters: &[(&str, f64)]) -> String {
-    let list: String = parameters
-        .iter()
-        .map(|(n, v)| format!(r#"<ssv:Parameter name="{n}"><ssv:Real value="{v}"/></ssv:Parameter>"#))
-        .collect();
+    let list = parameter_list(parameters);
     format!(
         r#"<?xml version="1.0" encoding="UTF-8"?>
 <ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="set">
@@ -174,7 +181,7 @@ fn units_that_cannot_be_converted_are_refused() {
         component("B", "second", "", "")
     );
     let dir = package("dimensions", &ssd, &[], &fmus);
-    let e = loaded(&dir, None).err().expect("refused").message.clone();
+    let e = refusal(&dir, None);
     assert!(e.contains("SystemStructure.ssd:4:") && e.contains("different dimensions"), "{e}");
 
     // The SSD and the FMU defining one unit differently: an error naming both.
@@ -187,7 +194,7 @@ fn units_that_cannot_be_converted_are_refused() {
     let definitions = format!("{KELVIN}{CELSIUS}");
     let fmus = [("celsius", lag_xml("degC", "degC", &definitions)), ("kelvin", lag_xml("K", "K", &definitions))];
     let dir = package("disagree", &ssd, &[], &fmus);
-    let e = loaded(&dir, None).err().expect("refused").message.clone();
+    let e = refusal(&dir, None);
     assert!(e.contains("'degC' is defined differently by the SSD's Units") && e.contains("component 'A'"), "{e}");
 }
 
@@ -259,7 +266,7 @@ fn a_variant_is_chosen_by_file_or_name() {
     assert_eq!(inputs(&dir, None, &["A.u"]), [1.0]);
     assert_eq!(inputs(&dir, Some("VarB"), &["A.u"]), [9.0]);
     assert_eq!(inputs(&dir, Some("heavy"), &["A.u"]), [9.0]);
-    let e = loaded(&dir, Some("light")).err().unwrap().message.clone();
+    let e = refusal(&dir, Some("light"));
     assert!(e.contains("no variant 'light'") && e.contains("VarB.ssd (heavy)"), "{e}");
 }
 
@@ -268,7 +275,7 @@ fn invalid_files_are_refused_naming_the_file_and_the_line() {
     let lag = [("lag", plain())];
     // A malformed SSD.
     let dir = package("bad-ssd", "<ssd:System name=\"root\">\n<ssd:Elements>\n</ssd:System>", &[], &lag);
-    let e = loaded(&dir, None).err().unwrap().message.clone();
+    let e = refusal(&dir, None);
     assert!(e.contains("SystemStructure.ssd:") && e.contains("malformed XML"), "{e}");
     // A parameter set naming one parameter twice (line 4 of the file).
     let twice = ssv(&[("u", 1.0)]).replace(
@@ -285,7 +292,7 @@ fn invalid_files_are_refused_naming_the_file_and_the_line() {
         )
     );
     let dir = package("bad-ssv", &ssd, &[("resources/p.ssv", &twice)], &lag);
-    let e = loaded(&dir, None).err().unwrap().message.clone();
+    let e = refusal(&dir, None);
     assert!(e.contains("p.ssv:4:") && e.contains("second parameter named 'u'"), "{e}");
     // A mapping that maps two parameters to one name.
     let map = r#"<?xml version="1.0" encoding="UTF-8"?>
@@ -296,7 +303,7 @@ fn invalid_files_are_refused_naming_the_file_and_the_line() {
 "#;
     let ssd = ssd.replace("<ssd:ParameterBinding source=\"resources/p.ssv\"/>", "<ssd:ParameterBinding source=\"resources/p.ssv\"><ssd:ParameterMapping source=\"resources/m.ssm\"/></ssd:ParameterBinding>");
     let dir = package("bad-ssm", &ssd, &[("resources/p.ssv", &ssv(&[("a", 1.0)])), ("resources/m.ssm", map)], &lag);
-    let e = loaded(&dir, None).err().unwrap().message.clone();
+    let e = refusal(&dir, None);
     assert!(e.contains("m.ssm:4:") && e.contains("second mapping entry to 'u'"), "{e}");
     // A connector its FMU does not have, and a kind that does not match the causality.
     for (connector, why) in [
@@ -308,7 +315,7 @@ fn invalid_files_are_refused_naming_the_file_and_the_line() {
             component("A", "lag", connector, "")
         );
         let dir = package("bad-connector", &ssd, &[], &lag);
-        let e = loaded(&dir, None).err().unwrap().message.clone();
+        let e = refusal(&dir, None);
         assert!(e.contains("SystemStructure.ssd:3:") && e.contains(why), "{e}");
     }
 }
@@ -335,7 +342,7 @@ fn what_cosim_does_not_run_is_refused_with_what_and_where() {
     for (element, why) in cases {
         let ssd = format!("<ssd:System name=\"root\"><ssd:Elements>\n{element}</ssd:Elements></ssd:System>");
         let dir = package("unsupported", &ssd, &[], &lag);
-        let e = loaded(&dir, None).err().unwrap().message.clone();
+        let e = refusal(&dir, None);
         assert!(e.contains("SystemStructure.ssd:4:") && e.contains(why), "{why}: {e}");
     }
 }
@@ -351,7 +358,7 @@ fn sources_outside_the_package_and_unsafe_archives_are_refused() {
         );
         let dir = package("outside", &ssd, &[], &lag);
         std::fs::copy(dir.join("resources/lag.fmu"), dir.parent().unwrap().join("lag.fmu")).unwrap();
-        let e = loaded(&dir, None).err().unwrap().message.clone();
+        let e = refusal(&dir, None);
         assert!(
             e.contains("leads outside the package") || e.contains("not a relative URI inside the package"),
             "{source}: {e}"
@@ -367,7 +374,7 @@ fn sources_outside_the_package_and_unsafe_archives_are_refused() {
     zip.start_file("../evil.txt", options).unwrap();
     std::io::Write::write_all(&mut zip, b"evil").unwrap();
     zip.finish().unwrap();
-    let e = loaded(&ssp, None).err().unwrap().message.clone();
+    let e = refusal(&ssp, None);
     assert!(e.contains("would be extracted outside"), "{e}");
 }
 

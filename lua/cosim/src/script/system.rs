@@ -72,16 +72,7 @@ pub fn ssp_constructor(lua: &Lua, context: &Context) -> mlua::Result<mlua::Funct
             Some(table) => table,
             None => lua.create_table()?,
         };
-        for key in options.pairs::<LuaValue, LuaValue>().map(|pair| pair.map(|(k, _)| k)) {
-            let key = key?;
-            if !key.as_str().is_some_and(|k| SSP_OPTIONS.contains(&&*k)) {
-                return Err(runtime(format!(
-                    "ssp: unknown option {}; it takes {}",
-                    key.to_string()?,
-                    SSP_OPTIONS.join(", ")
-                )));
-            }
-        }
+        known_options("ssp", &options, SSP_OPTIONS)?;
         let ssp_options = crate::ssp::Options {
             variant: options.get("variant")?,
             start: options.get("start")?,
@@ -105,6 +96,21 @@ pub fn ssp_constructor(lua: &Lua, context: &Context) -> mlua::Result<mlua::Funct
         }
         Ok(LuaSystem { system, output: output.clone() })
     })
+}
+
+/// An options table holds only the keys `function` takes.
+fn known_options(function: &str, options: &Table, known: &[&str]) -> mlua::Result<()> {
+    for key in options.pairs::<LuaValue, LuaValue>().map(|pair| pair.map(|(k, _)| k)) {
+        let key = key?;
+        if !key.as_str().is_some_and(|k| known.contains(&&*k)) {
+            return Err(runtime(format!(
+                "{function}: unknown option {}; it takes {}",
+                key.to_string()?,
+                known.join(", ")
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// The `tolerance` option: absent (each FMU's DefaultExperiment), a positive number,
@@ -189,16 +195,7 @@ impl UserData for LuaSystem {
 fn building<M: UserDataMethods<LuaSystem>>(methods: &mut M) {
     methods.add_method_mut("add", |lua, this, (name, path, options): (String, String, Option<Table>)| {
         if let Some(options) = &options {
-            for key in options.pairs::<LuaValue, LuaValue>().map(|pair| pair.map(|(k, _)| k)) {
-                let key = key?;
-                if !key.as_str().is_some_and(|k| ADD_OPTIONS.contains(&&*k)) {
-                    return Err(runtime(format!(
-                        "add: unknown option {}; it takes {}",
-                        key.to_string()?,
-                        ADD_OPTIONS.join(", ")
-                    )));
-                }
-            }
+            known_options("add", options, ADD_OPTIONS)?;
         }
         let validation = validation(options.as_ref())?;
         let integration = integration(options.as_ref())?;
