@@ -108,12 +108,13 @@ fn plain() -> String {
 #[test]
 fn nested_systems_trace_their_connectors_and_compose_the_transformations() {
     // A.y → (×3 + 0.5) → S.in → (×2 + 1) → S.B.u: target = factor·source + offset, hop by hop.
+    // (An empty startElement names the system, as OMSimulator writes it; unit="" is none.)
     let ssd = format!(
         r#"<ssd:System name="root"><ssd:Elements>
 {a}
-<ssd:System name="S"><ssd:Connectors><ssd:Connector name="in" kind="input"><ssc:Real/></ssd:Connector></ssd:Connectors>
+<ssd:System name="S"><ssd:Connectors><ssd:Connector name="in" kind="input"><ssc:Real unit=""/></ssd:Connector></ssd:Connectors>
 <ssd:Elements>{b}</ssd:Elements>
-<ssd:Connections><ssd:Connection startConnector="in" endElement="B" endConnector="u"><ssc:LinearTransformation factor="2" offset="1"/></ssd:Connection></ssd:Connections>
+<ssd:Connections><ssd:Connection startElement="" startConnector="in" endElement="B" endConnector="u"><ssc:LinearTransformation factor="2" offset="1"/></ssd:Connection></ssd:Connections>
 </ssd:System></ssd:Elements>
 <ssd:Connections><ssd:Connection startElement="A" startConnector="y" endElement="S" endConnector="in"><ssc:LinearTransformation factor="3" offset="0.5"/></ssd:Connection></ssd:Connections>
 </ssd:System><ssd:DefaultExperiment startTime="0" stopTime="1"/>"#,

@@ -448,3 +448,33 @@ impl Plan {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod transform_tests {
+    use super::Transform;
+    use fmi_import::units::Linear;
+
+    #[test]
+    fn a_mapping_changes_the_values_it_lists_and_passes_the_others() {
+        // SSP's BooleanMappingTransformation true → false (an inverter left partial).
+        let map = Transform::Map(vec![(1.0, 0.0)]);
+        assert_eq!((map.apply(1.0), map.apply(0.0)), (0.0, 0.0));
+        let integers = Transform::Map(vec![(1.0, 10.0), (2.0, 20.0)]);
+        assert_eq!([1.0, 2.0, 3.0].map(|x| integers.apply(x)), [10.0, 20.0, 3.0]);
+    }
+
+    #[test]
+    fn composed_transformations_act_as_one_after_the_other() {
+        let (first, second) =
+            (Transform::Map(vec![(1.0, 2.0), (5.0, 6.0)]), Transform::Map(vec![(2.0, 3.0), (7.0, 8.0)]));
+        let both = second.after(&first).unwrap();
+        for x in [1.0, 2.0, 5.0, 7.0, 9.0] {
+            assert_eq!(both.apply(x), second.apply(first.apply(x)), "x = {x}");
+        }
+        let (a, b) = (Linear { factor: 3.0, offset: 0.5 }, Linear { factor: 2.0, offset: 1.0 });
+        let linear = Transform::Linear(b).after(&Transform::Linear(a)).unwrap();
+        assert_eq!(linear.apply(4.0), 2.0 * (3.0 * 4.0 + 0.5) + 1.0);
+        assert_eq!(Transform::Identity.after(&first).unwrap(), first);
+        assert!(Transform::Linear(a).after(&first).is_err(), "a number is not both mapped and scaled");
+    }
+}

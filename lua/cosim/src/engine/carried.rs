@@ -43,7 +43,8 @@ pub fn check_carried(qualified: &str, v: &ScalarVariable, element: bool) -> Resu
 
 /// Whether a value of type `from` reaches `to` unchanged: the same type, a float to a
 /// wider float, an integer to a wider integer or to a float that holds all its values.
-/// Booleans, Strings, Binary and Enumerations connect only to their own type.
+/// Booleans, Strings and Binary connect only to their own type, Enumerations to their
+/// own and from an Integer.
 pub fn widens(from: Type, to: Type) -> bool {
     // (signed, bits) of each integer type; floats hold integers of up to 24 and 53 bits.
     let integer = |t: Type| match t {
@@ -62,7 +63,9 @@ pub fn widens(from: Type, to: Type) -> bool {
         Type::Real => Some(53),
         _ => None,
     };
-    if from == to {
+    // An Integer into an Enumeration: the same C int in FMI 2.0, within FMI 3.0's
+    // Int64; whether it is one of the items is the FMU's to judge (as OMSimulator does).
+    if from == to || (from == Type::Integer && to == Type::Enumeration) {
         return true;
     }
     match (integer(from), integer(to), mantissa(from), mantissa(to)) {
@@ -395,6 +398,7 @@ mod tests {
         assert!(widens(Type::UInt16, Type::Float32) && !widens(Type::Int64, Type::Real));
         assert!(!widens(Type::UInt32, Type::Integer) && widens(Type::UInt32, Type::Int64));
         assert!(!widens(Type::Boolean, Type::Integer) && !widens(Type::Enumeration, Type::Int64));
+        assert!(widens(Type::Integer, Type::Enumeration) && !widens(Type::Enumeration, Type::Integer));
     }
 
     #[test]

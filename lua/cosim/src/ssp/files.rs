@@ -342,7 +342,8 @@ fn read_connectors(e: &Element) -> Result<Vec<Connector>> {
             name,
             kind,
             ty: ty.map(|t| t.name().to_string()),
-            unit: ty.and_then(|t| t.attributes.get("unit")).map(str::to_string),
+            // unit="" is no unit (OMSimulator writes it for unitless connectors).
+            unit: ty.and_then(|t| t.attributes.get("unit")).filter(|u| !u.is_empty()).map(str::to_string),
             enumeration: ty
                 .filter(|t| t.name() == "Enumeration")
                 .and_then(|t| t.attributes.get("name"))
@@ -361,7 +362,8 @@ fn read_connection(c: &Element) -> Result<Connection> {
         }
     }
     let end = |element: &str, connector: &str| -> Result<(Option<String>, String)> {
-        Ok((a.get(element).map(str::to_string), a.required(connector)?.to_string()))
+        // An empty element names the system, as an absent one does (OMSimulator writes "").
+        Ok((a.get(element).filter(|e| !e.is_empty()).map(str::to_string), a.required(connector)?.to_string()))
     };
     Ok(Connection {
         start: end("startElement", "startConnector")?,
@@ -559,7 +561,8 @@ fn read_parameter_set_element(set: &Element) -> Result<ParameterSet> {
             "Clock" => return Err(refuse(t, &format!("clock parameter '{name}'"))),
             _ => ParameterValue::Integer(a.number::<i64>("value")?.expect("required")),
         };
-        parameters.push(Parameter { name, value, unit: a.get("unit").map(str::to_string), line: p.line() });
+        let unit = a.get("unit").filter(|u| !u.is_empty()).map(str::to_string);
+        parameters.push(Parameter { name, value, unit, line: p.line() });
     }
     Ok(ParameterSet {
         parameters,

@@ -33,7 +33,7 @@ impl Package {
         };
         let root = root.canonicalize().map_err(|e| fail(format!("cannot open: {e}")))?;
         let ssd = match (bare, variant) {
-            (Some(ssd), None) => ssd,
+            (Some(ssd), None) => ssd.canonicalize().map_err(|e| fail(format!("cannot open: {e}")))?,
             (Some(_), Some(v)) => return Err(fail(format!("a bare .ssd has no variants (asked for '{v}')"))),
             (None, None) => root.join(DEFAULT_SSD),
             (None, Some(v)) => variant_ssd(&root, v).map_err(fail)?,
