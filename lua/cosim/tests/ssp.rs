@@ -394,10 +394,11 @@ fn an_ssp_archive_runs_as_its_folder_does() {
     let borrowed: Vec<(String, &[u8])> = entries.iter().map(|(n, b)| (n.clone(), b.as_slice())).collect();
     fmu_pack::write_archive(&ssp, &borrowed).unwrap();
     let from_folder = load(&dir, &options()).unwrap();
-    assert_eq!((from_folder.start, from_folder.stop), (0.0, 0.5));
+    let grid = &from_folder.system.grid;
+    assert_eq!((grid.start, grid.stop), (0.0, 0.5));
     assert_eq!(from_folder.outputs, ["A.y"]);
     // The step: the component's DefaultExperiment stepSize (0.01).
-    assert_eq!(from_folder.step, 0.01);
+    assert!(matches!(grid.step(), cosim::engine::algorithm::StepSize::Fixed(h) if *h == 0.01));
     let archived = run(loaded(&ssp, None).unwrap(), &["A.y"]);
     assert_eq!(run(from_folder.system, &["A.y"]), archived);
     std::fs::remove_file(ssp).unwrap();

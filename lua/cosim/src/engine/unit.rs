@@ -674,7 +674,24 @@ impl FmuUnit {
         validation: Validation,
         integration: Integration,
     ) -> Result<FmuUnit> {
-        let (fmu, warnings) = Fmu::open_as(path, validation, integration.interface())?;
+        Self::open_choosing(name, path, validation, |_| integration)
+    }
+
+    /// As `open_as`, the way to run it chosen from the modelDescription once it is read
+    /// (the archive extracted and the library loaded once).
+    pub fn open_choosing(
+        name: &str,
+        path: &std::path::Path,
+        validation: Validation,
+        choose: impl FnOnce(&ModelDescription) -> Integration,
+    ) -> Result<FmuUnit> {
+        let mut integration = None;
+        let (fmu, warnings) = Fmu::open_choosing(path, validation, |md| {
+            let chosen = choose(md);
+            integration = Some(chosen);
+            chosen.interface()
+        })?;
+        let integration = integration.expect("chosen while opening");
         for warning in warnings {
             eprintln!("cosim: warning: {warning} (validation relaxed)");
         }

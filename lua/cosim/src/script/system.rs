@@ -47,16 +47,22 @@ pub fn constructor(lua: &Lua, context: &Context) -> mlua::Result<mlua::Function>
         };
         let (start, stop) = (number("start", 0.0)?, number("stop", 1.0)?);
         let mut system = System::new(start, stop, step).map_err(|e| lua_error(lua, e))?;
-        system.jacobi = options.get::<Option<bool>>("jacobi")?.unwrap_or(false);
-        system.tolerance = tolerance(options.get("tolerance")?)?;
         system.input_events = options.get::<Option<bool>>("input_events")?.unwrap_or(false);
         system.recorder.before_inputs = options.get::<Option<bool>>("record_before_inputs")?.unwrap_or(false);
         system.recorder.decimation = options.get::<Option<usize>>("decimation")?.unwrap_or(1).max(1);
-        if std::io::stderr().is_terminal() && !worker {
-            system.observers.push(Box::new(Progress::new(start, stop)));
-        }
-        Ok(LuaSystem { system, output: output.clone() })
+        lua_system(system, &options, &output, worker)
     })
+}
+
+/// What `cosim.system` and `cosim.ssp` take alike (`jacobi`, `tolerance`), and progress
+/// on a terminal (not in a parallel worker).
+fn lua_system(mut system: System, options: &Table, output: &Output, worker: bool) -> mlua::Result<LuaSystem> {
+    system.jacobi = options.get::<Option<bool>>("jacobi")?.unwrap_or(false);
+    system.tolerance = tolerance(options.get("tolerance")?)?;
+    if std::io::stderr().is_terminal() && !worker {
+        system.observers.push(Box::new(Progress::new(system.grid.start, system.grid.stop)));
+    }
+    Ok(LuaSystem { system, output: output.clone() })
 }
 
 /// The options `cosim.ssp` takes.
@@ -82,8 +88,6 @@ pub fn ssp_constructor(lua: &Lua, context: &Context) -> mlua::Result<mlua::Funct
         };
         let loaded = crate::ssp::load(Path::new(&path), &ssp_options).map_err(|e| lua_error(lua, e))?;
         let mut system = loaded.system;
-        system.jacobi = options.get::<Option<bool>>("jacobi")?.unwrap_or(false);
-        system.tolerance = tolerance(options.get("tolerance")?)?;
         let record = match options.get::<Option<Table>>("record")? {
             Some(list) => list.sequence_values::<String>().collect::<mlua::Result<Vec<_>>>()?,
             None => loaded.outputs,
@@ -91,10 +95,7 @@ pub fn ssp_constructor(lua: &Lua, context: &Context) -> mlua::Result<mlua::Funct
         for name in &record {
             system.record(name).map_err(|e| lua_error(lua, e))?;
         }
-        if std::io::stderr().is_terminal() && !worker {
-            system.observers.push(Box::new(Progress::new(loaded.start, loaded.stop)));
-        }
-        Ok(LuaSystem { system, output: output.clone() })
+        lua_system(system, &options, &output, worker)
     })
 }
 

@@ -13,7 +13,7 @@ use crate::engine::System;
 use fmi_import::description::{Causality, Type, Value, Variability};
 use fmi_import::units::{UnitDefinition, BASE_UNITS};
 use fmi_import::{Error, Interface, Result};
-use std::collections::BTreeMap;
+use std::collections::BTreeSet;
 use std::fmt::Write;
 use std::path::Path;
 
@@ -50,7 +50,7 @@ pub fn write(system: &System, name: &str, path: &Path) -> Result<Vec<String>> {
     }
 
     // The variables each component shows as connectors: the connected and the set ones.
-    let mut shown: Vec<BTreeMap<usize, ()>> = vec![BTreeMap::new(); system.units.len()];
+    let mut shown: Vec<BTreeSet<usize>> = vec![BTreeSet::new(); system.units.len()];
     let scalar = |v: &VarRef| -> Result<()> {
         match v.element {
             Some(_) => Err(Error::new(format!("'{}': SSP 1.0 connects scalar variables, not array elements", v.name))),
@@ -60,8 +60,8 @@ pub fn write(system: &System, name: &str, path: &Path) -> Result<Vec<String>> {
     for c in &system.connections {
         scalar(&c.from)?;
         scalar(&c.to)?;
-        shown[c.from.unit].insert(c.from.index, ());
-        shown[c.to.unit].insert(c.to.index, ());
+        shown[c.from.unit].insert(c.from.index);
+        shown[c.to.unit].insert(c.to.index);
     }
     // Set parameters show as connectors too; set inputs do not (a binding reaches any
     // variable by name, and fmpy's reader feeds an unconnected input connector from
@@ -70,7 +70,7 @@ pub fn write(system: &System, name: &str, path: &Path) -> Result<Vec<String>> {
         scalar(v)?;
         let causality = system.units[v.unit].description().variables[v.index].causality;
         if causality != Causality::Input {
-            shown[v.unit].insert(v.index, ());
+            shown[v.unit].insert(v.index);
         }
     }
     for v in system.inputs.targets() {
@@ -111,7 +111,7 @@ pub fn write(system: &System, name: &str, path: &Path) -> Result<Vec<String>> {
         );
         xml.push_str("        <ssd:Connectors>\n");
         let md = unit.description();
-        for &index in shown[k].keys() {
+        for &index in &shown[k] {
             let v = &md.variables[index];
             let kind = match (v.causality, v.variability) {
                 (_, Variability::Constant) => "constant",

@@ -35,14 +35,12 @@ pub struct Options {
     pub validation: Validation,
 }
 
-/// A system read from SSP, with what the package says of running it.
+/// A system read from SSP (its grid: the package's start, stop and step), and what
+/// to record by default.
 pub struct Loaded {
     pub system: System,
     /// The output connectors of the root system's components, as "component.variable".
     pub outputs: Vec<String>,
-    pub start: f64,
-    pub stop: f64,
-    pub step: f64,
 }
 
 pub fn load(path: &Path, options: &Options) -> Result<Loaded> {
@@ -87,7 +85,7 @@ pub fn load(path: &Path, options: &Options) -> Result<Loaded> {
         )));
     }
     system.grid = Grid::new(start, stop, StepSize::Fixed(step));
-    Ok(Loaded { system, outputs, start, stop, step })
+    Ok(Loaded { system, outputs })
 }
 
 /// `cosim simulate` of an SSP: every output connector of the root system's components
@@ -144,17 +142,13 @@ struct Edge {
     line: usize,
 }
 
-struct Component {
-    unit: usize,
-}
-
 pub(crate) struct Builder<'a> {
     package: &'a package::Package,
     ssd: &'a Ssd,
     ssd_name: &'a str,
     system: System,
-    /// By path.
-    components: HashMap<String, Component>,
+    /// The unit of each component, by path.
+    components: HashMap<String, usize>,
     edges: Vec<Edge>,
 }
 
@@ -186,7 +180,7 @@ impl Builder<'_> {
                     let index =
                         self.system.add_unit_at_path(Box::new(unit)).map_err(|e| self.error(element.line, e))?;
                     self.check_connectors(element, &here, index)?;
-                    self.components.insert(here, Component { unit: index });
+                    self.components.insert(here, index);
                 }
             }
         }
@@ -205,17 +199,14 @@ impl Builder<'_> {
     ) -> Result<FmuUnit> {
         let me = Integration::ModelExchange(Solver::Bdf);
         let cs = Integration::CoSimulation(CoSimulationModes::default());
-        let fail = |e: Error| self.error(line, format!("component '{name}': {}", e.message));
-        match implementation {
-            Implementation::CoSimulation => FmuUnit::open_as(name, fmu, validation, cs).map_err(fail),
-            Implementation::ModelExchange => FmuUnit::open_as(name, fmu, validation, me).map_err(fail),
-            Implementation::Any => {
-                let has_cs = fmi_import::Fmu::open_with(fmu, validation)
-                    .map(|(f, _)| f.description.co_simulation.is_some())
-                    .map_err(fail)?;
-                FmuUnit::open_as(name, fmu, validation, if has_cs { cs } else { me }).map_err(fail)
-            }
-        }
+        let choose = |md: &ModelDescription| match implementation {
+            Implementation::CoSimulation => cs,
+            Implementation::ModelExchange => me,
+            Implementation::Any if md.co_simulation.is_some() => cs,
+            Implementation::Any => me,
+        };
+        FmuUnit::open_choosing(name, fmu, validation, choose)
+            .map_err(|e| self.error(line, format!("component '{name}': {}", e.message)))
     }
 
     fn description(&self, unit: usize) -> &ModelDescription {
@@ -276,7 +267,7 @@ impl Builder<'_> {
                         (Some(k), _) => k.kind,
                         // A component's variable without a connector: its causality says.
                         (None, NodeKind::Component { .. }) => {
-                            let unit = self.components[&owner].unit;
+                            let unit = self.components[&owner];
                             let v = self.description(unit).variable(connector).ok_or_else(|| {
                                 self.error(c.line, format!("component '{owner}' has no variable '{connector}'"))
                             })?;
@@ -317,8 +308,8 @@ impl Builder<'_> {
             };
             let unit_of = |(port, _, declared, _): &(Port, Kind, Option<&Connector>, bool)| {
                 declared.and_then(|k| k.unit.clone()).or_else(|| {
-                    let component = self.components.get(&port.owner)?;
-                    self.description(component.unit).variable(&port.connector)?.unit.clone()
+                    let unit = *self.components.get(&port.owner)?;
+                    self.description(unit).variable(&port.connector)?.unit.clone()
                 })
             };
             let enumeration = |(_, _, declared, _): &(Port, Kind, Option<&Connector>, bool)| {
@@ -355,7 +346,7 @@ impl Builder<'_> {
         let ssd = self.ssd.units.iter().find(|u| u.name == name);
         let fmu = component
             .and_then(|c| self.components.get(c))
-            .and_then(|c| self.description(c.unit).units.iter().find(|u| u.name == name));
+            .and_then(|&unit| self.description(unit).units.iter().find(|u| u.name == name));
         match (ssd, fmu) {
             (Some(a), Some(b)) if a.base != b.base => Err(self.error(
                 line,
@@ -401,27 +392,17 @@ impl Builder<'_> {
     fn transform(&self, t: &Transformation, edge: &Edge, target_ty: Type) -> Result<Transform> {
         let refuse = |why: &str| self.error(edge.line, format!("connection to '{}': {why}", edge.to.qualified()));
         Ok(match t {
-            Transformation::Linear { factor, offset } => {
-                if !target_ty.is_float() {
-                    return Err(refuse("a LinearTransformation is only for Real, Float64 and Float32 connectors"));
-                }
-                Transform::Linear(Linear { factor: *factor, offset: *offset })
+            Transformation::Linear { .. } if !target_ty.is_float() => {
+                return Err(refuse("a LinearTransformation is only for Real, Float64 and Float32 connectors"))
             }
-            Transformation::Boolean(map) => {
-                if target_ty != Type::Boolean {
-                    return Err(refuse("a BooleanMappingTransformation is only for Boolean connectors"));
-                }
-                Transform::Map(map.iter().map(|&(s, t)| (f64::from(u8::from(s)), f64::from(u8::from(t)))).collect())
+            Transformation::Boolean(_) if target_ty != Type::Boolean => {
+                return Err(refuse("a BooleanMappingTransformation is only for Boolean connectors"))
             }
-            Transformation::Integer(map) => {
+            Transformation::Integer(_)
                 if target_ty.is_float()
-                    || matches!(target_ty, Type::Boolean | Type::String | Type::Binary | Type::Clock)
-                {
-                    return Err(refuse(
-                        "an IntegerMappingTransformation is only for integer and Enumeration connectors",
-                    ));
-                }
-                Transform::Map(map.iter().map(|&(s, t)| (s as f64, t as f64)).collect())
+                    || matches!(target_ty, Type::Boolean | Type::String | Type::Binary | Type::Clock) =>
+            {
+                return Err(refuse("an IntegerMappingTransformation is only for integer and Enumeration connectors"))
             }
             Transformation::Enumeration(map) => {
                 let items = |name: &Option<String>| -> Result<&Vec<(String, i64)>> {
@@ -442,6 +423,7 @@ impl Builder<'_> {
                 };
                 Transform::Map(map.iter().map(|(s, t)| Ok((value(from, s)?, value(to, t)?))).collect::<Result<_>>()?)
             }
+            numeric => on_numbers(numeric).expect("only an enumeration mapping names its values"),
         })
     }
 
@@ -507,7 +489,7 @@ impl Builder<'_> {
         let NodeKind::System { elements, .. } = &root.kind else { return Vec::new() };
         let mut outputs = Vec::new();
         for e in elements.iter().filter(|e| matches!(e.kind, NodeKind::Component { .. })) {
-            let md = self.description(self.components[&e.name].unit);
+            let md = self.description(self.components[&e.name]);
             let names: Vec<String> = if e.connectors.is_empty() {
                 md.variables.iter().filter(|v| v.causality == Causality::Output).map(|v| v.name.clone()).collect()
             } else {
@@ -517,6 +499,19 @@ impl Builder<'_> {
         }
         outputs
     }
+}
+
+/// A transformation of numbers as the engine carries them (Booleans 0 and 1); None for
+/// an EnumerationMappingTransformation, whose entries are item names.
+fn on_numbers(t: &Transformation) -> Option<Transform> {
+    Some(match t {
+        Transformation::Linear { factor, offset } => Transform::Linear(Linear { factor: *factor, offset: *offset }),
+        Transformation::Boolean(map) => {
+            Transform::Map(map.iter().map(|&(s, t)| (f64::from(u8::from(s)), f64::from(u8::from(t)))).collect())
+        }
+        Transformation::Integer(map) => Transform::Map(map.iter().map(|&(s, t)| (s as f64, t as f64)).collect()),
+        Transformation::Enumeration(_) => return None,
+    })
 }
 
 fn kind_of(c: Causality) -> Kind {

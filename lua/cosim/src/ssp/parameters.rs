@@ -9,7 +9,7 @@ use crate::engine::algorithm::Transform;
 use crate::engine::carried::representable;
 use crate::engine::unit_conversion;
 use fmi_import::description::{Type, Value};
-use fmi_import::units::{Linear, UnitDefinition};
+use fmi_import::units::UnitDefinition;
 use fmi_import::{Error, Result};
 use std::collections::HashMap;
 
@@ -89,18 +89,8 @@ impl Assigned {
             (false, Some(_)) => unit_conversion(self.unit.as_ref(), unit, ty)?,
             _ => Transform::Identity,
         };
-        let transformation = match &self.transformation {
-            None => Transform::Identity,
-            Some(Transformation::Linear { factor, offset }) => {
-                Transform::Linear(Linear { factor: *factor, offset: *offset })
-            }
-            Some(Transformation::Boolean(m)) => {
-                Transform::Map(m.iter().map(|&(s, t)| (f64::from(u8::from(s)), f64::from(u8::from(t)))).collect())
-            }
-            Some(Transformation::Integer(m)) => Transform::Map(m.iter().map(|&(s, t)| (s as f64, t as f64)).collect()),
-            // Applied to the item's name before it became a number (see `Collector::value`).
-            Some(Transformation::Enumeration(_)) => Transform::Identity,
-        };
+        // An enumeration mapping renamed the item before it became a number (`Collector::value`).
+        let transformation = self.transformation.as_ref().and_then(super::on_numbers).unwrap_or_default();
         let total = transformation.after(&conversion).map_err(|e| e.message.clone())?;
         let in_unit = unit.cloned().or_else(|| self.unit.clone());
         Ok((Carried::Number(total.apply(*x)), in_unit))
@@ -298,7 +288,7 @@ impl Collector<'_, '_> {
     fn resolve(&self, node: &Node, path: &str, name: &str) -> Vec<Port> {
         match &node.kind {
             NodeKind::Component { .. } => {
-                let unit = self.builder.components[path].unit;
+                let unit = self.builder.components[path];
                 match self.builder.description(unit).variable(name) {
                     Some(_) => vec![Port { owner: path.to_string(), connector: name.to_string() }],
                     None => Vec::new(),
