@@ -10,7 +10,7 @@ use crate::engine::algorithm::{StepSize, Transform};
 use crate::engine::manipulator::Manipulator;
 use crate::engine::unit::VarRef;
 use crate::engine::System;
-use fmi_import::description::{Causality, Type, Value, Variability};
+use fmi_import::description::{Causality, Type, Value};
 use fmi_import::units::{UnitDefinition, BASE_UNITS};
 use fmi_import::{Error, Interface, Result};
 use std::collections::BTreeSet;
@@ -113,11 +113,9 @@ pub fn write(system: &System, name: &str, path: &Path) -> Result<Vec<String>> {
         let md = unit.description();
         for &index in &shown[k] {
             let v = &md.variables[index];
-            let kind = match (v.causality, v.variability) {
-                (_, Variability::Constant) => "constant",
-                (Causality::Local, _) => "local",
-                (c, _) => c.xml(),
-            };
+            // "For FMI 2.0 and 3.0 … the causality of the variable MUST match the kind"
+            // (SSP 2.0 §5.1.2), a constant's too.
+            let kind = v.causality.xml();
             let unit_attribute = match (&v.unit, v.ty.is_float()) {
                 (Some(u), true) => {
                     let definition = md.unit_of(v).expect("a unit");
