@@ -49,6 +49,29 @@ fn a_logger_called_with_a_foreign_environment_pointer_reaches_the_instance_s_log
     let _ = std::fs::remove_dir_all(dir);
 }
 
+#[test]
+fn start_values_are_set_after_the_experiment_is_set_up_where_an_fmu_may_reset_them() {
+    // fmpy's and libcosim's order: fmi2SetupExperiment, the start values, then
+    // fmi2EnterInitializationMode (libcosim's 20-sim crane resets its parameters in
+    // fmi2SetupExperiment). y' = u − y from 0 with u = 1 set: y(0.1) = 1 − e^−0.1 > 0.09.
+    let dir = scratch("resets-in-setup");
+    let fmu = faulty_fmu(&dir);
+    let script = r#"
+local sys = cosim.system{ stop = 0.1, step = 0.01 }
+sys:add("lag", arg[1])
+sys:set("lag.u", 1)
+sys:record("lag.u", "lag.y")
+sys:run():csv("lag.csv")
+"#;
+    let out = cosim(&dir, &fmu, "resets_in_setup", script);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let rows = csv_rows(&dir.join("out/lag.csv"));
+    let last = rows.last().unwrap();
+    assert_eq!(rows[0][1], 1.0, "u as set");
+    assert!(last[2] > 0.09, "y follows u = 1: {last:?}");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
 fn csv_rows(path: &Path) -> Vec<Vec<f64>> {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     text.lines().skip(1).map(|l| l.split(',').map(|c| c.parse().unwrap()).collect()).collect()

@@ -128,11 +128,14 @@ impl System {
         }
     }
 
-    /// Instantiates (first trial) or resets each unit, applies the script's settings
-    /// and enters initialization.
+    /// Instantiates (first trial) or resets each unit, sets up the experiment, applies
+    /// the script's settings and enters initialization: fmpy's and libcosim's order
+    /// (an FMU may reset its parameters in fmi2SetupExperiment, as 20-sim's do).
     fn prepare(&mut self) -> Result<()> {
+        let (start, stop, tolerance) = (self.grid.start, self.grid.stop, self.tolerance);
         for (k, u) in self.units.iter_mut().enumerate() {
             u.prepare()?;
+            u.setup(start, stop, tolerance)?;
             let mine = || self.settings.iter().filter(move |(v, _)| v.unit == k);
             for (v, value) in mine().filter(|(v, _)| v.element.is_none()) {
                 super::carried::set_value(&mut **u, v, value)?;
@@ -150,8 +153,7 @@ impl System {
                 super::carried::set_elements(&mut **u, &elements[0].0, &changes)?;
             }
         }
-        let (start, stop, tolerance) = (self.grid.start, self.grid.stop, self.tolerance);
-        self.units.iter_mut().try_for_each(|u| u.setup(start, stop, tolerance))
+        self.units.iter_mut().try_for_each(|u| u.enter_initialization())
     }
 
     /// The values at communication point t: the manipulators' changes, then every

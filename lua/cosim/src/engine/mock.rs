@@ -99,6 +99,9 @@ impl Unit for Mock {
     fn setup(&mut self, _start: f64, _stop: f64, _tolerance: Tolerance) -> Result<()> {
         Ok(())
     }
+    fn enter_initialization(&mut self) -> Result<()> {
+        Ok(())
+    }
     fn exit_initialization(&mut self) -> Result<()> {
         Ok(())
     }

@@ -61,8 +61,9 @@ pub trait Unit {
     fn is_instantiated(&self) -> bool;
     /// The first time: instantiate; afterwards: fmi2Reset.
     fn prepare(&mut self) -> Result<()>;
-    /// fmi2SetupExperiment and fmi2EnterInitializationMode.
+    /// fmi2SetupExperiment (FMI 3.0: what fmi3EnterInitializationMode will pass).
     fn setup(&mut self, start: f64, stop: f64, tolerance: Tolerance) -> Result<()>;
+    fn enter_initialization(&mut self) -> Result<()>;
     fn exit_initialization(&mut self) -> Result<()>;
     fn do_step(&mut self, t: f64, h: f64) -> Result<StepEnd>;
     fn terminate(&mut self) -> Result<()>;
@@ -853,9 +854,11 @@ impl Unit for FmuUnit {
             Tolerance::Off => None,
         };
         self.solver_tolerance = tolerance.unwrap_or(DEFAULT_SOLVER_TOLERANCE);
-        let instance = self.instance();
-        instance.setup_experiment(tolerance, start, Some(stop))?;
-        instance.enter_initialization_mode()
+        self.instance().setup_experiment(tolerance, start, Some(stop))
+    }
+
+    fn enter_initialization(&mut self) -> Result<()> {
+        self.instance().enter_initialization_mode()
     }
 
     fn exit_initialization(&mut self) -> Result<()> {

@@ -25,7 +25,8 @@
  * OpenModelica 1.12 FMU's does); accepts_early_get_real: fmi2GetReal in Instantiated
  * returns fmi2OK; slow_step: each doStep takes the seconds in FAULTY_SLOW_STEP
  * (0.06 s if unset); crashes_as_model_exchange: fmi2Instantiate with fmi2ModelExchange
- * crashes.
+ * crashes; resets_in_setup: fmi2SetupExperiment sets u back to its start, 0 (as a
+ * 20-sim FMU resets its parameters there).
  * Several faults may be given, separated by commas. */
 #include <signal.h>
 #include <stdio.h>
@@ -120,6 +121,7 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, int td, double tol, double start
     if (!allowed(s, 1 << 0)) return ERROR;
     s->time = start;
     s->tolerance = td ? tol : -1;
+    if (fault("resets_in_setup")) s->u = 0;
     return OK;
 }
 fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
