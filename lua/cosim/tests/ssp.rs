@@ -401,5 +401,10 @@ fn an_ssp_archive_runs_as_its_folder_does() {
     assert!(matches!(grid.step(), cosim::engine::algorithm::StepSize::Fixed(h) if *h == 0.01));
     let archived = run(loaded(&ssp, None).unwrap(), &["A.y"]);
     assert_eq!(run(from_folder.system, &["A.y"]), archived);
+    // A message about a file inside the archive names the archive and the entry.
+    let broken: Vec<(String, &[u8])> = vec![("SystemStructure.ssd".into(), b"<ssd:SystemStructureDescription>\n<x>")];
+    fmu_pack::write_archive(&ssp, &broken).unwrap();
+    let e = refusal(&ssp, None);
+    assert!(e.starts_with(&format!("{}/SystemStructure.ssd:", ssp.display())), "{e}");
     std::fs::remove_file(ssp).unwrap();
 }

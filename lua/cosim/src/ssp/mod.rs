@@ -45,7 +45,7 @@ pub struct Loaded {
 
 pub fn load(path: &Path, options: &Options) -> Result<Loaded> {
     let package = package::Package::open(path, options.variant.as_deref())?;
-    let ssd_name = package.ssd.display().to_string();
+    let ssd_name = package.shown(&package.ssd);
     let text = std::fs::read_to_string(&package.ssd).map_err(|e| Error::new(format!("{ssd_name}: {e}")))?;
     let ssd = files::read_ssd(&text).map_err(in_file(&ssd_name))?;
     let mut builder = Builder {

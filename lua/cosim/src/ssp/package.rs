@@ -12,6 +12,8 @@ pub struct Package {
     root: PathBuf,
     /// The SSD to read.
     pub ssd: PathBuf,
+    /// The archive, for naming the files inside it in messages.
+    archive: Option<PathBuf>,
     /// Kept so the extracted archive lives while the package is read.
     _extracted: Option<Extracted>,
 }
@@ -41,7 +43,17 @@ impl Package {
         if !ssd.is_file() {
             return Err(fail(format!("there is no {}", ssd.strip_prefix(&root).unwrap_or(&ssd).display())));
         }
-        Ok(Package { root, ssd, _extracted: extracted })
+        let archive = extracted.as_ref().map(|_| path.to_path_buf());
+        Ok(Package { root, ssd, archive, _extracted: extracted })
+    }
+
+    /// A file of the package as messages name it: inside an archive by the archive's
+    /// name and the entry ("x.ssp/resources/p.ssv"), not the folder it was extracted to.
+    pub fn shown(&self, file: &Path) -> String {
+        match (&self.archive, file.strip_prefix(&self.root)) {
+            (Some(archive), Ok(entry)) => format!("{}/{}", archive.display(), entry.display()),
+            _ => file.display().to_string(),
+        }
     }
 
     /// The folder relative URIs in the SSD resolve against.
@@ -74,7 +86,7 @@ impl Package {
         let joined = base.join(relative);
         let outside = || format!("source \"{uri}\" leads outside the package");
         let real = joined.canonicalize().map_err(|e| match lexically_inside(&self.root, &joined) {
-            true => format!("source \"{uri}\": {} ({e})", joined.display()),
+            true => format!("source \"{uri}\": {} ({e})", self.shown(&joined)),
             false => outside(),
         })?;
         if !real.starts_with(&self.root) {

@@ -150,7 +150,7 @@ impl Collector<'_, '_> {
                 .package
                 .resolve(&b.package.ssd_dir(), uri)
                 .map_err(|why| Error::new(format!("{}:{}: {why}", b.ssd_name, binding.line)))?;
-            let name = file.display().to_string();
+            let name = b.package.shown(&file);
             let text = std::fs::read_to_string(&file).map_err(|e| Error::new(format!("{name}: {e}")))?;
             Ok((name, text))
         };
