@@ -4,6 +4,7 @@ the two components, the nine connections and the bound parameters cosim wrote, t
 connectors carry the FMUs' units, fmpy's simulate_ssp runs it to the end, and `cosim
 simulate` runs the same archive. Run by `cargo xtask test`."""
 
+import json
 import os
 import subprocess
 import xml.etree.ElementTree as ET
@@ -198,3 +199,72 @@ def test_cosim_simulate_runs_the_ssp_with_component_variable_columns(ssd, cosim_
     assert values[0, names.index("ctrl.tau1")] == pytest.approx(110 * 0.1, abs=1e-12)
     assert values[0, names.index("ctrl.tau2")] == pytest.approx(80 * 0.4, abs=1e-12)
     assert np.ptp(values[:, names.index("plant.theta2")]) > 0.1, "the arm moves"
+
+
+def describe(path):
+    run = subprocess.run([COSIM, "describe", str(path)], capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stdout + run.stderr
+    return json.loads(run.stdout)
+
+
+def as_ssv_text(value):
+    """A value of cosim's JSON as an .ssv writes it."""
+    return ("true" if value else "false") if isinstance(value, bool) else repr(value)
+
+
+def test_cosim_reads_what_fmpy_reads(ssp, ssd):
+    """`cosim describe` (what cosim will run) against fmpy's read_ssd of the same file:
+    components and sources, connectors' names and kinds, connections, bound values."""
+    cosim = describe(ssp)
+    fmpy_elements = {e.name: e for e in ssd.system.elements}
+    assert {c["name"]: c["source"] for c in cosim["components"]} == {n: e.source for n, e in fmpy_elements.items()}
+    for component in cosim["components"]:
+        assert [(k["name"], k["causality"]) for k in component["connectors"]] == \
+            [(k.name, k.kind) for k in fmpy_elements[component["name"]].connectors], component["name"]
+        assert (component["fmi_version"], component["interface"]) == ("2.0", "Co-Simulation")
+    fmpy_connections = {(f"{c.startElement}.{c.startConnector}", f"{c.endElement}.{c.endConnector}")
+                        for c in ssd.system.connections}
+    assert {(c["from"], c["to"]) for c in cosim["connections"]} == fmpy_connections
+    assert len(cosim["connections"]) == 9 and all(c["transform"] is None for c in cosim["connections"])
+    [parameter_set] = ssd.system.parameterBindings[0].parameterValues
+    fmpy_values = {p.name: (p.type, p.value) for p in parameter_set.parameters}
+    cosim_values = {v["name"]: (v["type"], v["value"]) for v in cosim["values"]}
+    assert cosim_values.keys() == fmpy_values.keys()
+    for name, (kind, value) in cosim_values.items():
+        fmpy_kind, fmpy_value = fmpy_values[name]
+        assert kind == fmpy_kind, name
+        assert value == float(fmpy_value) if kind == "Real" else as_ssv_text(value) == fmpy_value, name
+    # Units: fmpy keeps the SSD's unit definitions, not the connectors' units; every
+    # unit a cosim connector carries is one of them.
+    used = {k["unit"] for c in cosim["components"] for k in c["connectors"]} - {None}
+    assert used and used == {u.name for u in ssd.units}
+    assert (cosim["start"], cosim["stop"], cosim["step"]) == (0.0, T, H)
+
+
+def test_cosim_reads_a_linear_transformation_of_a_schema_valid_ssd(ssp, tmp_path):
+    """The exported SSD with a LinearTransformation on one connection, valid by fmpy's
+    SSP 1.0 schema check. fmpy 0.3.32 looks for ssd:LinearTransformation where the
+    schema has ssc:LinearTransformation, so it reads the connection without it; cosim's
+    transformation is compared with the XML's attributes instead."""
+    transformed = tmp_path / "transformed.ssp"
+    connection = '<ssd:Connection startElement="ctrl" startConnector="tau2" endElement="plant" endConnector="tau2"/>'
+    with zipfile.ZipFile(ssp) as source, zipfile.ZipFile(transformed, "w") as target:
+        for entry in source.namelist():
+            data = source.read(entry)
+            if entry == "SystemStructure.ssd":
+                text = data.decode()
+                assert connection in text
+                data = text.replace(connection, connection[:-2] + '><ssc:LinearTransformation factor="0.5" '
+                                    'offset="-1.25"/></ssd:Connection>').encode()
+            target.writestr(entry, data)
+    fmpy_view = read_ssd(str(transformed), validate=True)
+    assert len(fmpy_view.system.connections) == 9
+    with zipfile.ZipFile(transformed) as z:
+        root = ET.fromstring(z.read("SystemStructure.ssd"))
+    [xml_transformed] = root.iter(f"{{{NS['ssc']}}}LinearTransformation")
+    cosim = describe(transformed)
+    [cosim_transformed] = [c for c in cosim["connections"] if c["transform"] is not None]
+    assert (cosim_transformed["from"], cosim_transformed["to"]) == ("ctrl.tau2", "plant.tau2")
+    assert cosim_transformed["transform"] == {"factor": float(xml_transformed.get("factor")),
+                                              "offset": float(xml_transformed.get("offset"))} \
+        == {"factor": 0.5, "offset": -1.25}

@@ -23,7 +23,7 @@ const CHECK_EXIT_CODES: &str =
 #[command(
     name = "cosim",
     version,
-    override_usage = "cosim [--output DIR] SCRIPT.lua [ARGS]...\n       cosim run SCRIPT.lua [--params JSON] [--param NAME=VALUE]... --output DIR [ARGS]...\n       cosim simulate [OPTIONS] FMU\n       cosim check [--json] [--junit FILE] [--no-policy] FMU...",
+    override_usage = "cosim [--output DIR] SCRIPT.lua [ARGS]...\n       cosim run SCRIPT.lua [--params JSON] [--param NAME=VALUE]... --output DIR [ARGS]...\n       cosim simulate [OPTIONS] FMU\n       cosim describe [--variant V] SSP\n       cosim check [--json] [--junit FILE] [--no-policy] FMU...",
     after_help = EXIT_CODES,
     args_conflicts_with_subcommands = true,
     subcommand_negates_reqs = true
@@ -45,6 +45,11 @@ enum Verb {
     /// simulate's defaults (DefaultExperiment start, stop and step; every output)
     #[command(after_help = EXIT_CODES)]
     Simulate(SimulateArgs),
+    /// Print what cosim reads from an SSP (an .ssp archive, an unpacked folder, an
+    /// .ssd) as JSON: grid, components and connectors, connections as run (traced and
+    /// with their transformations), the values set, the outputs recorded by default
+    #[command(after_help = EXIT_CODES)]
+    Describe(DescribeArgs),
     /// Check FMUs for compliance with FMI 2.0 or 3.0, Co-Simulation and Model Exchange
     /// (each runtime scenario in its own process)
     #[command(after_help = CHECK_EXIT_CODES)]
@@ -165,6 +170,18 @@ struct SimulateArgs {
 }
 
 #[derive(Args)]
+struct DescribeArgs {
+    /// The SSP
+    ssp: PathBuf,
+    /// The variant to read (an SSD beside SystemStructure.ssd, by file or name)
+    #[arg(long)]
+    variant: Option<String>,
+    /// Read components whose modelDescription breaks harmless rules, with a warning
+    #[arg(long)]
+    no_validate: bool,
+}
+
+#[derive(Args)]
 struct CheckArgs {
     /// Print the findings as JSON: one object per FMU, one per line (JSON Lines)
     #[arg(long)]
@@ -187,6 +204,7 @@ fn main() -> ExitCode {
     match cli.verb {
         Some(Verb::Run(args)) => run_task(args),
         Some(Verb::Simulate(args)) => simulate(args),
+        Some(Verb::Describe(args)) => describe(args),
         Some(Verb::Check(args)) => check_fmus(&args),
         Some(Verb::CheckScenario { version, scenario, fmu }) => {
             ExitCode::from(check::child(&version, &scenario, &fmu) as u8)
@@ -338,6 +356,26 @@ fn simulate_ssp(args: SimulateArgs, tolerance: Tolerance, output: &std::path::Pa
     };
     let record = (!args.record.is_empty()).then_some(args.record.as_slice());
     write_trial(cosim::ssp::simulate(&args.fmu, &options, &args.settings, record, tolerance), output)
+}
+
+fn describe(args: DescribeArgs) -> ExitCode {
+    let options = cosim::ssp::Options {
+        variant: args.variant,
+        start: None,
+        stop: None,
+        step: None,
+        validation: if args.no_validate { Validation::Lenient } else { Validation::Strict },
+    };
+    match cosim::ssp::load(&args.ssp, &options) {
+        Ok(loaded) => {
+            println!("{:#}", cosim::ssp::structure(&loaded));
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("cosim: {e}");
+            ExitCode::FAILURE
+        }
+    }
 }
 
 /// The run's rows as CSV at `output` (a run that ended early says why).

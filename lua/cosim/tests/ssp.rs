@@ -136,6 +136,18 @@ fn nested_systems_trace_their_connectors_and_compose_the_transformations() {
     }
     // B's output moves towards its input.
     assert!(columns[2].last().unwrap() > &1.0);
+
+    // `cosim describe`'s view: the one traced connection with the hops composed
+    // (2·(3x + 0.5) + 1 = 6x + 2), the bound value, the components by path.
+    let structure = cosim::ssp::structure(&cosim::ssp::load(&dir, &options()).unwrap());
+    assert_eq!(
+        structure["connections"],
+        serde_json::json!([{"from": "A.y", "to": "S.B.u", "transform": {"factor": 6.0, "offset": 2.0}}])
+    );
+    assert_eq!(structure["values"], serde_json::json!([{"name": "A.u", "type": "Real", "value": 1.0}]));
+    let components: Vec<_> = structure["components"].as_array().unwrap().iter().map(|c| &c["name"]).collect();
+    assert_eq!(components, ["A", "S.B"]);
+    assert_eq!(structure["components"][1]["source"], "resources/lag.fmu");
 }
 
 #[test]

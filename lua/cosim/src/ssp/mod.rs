@@ -18,7 +18,7 @@ use crate::engine::simulate::{communication_step, parse_setting};
 use crate::engine::unit::{FmuUnit, Integration, Solver, Tolerance};
 use crate::engine::{unit_conversion, System, Trial};
 use files::{in_file, Connector, Implementation, Kind, Node, NodeKind, Ssd, Transformation};
-use fmi_import::description::{Causality, ModelDescription, Type, Validation};
+use fmi_import::description::{Causality, ModelDescription, Type, Validation, Value};
 use fmi_import::instance::CoSimulationModes;
 use fmi_import::units::{Linear, UnitDefinition};
 use fmi_import::{Error, Result};
@@ -41,6 +41,15 @@ pub struct Loaded {
     pub system: System,
     /// The output connectors of the root system's components, as "component.variable".
     pub outputs: Vec<String>,
+    /// Each unit's component as the SSD gives it, by unit index.
+    pub components: Vec<Component>,
+}
+
+/// A component as the SSD declares it: its `source` and its connectors with the
+/// units the SSD gives them (checked to agree with the FMU's where both give one).
+pub struct Component {
+    pub source: String,
+    pub connectors: Vec<(String, Option<String>)>,
 }
 
 pub fn load(path: &Path, options: &Options) -> Result<Loaded> {
@@ -54,6 +63,7 @@ pub fn load(path: &Path, options: &Options) -> Result<Loaded> {
         ssd_name: &ssd_name,
         system: System::new(0.0, 1.0, StepSize::Fixed(1.0))?,
         components: HashMap::new(),
+        declared: Vec::new(),
         edges: Vec::new(),
     };
     builder.open_components(&ssd.system, "", options.validation)?;
@@ -65,6 +75,7 @@ pub fn load(path: &Path, options: &Options) -> Result<Loaded> {
     builder.connect(&values)?;
 
     let outputs = builder.root_outputs(&ssd.system);
+    let components = builder.declared;
     let mut system = builder.system;
     let start = options.start.or(ssd.start).unwrap_or(0.0);
     let stop = options.stop.or(ssd.stop).unwrap_or(start + 1.0);
@@ -85,7 +96,83 @@ pub fn load(path: &Path, options: &Options) -> Result<Loaded> {
         )));
     }
     system.grid = Grid::new(start, stop, StepSize::Fixed(step));
-    Ok(Loaded { system, outputs })
+    Ok(Loaded { system, outputs, components })
+}
+
+/// What cosim read from an SSP, as JSON: the grid, the components (source, FMI
+/// version, the interface run, the connectors with causality, type and unit), the
+/// connections as the engine runs them (traced through system connectors, with the
+/// composed transformation), the values set, and what is recorded by default.
+pub fn structure(loaded: &Loaded) -> serde_json::Value {
+    use serde_json::json;
+    let system = &loaded.system;
+    let components: Vec<_> = system
+        .units
+        .iter()
+        .zip(&loaded.components)
+        .map(|(unit, component)| {
+            let md = unit.description();
+            let connectors: Vec<_> = component
+                .connectors
+                .iter()
+                .map(|(name, declared)| {
+                    let v = md.variable(name).expect("connectors were checked to name variables");
+                    json!({
+                        "name": name,
+                        "causality": v.causality.xml(),
+                        "type": v.ty.name(),
+                        "unit": declared.as_ref().or(v.unit.as_ref()),
+                    })
+                })
+                .collect();
+            json!({
+                "name": unit.name(),
+                "source": component.source,
+                "fmi_version": md.fmi_version,
+                "interface": unit.source().map(|(_, interface)| interface.name()),
+                "connectors": connectors,
+            })
+        })
+        .collect();
+    let connections: Vec<_> = system
+        .connections
+        .iter()
+        .map(|c| {
+            let transform = match &c.transform {
+                Transform::Identity => serde_json::Value::Null,
+                Transform::Linear(l) => json!({"factor": l.factor, "offset": l.offset}),
+                Transform::Map(entries) => json!({"map": entries}),
+            };
+            json!({"from": c.from.name, "to": c.to.name, "transform": transform})
+        })
+        .collect();
+    let values: Vec<_> = system
+        .settings
+        .iter()
+        .map(|(v, value)| {
+            let value = match value {
+                Value::Real(x) => json!(x),
+                Value::Integer(i) => json!(i),
+                Value::Boolean(b) => json!(b),
+                Value::String(text) | Value::Other(text) => json!(text),
+            };
+            json!({"name": v.name, "type": v.ty.name(), "value": value})
+        })
+        .collect();
+    let (start, stop) = (system.grid.start, system.grid.stop);
+    let step = match system.grid.step() {
+        StepSize::Fixed(h) => Some(*h),
+        StepSize::Variable(_) => None,
+    };
+    json!({
+        "start": start,
+        "stop": stop,
+        "step": step,
+        "components": components,
+        "connections": connections,
+        "values": values,
+        "outputs": loaded.outputs,
+    })
 }
 
 /// `cosim simulate` of an SSP: every output connector of the root system's components
@@ -149,6 +236,8 @@ pub(crate) struct Builder<'a> {
     system: System,
     /// The unit of each component, by path.
     components: HashMap<String, usize>,
+    /// Each unit's component as declared, by unit index.
+    declared: Vec<Component>,
     edges: Vec<Edge>,
 }
 
@@ -181,6 +270,8 @@ impl Builder<'_> {
                         self.system.add_unit_at_path(Box::new(unit)).map_err(|e| self.error(element.line, e))?;
                     self.check_connectors(element, &here, index)?;
                     self.components.insert(here, index);
+                    let connectors = element.connectors.iter().map(|c| (c.name.clone(), c.unit.clone())).collect();
+                    self.declared.push(Component { source: source.clone(), connectors });
                 }
             }
         }
