@@ -222,6 +222,8 @@ pub struct ModelDescription {
     /// The unit a Real SimpleType declares, by type name: a variable of that type
     /// without a unit of its own has it (2.2.3).
     pub type_units: HashMap<String, String>,
+    /// The items (name, value) an Enumeration type declares, by type name.
+    pub type_items: HashMap<String, Vec<(String, i64)>>,
     pub log_categories: Vec<String>,
     pub default_experiment: Option<DefaultExperiment>,
     pub variables: Vec<ScalarVariable>,
@@ -663,6 +665,14 @@ fn parse(text: &str) -> Result<ModelDescription> {
                     if let Some(unit) = a.get("unit") {
                         md.type_units.insert(name.clone(), unit.to_string());
                     }
+                }
+            }
+            // FMI 2.0: SimpleType > Enumeration > Item; 3.0: EnumerationType > Item.
+            ("Enumeration" | "EnumerationType", "Item") => {
+                if let Some(name) = md.type_definitions.last() {
+                    let value =
+                        a.number("value")?.ok_or_else(|| at(a.line, "an enumeration <Item> without a value"))?;
+                    md.type_items.entry(name.clone()).or_default().push((a.required("name")?.to_string(), value));
                 }
             }
             ("LogCategories", "Category") => md.log_categories.push(a.required("name")?.to_string()),

@@ -260,6 +260,79 @@ fn parameter_bindings_follow_the_standards_precedence_prefixes_and_mappings() {
     assert_eq!(values, [3.0, 7.0, 21.0, 2.0, 4.0]);
 }
 
+/// The faulty FMU with its discrete pass-throughs declared: Integer k → n, Boolean
+/// b → on, Enumeration (Gear: low 1, high 2) gear_in → gear.
+fn switches_xml() -> String {
+    let variables = r#"
+    <ScalarVariable name="k" valueReference="2" causality="input" variability="discrete"><Integer start="0"/></ScalarVariable>
+    <ScalarVariable name="n" valueReference="3" causality="output" variability="discrete"><Integer/></ScalarVariable>
+    <ScalarVariable name="b" valueReference="4" causality="input" variability="discrete"><Boolean start="false"/></ScalarVariable>
+    <ScalarVariable name="on" valueReference="5" causality="output" variability="discrete"><Boolean/></ScalarVariable>
+    <ScalarVariable name="gear_in" valueReference="6" causality="input" variability="discrete"><Enumeration declaredType="Gear" start="1"/></ScalarVariable>
+    <ScalarVariable name="gear" valueReference="7" causality="output" variability="discrete"><Enumeration declaredType="Gear"/></ScalarVariable>
+  </ModelVariables>"#;
+    let outputs = r#"<Unknown index="1" dependencies=""/><Unknown index="4" dependencies="3"/><Unknown index="6" dependencies="5"/><Unknown index="8" dependencies="7"/>"#;
+    common::FAULTY_XML
+        .replace("\n  </ModelVariables>", variables)
+        .replace(
+            "  <LogCategories>",
+            r#"  <TypeDefinitions><SimpleType name="Gear"><Enumeration><Item name="low" value="1"/><Item name="high" value="2"/></Enumeration></SimpleType></TypeDefinitions>
+  <LogCategories>"#,
+        )
+        .replace(r#"<Outputs><Unknown index="1" dependencies=""/></Outputs>"#, &format!("<Outputs>{outputs}</Outputs>"))
+        .replace(
+            r#"<InitialUnknowns><Unknown index="1" dependencies=""/></InitialUnknowns>"#,
+            &format!("<InitialUnknowns>{outputs}</InitialUnknowns>"),
+        )
+}
+
+#[test]
+fn boolean_integer_and_enumeration_mappings_carry_values_between_fmus() {
+    // A's inputs bound (k = 1, b = true, gear_in = low); its outputs pass them on, through
+    // each mapping, to B's inputs: 1 → 5, true → false, low → high. B's outputs show what
+    // arrived, at every point of the run.
+    let gear = r#"<ssc:Enumeration name="Gear"/>"#;
+    let connectors = format!(
+        r#"<ssd:Connector name="n" kind="output"><ssc:Integer/></ssd:Connector><ssd:Connector name="k" kind="input"><ssc:Integer/></ssd:Connector><ssd:Connector name="on" kind="output"><ssc:Boolean/></ssd:Connector><ssd:Connector name="b" kind="input"><ssc:Boolean/></ssd:Connector><ssd:Connector name="gear" kind="output">{gear}</ssd:Connector><ssd:Connector name="gear_in" kind="input">{gear}</ssd:Connector>"#
+    );
+    let bindings = r#"<ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet version="2.0" name="p"><ssv:Parameters><ssv:Parameter name="k"><ssv:Integer value="1"/></ssv:Parameter><ssv:Parameter name="b"><ssv:Boolean value="true"/></ssv:Parameter><ssv:Parameter name="gear_in"><ssv:Enumeration value="low" name="Gear"/></ssv:Parameter></ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>"#;
+    let entries = |pairs: &[(&str, &str)]| -> String {
+        pairs.iter().map(|(s, t)| format!(r#"<ssc:MapEntry source="{s}" target="{t}"/>"#)).collect()
+    };
+    let ssd = format!(
+        r#"<ssd:System name="root"><ssd:Elements>{a}{b}</ssd:Elements>
+<ssd:Connections>
+<ssd:Connection startElement="A" startConnector="n" endElement="B" endConnector="k"><ssc:IntegerMappingTransformation>{int}</ssc:IntegerMappingTransformation></ssd:Connection>
+<ssd:Connection startElement="A" startConnector="on" endElement="B" endConnector="b"><ssc:BooleanMappingTransformation>{boolean}</ssc:BooleanMappingTransformation></ssd:Connection>
+<ssd:Connection startElement="A" startConnector="gear" endElement="B" endConnector="gear_in"><ssc:EnumerationMappingTransformation>{enumeration}</ssc:EnumerationMappingTransformation></ssd:Connection>
+</ssd:Connections></ssd:System>
+<ssd:Enumerations><ssc:Enumeration name="Gear"><ssc:Item name="low" value="1"/><ssc:Item name="high" value="2"/></ssc:Enumeration></ssd:Enumerations>
+<ssd:DefaultExperiment startTime="0" stopTime="0.1"/>"#,
+        a = component("A", "switches", &connectors, bindings),
+        b = component("B", "switches", &connectors, ""),
+        int = entries(&[("1", "5"), ("2", "7")]),
+        boolean = entries(&[("true", "false"), ("false", "true")]),
+        enumeration = entries(&[("low", "high"), ("high", "low")]),
+    );
+    let dir = package("mappings", &ssd, &[], &[("switches", switches_xml())]);
+    let names = ["A.n", "A.on", "A.gear", "B.n", "B.on", "B.gear"];
+    let columns = run(loaded(&dir, None).unwrap(), &names);
+    for (name, (column, expected)) in names.iter().zip(columns.iter().zip([1.0, 1.0, 1.0, 5.0, 0.0, 2.0])) {
+        assert!(column.len() > 5 && column.iter().all(|v| *v == expected), "{name}: {column:?}, expected {expected}");
+    }
+
+    // Without the SSD's Enumerations, and with untyped gear connectors, the items come
+    // from the FMUs' TypeDefinitions (and the Enumeration binding's value too).
+    let bare = ssd.replace(gear, "").replace(
+        r#"<ssd:Enumerations><ssc:Enumeration name="Gear"><ssc:Item name="low" value="1"/><ssc:Item name="high" value="2"/></ssc:Enumeration></ssd:Enumerations>"#,
+        "",
+    );
+    assert!(!bare.contains("Enumeration name"));
+    let dir = package("mappings-fmu-items", &bare, &[], &[("switches", switches_xml())]);
+    let columns = run(loaded(&dir, None).unwrap(), &["A.gear", "B.gear"]);
+    assert!(columns[0].iter().all(|v| *v == 1.0) && columns[1].iter().all(|v| *v == 2.0), "{columns:?}");
+}
+
 #[test]
 fn a_variant_is_chosen_by_file_or_name() {
     let body = |u: f64| {

@@ -8,7 +8,7 @@
 
 use crate::engine::algorithm::{StepSize, Transform};
 use crate::engine::manipulator::Manipulator;
-use crate::engine::unit::VarRef;
+use crate::engine::unit::{Tolerance, VarRef};
 use crate::engine::System;
 use fmi_import::description::{Causality, Type, Value};
 use fmi_import::units::{UnitDefinition, BASE_UNITS};
@@ -186,14 +186,25 @@ pub fn write(system: &System, name: &str, path: &Path) -> Result<Vec<String>> {
             None
         }
     };
+    // OMSimulator's schema requires a relativeTolerance: the system's, else the
+    // smallest a component suggests, else OMSimulator's default.
+    let tolerance = match system.tolerance {
+        Tolerance::Given(x) => Some(x),
+        Tolerance::FromModel | Tolerance::Off => None,
+    }
+    .or_else(|| {
+        system.units.iter().filter_map(|u| u.description().default_experiment.as_ref()?.tolerance).reduce(f64::min)
+    })
+    .unwrap_or(1e-4);
     if let Some(h) = step {
         let _ = writeln!(
             xml,
             "    <ssd:Annotations>\n      <ssc:Annotation type=\"org.openmodelica\">\n        \
              <oms:Annotations xmlns:oms=\"https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd\">\n          \
-             <oms:SimulationInformation>\n            <oms:FixedStepMaster description=\"oms-ma\" stepSize=\"{}\"/>\n          \
+             <oms:SimulationInformation>\n            <oms:FixedStepMaster description=\"oms-ma\" stepSize=\"{}\" relativeTolerance=\"{}\"/>\n          \
              </oms:SimulationInformation>\n        </oms:Annotations>\n      </ssc:Annotation>\n    </ssd:Annotations>",
-            number(h)
+            number(h),
+            number(tolerance)
         );
     }
     xml.push_str("  </ssd:System>\n");

@@ -403,8 +403,12 @@ impl Builder<'_> {
                     self.description(unit).variable(&port.connector)?.unit.clone()
                 })
             };
-            let enumeration = |(_, _, declared, _): &(Port, Kind, Option<&Connector>, bool)| {
-                declared.and_then(|k| k.enumeration.clone())
+            // The connector's enumeration, else its variable's declared type.
+            let enumeration = |(port, _, declared, _): &(Port, Kind, Option<&Connector>, bool)| {
+                declared.and_then(|k| k.enumeration.clone()).or_else(|| {
+                    let v = self.description(*self.components.get(&port.owner)?).variable(&port.connector)?;
+                    (v.ty == Type::Enumeration).then(|| v.declared_type.clone()).flatten()
+                })
             };
             let edge = Edge {
                 from_unit: unit_of(&from),
@@ -496,15 +500,22 @@ impl Builder<'_> {
                 return Err(refuse("an IntegerMappingTransformation is only for integer and Enumeration connectors"))
             }
             Transformation::Enumeration(map) => {
-                let items = |name: &Option<String>| -> Result<&Vec<(String, i64)>> {
+                // The SSD's Enumerations, else the component FMU's type of that name.
+                let items = |name: &Option<String>, port: &Port| -> Result<&Vec<(String, i64)>> {
                     let name = name.as_ref().ok_or_else(|| {
-                        refuse("an EnumerationMappingTransformation needs both connectors typed <Enumeration name=...>")
+                        refuse("an EnumerationMappingTransformation needs both connectors of an enumeration type")
                     })?;
-                    self.ssd.enumerations.iter().find(|e| &e.name == name).map(|e| &e.items).ok_or_else(|| {
-                        refuse(&format!("enumeration '{name}' is not defined in the SSD's Enumerations"))
-                    })
+                    let fmu =
+                        || self.components.get(&port.owner).and_then(|&u| self.description(u).type_items.get(name));
+                    self.ssd.enumerations.iter().find(|e| &e.name == name).map(|e| &e.items).or_else(fmu).ok_or_else(
+                        || {
+                            refuse(&format!(
+                                "enumeration '{name}' is defined neither in the SSD's Enumerations nor by the FMU"
+                            ))
+                        },
+                    )
                 };
-                let (from, to) = (items(&edge.from_enumeration)?, items(&edge.to_enumeration)?);
+                let (from, to) = (items(&edge.from_enumeration, &edge.from)?, items(&edge.to_enumeration, &edge.to)?);
                 let value = |items: &Vec<(String, i64)>, name: &str| {
                     items
                         .iter()

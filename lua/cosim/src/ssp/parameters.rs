@@ -272,12 +272,16 @@ impl Collector<'_, '_> {
                     }
                     _ => item.clone(),
                 };
-                let all = set.enumerations.iter().chain(&self.builder.ssd.enumerations);
-                let mut candidates = all.filter(|e| enumeration.as_ref().is_none_or(|n| &e.name == n));
-                let value = candidates.find_map(|e| e.items.iter().find(|(n, _)| *n == item).map(|&(_, v)| v));
-                Carried::Number(
-                    value.ok_or_else(|| format!("enumeration item '{item}' is defined in no <Enumeration>"))? as f64,
-                )
+                // The SSV's Enumerations, the SSD's, then the components' FMUs' types.
+                let declared =
+                    set.enumerations.iter().chain(&self.builder.ssd.enumerations).map(|e| (&e.name, &e.items));
+                let fmus = self.builder.system.units.iter().flat_map(|u| &u.description().type_items);
+                let mut candidates =
+                    declared.chain(fmus).filter(|(name, _)| enumeration.as_ref().is_none_or(|n| n == *name));
+                let value = candidates.find_map(|(_, items)| items.iter().find(|(n, _)| *n == item).map(|&(_, v)| v));
+                Carried::Number(value.ok_or_else(|| {
+                    format!("enumeration item '{item}' is defined in no <Enumeration> and by no component's FMU")
+                })? as f64)
             }
         })
     }

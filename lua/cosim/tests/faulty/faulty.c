@@ -27,7 +27,10 @@
  * (0.06 s if unset); crashes_as_model_exchange: fmi2Instantiate with fmi2ModelExchange
  * crashes; resets_in_setup: fmi2SetupExperiment sets u back to its start, 0 (as a
  * 20-sim FMU resets its parameters there).
- * Several faults may be given, separated by commas. */
+ * Several faults may be given, separated by commas.
+ * Beside y and u, three discrete pass-throughs for descriptions that declare them:
+ * Integer input 2 → output 3, Boolean input 4 → output 5, Integer (or Enumeration)
+ * input 6 → output 7; each output reads its input at once. */
 #include <signal.h>
 #include <stdio.h>
 #include <time.h>
@@ -55,6 +58,7 @@ typedef struct {
     char name[64];
     double tolerance;
     int stopped;
+    int held[3]; /* the discrete inputs, value references 2, 4, 6 */
 } instance;
 
 static instance shared; /* used by the global_state fault */
@@ -161,6 +165,7 @@ fmi2Status fmi2Reset(fmi2Component c) {
     s->u = 0;
     s->time = 0;
     s->stopped = 0;
+    memset(s->held, 0, sizeof s->held);
     return OK;
 }
 static fmi2Status get_set(fmi2Component c, const fmi2ValueReference vr[], size_t n, double v[], int set) {
@@ -184,11 +189,24 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n,
 fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, const double v[]) {
     return get_set(c, vr, n, (double *)v, 1);
 }
-fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, int v[]) { (void)c; (void)vr; (void)n; (void)v; return ERROR; }
-fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, int v[]) { (void)c; (void)vr; (void)n; (void)v; return ERROR; }
+/* The discrete pass-throughs: `booleans` chooses the pair of value references 4, 5. */
+static fmi2Status get_set_discrete(fmi2Component c, const fmi2ValueReference vr[], size_t n, int v[], int set, int booleans) {
+    instance *s = self(c);
+    if (!allowed(s, set ? 0x7 : 0xE)) return ERROR;
+    for (size_t i = 0; i < n; i++) {
+        if (vr[i] < 2 || vr[i] > 7 || (vr[i] == 4 || vr[i] == 5) != booleans) return ERROR;
+        int *held = &s->held[(vr[i] - 2) / 2];
+        int is_input = vr[i] % 2 == 0;
+        if (set && !is_input) return ERROR;
+        if (set) *held = booleans ? v[i] != 0 : v[i]; else v[i] = *held;
+    }
+    return OK;
+}
+fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, int v[]) { return get_set_discrete(c, vr, n, v, 0, 0); }
+fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, int v[]) { return get_set_discrete(c, vr, n, v, 0, 1); }
 fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, const char *v[]) { (void)c; (void)vr; (void)n; (void)v; return ERROR; }
-fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, const int v[]) { (void)c; (void)vr; (void)n; (void)v; return ERROR; }
-fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, const int v[]) { (void)c; (void)vr; (void)n; (void)v; return ERROR; }
+fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, const int v[]) { return get_set_discrete(c, vr, n, (int *)v, 1, 0); }
+fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, const int v[]) { return get_set_discrete(c, vr, n, (int *)v, 1, 1); }
 fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, const char *const v[]) { (void)c; (void)vr; (void)n; (void)v; return ERROR; }
 #ifndef WITHOUT_STATE_FUNCTIONS /* compiled without them: a binary missing 6 of the 34 */
 fmi2Status fmi2GetFMUstate(fmi2Component c, void **s) { (void)c; (void)s; return ERROR; }
