@@ -12,7 +12,8 @@
 -- joint (asymptotic ratio of ‖e_{k+1}‖/‖e_k‖ over the last 3 trials), the growth per
 -- trial of the learned command's sample-to-sample alternation (the Nyquist burst) and
 -- the peak command; writes goal_trials.csv, goal_summary.csv, goal_rms_e1..3.svg (RMS
--- e_i per trial, log axis) and goal_theta2.svg (θ2 of the last trial against θd).
+-- e_i per trial, log axis), goal_theta2.svg (θ2 of the last trial against θd) and
+-- goal_arm.html (the arm in 3D: the first trial and each way's last, over the target).
 -- e_i is the controller's error: against θd, or against the shaped reference (θd
 -- itself from the rise time on).
 --
@@ -35,9 +36,10 @@ local summary = { way = {}, rms_e1_first = {}, rms_e2_first = {}, rms_e3_first =
   burst_growth = {}, max_tau = {} }
 local rms_series = { {}, {}, {} }
 local theta2_series = {}
+local arm_trials = {}
 for w, way in ipairs(ways) do
   local sys = M.closed_loop{ T = T, learning = true, ctrl = way.ctrl, decimation = 1, record = recorded,
-    memory = string.format("%s/memory_%d.csv", cosim.output, w) }
+    memory = string.format("%s/memory_%d.csv", cosim.output, w), stations = true }
   local kept, peak = {}, 0
   for k = 1, trials do
     kept[k] = sys:run()
@@ -66,6 +68,8 @@ for w, way in ipairs(ways) do
   summary.burst_growth[n] = burst
   print(line .. string.format("  burst x%.3f/trial, peak |tau0| %.2f N m", burst, peak))
   local last = kept[trials]
+  if w == 1 then arm_trials[1] = { trial = kept[1], label = "trial 1 (" .. way.name .. ")" } end
+  arm_trials[#arm_trials + 1] = { trial = last, label = string.format("%s, trial %d", way.name, trials) }
   theta2_series[#theta2_series + 1] = { name = way.name, x = last:column("time"), y = last:column("plant.theta2") }
   if way.ctrl.reference_rise_time and #theta2_series == 2 then
     theta2_series.shaped = { name = "shaped reference", x = last:column("time"), y = last:column("ctrl.theta_ref2"), dashed = true }
@@ -99,4 +103,5 @@ theta2_series.shaped = nil
 theta2_series[#theta2_series + 1] = { name = "theta_d2", x = time, y = target, dashed = true }
 cosim.plot{ file = "goal_theta2.svg", title = string.format("theta2 in trial %d against theta_d2", trials),
   xlabel = "t (s)", ylabel = "theta2 (rad)", series = theta2_series }
-print("wrote " .. cosim.output .. "/goal_summary.csv, goal_trials.csv and the figures")
+cosim.view(M.arm_view("goal_arm.html", arm_trials, "The paper's task learned five ways, in 3D", 5))
+print("wrote " .. cosim.output .. "/goal_summary.csv, goal_trials.csv, the figures and goal_arm.html")

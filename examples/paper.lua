@@ -5,7 +5,9 @@
 --
 -- Prints a per-trial table and writes, under the output folder: summary.csv, the
 -- trial CSVs of the baseline and of the first, a middle and the last AILC trial, and
--- the figures matching the paper's Figs 2-9 plus per-trial error norms.
+-- the figures matching the paper's Figs 2-9 plus per-trial error norms, and the arm
+-- in 3D: arm.html (the first, middle and last trial over the target pose; open it in a
+-- browser) and arm.gif (the first trial ghosted under the last).
 --
 -- cosim examples/paper.lua [TRIALS] [T]        (defaults 15 and 10 s)
 
@@ -22,7 +24,7 @@ baseline:csv("baseline.csv")
 local base = M.stats(baseline)
 M.print_row("PD", base)
 
-local ailc = M.closed_loop{ T = T, h = h, learning = true, memory = cosim.output .. "/memory.csv" }
+local ailc = M.closed_loop{ T = T, h = h, learning = true, memory = cosim.output .. "/memory.csv", stations = true }
 local rows, kept, labelled = {}, {}, { { label = 0, row = base } }
 local middle = math.max(1, (trials + 1) // 2)
 for k = 1, trials do
@@ -79,4 +81,12 @@ local k_axis = {}
 for k = 1, trials do k_axis[k] = k end
 M.plot_norms("errors_per_trial.svg", "Error norms per trial (AILC); PD baseline dashed", rows,
   { { name = "PD RMS e2", x = k_axis, y = flat, dashed = true } })
-print("wrote " .. cosim.output .. "/summary.csv, trial CSVs and figures")
+-- The arm in 3D, its deflection ×5.
+local shown, seen = {}, {}
+for _, k in ipairs({ 1, middle, trials }) do
+  if not seen[k] then shown[#shown + 1], seen[k] = { trial = kept[k], label = "trial " .. k }, true end
+end
+local title = "The paper's scenario, AILC trials in 3D"
+cosim.view(M.arm_view("arm.html", shown, title, 5))
+cosim.animation(M.arm_view("arm.gif", { shown[1], shown[#shown] }, title, 5))
+print("wrote " .. cosim.output .. "/summary.csv, trial CSVs, figures, arm.html and arm.gif")

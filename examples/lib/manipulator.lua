@@ -35,7 +35,8 @@ end
 -- rising over `rise` s instead of the constant target), decimation, tables `plant`
 -- and `ctrl` of extra parameter values, `record`, more variables to record, and
 -- `plant_as`, the plant's sys:add options (say { interface = "me", solver = "bdf" })
--- with `tolerance` for a Model Exchange solver.
+-- with `tolerance` for a Model Exchange solver; `stations`, record the arm's positions
+-- for M.view and M.animation.
 function M.closed_loop(o)
   local sys = cosim.system{ start = 0, stop = o.T, step = o.h or 2.5e-4, decimation = o.decimation or 4,
                             tolerance = o.tolerance }
@@ -65,7 +66,56 @@ function M.closed_loop(o)
   sys:record("plant.w_tip")
   for k = 1, 10 do sys:record(string.format("plant.w_%02d", k)) end
   for _, name in ipairs(o.record or {}) do sys:record(name) end
+  if o.stations then
+    for _, point in ipairs(M.arm_points()) do
+      for _, c in ipairs(point) do if type(c) == "string" then sys:record(c) end end
+    end
+  end
   return sys
+end
+
+-- The arm as a chain of points for cosim.view: the shoulder (fixed at the origin, on
+-- the base axis), the elbow and the ten stations of the flexible link (the last is the
+-- tip), from the plant's station outputs (docs/interface.md).
+local function station(k) return string.format("%02d", k) end
+function M.arm_points()
+  local points = { { 0, 0, 0 }, { "plant.elbow_x", "plant.elbow_y", "plant.elbow_z" } }
+  for k = 1, 10 do
+    points[#points + 1] = { "plant.x_" .. station(k), "plant.y_" .. station(k), "plant.z_" .. station(k) }
+  end
+  return points
+end
+
+-- The stations' pose with the arm at rest at `angles`: a plant instance posed there by
+-- its initial angles, read after initialization (the plant's own kinematics); and its
+-- flexible link's length.
+function M.pose(angles)
+  local sys = cosim.system{ stop = 1, step = 1e-3 }
+  sys:add("plant", M.fmus .. "RigidFlexManipulator3D.fmu")
+  for i = 1, 3 do sys:set("plant.theta" .. i .. "_0", angles[i]) end
+  sys:initialize()
+  local points = {}
+  for k, point in ipairs(M.arm_points()) do
+    points[k] = {}
+    for a, c in ipairs(point) do points[k][a] = type(c) == "string" and sys:get(c) or c end
+  end
+  local l2 = sys:get("plant.l2")
+  sys:finish()
+  return points, l2
+end
+
+-- The options cosim.view and cosim.animation share for `trials` (trials or
+-- { trial = t, label = "..." } tables recorded with `stations`): the arm's chain, its
+-- flexible link's deflections w_NN at NN/10 · l2, the target pose as a ghost.
+function M.arm_view(file, trials, title, exaggeration)
+  local target, l2 = M.pose(M.target)
+  local arc, columns, stations = {}, {}, {}
+  for k = 1, 10 do
+    arc[k], columns[k], stations[k] = k / 10 * l2, "plant.w_" .. station(k), k + 2
+  end
+  return { file = file, title = title, points = M.arm_points(), trials = trials, exaggeration = exaggeration,
+    deflection = { root = 2, stations = stations, arc = arc, columns = columns },
+    target = { label = "target θd", points = target } }
 end
 
 -- Per-trial figures: max |e_i|, RMS e_i, |e_i(T)|, max |w_tip|, max |τ0i| (before

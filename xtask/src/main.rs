@@ -90,10 +90,20 @@ fn test() -> Result<(), String> {
 /// The Python packages of the fmpy suite and the sweeps (python/, editable, with its
 /// Dask, pandas and pyarrow dependencies and matplotlib for figures; polars reads the
 /// Parquet results back in the tests); the venv is created when missing.
-const PYTHON_PACKAGES: &[&str] =
-    &["fmpy>=0.3.20,<0.4", "pytest>=7", "pythonfmu>=0.6,<0.8", "polars>=0.20", "-e", "./python[plot]"];
+/// websocket-client and pillow drive the browser of the 3D view's tests and read its
+/// screenshots.
+const PYTHON_PACKAGES: &[&str] = &[
+    "fmpy>=0.3.20,<0.4",
+    "pytest>=7",
+    "pythonfmu>=0.6,<0.8",
+    "polars>=0.20",
+    "websocket-client>=1.6",
+    "pillow>=9",
+    "-e",
+    "./python[plot]",
+];
 const PYTHON_IMPORTS: &str =
-    "import fmpy, pytest, pythonfmu, polars, matplotlib, cosim_sweep, dask.distributed, dask_jobqueue";
+    "import fmpy, pytest, pythonfmu, polars, matplotlib, cosim_sweep, dask.distributed, dask_jobqueue, websocket, PIL";
 
 pub fn venv_python() -> Result<PathBuf, String> {
     let venv = root().join(".venv");
@@ -111,8 +121,41 @@ pub fn venv_python() -> Result<PathBuf, String> {
     Ok(python)
 }
 
-/// tests/python: the FMUs in fmpy, and the closed loop against cosim.
+/// The browser of the 3D view's tests: the distribution's Chromium, installed with
+/// apt-get when no chromium is on the PATH (as root, else through `sudo -n`).
+fn ensure_chromium() -> Result<(), String> {
+    let found = || {
+        let path = std::env::var_os("PATH").unwrap_or_default();
+        std::env::split_paths(&path)
+            .any(|dir| ["chromium", "chromium-browser", "google-chrome"].iter().any(|n| dir.join(n).is_file()))
+    };
+    if found() {
+        return Ok(());
+    }
+    eprintln!("xtask: no chromium on the PATH: installing the distribution's");
+    let root_user = Command::new("id").arg("-u").output().is_ok_and(|o| o.stdout.starts_with(b"0\n"));
+    let apt = |args: &[&str]| {
+        let (program, mut full) = if root_user { ("apt-get", vec![]) } else { ("sudo", vec!["-n", "apt-get"]) };
+        full.extend_from_slice(args);
+        eprintln!("xtask: {program} {}", full.join(" "));
+        Command::new(program).args(&full).env("DEBIAN_FRONTEND", "noninteractive").status().is_ok_and(|s| s.success())
+    };
+    let install = ["install", "-y", "--no-install-recommends", "chromium"];
+    // Package lists may be missing on a fresh machine: update once if the first try fails.
+    let installed = apt(&install) || (apt(&["update"]) && apt(&install));
+    if !installed {
+        return Err("cannot install chromium (apt-get install chromium): the 3D view's tests need it".into());
+    }
+    if found() {
+        Ok(())
+    } else {
+        Err("chromium installed but not on the PATH".into())
+    }
+}
+
+/// tests/python: the FMUs in fmpy, the closed loop against cosim, the 3D view in a browser.
 fn fmpy_suite() -> Result<(), String> {
+    ensure_chromium()?;
     let python = venv_python()?;
     eprintln!("xtask: pytest tests/python");
     let status = Command::new(&python)
@@ -173,9 +216,17 @@ fn ssp() -> Result<(), String> {
 }
 
 /// The paper's 15-trial campaign end to end: FMUs, master, CSVs and figures in out/paper.
+/// The paper's campaign into out/paper; the full campaign also refreshes the README's
+/// animation, docs/arm.gif (the same bytes from the same build).
 fn paper(extra: &[String]) -> Result<(), String> {
     package::build_fmus()?;
     let mut args = vec!["examples/paper.lua"];
     args.extend(extra.iter().map(String::as_str));
-    run_example(&args, "out/paper")
+    run_example(&args, "out/paper")?;
+    if extra.is_empty() {
+        let (from, to) = (root().join("out/paper/arm.gif"), root().join("docs/arm.gif"));
+        std::fs::copy(&from, &to).map_err(|e| format!("{} → {}: {e}", from.display(), to.display()))?;
+        eprintln!("xtask: wrote {}", to.display());
+    }
+    Ok(())
 }

@@ -10,3 +10,4 @@ pub mod results;
 pub mod script;
 pub mod ssp;
 pub mod task;
+pub mod view;

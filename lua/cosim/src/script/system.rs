@@ -100,7 +100,7 @@ pub fn ssp_constructor(lua: &Lua, context: &Context) -> mlua::Result<mlua::Funct
 }
 
 /// An options table holds only the keys `function` takes.
-fn known_options(function: &str, options: &Table, known: &[&str]) -> mlua::Result<()> {
+pub(super) fn known_options(function: &str, options: &Table, known: &[&str]) -> mlua::Result<()> {
     for key in options.pairs::<LuaValue, LuaValue>().map(|pair| pair.map(|(k, _)| k)) {
         let key = key?;
         if !key.as_str().is_some_and(|k| known.contains(&&*k)) {
