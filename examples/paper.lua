@@ -81,12 +81,14 @@ local k_axis = {}
 for k = 1, trials do k_axis[k] = k end
 M.plot_norms("errors_per_trial.svg", "Error norms per trial (AILC); PD baseline dashed", rows,
   { { name = "PD RMS e2", x = k_axis, y = flat, dashed = true } })
--- The arm in 3D, its deflection ×5.
+-- The arm in 3D, its deflection ×5: the page with every kept trial, the GIF with the
+-- first ghosted under the last.
 local shown, seen = {}, {}
 for _, k in ipairs({ 1, middle, trials }) do
   if not seen[k] then shown[#shown + 1], seen[k] = { trial = kept[k], label = "trial " .. k }, true end
 end
-local title = "The paper's scenario, AILC trials in 3D"
-cosim.view(M.arm_view("arm.html", shown, title, 5))
-cosim.animation(M.arm_view("arm.gif", { shown[1], shown[#shown] }, title, 5))
+local view = M.arm_view("arm.html", shown, "The paper's scenario, AILC trials in 3D", 5)
+cosim.view(view)
+view.file, view.trials = "arm.gif", { shown[1], shown[#shown] ~= shown[1] and shown[#shown] or nil }
+cosim.animation(view)
 print("wrote " .. cosim.output .. "/summary.csv, trial CSVs, figures, arm.html and arm.gif")

@@ -36,7 +36,7 @@ end
 -- and `ctrl` of extra parameter values, `record`, more variables to record, and
 -- `plant_as`, the plant's sys:add options (say { interface = "me", solver = "bdf" })
 -- with `tolerance` for a Model Exchange solver; `stations`, record the arm's positions
--- for M.view and M.animation.
+-- for M.arm_view (cosim.view, cosim.animation).
 function M.closed_loop(o)
   local sys = cosim.system{ start = 0, stop = o.T, step = o.h or 2.5e-4, decimation = o.decimation or 4,
                             tolerance = o.tolerance }
@@ -86,12 +86,13 @@ function M.arm_points()
   return points
 end
 
--- The stations' pose with the arm at rest at `angles`: a plant instance posed there by
--- its initial angles, read after initialization (the plant's own kinematics); and its
--- flexible link's length.
-function M.pose(angles)
+-- The stations' pose with the arm at rest at `angles`: a plant instance (with the
+-- parameter values in `plant`, as closed_loop's) posed there by its initial angles,
+-- read after initialization (the plant's own kinematics); and its flexible link's length.
+function M.pose(angles, plant)
   local sys = cosim.system{ stop = 1, step = 1e-3 }
   sys:add("plant", M.fmus .. "RigidFlexManipulator3D.fmu")
+  for name, value in pairs(plant or {}) do sys:set("plant." .. name, value) end
   for i = 1, 3 do sys:set("plant.theta" .. i .. "_0", angles[i]) end
   sys:initialize()
   local points = {}
@@ -105,15 +106,16 @@ function M.pose(angles)
 end
 
 -- The options cosim.view and cosim.animation share for `trials` (trials or
--- { trial = t, label = "..." } tables recorded with `stations`): the arm's chain, its
--- flexible link's deflections w_NN at NN/10 · l2, the target pose as a ghost.
-function M.arm_view(file, trials, title, exaggeration)
-  local target, l2 = M.pose(M.target)
+-- { trial = t, label = "..." } tables recorded with `stations`): the arm's chain on its
+-- base axis, its flexible link's deflections w_NN at NN/10 · l2, the target pose as a
+-- ghost; `plant`, the parameter values the trials' plant had (closed_loop's `plant`).
+function M.arm_view(file, trials, title, exaggeration, plant)
+  local target, l2 = M.pose(M.target, plant)
   local arc, columns, stations = {}, {}, {}
   for k = 1, 10 do
     arc[k], columns[k], stations[k] = k / 10 * l2, "plant.w_" .. station(k), k + 2
   end
-  return { file = file, title = title, points = M.arm_points(), trials = trials, exaggeration = exaggeration,
+  return { file = file, title = title, points = M.arm_points(), trials = trials, exaggeration = exaggeration, axis = true,
     deflection = { root = 2, stations = stations, arc = arc, columns = columns },
     target = { label = "target θd", points = target } }
 end

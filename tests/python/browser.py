@@ -56,19 +56,24 @@ class Page:
             if "method" in message:
                 self.events.append(message)
 
-    def wait_for(self, method, timeout=60):
+    def wait_for(self, method, since=0, timeout=60):
+        """The first `method` event from event number `since` on, waiting for it."""
         deadline = time.monotonic() + timeout
-        seen = len(self.events)
-        while time.monotonic() < deadline:
-            for event in self.events[seen:]:
-                if event["method"] == method:
-                    return event
-            seen = len(self.events)
-            self.socket.settimeout(max(0.1, deadline - time.monotonic()))
-            message = json.loads(self.socket.recv())
-            if "method" in message:
-                self.events.append(message)
-        raise TimeoutError(method)
+        seen = since
+        try:
+            while True:
+                for event in self.events[seen:]:
+                    if event["method"] == method:
+                        return event
+                seen = len(self.events)
+                if time.monotonic() > deadline:
+                    raise TimeoutError(method)
+                self.socket.settimeout(max(0.1, deadline - time.monotonic()))
+                message = json.loads(self.socket.recv())
+                if "method" in message:
+                    self.events.append(message)
+        finally:
+            self.socket.settimeout(60)
 
     def evaluate(self, expression):
         result = self.call("Runtime.evaluate", expression=expression, returnByValue=True, awaitPromise=True)
@@ -124,16 +129,23 @@ class Browser:
         with urllib.request.urlopen(request, timeout=30) as response:
             target = json.load(response)
         page = Page(target["webSocketDebuggerUrl"])
+        page.target = target["id"]
         for domain in ("Page", "Runtime", "Network", "Log"):
             page.call(f"{domain}.enable")
         page.call("Emulation.setDeviceMetricsOverride", width=width, height=height, deviceScaleFactor=1, mobile=False)
         url = Path(path).resolve().as_uri()
-        started = time.monotonic()
+        started, since = time.monotonic(), len(page.events)
         page.call("Page.navigate", url=url)
-        page.wait_for("Page.loadEventFired")
+        page.wait_for("Page.loadEventFired", since)
         page.load_seconds = time.monotonic() - started
         page.url = url
         return page
+
+    def close_page(self, page):
+        import urllib.request
+        page.socket.close()
+        with urllib.request.urlopen(f"http://127.0.0.1:{self.port}/json/close/{page.target}", timeout=30):
+            pass
 
     def close(self):
         self.process.terminate()

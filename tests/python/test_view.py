@@ -49,7 +49,8 @@ def chromium():
 def page(chromium, paper):
     p = chromium.open(paper / "arm.html", W, H)
     yield p
-    p.socket.close()
+    assert p.errors() == [], "no error after the test's interactions either"
+    chromium.close_page(p)
 
 
 def project(page, point):
@@ -64,7 +65,7 @@ def project(page, point):
 
 def shown_points(page, frame):
     """The shown trial's chain at a frame, as recorded (deflection ×1)."""
-    return page.evaluate(f"(() => {{ const t = cosimView.data.trials[cosimView.state.trial], P = cosimView.data.points;"
+    return page.evaluate(f"(() => {{ const t = cosimView.data.trials[cosimView.state.trial], P = cosimView.data.chainLength;"
                          f" return Array.from({{length: P}}, (_, k) => t.points.slice(3 * (P * {frame} + k),"
                          f" 3 * (P * {frame} + k) + 3)); }})()")
 
@@ -107,6 +108,7 @@ def test_the_arm_is_drawn_where_the_camera_projects_the_recorded_tip(page):
     assert np.hypot(tips[0][0] - tips[1][0], tips[0][1] - tips[1][1]) > 20, "the tip moved on screen"
     for shot, tip in zip(shots, tips):
         assert arm_coloured(shot, *tip) >= 5, tip
+    assert arm_coloured(shots[1], *tips[0]) == 0 and arm_coloured(shots[0], *tips[1]) == 0, "each tip only once"
     # Far from both poses (and from the base axis and the text), the two shots are equal.
     a, b = (np.asarray(s).astype(int) for s in shots)
     ys, xs = np.mgrid[0:H, 0:W]
@@ -114,7 +116,7 @@ def test_the_arm_is_drawn_where_the_camera_projects_the_recorded_tip(page):
     for chain in chains + [[project(page, (0, 0, z)) for z in np.linspace(-0.3, 0, 8)]]:
         for (x0, y0), (x1, y1) in zip(chain, chain[1:]):
             for s in np.linspace(0, 1, 30):
-                near |= np.hypot(xs - (x0 + s * (x1 - x0)), ys - (y0 + s * (y1 - y0))) < 40
+                near |= np.hypot(xs - (x0 + s * (x1 - x0)), ys - (y0 + s * (y1 - y0))) < 16
     text = (ys < 110) & (xs < 400) | (ys > H - 70)
     far = ~near & ~text
     assert far.sum() > 0.5 * W * H
@@ -149,63 +151,97 @@ def test_switching_trials_changes_the_drawing(page):
 
 
 def test_the_deflection_factor_scales_the_bending_and_is_shown(page):
+    """At ×40 the tip is drawn at the recorded tip plus 39 times its bending offset."""
     only_the_shown_arm(page)
-    page.evaluate("cosimView.setFrame(Math.floor(cosimView.data.trials[1].time.length / 2))")
-    true_scale = page.screenshot()
+    frame = page.evaluate("(() => { const t = cosimView.data.trials[1];"
+                          " let best = 0; for (let i = 0; i < t.tip.length; i++)"
+                          " if (Math.abs(t.tip[i]) > Math.abs(t.tip[best])) best = i; return best; })()")
+    page.evaluate(f"cosimView.setFrame({frame})")
+    recorded = np.array(shown_points(page, frame)[-1])
+    offset = np.array(page.evaluate(f"(() => {{ const t = cosimView.data.trials[1], S = cosimView.data.deflection"
+                                    f".stations.length; return t.bending.slice(3 * (S * {frame} + S - 1),"
+                                    f" 3 * (S * {frame} + S)); }})()"))
     page.evaluate("(() => { const e = document.getElementById('exaggeration'); e.value = '40';"
                   " e.dispatchEvent(new Event('change')); })()")
     assert "deflection ×40 (1 = true scale)" in page.evaluate("document.getElementById('readout').textContent")
-    assert not np.array_equal(np.asarray(true_scale), np.asarray(page.screenshot()))
+    shot = page.screenshot()
+    at_true, at_40 = project(page, recorded), project(page, recorded + 39 * offset)
+    assert np.hypot(at_true[0] - at_40[0], at_true[1] - at_40[1]) > 15, "the factor moves the tip on screen"
+    assert arm_coloured(shot, *at_40) >= 5 and arm_coloured(shot, *at_true) == 0
+    # An empty or negative factor leaves the one shown.
+    page.evaluate("(() => { const e = document.getElementById('exaggeration'); e.value = '';"
+                  " e.dispatchEvent(new Event('change')); })()")
+    assert page.evaluate("cosimView.state.exaggeration") == 40
+    assert page.evaluate("document.getElementById('exaggeration').value") == "40"
 
 
 def test_a_long_recording_opens_decimated_to_at_most_2000_frames(chromium, tmp_path):
+    """A 40,001-row trial beside an 801-row one: the first decimated to 2,000 frames, the
+    second whole; switching trials keeps the time."""
     script = tmp_path / "long.lua"
     script.write_text(f"""
 package.path = "{ROOT}/examples/lib/?.lua;" .. package.path
 local M = require("manipulator")
-local sys = M.closed_loop{{ T = 10, learning = false, decimation = 1, stations = true }}
-local trial = sys:run()
-assert(#trial:column("time") == 40001)
-cosim.view(M.arm_view("long.html", {{ trial }}, "40,000 rows", 1))
+local long = M.closed_loop{{ T = 10, learning = false, decimation = 1, stations = true }}:run()
+local short = M.closed_loop{{ T = 0.2, learning = false, decimation = 1, stations = true }}:run()
+assert(#long:column("time") == 40001 and #short:column("time") == 801)
+cosim.view(M.arm_view("long.html", {{ {{ trial = short, label = "short" }}, {{ trial = long, label = "long" }} }},
+  "40,000 rows", 1))
 """)
     cosim("--output", str(tmp_path), str(script))
     page = chromium.open(tmp_path / "long.html", W, H)
     try:
-        print(f"\n40,001-row recording: page file {(tmp_path / 'long.html').stat().st_size / 1e6:.1f} MB, "
-              f"opened (load event) in {page.load_seconds:.2f} s")
+        print(f"\n40,001-row recording (and an 801-row one): page file "
+              f"{(tmp_path / 'long.html').stat().st_size / 1e6:.1f} MB, opened (load event) in {page.load_seconds:.2f} s")
+        assert page.requests() == [page.url]
+        lengths = page.evaluate("cosimView.data.trials.map(t => t.time.length)")
+        assert lengths == [801, 2000]
+        assert page.evaluate("cosimView.data.trials[1].time.at(-1)") == 10
+        readout = lambda: page.evaluate("document.getElementById('readout').textContent")
+        assert "frames: 2000 of 40001 rows, evenly spaced" in readout()
+        page.evaluate("cosimView.setFrame(20)")
+        t = page.evaluate("cosimView.data.trials[1].time[20]")
+        page.evaluate("(() => { const s = document.getElementById('trial'); s.value = '0';"
+                      " s.dispatchEvent(new Event('change')); })()")
+        frame = page.evaluate("cosimView.state.frame")
+        assert frame == round(t / 2.5e-4)
+        assert page.evaluate("document.getElementById('time').max") == "800"
+        assert readout().startswith(f"t = {t:.4f} s   short") and "frames: all 801 rows" in readout()
         assert page.errors() == []
-        frames = page.evaluate("cosimView.data.trials[0].time.length")
-        assert frames <= 2000 and frames >= 1900
-        assert page.evaluate("cosimView.data.trials[0].time.at(-1)") == 10
-        assert "frames: every 21st of 40001 rows (1906 shown)" in \
-            page.evaluate("document.getElementById('readout').textContent")
     finally:
-        page.socket.close()
+        chromium.close_page(page)
 
 
 def test_the_animation_has_frames_that_differ_only_where_the_arm_is(paper):
+    """Each pixel that changes between two frames lies within 3 pixels of the moving
+    arms (the shown trial's reds, its joints' dark red included, the ghost's blue) in
+    one of the two."""
     gif = Image.open(paper / "arm.gif")
     assert gif.n_frames >= 20
     frames = []
     for k in range(gif.n_frames):
         gif.seek(k)
         frames.append(np.asarray(gif.convert("RGB")).astype(int))
-    changed = np.zeros(frames[0].shape[:2], bool)
-    for a, b in zip(frames, frames[1:]):
-        changed |= np.any(a != b, axis=2)
-    assert changed.any(), "the arm moves"
-    # Every change lies within the region the arm's colours cover in some frame.
-    arm = np.zeros_like(changed)
-    for f in frames:
+
+    def moving_arms(f):
         r, g, b = f[..., 0], f[..., 1], f[..., 2]
-        background = (abs(r - 0xf5) < 12) & (abs(g - 0xf5) < 12) & (abs(b - 0xf2) < 12)
-        grid = (abs(r - g) < 12) & (abs(g - b) < 12)
-        arm |= ~background & ~grid
-    ys, xs = np.nonzero(arm)
-    box = np.zeros_like(arm)
-    box[ys.min() - 3:ys.max() + 4, xs.min() - 3:xs.max() + 4] = True
-    assert not (changed & ~box).any(), "a change outside the arm's region"
-    assert box.mean() < 0.6, "the arm's region is not the whole image"
+        red = (r - g > 25) & (r - b > 15)
+        blue = (b > 120) & (b - r > 40) & (g - r > 10) & (b - g > 0)
+        arms = red | blue
+        near = arms.copy()
+        for dy in range(-3, 4):
+            for dx in range(-3, 4):
+                near |= np.roll(np.roll(arms, dy, axis=0), dx, axis=1)
+        return near, red
+
+    moved = 0
+    for a, b in zip(frames, frames[1:]):
+        changed = np.any(a != b, axis=2)
+        moved += changed.sum()
+        (near_a, _), (near_b, _) = moving_arms(a), moving_arms(b)
+        assert not (changed & ~near_a & ~near_b).any(), "a change away from the arms"
+    assert moved > 1000, "the arms move"
+    assert moving_arms(frames[0])[1].sum() > 100 and moving_arms(frames[-1])[1].sum() > 100, "the shown trial is drawn"
 
 
 def test_the_animation_is_the_same_bytes_when_made_again(paper, tmp_path):

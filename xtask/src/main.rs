@@ -215,9 +215,9 @@ fn ssp() -> Result<(), String> {
     run_example(&["examples/ssp.lua"], "target/ssp")
 }
 
-/// The paper's 15-trial campaign end to end: FMUs, master, CSVs and figures in out/paper.
-/// The paper's campaign into out/paper; the full campaign also refreshes the README's
-/// animation, docs/arm.gif (the same bytes from the same build).
+/// The paper's 15-trial campaign end to end: FMUs, master, CSVs and figures in out/paper;
+/// the full campaign also refreshes the README's animation, docs/arm.gif (the same bytes
+/// from the same build).
 fn paper(extra: &[String]) -> Result<(), String> {
     package::build_fmus()?;
     let mut args = vec!["examples/paper.lua"];

@@ -8,7 +8,7 @@ use super::trial::LuaTrial;
 use crate::engine::Trial;
 use crate::plot::{heat_map, line_plot, HeatMap, LinePlot, Series};
 use crate::view::{self, Coordinate, Deflection, Pose, Shown, View};
-use mlua::{AnyUserData, Lua, Table, Value as LuaValue};
+use mlua::{Lua, Table, Value as LuaValue};
 use std::sync::Arc;
 
 pub fn register(lua: &Lua, cosim: &Table, output: &Output) -> mlua::Result<()> {
@@ -26,47 +26,62 @@ pub fn register(lua: &Lua, cosim: &Table, output: &Output) -> mlua::Result<()> {
     cosim.set(
         "view",
         lua.create_function(move |_, spec: Table| {
-            known_options("cosim.view", &spec, VIEW_OPTIONS)?;
-            let trials = trials(&spec)?;
-            let page = view::html(&view_of(&spec, &trials)?).map_err(|e| runtime(e.message.clone()))?;
-            out.write(&spec.get::<String>("file")?, page)
+            write_view(&out, "cosim.view", &spec, &[], |v| view::html(v).map(String::into_bytes))
         })?,
     )?;
     let out = output.clone();
     cosim.set(
         "animation",
         lua.create_function(move |_, spec: Table| {
-            let mut known = VIEW_OPTIONS.to_vec();
-            known.extend(["width", "height", "frames", "delay"]);
-            known_options("cosim.animation", &spec, &known)?;
-            let trials = trials(&spec)?;
             let options = view::Animation {
                 width: spec.get::<Option<u32>>("width")?.unwrap_or(480),
                 height: spec.get::<Option<u32>>("height")?.unwrap_or(360),
                 frames: spec.get::<Option<usize>>("frames")?.unwrap_or(60),
                 delay: spec.get::<Option<u16>>("delay")?.unwrap_or(8),
             };
-            let gif = view::animation(&view_of(&spec, &trials)?, &options).map_err(|e| runtime(e.message.clone()))?;
-            out.write(&spec.get::<String>("file")?, gif)
+            write_view(&out, "cosim.animation", &spec, &["width", "height", "frames", "delay"], |v| {
+                view::animation(v, &options)
+            })
         })?,
     )?;
     Ok(())
 }
 
 const VIEW_OPTIONS: &[&str] =
-    &["file", "title", "points", "deflection", "trials", "target", "exaggeration", "max_frames"];
+    &["file", "title", "points", "deflection", "trials", "target", "exaggeration", "max_frames", "axis"];
+
+/// A view's spec checked and read, drawn by `draw`, written to its file.
+fn write_view(
+    out: &Output,
+    function: &str,
+    spec: &Table,
+    more_options: &[&str],
+    draw: impl FnOnce(&View) -> fmi_import::Result<Vec<u8>>,
+) -> mlua::Result<String> {
+    let known: Vec<&str> = VIEW_OPTIONS.iter().chain(more_options).copied().collect();
+    known_options(function, spec, &known)?;
+    let file: String = spec.get::<Option<String>>("file")?.ok_or_else(|| runtime(format!("{function}: no file")))?;
+    let trials = trials(function, spec)?;
+    let view = view_of(function, spec, &trials)?;
+    let bytes = draw(&view).map_err(|e| runtime(format!("{function}: {}", e.message)))?;
+    out.write(&file, bytes)
+}
 
 /// The `trials` of a view: trials, or tables { trial = t, label = "..." }.
-fn trials(spec: &Table) -> mlua::Result<Vec<(String, Arc<Trial>)>> {
-    let list: Table = spec.get("trials").map_err(|_| runtime("a view needs trials = { trial, ... }"))?;
+fn trials(function: &str, spec: &Table) -> mlua::Result<Vec<(String, Arc<Trial>)>> {
+    let usage = || runtime(format!("{function}: trials = {{ trial, {{ trial = t, label = \"...\" }}, ... }}"));
+    let list: Table = spec.get::<Option<Table>>("trials")?.ok_or_else(usage)?;
     list.sequence_values::<LuaValue>()
         .map(|entry| {
             let (data, label) = match entry? {
                 LuaValue::UserData(data) => (data, None),
-                LuaValue::Table(t) => (t.get::<AnyUserData>("trial")?, t.get::<Option<String>>("label")?),
-                other => return Err(runtime(format!("trials: expected a trial, got a {}", other.type_name()))),
+                LuaValue::Table(t) => match t.get::<LuaValue>("trial")? {
+                    LuaValue::UserData(data) => (data, t.get::<Option<String>>("label")?),
+                    _ => return Err(usage()),
+                },
+                _ => return Err(usage()),
             };
-            let trial = data.borrow::<LuaTrial>()?;
+            let trial = data.borrow::<LuaTrial>().map_err(|_| usage())?;
             Ok((label.unwrap_or_else(|| format!("trial {}", trial.number)), Arc::clone(&trial.trial)))
         })
         .collect()
@@ -74,17 +89,19 @@ fn trials(spec: &Table) -> mlua::Result<Vec<(String, Arc<Trial>)>> {
 
 /// A view from its Lua table: `points` as { x, y, z } of numbers (fixed) or column
 /// names; `deflection` with 1-based chain indices.
-fn view_of<'a>(spec: &Table, trials: &'a [(String, Arc<Trial>)]) -> mlua::Result<View<'a>> {
+fn view_of<'a>(function: &str, spec: &Table, trials: &'a [(String, Arc<Trial>)]) -> mlua::Result<View<'a>> {
+    let usage = || runtime(format!("{function}: points = {{ {{ x, y, z }}, ... }}, each a number or a column name"));
     let mut points = Vec::new();
-    for (k, point) in spec.get::<Table>("points")?.sequence_values::<Table>().enumerate() {
-        let point = point?;
+    let list = spec.get::<Option<Table>>("points")?.ok_or_else(usage)?;
+    for (k, point) in list.sequence_values::<LuaValue>().enumerate() {
+        let LuaValue::Table(point) = point? else { return Err(usage()) };
         let coordinate = |axis: usize| -> mlua::Result<Coordinate> {
             match point.get::<LuaValue>(axis + 1)? {
                 LuaValue::Number(x) => Ok(Coordinate::Fixed(x)),
                 LuaValue::Integer(i) => Ok(Coordinate::Fixed(i as f64)),
                 LuaValue::String(name) => Ok(Coordinate::Column(name.to_str()?.to_string())),
                 other => Err(runtime(format!(
-                    "points[{}][{}]: a number or a column name, not a {}",
+                    "{function}: points[{}][{}]: a number or a column name, not a {}",
                     k + 1,
                     axis + 1,
                     other.type_name()
@@ -93,7 +110,9 @@ fn view_of<'a>(spec: &Table, trials: &'a [(String, Arc<Trial>)]) -> mlua::Result
         };
         points.push([coordinate(0)?, coordinate(1)?, coordinate(2)?]);
     }
-    let index = |k: usize| k.checked_sub(1).ok_or_else(|| runtime("deflection: chain indices start at 1"));
+    let index = |k: usize| {
+        k.checked_sub(1).ok_or_else(|| runtime(format!("{function}: deflection's chain indices start at 1")))
+    };
     let deflection = match spec.get::<Option<Table>>("deflection")? {
         None => None,
         Some(d) => Some(Deflection {
@@ -110,7 +129,9 @@ fn view_of<'a>(spec: &Table, trials: &'a [(String, Arc<Trial>)]) -> mlua::Result
             points: t
                 .get::<Vec<Vec<f64>>>("points")?
                 .into_iter()
-                .map(|p| <[f64; 3]>::try_from(p).map_err(|_| runtime("target points are { x, y, z }")))
+                .map(|p| {
+                    <[f64; 3]>::try_from(p).map_err(|_| runtime(format!("{function}: target points are {{ x, y, z }}")))
+                })
                 .collect::<mlua::Result<_>>()?,
         }),
     };
@@ -122,6 +143,7 @@ fn view_of<'a>(spec: &Table, trials: &'a [(String, Arc<Trial>)]) -> mlua::Result
         target,
         exaggeration: spec.get::<Option<f64>>("exaggeration")?.unwrap_or(1.0),
         max_frames: spec.get::<Option<usize>>("max_frames")?.unwrap_or(2000),
+        axis: spec.get::<Option<bool>>("axis")?.unwrap_or(false),
     })
 }
 

@@ -1,10 +1,10 @@
 //! A view as an animated GIF, for pages that cannot run a viewer (a README): the
-//! chain's points projected orthographically from the page's default camera
-//! direction, drawn by tiny-skia and encoded by the gif crate. The first trial is
+//! chain's points projected orthographically along the page's default camera
+//! direction, in its colours, drawn by tiny-skia and encoded by the gif crate. The first trial is
 //! ghosted under the last, the target pose under both. Deterministic: the same view
 //! gives the same bytes.
 
-use super::{Frames, View};
+use super::{Frames, View, BACKGROUND, EYE, FIXED, FLOOR, GHOST, SHOWN, TARGET};
 use fmi_import::{Error, Result};
 use tiny_skia::{Color, LineCap, Paint, PathBuilder, Pixmap, Stroke, Transform};
 
@@ -17,15 +17,14 @@ pub struct Animation {
     pub delay: u16,
 }
 
-const BACKGROUND: [u8; 3] = [0xf5, 0xf5, 0xf2];
-const SHOWN: [u8; 3] = [0xd1, 0x49, 0x5b];
-const GHOST: [u8; 3] = [0x2e, 0x86, 0xab];
-const TARGET: [u8; 3] = [0x3b, 0xb2, 0x73];
-const FIXED: [u8; 3] = [0x88, 0x88, 0x88];
 const GRID: [u8; 3] = [0xdc, 0xdc, 0xdc];
 
-/// The page's default camera direction (from the scene's centre), Z up.
-const EYE: [f64; 3] = [1.3, -1.9, 0.9];
+/// Frames are drawn one at a time; this bounds width × height × frames (a few MB per
+/// frame at most, and the GIF itself).
+const MAX_SIDE: u32 = 4096;
+const MAX_FRAMES: usize = 5000;
+/// The palette learns from this many frames spread over the animation.
+const PALETTE_FRAMES: usize = 12;
 
 /// Orthographic projection onto the screen: right and up vectors of the camera.
 struct Projection {
@@ -138,11 +137,13 @@ fn chain(pixmap: &mut Pixmap, projection: &Projection, points: &[[f64; 3]], styl
 
 /// The animation's GIF bytes.
 pub fn animation(view: &View, options: &Animation) -> Result<Vec<u8>> {
-    if options.frames < 2 || options.width < 16 || options.height < 16 {
-        return Err(Error::new("animation: needs at least 2 frames and 16 × 16 pixels"));
+    let (w, h) = (options.width, options.height);
+    if !(2..=MAX_FRAMES).contains(&options.frames) || !(16..=MAX_SIDE).contains(&w) || !(16..=MAX_SIDE).contains(&h) {
+        return Err(Error::new(format!(
+            "animation: needs 2 to {MAX_FRAMES} frames of 16 to {MAX_SIDE} pixels a side, got {} of {w} × {h}",
+            options.frames
+        )));
     }
-    let gif_width = u16::try_from(options.width).map_err(|_| Error::new("animation: at most 65535 pixels wide"))?;
-    let gif_height = u16::try_from(options.height).map_err(|_| Error::new("animation: at most 65535 pixels high"))?;
     let trials = view.frames()?;
     let shown = trials.last().expect("view.check: at least one trial");
     let ghost = (trials.len() > 1).then(|| &trials[0]);
@@ -152,9 +153,9 @@ pub fn animation(view: &View, options: &Animation) -> Result<Vec<u8>> {
     let (t0, t1) = (shown.time[0], shown.time[shown.time.len() - 1]);
     let times: Vec<f64> =
         (0..options.frames).map(|j| t0 + (t1 - t0) * j as f64 / (options.frames - 1) as f64).collect();
-    let pose = |f: &Frames, t: f64| f.exaggerated(nearest(&f.time, t), factor, deflection);
+    let pose = |f: &Frames, t: f64| f.exaggerated(f.nearest(t), factor, deflection);
 
-    // Fit everything any frame draws, the floor's corners and the origin included.
+    // Fit everything any frame draws, the floor's corners (and the origin) included.
     let mut extent: Vec<[f64; 3]> = vec![[0.0; 3]];
     for &t in &times {
         extent.extend(pose(shown, t));
@@ -167,10 +168,10 @@ pub fn animation(view: &View, options: &Animation) -> Result<Vec<u8>> {
     }
     let (floor, corners) = floor_of(&extent);
     extent.extend(&corners);
-    let projection = Projection::fitting(&extent, options.width, options.height);
+    let projection = Projection::fitting(&extent, w, h);
 
-    // The still part: background, floor grid, base axis, target.
-    let mut still = Pixmap::new(options.width, options.height).ok_or_else(|| Error::new("animation: no pixmap"))?;
+    // The still part: background, floor grid, the axis, the target.
+    let mut still = Pixmap::new(w, h).ok_or_else(|| Error::new("animation: no pixmap"))?;
     still.fill(Color::from_rgba8(BACKGROUND[0], BACKGROUND[1], BACKGROUND[2], 255));
     let grid = paint(GRID, 255);
     for k in 0..=8 {
@@ -179,61 +180,58 @@ pub fn animation(view: &View, options: &Animation) -> Result<Vec<u8>> {
         line(&mut still, &projection, lerp(corners[0], corners[1]), lerp(corners[3], corners[2]), 1.0, &grid);
         line(&mut still, &projection, lerp(corners[0], corners[3]), lerp(corners[1], corners[2]), 1.0, &grid);
     }
-    let width = (0.018 * f64::from(options.width.min(options.height))).max(3.0) as f32;
-    line(&mut still, &projection, [0.0, 0.0, floor], [0.0, 0.0, 0.0], 1.6 * width, &paint(FIXED, 255));
-    // Joints where the chain is not a bending segment's inner station.
+    let width = (0.018 * f64::from(w.min(h))).max(3.0) as f32;
+    if view.axis {
+        line(&mut still, &projection, [0.0, 0.0, floor], [0.0, 0.0, 0.0], 1.6 * width, &paint(FIXED, 255));
+    }
+    // Joints where the chain is not a bending segment's inner station (as viewer.js).
     let inner: Vec<usize> = deflection.map_or(Vec::new(), |d| d.stations[..d.stations.len() - 1].to_vec());
     let joints: Vec<usize> = (0..view.points.len()).filter(|k| !inner.contains(k)).collect();
     if let Some(target) = &view.target {
         chain(&mut still, &projection, &target.points, &Style { rgb: TARGET, alpha: 110, width }, &joints);
     }
-
-    let pictures: Vec<Pixmap> = times
-        .iter()
-        .map(|&t| {
-            let mut pixmap = still.clone();
-            if let Some(g) = ghost {
-                chain(&mut pixmap, &projection, &pose(g, t), &Style { rgb: GHOST, alpha: 120, width }, &joints);
-            }
-            chain(&mut pixmap, &projection, &pose(shown, t), &Style { rgb: SHOWN, alpha: 255, width }, &joints);
-            pixmap
-        })
-        .collect();
-    encode(&pictures, gif_width, gif_height, options.delay).map_err(|e| Error::new(format!("animation: {e}")))
+    let picture = |t: f64| {
+        let mut pixmap = still.clone();
+        if let Some(g) = ghost {
+            chain(&mut pixmap, &projection, &pose(g, t), &Style { rgb: GHOST, alpha: 120, width }, &joints);
+        }
+        chain(&mut pixmap, &projection, &pose(shown, t), &Style { rgb: SHOWN, alpha: 255, width }, &joints);
+        pixmap
+    };
+    let size = (u16::try_from(w).expect("at most MAX_SIDE"), u16::try_from(h).expect("at most MAX_SIDE"));
+    encode(&times, picture, size, options.delay).map_err(|e| Error::new(format!("animation: {e}")))
 }
 
 /// The frames as one GIF with one palette: the first whole, each later one as the
-/// rectangle where it differs from the one before (kept under it).
+/// rectangle where it differs from the one before (kept under it). Drawn one at a
+/// time; the palette learns from a few frames spread over all of them.
 fn encode(
-    pictures: &[Pixmap],
-    width: u16,
-    height: u16,
+    times: &[f64],
+    picture: impl Fn(f64) -> Pixmap,
+    (width, height): (u16, u16),
     delay: u16,
 ) -> std::result::Result<Vec<u8>, gif::EncodingError> {
-    // Opaque everywhere (the background is), so premultiplied RGBA is plain RGBA. The
-    // palette learns from every frame (NeuQuant samples every 10th pixel).
-    let all: Vec<u8> = pictures.iter().flat_map(|p| p.data().iter().copied()).collect();
-    let quantizer = color_quant::NeuQuant::new(10, 256, &all);
-    let palette = quantizer.color_map_rgb();
-    let indexed: Vec<Vec<u8>> =
-        pictures.iter().map(|p| p.data().chunks_exact(4).map(|px| quantizer.index_of(px) as u8).collect()).collect();
+    // Opaque everywhere (the background is), so premultiplied RGBA is plain RGBA.
+    let step = times.len().div_ceil(PALETTE_FRAMES);
+    let sample: Vec<u8> = times.iter().step_by(step).flat_map(|&t| picture(t).data().to_vec()).collect();
+    let quantizer = color_quant::NeuQuant::new(10, 256, &sample);
     let mut bytes = Vec::new();
     {
-        let mut encoder = gif::Encoder::new(&mut bytes, width, height, &palette)?;
+        let mut encoder = gif::Encoder::new(&mut bytes, width, height, &quantizer.color_map_rgb())?;
         encoder.set_repeat(gif::Repeat::Infinite)?;
         let (w, h) = (usize::from(width), usize::from(height));
-        for (k, frame) in indexed.iter().enumerate() {
+        let mut before: Option<Vec<u8>> = None;
+        for &t in times {
+            let frame: Vec<u8> = picture(t).data().chunks_exact(4).map(|px| quantizer.index_of(px) as u8).collect();
             // The changed rectangle (the whole first frame; one pixel if nothing changed).
             let (mut x0, mut y0, mut x1, mut y1) = (0, 0, w - 1, h - 1);
-            if k > 0 {
-                let before = &indexed[k - 1];
-                let changed: Vec<usize> = (0..w * h).filter(|&i| frame[i] != before[i]).collect();
+            if let Some(before) = &before {
                 (x0, y0, x1, y1) = (w, h, 0, 0);
-                for &i in &changed {
+                for i in (0..w * h).filter(|&i| frame[i] != before[i]) {
                     let (x, y) = (i % w, i / w);
                     (x0, y0, x1, y1) = (x0.min(x), y0.min(y), x1.max(x), y1.max(y));
                 }
-                if changed.is_empty() {
+                if x0 > x1 {
                     (x0, y0, x1, y1) = (0, 0, 0, 0);
                 }
             }
@@ -251,20 +249,10 @@ fn encode(
                 ..gif::Frame::default()
             };
             encoder.write_frame(&part)?;
+            before = Some(frame);
         }
     }
     Ok(bytes)
-}
-
-/// The index of the time nearest `t` in a sorted `time`.
-fn nearest(time: &[f64], t: f64) -> usize {
-    let k = time.partition_point(|&x| x < t);
-    match k {
-        0 => 0,
-        k if k == time.len() => k - 1,
-        k if (time[k] - t).abs() < (t - time[k - 1]).abs() => k,
-        k => k - 1,
-    }
 }
 
 /// A floor below everything, and its corners around the points' footprint.
@@ -277,7 +265,7 @@ fn floor_of(points: &[[f64; 3]]) -> (f64, [[f64; 3]; 4]) {
         }
     }
     let size = (hi[0] - lo[0]).max(hi[1] - lo[1]).max(hi[2] - lo[2]).max(0.1);
-    let floor = lo[2].min(0.0) - 0.2 * size;
+    let floor = lo[2].min(0.0) - FLOOR * size;
     let (cx, cy, half) = ((lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0, 0.6 * size);
     let corners = [
         [cx - half, cy - half, floor],

@@ -4,8 +4,8 @@
 // it draws is in the page's data; it asks for nothing else.
 (function () {
   const data = JSON.parse(document.getElementById("view-data").textContent);
-  const P = data.points;
-  const COLORS = { shown: 0xd1495b, ghost: 0x2e86ab, target: 0x3bb273 };
+  const P = data.chainLength;
+  const look = data.look, COLORS = look.colors;
 
   // Extent of everything drawn, for the camera and the floor.
   const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
@@ -15,17 +15,18 @@
   grow([0, 0, 0]);
   const size = Math.max(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 0.1);
   const center = new THREE.Vector3((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2);
-  const floor = Math.min(lo[2], 0) - 0.25 * size;
+  const floor = Math.min(lo[2], 0) - look.floor * size;
 
   const container = document.getElementById("view");
   const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
   renderer.setPixelRatio(window.devicePixelRatio || 1);
   container.appendChild(renderer.domElement);
   const scene = new THREE.Scene();
-  scene.background = new THREE.Color(0xf5f5f2);
+  scene.background = new THREE.Color(COLORS.background);
   const camera = new THREE.PerspectiveCamera(40, 1, size / 1000, size * 100);
   camera.up.set(0, 0, 1);
-  camera.position.set(center.x + 0.75 * size, center.y - 1.1 * size, center.z + 0.55 * size);
+  const eye = new THREE.Vector3(...look.eye);
+  camera.position.copy(center).addScaledVector(eye, size);
   const controls = new THREE.OrbitControls(camera, renderer.domElement);
   controls.target.copy(center);
   controls.update();
@@ -34,7 +35,7 @@
   sun.position.set(1, -1.5, 2);
   scene.add(sun);
 
-  // The floor and the fixed base axis (x = y = 0) up to the origin.
+  // The floor, and the fixed vertical axis x = y = 0 up to the origin if asked for.
   const grid = new THREE.GridHelper(3 * size, 12, 0xc8c8c8, 0xe0e0e0);
   grid.rotation.x = Math.PI / 2;
   grid.position.set(center.x, center.y, floor);
@@ -42,23 +43,26 @@
   const radius = 0.012 * size;
   const unitCylinder = new THREE.CylinderGeometry(1, 1, 1, 16);
   const unitSphere = new THREE.SphereGeometry(1, 16, 12);
-  const base = new THREE.Mesh(unitCylinder, new THREE.MeshLambertMaterial({ color: 0x888888 }));
-  base.rotation.x = Math.PI / 2;
-  base.scale.set(2.2 * radius, -floor, 2.2 * radius);
-  base.position.set(0, 0, floor / 2);
-  scene.add(base);
+  if (data.axis) {
+    const axis = new THREE.Mesh(unitCylinder, new THREE.MeshLambertMaterial({ color: COLORS.fixed }));
+    axis.rotation.x = Math.PI / 2;
+    axis.scale.set(2.2 * radius, -floor, 2.2 * radius);
+    axis.position.set(0, 0, floor / 2);
+    scene.add(axis);
+  }
 
   // An arm: P - 1 links and P joints, placed from a frame's points; the joints of a
-  // bending segment's stations are as thick as its links, so it reads as one beam.
+  // bending segment's inner stations are as thick as its links, so it reads as one beam
+  // (the GIF draws the same joints).
   const Y = new THREE.Vector3(0, 1, 0);
-  const stations = new Set(data.deflection ? data.deflection.stations.slice(0, -1) : []);
+  const inner = new Set(data.deflection ? data.deflection.stations.slice(0, -1) : []);
   function arm(color, opacity) {
     const material = new THREE.MeshLambertMaterial({ color, transparent: opacity < 1, opacity, depthWrite: opacity >= 1 });
     const group = new THREE.Group();
     const links = [], joints = [];
     for (let k = 0; k < P; k++) {
       const joint = new THREE.Mesh(unitSphere, material);
-      joint.scale.setScalar((stations.has(k) ? 1 : 1.6) * radius);
+      joint.scale.setScalar((inner.has(k) ? 1 : 1.6) * radius);
       joints.push(joint);
       group.add(joint);
       if (k > 0) { const link = new THREE.Mesh(unitCylinder, material); links.push(link); group.add(link); }
@@ -85,7 +89,8 @@
   }
 
   // A frame's points with the deflection scaled by `factor`: each station moves by
-  // (factor − 1) times its bending offset w·n, which the master worked out.
+  // (factor − 1) times its bending offset w·n, which the master worked out (as the
+  // GIF's Frames::exaggerated does).
   function framePoints(trial, i, factor) {
     const points = trial.points.slice(3 * P * i, 3 * P * (i + 1));
     const def = data.deflection;
@@ -108,29 +113,33 @@
   const exaggerationInput = $("exaggeration"), targetBox = $("target"), playButton = $("play"), speedSelect = $("speed");
   ghostSelect.add(new Option("none", "-1"));
   data.trials.forEach((t, k) => { trialSelect.add(new Option(t.label, String(k))); ghostSelect.add(new Option(t.label, String(k))); });
-  const state = { trial: data.trials.length - 1, ghost: data.trials.length > 1 ? 0 : -1, frame: 0, exaggeration: data.exaggeration, playing: false };
+  const state = { trial: data.trials.length - 1, ghost: data.trials.length > 1 ? 0 : -1, frame: 0, time: 0,
+    exaggeration: data.exaggeration, playing: false };
   trialSelect.value = String(state.trial);
   ghostSelect.value = String(state.ghost);
-  exaggerationInput.value = String(state.exaggeration);
   if (!data.target) { targetBox.checked = false; targetBox.disabled = true; }
+
   function showLegend() {
-    const legend = [[data.trials[state.trial].label, COLORS.shown]];
-    if (state.ghost >= 0) legend.push([data.trials[state.ghost].label + " (ghost)", COLORS.ghost]);
-    if (data.target && targetBox.checked) legend.push([data.target.label, COLORS.target]);
-    const swatch = (c) => `<span style="background:#${c.toString(16).padStart(6, "0")}"></span>`;
-    const escape = (text) => text.replace(/&/g, "&amp;").replace(/</g, "&lt;");
-    $("legend").innerHTML = legend.map(([name, c]) => swatch(c) + escape(name)).join("");
+    const entries = [[data.trials[state.trial].label, COLORS.shown]];
+    if (state.ghost >= 0) entries.push([data.trials[state.ghost].label + " (ghost)", COLORS.ghost]);
+    if (data.target && targetBox.checked) entries.push([data.target.label, COLORS.target]);
+    const legend = $("legend");
+    legend.replaceChildren();
+    for (const [name, c] of entries) {
+      const swatch = document.createElement("span");
+      swatch.style.background = "#" + c.toString(16).padStart(6, "0");
+      legend.append(swatch, name);
+    }
   }
 
-  // The frame of `trial` nearest to time t.
+  // The frame of `trial` nearest to time t, the earlier on a tie (Frames::nearest).
   function frameAt(trial, t) {
     const time = trial.time;
     let a = 0, b = time.length - 1;
-    while (b - a > 1) { const m = (a + b) >> 1; if (time[m] <= t) a = m; else b = m; }
-    return Math.abs(time[b] - t) < Math.abs(time[a] - t) ? b : a;
+    while (b - a > 1) { const m = (a + b) >> 1; if (time[m] < t) a = m; else b = m; }
+    if (time[a] >= t) return a;
+    return Math.abs(time[b] - t) < Math.abs(t - time[a]) ? b : a;
   }
-
-  function ordinal(n) { return n + (n % 10 === 1 && n % 100 !== 11 ? "st" : n % 10 === 2 && n % 100 !== 12 ? "nd" : n % 10 === 3 && n % 100 !== 13 ? "rd" : "th"); }
 
   function render() { renderer.render(scene, camera); }
 
@@ -149,11 +158,12 @@
       lines[0] += `   tip deflection ${(1000 * trial.tip[state.frame]).toFixed(3)} mm`;
       lines.push(`deflection ×${state.exaggeration} (1 = true scale)`);
     }
-    lines.push(trial.every > 1 ? `frames: every ${ordinal(trial.every)} of ${trial.rows} rows (${trial.time.length} shown)`
+    lines.push(trial.time.length < trial.rows ? `frames: ${trial.time.length} of ${trial.rows} rows, evenly spaced`
       : `frames: all ${trial.rows} rows`);
     $("readout").textContent = lines.join("\n");
-    showLegend();
+    exaggerationInput.value = String(state.exaggeration);
     slider.value = String(state.frame);
+    showLegend();
     render();
   }
 
@@ -163,28 +173,38 @@
     trialSelect.value = String(k);
     slider.max = String(data.trials[k].time.length - 1);
     state.frame = frameAt(data.trials[k], t);
+    state.time = data.trials[k].time[state.frame];
     update();
   }
   function setGhost(k) { state.ghost = k; ghostSelect.value = String(k); update(); }
-  function setFrame(i) { state.frame = Math.max(0, Math.min(i, data.trials[state.trial].time.length - 1)); update(); }
-  function setExaggeration(x) { if (Number.isFinite(x) && x >= 0) { state.exaggeration = x; exaggerationInput.value = String(x); } update(); }
+  function setFrame(i) {
+    const trial = data.trials[state.trial];
+    state.frame = Math.max(0, Math.min(i, trial.time.length - 1));
+    state.time = trial.time[state.frame];
+    update();
+  }
+  // A factor that is not a number >= 0 (or an empty field) leaves the one shown.
+  function setExaggeration(x) { if (Number.isFinite(x) && x >= 0) state.exaggeration = x; update(); }
 
   slider.addEventListener("input", () => setFrame(Number(slider.value)));
   trialSelect.addEventListener("change", () => setTrial(Number(trialSelect.value)));
   ghostSelect.addEventListener("change", () => setGhost(Number(ghostSelect.value)));
   targetBox.addEventListener("change", update);
-  exaggerationInput.addEventListener("change", () => setExaggeration(Number(exaggerationInput.value)));
+  exaggerationInput.addEventListener("change", () =>
+    setExaggeration(exaggerationInput.value.trim() === "" ? NaN : Number(exaggerationInput.value)));
   controls.addEventListener("change", render);
 
-  // Play: simulated time runs at `speed` × wall time, from where the slider is.
+  // Play: the time runs continuously at `speed` × wall time from where the slider is,
+  // and the frame shown is the one nearest it (so slow speeds move, and at their pace).
   let last = null;
   function tick(now) {
     if (!state.playing) return;
     const trial = data.trials[state.trial];
     if (last !== null) {
-      const t = trial.time[state.frame] + (now - last) / 1000 * Number(speedSelect.value);
       const end = trial.time[trial.time.length - 1];
-      state.frame = frameAt(trial, t > end ? trial.time[0] : t);
+      state.time += (now - last) / 1000 * Number(speedSelect.value);
+      if (state.time > end) state.time = trial.time[0];
+      state.frame = frameAt(trial, state.time);
       update();
     }
     last = now;
