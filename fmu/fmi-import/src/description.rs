@@ -667,12 +667,14 @@ fn parse(text: &str) -> Result<ModelDescription> {
                     }
                 }
             }
-            // FMI 2.0: SimpleType > Enumeration > Item; 3.0: EnumerationType > Item.
+            // FMI 2.0: SimpleType > Enumeration > Item; 3.0: EnumerationType > Item. Only
+            // SSP's enumeration mappings use them: an item without a name or a whole-number
+            // value is left out rather than refusing the FMU.
             ("Enumeration" | "EnumerationType", "Item") => {
-                if let Some(name) = md.type_definitions.last() {
-                    let value =
-                        a.number("value")?.ok_or_else(|| at(a.line, "an enumeration <Item> without a value"))?;
-                    md.type_items.entry(name.clone()).or_default().push((a.required("name")?.to_string(), value));
+                if let (Some(type_name), Some(item), Ok(Some(value))) =
+                    (md.type_definitions.last(), a.get("name"), a.number::<i64>("value"))
+                {
+                    md.type_items.entry(type_name.clone()).or_default().push((item.to_string(), value));
                 }
             }
             ("LogCategories", "Category") => md.log_categories.push(a.required("name")?.to_string()),

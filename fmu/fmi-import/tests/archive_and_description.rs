@@ -567,3 +567,26 @@ fn fmi3_rules_refuse_with_the_line() {
     let two = MINIMAL.replace("causality=\"parameter\"", "causality=\"structuralParameter\"");
     assert!(ModelDescription::parse(&two).unwrap_err().to_string().contains("FMI 3.0's, not 2.0's"));
 }
+
+#[test]
+fn enumeration_items_are_read_by_type_and_items_without_a_value_left_out() {
+    let types = r#"<TypeDefinitions>
+    <SimpleType name="Gear"><Enumeration><Item name="low" value="1"/><Item name="high" value="2"/></Enumeration></SimpleType>
+    <SimpleType name="Loose"><Enumeration><Item name="a"/><Item name="b" value="x"/><Item name="c" value="-3"/></Enumeration></SimpleType>
+  </TypeDefinitions>
+  <ModelVariables>"#;
+    let md = ModelDescription::parse(&MINIMAL.replacen("<ModelVariables>", types, 1)).unwrap();
+    assert_eq!(md.type_items["Gear"], [("low".to_string(), 1), ("high".to_string(), 2)]);
+    assert_eq!(md.type_items["Loose"], [("c".to_string(), -3)]);
+    // FMI 3.0: the type is the element.
+    let fmi3 = r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="{1}">
+  <CoSimulation modelIdentifier="M"/>
+  <TypeDefinitions><EnumerationType name="Option"><Item name="Option 1" value="1"/><Item name="Option 2" value="2"/></EnumerationType></TypeDefinitions>
+  <ModelVariables><Float64 name="time" valueReference="0" causality="independent" variability="continuous"/></ModelVariables>
+  <ModelStructure/>
+</fmiModelDescription>
+"#;
+    let md = ModelDescription::parse(fmi3).unwrap();
+    assert_eq!(md.type_items["Option"], [("Option 1".to_string(), 1), ("Option 2".to_string(), 2)]);
+}
