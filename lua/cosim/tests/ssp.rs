@@ -59,6 +59,11 @@ fn loaded(path: &Path, variant: Option<&str>) -> fmi_import::Result<System> {
     load(path, &Options { variant: variant.map(str::to_string), ..options() }).map(|l| l.system)
 }
 
+/// What refuses recording `name`.
+fn run_error(mut system: System, name: &str) -> String {
+    system.record(name).err().expect("refused").message.clone()
+}
+
 /// Runs one trial recording `names`; their columns.
 fn run(mut system: System, names: &[&str]) -> Vec<Vec<f64>> {
     for n in names {
@@ -127,13 +132,17 @@ fn nested_systems_trace_their_connectors_and_compose_the_transformations() {
         b = component("B", "lag", IO, ""),
     );
     let dir = package("nested", &ssd, &[], &[("lag", plain())]);
-    let columns = run(loaded(&dir, None).unwrap(), &["A.y", "S.B.u", "S.B.y"]);
-    let (y, u) = (&columns[0], &columns[1]);
+    // S.in is a system's connector: recorded as what reaches it, 3·A.y + 0.5.
+    let columns = run(loaded(&dir, None).unwrap(), &["A.y", "S.B.u", "S.B.y", "S.in"]);
+    let (y, u, at_connector) = (&columns[0], &columns[1], &columns[3]);
     assert!(y.len() > 10 && y.last().unwrap() > &0.5, "A follows its input 1: {:?}", y.last());
-    for (y, u) in y.iter().zip(u) {
+    for ((y, u), s) in y.iter().zip(u).zip(at_connector) {
         let expected = 2.0 * (3.0 * y + 0.5) + 1.0;
         assert!((u - expected).abs() <= 1e-12 * expected.abs(), "S.B.u = {u}, 2(3·{y} + 0.5) + 1 = {expected}");
+        assert!((s - (3.0 * y + 0.5)).abs() <= 1e-12 * s.abs(), "S.in = {s}, 3·{y} + 0.5");
     }
+    let e = run_error(loaded(&dir, None).unwrap(), "S.out");
+    assert!(e.contains("S.out"), "{e}");
     // B's output moves towards its input.
     assert!(columns[2].last().unwrap() > &1.0);
 
@@ -148,6 +157,10 @@ fn nested_systems_trace_their_connectors_and_compose_the_transformations() {
     let components: Vec<_> = structure["components"].as_array().unwrap().iter().map(|c| &c["name"]).collect();
     assert_eq!(components, ["A", "S.B"]);
     assert_eq!(structure["components"][1]["source"], "resources/lag.fmu");
+    assert_eq!(
+        structure["system_connectors"],
+        serde_json::json!([{"name": "S.in", "from": "A.y", "transform": {"factor": 3.0, "offset": 0.5}}])
+    );
 }
 
 #[test]

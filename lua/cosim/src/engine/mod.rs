@@ -36,7 +36,7 @@ use fmi_import::description::{Causality, ModelDescription, ScalarVariable, Type,
 use fmi_import::units::{self, Linear, UnitDefinition};
 use fmi_import::{Error, Result};
 use manipulator::{ExternalInputs, Manipulator};
-use observer::{Observer, Recorder};
+use observer::{Derived, Observer, Recorder};
 use signal::Signal;
 use std::collections::HashSet;
 use std::sync::Arc;
@@ -52,6 +52,9 @@ pub struct System {
     /// Parameters and start values the script set, re-applied before every trial.
     pub settings: Vec<(VarRef, Value)>,
     pub connections: Vec<Connection>,
+    /// Names that are no variable but record one's values transformed (an SSP system's
+    /// connectors), by name.
+    pub aliases: Vec<(String, VarRef, Derived)>,
     pub inputs: ExternalInputs,
     /// Manipulators beyond the external inputs, applied after them.
     pub manipulators: Vec<Box<dyn Manipulator>>,
@@ -92,6 +95,7 @@ impl System {
             units: Vec::new(),
             settings: Vec::new(),
             connections: Vec::new(),
+            aliases: Vec::new(),
             inputs: ExternalInputs::default(),
             manipulators: Vec::new(),
             recorder: Recorder::new(),
@@ -387,9 +391,20 @@ impl System {
         self.set(to, text)
     }
 
-    /// Records a variable, or every element of an array.
+    /// Records a variable, every element of an array, or an alias.
     pub fn record(&mut self, qualified: &str) -> Result<()> {
-        for v in self.expand(qualified)? {
+        let variables = match self.expand(qualified) {
+            Ok(variables) => variables,
+            Err(e) => {
+                let Some((name, source, derived)) = self.aliases.iter().find(|(name, ..)| name == qualified) else {
+                    return Err(e);
+                };
+                let v = VarRef { name: name.clone(), ..source.clone() };
+                self.recorder.record_derived(v, Some(derived.clone()));
+                return Ok(());
+            }
+        };
+        for v in variables {
             self.recorder.record(v);
         }
         Ok(())

@@ -3,7 +3,7 @@
 //! [`Progress`] bar are two; a streaming or Parquet recorder would be a third,
 //! without touching the stepping loop.
 
-use super::algorithm::{independent_of_inputs, Gather, Point};
+use super::algorithm::{independent_of_inputs, Gather, Point, Transform};
 use super::carried::{read_number, read_text};
 use super::trial::{About, Kind, Source, Trial};
 use super::unit::{Unit, VarRef};
@@ -36,6 +36,9 @@ pub trait Observer {
 /// one gives the same row either way.
 pub struct Recorder {
     pub variables: Vec<VarRef>,
+    /// Per variable: recorded as it is, or as another name's values (a transformation of
+    /// it, in that name's unit).
+    derived: Vec<Option<Derived>>,
     pub decimation: usize,
     /// Read every variable before the point's inputs are set (fmpy's convention: a
     /// feedthrough output's row shows it from the previous point's inputs).
@@ -51,6 +54,7 @@ impl Recorder {
     pub fn new() -> Recorder {
         Recorder {
             variables: Vec::new(),
+            derived: Vec::new(),
             decimation: 1,
             before_inputs: false,
             gathers: Vec::new(),
@@ -61,8 +65,14 @@ impl Recorder {
     }
 
     pub fn record(&mut self, v: VarRef) {
+        self.record_derived(v, None);
+    }
+
+    /// Records `v`'s values through `derived` (under the name `v` carries).
+    pub fn record_derived(&mut self, v: VarRef, derived: Option<Derived>) {
         if !self.variables.contains(&v) {
             self.variables.push(v);
+            self.derived.push(derived);
         }
     }
 
@@ -81,7 +91,7 @@ impl Recorder {
             self.buffer.resize(g.vrs.len(), 0.0);
             units[g.unit].get_real(&g.vrs, &mut self.buffer)?;
             for (&k, &x) in g.slots.iter().zip(&self.buffer) {
-                self.trial.columns[k].push(x);
+                self.trial.columns[k].push(self.derived[k].as_ref().map_or(x, |d| d.transform.apply(x)));
             }
         }
         for &(k, _) in self.discrete.iter().filter(|(_, e)| early.is_none_or(|wanted| *e == wanted)) {
@@ -90,11 +100,20 @@ impl Recorder {
                 let text = read_text(&mut *units[v.unit], v)?;
                 self.trial.texts[k].push(text);
             } else {
-                self.trial.columns[k].push(read_number(&mut *units[v.unit], v)?);
+                let x = read_number(&mut *units[v.unit], v)?;
+                self.trial.columns[k].push(self.derived[k].as_ref().map_or(x, |d| d.transform.apply(x)));
             }
         }
         Ok(())
     }
+}
+
+/// A recorded name whose values are another variable's, transformed: a connector of
+/// an SSP system, say, which carries its source's value on to its own unit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Derived {
+    pub transform: Transform,
+    pub unit: Option<String>,
 }
 
 impl Default for Recorder {
@@ -134,9 +153,14 @@ impl Observer for Recorder {
             about: self
                 .variables
                 .iter()
-                .map(|v| {
+                .zip(&self.derived)
+                .map(|(v, derived)| {
                     let variable = &units[v.unit].description().variables[v.index];
-                    About { unit: variable.unit.clone(), description: variable.description.clone() }
+                    let unit = match derived {
+                        Some(d) => d.unit.clone(),
+                        None => variable.unit.clone(),
+                    };
+                    About { unit, description: variable.description.clone() }
                 })
                 .collect(),
             fmus: units

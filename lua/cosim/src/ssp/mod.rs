@@ -14,6 +14,7 @@ mod package;
 mod parameters;
 
 use crate::engine::algorithm::{Grid, StepSize, Transform};
+use crate::engine::observer::Derived;
 use crate::engine::simulate::{communication_step, parse_setting};
 use crate::engine::unit::{FmuUnit, Integration, Solver, Tolerance};
 use crate::engine::{unit_conversion, System, Trial};
@@ -102,7 +103,8 @@ pub fn load(path: &Path, options: &Options) -> Result<Loaded> {
 /// What cosim read from an SSP, as JSON: the grid, the components (source, FMI
 /// version, the interface run, the connectors with causality, type and unit), the
 /// connections as the engine runs them (traced through system connectors, with the
-/// composed transformation), the values set, and what is recorded by default.
+/// composed transformation), the system connectors a component's output reaches (and
+/// from which, so recordable), the values set, and what is recorded by default.
 pub fn structure(loaded: &Loaded) -> serde_json::Value {
     use serde_json::json;
     let system = &loaded.system;
@@ -134,17 +136,20 @@ pub fn structure(loaded: &Loaded) -> serde_json::Value {
             })
         })
         .collect();
+    let transform = |t: &Transform| match t {
+        Transform::Identity => serde_json::Value::Null,
+        Transform::Linear(l) => json!({"factor": l.factor, "offset": l.offset}),
+        Transform::Map(entries) => json!({"map": entries}),
+    };
     let connections: Vec<_> = system
         .connections
         .iter()
-        .map(|c| {
-            let transform = match &c.transform {
-                Transform::Identity => serde_json::Value::Null,
-                Transform::Linear(l) => json!({"factor": l.factor, "offset": l.offset}),
-                Transform::Map(entries) => json!({"map": entries}),
-            };
-            json!({"from": c.from.name, "to": c.to.name, "transform": transform})
-        })
+        .map(|c| json!({"from": c.from.name, "to": c.to.name, "transform": transform(&c.transform)}))
+        .collect();
+    let system_connectors: Vec<_> = system
+        .aliases
+        .iter()
+        .map(|(name, v, d)| json!({"name": name, "from": v.name, "transform": transform(&d.transform)}))
         .collect();
     let values: Vec<_> = system
         .settings
@@ -170,6 +175,7 @@ pub fn structure(loaded: &Loaded) -> serde_json::Value {
         "step": step,
         "components": components,
         "connections": connections,
+        "system_connectors": system_connectors,
         "values": values,
         "outputs": loaded.outputs,
     })
@@ -531,33 +537,31 @@ impl Builder<'_> {
 
     /// Every component input or parameter a connection feeds, traced back through the
     /// systems' connectors to a component's output (a connection) or to a system
-    /// connector with a bound value (a setting); one with neither keeps its start.
+    /// connector with a bound value (a setting); one with neither keeps its start. Every
+    /// system connector a component's output reaches becomes a recordable alias.
     fn connect(&mut self, values: &parameters::Assignments) -> Result<()> {
-        let leaves: Vec<usize> =
-            (0..self.edges.len()).filter(|&k| self.components.contains_key(&self.edges[k].to.owner)).collect();
-        for k in leaves {
-            let mut path = vec![k];
-            loop {
-                let from = &self.edges[*path.last().expect("one edge")].from;
-                if self.components.contains_key(&from.owner) {
-                    break;
-                }
-                match self.edges.iter().position(|e| &e.to == from) {
-                    Some(up) if path.contains(&up) => {
-                        return Err(self.error(self.edges[up].line, "connections through system connectors form a loop"))
-                    }
-                    Some(up) => path.push(up),
-                    None => break,
-                }
-            }
-            path.reverse();
+        for k in 0..self.edges.len() {
+            let path = self.trace(k)?;
             let first = &self.edges[path[0]];
             let (source, target, line) = (first.from.clone(), self.edges[k].to.clone(), self.edges[k].line);
-            let target_ty = self.system.resolve(&target.qualified()).map_err(|e| self.error(line, e))?.ty;
             let source_unit = |owner: Option<&str>| {
                 first.from_unit.as_ref().map(|u| self.unit_definition(u, owner, first.line)).transpose()
             };
-            if self.components.contains_key(&source.owner) {
+            let from_component = self.components.contains_key(&source.owner);
+            if !self.components.contains_key(&target.owner) {
+                // A system's connector: recordable by its name, as its source's values
+                // carried to it (one with a bound value instead is a parameter, not a signal).
+                if from_component {
+                    let v = self.system.resolve(&source.qualified()).map_err(|e| self.error(line, e))?;
+                    let mut unit = source_unit(Some(&source.owner))?;
+                    let transform = self.along(&path, &mut unit, v.ty, line)?;
+                    let derived = Derived { transform, unit: unit.map(|u| u.name) };
+                    self.system.aliases.push((join(&target.owner, &target.connector), v, derived));
+                }
+                continue;
+            }
+            let target_ty = self.system.resolve(&target.qualified()).map_err(|e| self.error(line, e))?.ty;
+            if from_component {
                 let mut unit = source_unit(Some(&source.owner))?;
                 let transform = self.along(&path, &mut unit, target_ty, line)?;
                 self.system
@@ -574,6 +578,27 @@ impl Builder<'_> {
             }
         }
         Ok(())
+    }
+
+    /// The edges that lead to edge `k`, traced back through the systems' connectors to a
+    /// component's output or to a connector nothing feeds; the first first.
+    fn trace(&self, k: usize) -> Result<Vec<usize>> {
+        let mut path = vec![k];
+        loop {
+            let from = &self.edges[*path.last().expect("one edge")].from;
+            if self.components.contains_key(&from.owner) {
+                break;
+            }
+            match self.edges.iter().position(|e| &e.to == from) {
+                Some(up) if path.contains(&up) => {
+                    return Err(self.error(self.edges[up].line, "connections through system connectors form a loop"))
+                }
+                Some(up) => path.push(up),
+                None => break,
+            }
+        }
+        path.reverse();
+        Ok(path)
     }
 
     /// The hops of a traced connection composed, the first first.
