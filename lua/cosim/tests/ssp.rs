@@ -61,7 +61,7 @@ fn loaded(path: &Path, variant: Option<&str>) -> fmi_import::Result<System> {
 
 /// What refuses recording `name`.
 fn run_error(mut system: System, name: &str) -> String {
-    system.record(name).err().expect("refused").message.clone()
+    system.record(name).expect_err("refused").message.clone()
 }
 
 /// Runs one trial recording `names`; their columns.
