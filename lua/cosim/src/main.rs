@@ -109,6 +109,10 @@ struct SimulateArgs {
     /// SSP: the variant to run (an SSD beside SystemStructure.ssd, by file or name)
     #[arg(long)]
     variant: Option<String>,
+    /// SSP: step the components in parallel (Jacobi), every input from the outputs
+    /// before the step, so feedthrough both ways is no algebraic loop (libcosim's way)
+    #[arg(long)]
+    jacobi: bool,
     /// Start time, s [default: DefaultExperiment startTime, or 0]
     #[arg(long)]
     start: Option<f64>,
@@ -309,6 +313,9 @@ fn simulate(args: SimulateArgs) -> ExitCode {
     if is_ssp {
         return simulate_ssp(args, tolerance, &output);
     }
+    if args.variant.is_some() || args.jacobi {
+        return usage("--variant and --jacobi are for an SSP, not one FMU");
+    }
     let settings = args.settings.into_iter().map(|(name, value)| (name, Setting::Text(value))).collect();
     let modes = CoSimulationModes { event_mode: args.event_mode, early_return: args.early_return };
     let integration = match Integration::parse(Some(&args.interface), args.solver.as_deref(), modes) {
@@ -355,7 +362,7 @@ fn simulate_ssp(args: SimulateArgs, tolerance: Tolerance, output: &std::path::Pa
         validation: if args.no_validate { Validation::Lenient } else { Validation::Strict },
     };
     let record = (!args.record.is_empty()).then_some(args.record.as_slice());
-    write_trial(cosim::ssp::simulate(&args.fmu, &options, &args.settings, record, tolerance), output)
+    write_trial(cosim::ssp::simulate(&args.fmu, &options, &args.settings, record, (tolerance, args.jacobi)), output)
 }
 
 fn describe(args: DescribeArgs) -> ExitCode {

@@ -347,6 +347,40 @@ fn boolean_integer_and_enumeration_mappings_carry_values_between_fmus() {
 }
 
 #[test]
+fn feedthrough_both_ways_is_an_algebraic_loop_unless_stepped_in_parallel() {
+    // A.n → (0 → 5) → B.k and B.n → (5 → 7) → A.k, each output its input at once: in
+    // order, a loop; in parallel (Jacobi), each input takes the other's output from
+    // before the point, and the values settle at 7.
+    let int = |k: &str, n: &str| {
+        format!(
+            r#"<ssd:Connector name="{n}" kind="output"><ssc:Integer/></ssd:Connector><ssd:Connector name="{k}" kind="input"><ssc:Integer/></ssd:Connector>"#
+        )
+    };
+    let ssd = format!(
+        r#"<ssd:System name="root"><ssd:Elements>{a}{b}</ssd:Elements>
+<ssd:Connections>
+<ssd:Connection startElement="A" startConnector="n" endElement="B" endConnector="k"><ssc:IntegerMappingTransformation><ssc:MapEntry source="0" target="5"/></ssc:IntegerMappingTransformation></ssd:Connection>
+<ssd:Connection startElement="B" startConnector="n" endElement="A" endConnector="k"><ssc:IntegerMappingTransformation><ssc:MapEntry source="5" target="7"/></ssc:IntegerMappingTransformation></ssd:Connection>
+</ssd:Connections></ssd:System>
+<ssd:DefaultExperiment startTime="0" stopTime="0.1"/>"#,
+        a = component("A", "switches", &int("k", "n"), ""),
+        b = component("B", "switches", &int("k", "n"), ""),
+    );
+    let dir = package("loop", &ssd, &[], &[("switches", switches_xml())]);
+    let record = ["A.n".to_string(), "B.n".to_string()];
+    let run = |jacobi| {
+        cosim::ssp::simulate(&dir, &options(), &[], Some(&record), (cosim::engine::unit::Tolerance::FromModel, jacobi))
+    };
+    let e = run(false).expect_err("a loop").message.clone();
+    assert!(e.contains("algebraic loop"), "{e}");
+    let trial = run(true).unwrap();
+    let (a, b) = (trial.column("A.n").unwrap(), trial.column("B.n").unwrap());
+    assert_eq!((a.last(), b.last()), (Some(&7.0), Some(&7.0)), "A.n {a:?}, B.n {b:?}");
+    // B's input at a point is A's output before it: B.n lags A.n by one point.
+    assert!(a.len() > 5 && (1..a.len()).all(|i| b[i] == a[i - 1]), "A.n {a:?}, B.n {b:?}");
+}
+
+#[test]
 fn a_variant_is_chosen_by_file_or_name() {
     let body = |u: f64| {
         format!(

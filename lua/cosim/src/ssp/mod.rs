@@ -183,17 +183,18 @@ pub fn structure(loaded: &Loaded) -> serde_json::Value {
 
 /// `cosim simulate` of an SSP: every output connector of the root system's components
 /// recorded (or `record`), `settings` as "component.variable" = text in the variable's
-/// type, one trial.
+/// type, one trial; `jacobi` steps the components in parallel (no algebraic loop).
 pub fn simulate(
     path: &Path,
     options: &Options,
     settings: &[(String, String)],
     record: Option<&[String]>,
-    tolerance: Tolerance,
+    (tolerance, jacobi): (Tolerance, bool),
 ) -> Result<Trial> {
     let mut loaded = load(path, options)?;
     let system = &mut loaded.system;
     system.tolerance = tolerance;
+    system.jacobi = jacobi;
     for (name, text) in settings {
         let ty = system.resolve(name)?.ty;
         system.set(name, parse_setting(name, text, ty)?)?;
