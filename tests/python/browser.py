@@ -11,6 +11,7 @@ import shutil
 import subprocess
 import tempfile
 import time
+import urllib.request
 from pathlib import Path
 
 import websocket
@@ -124,7 +125,6 @@ class Browser:
         self.port = int(port_file.read_text().split("\n")[0])
 
     def open(self, path, width=800, height=600):
-        import urllib.request
         request = urllib.request.Request(f"http://127.0.0.1:{self.port}/json/new?about:blank", method="PUT")
         with urllib.request.urlopen(request, timeout=30) as response:
             target = json.load(response)
@@ -142,7 +142,6 @@ class Browser:
         return page
 
     def close_page(self, page):
-        import urllib.request
         page.socket.close()
         with urllib.request.urlopen(f"http://127.0.0.1:{self.port}/json/close/{page.target}", timeout=30):
             pass

@@ -140,7 +140,7 @@ pub fn animation(view: &View, options: &Animation) -> Result<Vec<u8>> {
     let (w, h) = (options.width, options.height);
     if !(2..=MAX_FRAMES).contains(&options.frames) || !(16..=MAX_SIDE).contains(&w) || !(16..=MAX_SIDE).contains(&h) {
         return Err(Error::new(format!(
-            "animation: needs 2 to {MAX_FRAMES} frames of 16 to {MAX_SIDE} pixels a side, got {} of {w} × {h}",
+            "needs 2 to {MAX_FRAMES} frames of 16 to {MAX_SIDE} pixels a side, got {} of {w} × {h}",
             options.frames
         )));
     }
@@ -171,7 +171,7 @@ pub fn animation(view: &View, options: &Animation) -> Result<Vec<u8>> {
     let projection = Projection::fitting(&extent, w, h);
 
     // The still part: background, floor grid, the axis, the target.
-    let mut still = Pixmap::new(w, h).ok_or_else(|| Error::new("animation: no pixmap"))?;
+    let mut still = Pixmap::new(w, h).ok_or_else(|| Error::new("no pixmap"))?;
     still.fill(Color::from_rgba8(BACKGROUND[0], BACKGROUND[1], BACKGROUND[2], 255));
     let grid = paint(GRID, 255);
     for k in 0..=8 {
@@ -199,7 +199,7 @@ pub fn animation(view: &View, options: &Animation) -> Result<Vec<u8>> {
         pixmap
     };
     let size = (u16::try_from(w).expect("at most MAX_SIDE"), u16::try_from(h).expect("at most MAX_SIDE"));
-    encode(&times, picture, size, options.delay).map_err(|e| Error::new(format!("animation: {e}")))
+    encode(&times, picture, size, options.delay).map_err(|e| Error::new(format!("GIF: {e}")))
 }
 
 /// The frames as one GIF with one palette: the first whole, each later one as the

@@ -141,6 +141,11 @@ fn kept_rows(rows: usize, max: usize) -> Vec<usize> {
     (0..max).map(|j| ((j * (rows - 1)) as f64 / (max - 1) as f64).round() as usize).collect()
 }
 
+/// No two of `xs` equal.
+fn distinct<T: PartialEq>(xs: &[T]) -> bool {
+    xs.iter().enumerate().all(|(i, a)| xs[..i].iter().all(|b| a != b))
+}
+
 /// Where one coordinate comes from, once looked up.
 enum Source<'t> {
     Column(&'t [f64]),
@@ -149,7 +154,8 @@ enum Source<'t> {
 
 impl View<'_> {
     pub(crate) fn check(&self) -> Result<()> {
-        let fail = |why: String| Err(Error::new(format!("view: {why}")));
+        // The Lua function that called names itself in front of these messages.
+        let fail = |why: String| Err(Error::new(why));
         if self.points.len() < 2 {
             return fail(format!("a chain needs at least 2 points, got {}", self.points.len()));
         }
@@ -177,13 +183,11 @@ impl View<'_> {
             if n < 2 || d.arc.len() != n || d.columns.len() != n {
                 return fail("deflection needs as many stations, arc positions and columns, at least 2".into());
             }
-            let distinct = |xs: &[f64]| xs.iter().enumerate().all(|(i, a)| xs[..i].iter().all(|b| a != b));
             if d.arc.iter().any(|s| !s.is_finite()) || !distinct(&d.arc) {
                 return fail("deflection's arc positions must be finite and distinct".into());
             }
             let inside = |k: usize| k < self.points.len() && k != d.root;
-            let stations: Vec<f64> = d.stations.iter().map(|&k| k as f64).collect();
-            if d.root >= self.points.len() || !d.stations.iter().all(|&k| inside(k)) || !distinct(&stations) {
+            if d.root >= self.points.len() || !d.stations.iter().all(|&k| inside(k)) || !distinct(&d.stations) {
                 return fail(
                     "deflection's root and its distinct stations must be chain points, the root none of them".into(),
                 );
@@ -212,14 +216,15 @@ impl View<'_> {
 
     fn trial_frames(&self, shown: &Shown) -> Result<Frames> {
         let column = |name: &str| {
-            shown.trial.column(name).ok_or_else(|| {
-                Error::new(format!("view: '{name}' was not recorded in {} (or is not numeric)", shown.label))
-            })
+            shown
+                .trial
+                .column(name)
+                .ok_or_else(|| Error::new(format!("'{name}' was not recorded in {} (or is not numeric)", shown.label)))
         };
         let time = column("time")?;
         let rows = time.len();
         if rows == 0 {
-            return Err(Error::new(format!("view: {} has no rows", shown.label)));
+            return Err(Error::new(format!("{} has no rows", shown.label)));
         }
         let sources = self
             .points
@@ -237,7 +242,7 @@ impl View<'_> {
             None => Vec::new(),
         };
         let not_finite = |what: &str, row: usize| {
-            Error::new(format!("view: {} has {what} that is not finite at t = {}", shown.label, time[row]))
+            Error::new(format!("{} has {what} that is not finite at t = {}", shown.label, time[row]))
         };
         let kept = kept_rows(rows, self.max_frames);
         let mut points = Vec::with_capacity(kept.len() * self.points.len());
